@@ -1,0 +1,181 @@
+//! `sam`: the command-line program. A thin layer over the `sam` library: it parses
+//! arguments, reports errors and sets the exit code; all the work is in the library.
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use sam::engine::Engine;
+use sam::integrate::{integrate, Trajectory};
+use sam::linear::LinearModel;
+use sam::model::System;
+use sam::summary::Summary;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM, revived).
+#[derive(Parser, Debug)]
+#[command(name = "sam", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Integrate a system and write its motion table (CSV).
+    Run(RunArgs),
+    /// Check a system file and print the derived quantities, without integrating.
+    Check {
+        /// The system file (TOML).
+        file: PathBuf,
+    },
+}
+
+#[derive(Args, Debug, Clone)]
+struct Overrides {
+    /// End time in s (overrides the file's integration.t_end).
+    #[arg(long = "t-end", value_name = "T")]
+    t_end: Option<f64>,
+    /// Output interval in s (overrides the file's integration.dt).
+    #[arg(long, value_name = "DT")]
+    dt: Option<f64>,
+    /// Print only the summary (no input echo, no progress bar).
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+enum Model {
+    /// SAM's equations, linearized in q (the paper's (46)-(54)).
+    Linear,
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    /// The system file (TOML).
+    file: PathBuf,
+    /// Where to write the table (default: FILE's stem + .csv in the current folder).
+    #[arg(short, long, value_name = "OUT.csv")]
+    output: Option<PathBuf>,
+    /// Which equations to integrate.
+    #[arg(long, value_enum, default_value = "linear")]
+    model: Model,
+    #[command(flatten)]
+    overrides: Overrides,
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => cmd_run(&args),
+        Command::Check { file } => cmd_check(&file),
+    }
+}
+
+/// Loads a system and applies the command-line overrides, re-checking them.
+fn load(file: &Path, o: &Overrides) -> Result<System> {
+    let mut system = System::from_file(file)?;
+    let label = file.display().to_string();
+    if let Some(t) = o.t_end {
+        anyhow::ensure!(t.is_finite() && t > 0.0, "{label}: --t-end must be a positive number, found {t}");
+        system.integration.t_end_s = t;
+    }
+    if let Some(dt) = o.dt {
+        anyhow::ensure!(dt.is_finite() && dt > 0.0, "{label}: --dt must be a positive number, found {dt}");
+        system.integration.dt_s = dt;
+    }
+    let it = system.integration;
+    anyhow::ensure!(
+        it.dt_s <= it.t_end_s,
+        "{label}: the output interval ({} s) is longer than the end time ({} s)",
+        it.dt_s,
+        it.t_end_s
+    );
+    anyhow::ensure!(it.t_end_s / it.dt_s <= 1e8, "{label}: more than 10⁸ output rows; use a longer interval");
+    Ok(system)
+}
+
+fn interactive() -> bool {
+    std::io::stdout().is_terminal() && std::io::stderr().is_terminal()
+}
+
+/// Integrates with a progress bar on a terminal, silently otherwise.
+fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Trajectory> {
+    let t_end = system.integration.t_end_s;
+    let bar = if interactive() && !quiet {
+        let bar = ProgressBar::new(1000);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:30}] {percent:>3}%  elapsed {elapsed}  eta {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        Some(bar)
+    } else {
+        None
+    };
+    let started = std::time::Instant::now();
+    let mut progress = |t: f64| {
+        if let Some(bar) = &bar {
+            let rate = t / started.elapsed().as_secs_f64().max(1e-9);
+            bar.set_position(((t / t_end) * 1000.0) as u64);
+            bar.set_message(format!("{} t = {t:.1} s ({rate:.0} s/s)", engine.name()));
+        }
+    };
+    let traj = integrate(engine, &system.integration, &mut progress);
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    Ok(traj?)
+}
+
+fn default_output(file: &Path, suffix: &str) -> PathBuf {
+    let stem = file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "sam".into());
+    PathBuf::from(format!("{stem}{suffix}.csv"))
+}
+
+fn cmd_run(args: &RunArgs) -> Result<()> {
+    let system = load(&args.file, &args.overrides)?;
+    if !args.overrides.quiet {
+        print!("{}", sam::report::echo(&system));
+        println!();
+    }
+    let traj = match args.model {
+        Model::Linear => simulate(&LinearModel::new(&system), &system, args.overrides.quiet)?,
+    };
+    let out = args.output.clone().unwrap_or_else(|| default_output(&args.file, ""));
+    sam::output::write_table(&out, &traj.rows, &system.coordinates)
+        .with_context(|| format!("writing the table for {}", args.file.display()))?;
+    let summary = Summary::of(&traj);
+    print!("{}", summary.render(&system.coordinates));
+    println!(
+        "steps            {} accepted, {} rejected, {} evaluations",
+        traj.accepted_steps, traj.rejected_steps, traj.evaluations
+    );
+    println!("table            {} ({} rows)", out.display(), traj.rows.len());
+    for w in summary.warnings() {
+        eprintln!("warning: {w}");
+    }
+    Ok(())
+}
+
+fn cmd_check(file: &Path) -> Result<()> {
+    let system = System::from_file(file)?;
+    print!("{}", sam::report::echo(&system));
+    println!();
+    print!("{}", sam::report::derived(&system));
+    println!("check            OK: {} is ready to integrate", file.display());
+    Ok(())
+}

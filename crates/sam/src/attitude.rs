@@ -1,0 +1,73 @@
+//! Attitude kinematics in Euler parameters ε1..ε4 (ε4 the scalar part).
+//!
+//! Roth & Kane 1976, (47) and (48); EQUATIONS.md, "Attitude kinematics". C_ij = n_i · b_j,
+//! so a vector's N-components are C times its b-components. At t = 0, ε = (0, 0, 0, 1).
+
+use crate::jet::{Mat3, Vec3};
+
+/// C from Euler parameters, (47).
+pub fn direction_cosines(e: &[f64; 4]) -> Mat3 {
+    let [e1, e2, e3, e4] = *e;
+    Mat3::new(
+        1.0 - 2.0 * (e2 * e2 + e3 * e3),
+        2.0 * (e1 * e2 - e3 * e4),
+        2.0 * (e3 * e1 + e2 * e4),
+        2.0 * (e1 * e2 + e3 * e4),
+        1.0 - 2.0 * (e3 * e3 + e1 * e1),
+        2.0 * (e2 * e3 - e1 * e4),
+        2.0 * (e3 * e1 - e2 * e4),
+        2.0 * (e2 * e3 + e1 * e4),
+        1.0 - 2.0 * (e1 * e1 + e2 * e2),
+    )
+}
+
+/// ε̇ from ε and ω (b-components), (48).
+pub fn euler_parameter_rates(e: &[f64; 4], w: &Vec3) -> [f64; 4] {
+    let [e1, e2, e3, e4] = *e;
+    let (w1, w2, w3) = (w[0], w[1], w[2]);
+    [
+        0.5 * (w1 * e4 - w2 * e3 + w3 * e2),
+        0.5 * (w1 * e3 + w2 * e4 - w3 * e1),
+        0.5 * (-w1 * e2 + w2 * e1 + w3 * e4),
+        0.5 * (-w1 * e1 - w2 * e2 - w3 * e3),
+    ]
+}
+
+/// Angle between b1 and a vector given by its b-components, degrees.
+pub fn angle_from_b1_deg(v_b: &Vec3) -> f64 {
+    let norm = v_b.norm();
+    if norm == 0.0 {
+        return 0.0;
+    }
+    // atan2 of the transverse and axial parts is accurate at small and large angles alike.
+    let transverse = (v_b[1] * v_b[1] + v_b[2] * v_b[2]).sqrt();
+    transverse.atan2(v_b[0]).to_degrees()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn c_is_a_rotation_and_rates_follow_omega() {
+        let e = [0.1, -0.2, 0.3, (1.0f64 - 0.14).sqrt()];
+        let c = direction_cosines(&e);
+        assert!((c * c.transpose() - Mat3::identity()).amax() < 1e-14);
+        assert!((c.determinant() - 1.0).abs() < 1e-14);
+        // Ċ = C [ω]× for C_ij = n_i·b_j; check by a finite difference of (48).
+        let w = Vec3::new(0.3, -0.5, 0.7);
+        let d = euler_parameter_rates(&e, &w);
+        let h = 1e-6;
+        let ep: [f64; 4] = std::array::from_fn(|i| e[i] + h * d[i]);
+        let em: [f64; 4] = std::array::from_fn(|i| e[i] - h * d[i]);
+        let cdot = (direction_cosines(&ep) - direction_cosines(&em)) / (2.0 * h);
+        let expected = c * w.cross_matrix();
+        assert!((cdot - expected).amax() < 1e-8);
+    }
+
+    #[test]
+    fn angle_of_axes() {
+        assert!((angle_from_b1_deg(&Vec3::new(1.0, 1.0, 0.0)) - 45.0).abs() < 1e-12);
+        assert!((angle_from_b1_deg(&Vec3::new(0.0, 0.0, 2.0)) - 90.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,58 @@
+//! What both engines (linear and exact) offer the integrator and the output.
+//!
+//! The state is y = (ε1..ε4, q_1..q_n, q̇_1..q̇_n, [extra]) in that order; an engine may
+//! append states of its own (the exact engine integrates the dissipated work).
+
+use crate::jet::Vec3;
+use nalgebra::DVector;
+
+/// One output row: the paper's list, plus the invariants sam monitors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// t, s.
+    pub t_s: f64,
+    /// α: angle between b1 and the angular momentum (H_lin for the linear model), deg.
+    pub alpha_deg: f64,
+    /// |H| (|H_lin| for the linear model), kg m²/s.
+    pub h_mag: f64,
+    /// H in N-components, kg m²/s (constant in exact motion).
+    pub h_n: Vec3,
+    /// ω, b-components, rad/s.
+    pub omega: Vec3,
+    /// ε1..ε4.
+    pub eps: [f64; 4],
+    /// q_r.
+    pub q: Vec<f64>,
+    /// q̇_r.
+    pub q_dot: Vec<f64>,
+    /// T + V − (work done by D up to t), J: constant in exact motion. None for the linear model.
+    pub energy_balance_j: Option<f64>,
+    /// T + V, J (exact model only).
+    pub energy_j: Option<f64>,
+}
+
+impl Row {
+    /// ε1²+ε2²+ε3²+ε4².
+    pub fn eps_sq(&self) -> f64 {
+        self.eps.iter().map(|e| e * e).sum()
+    }
+}
+
+/// A set of first-order equations y' = f(y) with an output map.
+pub trait Engine {
+    /// Length of the state vector.
+    fn dim(&self) -> usize;
+    /// y(0).
+    fn initial_state(&self) -> DVector<f64>;
+    /// f(y) into `dy`.
+    fn rhs(&self, y: &DVector<f64>, dy: &mut DVector<f64>);
+    /// The output row at (t, y).
+    fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row;
+    /// Short name: "linear" or "exact".
+    fn name(&self) -> &'static str;
+}
+
+/// ε from the state.
+pub fn eps_of(y: &DVector<f64>) -> [f64; 4] {
+    [y[0], y[1], y[2], y[3]]
+}

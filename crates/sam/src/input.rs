@@ -1,0 +1,208 @@
+//! The system file as written: raw serde structures, before any check.
+//!
+//! These types mirror the TOML layout documented in `docs/input.md` field by field. They
+//! are deliberately loose (optional fields, numbers or expression strings); turning them
+//! into a [`crate::model::System`] is the job of [`crate::model`], which checks everything
+//! once, at this boundary. Physics code never sees these types.
+
+use serde::de::{self, Deserializer, Visitor};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// A number, or a math expression over parameters (and, where allowed, coordinates).
+#[derive(Debug, Clone, PartialEq)]
+pub enum RawExpr {
+    /// A plain number.
+    Number(f64),
+    /// An expression to parse, e.g. `"m_W*(L2^2 + L3^2)/12"`.
+    Text(String),
+}
+
+impl<'de> Deserialize<'de> for RawExpr {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = RawExpr;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a number or an expression in quotes")
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawExpr, E> {
+                Ok(RawExpr::Number(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawExpr, E> {
+                Ok(RawExpr::Number(v as f64))
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawExpr, E> {
+                Ok(RawExpr::Number(v))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawExpr, E> {
+                Ok(RawExpr::Text(v.to_string()))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// Which of the two ways of describing the geometry the file uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Form {
+    /// Geometry, potential and dissipation as functions of q; sam differentiates.
+    Functions,
+    /// The tilde values and derivatives of the paper's Table 1, given by the user.
+    Constants,
+}
+
+/// The whole file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSystem {
+    /// Title of the run (printed, and used in plots).
+    pub title: String,
+    /// Date of the run, free text.
+    #[serde(default)]
+    pub date: Option<String>,
+    /// `"functions"` or `"constants"`.
+    pub form: Form,
+    /// Let sam rotate B onto the principal axes of S at q = 0 if they differ.
+    #[serde(default)]
+    pub align_b_to_principal_axes: bool,
+    /// Named parameters: numbers or expressions of other parameters.
+    #[serde(default)]
+    pub parameters: BTreeMap<String, RawExpr>,
+    /// The internal coordinates q_1..q_n, in order.
+    #[serde(default)]
+    pub coordinates: Vec<RawCoordinate>,
+    /// The bodies and particles R = 1..γ.
+    #[serde(default)]
+    pub bodies: Vec<RawBody>,
+    /// V and D_r (functions form) or their tilde derivatives (constants form).
+    #[serde(default)]
+    pub forces: RawForces,
+    /// Initial angular velocity of B in N.
+    pub initial: RawInitial,
+    /// End time, output interval, tolerances.
+    pub integration: RawIntegration,
+}
+
+/// One internal coordinate.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCoordinate {
+    /// Name used in expressions and as the output column.
+    pub name: String,
+    /// q_r(0).
+    #[serde(default)]
+    pub initial: Option<RawExpr>,
+    /// q̇_r(0).
+    #[serde(default)]
+    pub initial_rate: Option<RawExpr>,
+    /// D_r(q, q̇), functions form.
+    #[serde(default)]
+    pub dissipation: Option<RawExpr>,
+}
+
+/// One elementary rotation of a body relative to B.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRotation {
+    /// Axis 1, 2 or 3 of the frame reached so far (body-fixed, successive rotations).
+    pub axis: i64,
+    /// Angle in radians, an expression over parameters and coordinates.
+    pub angle: RawExpr,
+}
+
+/// One body or particle.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBody {
+    /// Name, for messages.
+    pub name: String,
+    /// m_R in kg.
+    pub mass: RawExpr,
+    /// Principal central moments of inertia in the body axes r_1..r_3 (kg m²).
+    #[serde(default)]
+    pub inertia: Option<Vec<RawExpr>>,
+    /// Full central inertia matrix in the body axes, I_jk^{R/R*} (kg m²).
+    #[serde(default)]
+    pub inertia_matrix: Option<Vec<Vec<RawExpr>>>,
+    /// Functions form: g^R(q), b-components of the mass centre from O (m).
+    #[serde(default)]
+    pub position: Option<Vec<RawExpr>>,
+    /// Functions form: β^R(q) as successive rotations from B to the body axes.
+    #[serde(default)]
+    pub rotations: Option<Vec<RawRotation>>,
+    /// Functions form: β^R(q) as a matrix of expressions, β_ij = b_i·r_j.
+    #[serde(default)]
+    pub orientation_matrix: Option<Vec<Vec<RawExpr>>>,
+    /// Constants form: g̃_i.
+    #[serde(default)]
+    pub g: Option<Vec<RawExpr>>,
+    /// Constants form: g̃_{i,r}, one row `[g1, g2, g3]` per r.
+    #[serde(default)]
+    pub g_r: Option<Vec<Vec<RawExpr>>>,
+    /// Constants form: g̃_{i,rs}, `[r][s][i]`.
+    #[serde(default)]
+    pub g_rs: Option<Vec<Vec<Vec<RawExpr>>>>,
+    /// Constants form: β̃_ij.
+    #[serde(default)]
+    pub beta: Option<Vec<Vec<RawExpr>>>,
+    /// Constants form: β̃_{ij,r}, `[r][i][j]`.
+    #[serde(default)]
+    pub beta_r: Option<Vec<Vec<Vec<RawExpr>>>>,
+    /// Constants form: β̃_{ij,rs}, `[r][s][i][j]`.
+    #[serde(default)]
+    pub beta_rs: Option<Vec<Vec<Vec<Vec<RawExpr>>>>>,
+    /// Constants form: ω̃_{i,r}, one row per r.
+    #[serde(default)]
+    pub omega_r: Option<Vec<Vec<RawExpr>>>,
+    /// Constants form: ω̃_{i,rs} = ∂(ω_{i,r})/∂q_s, `[r][s][i]`.
+    #[serde(default)]
+    pub omega_rs: Option<Vec<Vec<Vec<RawExpr>>>>,
+}
+
+/// The internal forces.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawForces {
+    /// Functions form: V(q), J.
+    #[serde(default)]
+    pub potential: Option<RawExpr>,
+    /// Constants form: Ṽ_{,r}.
+    #[serde(default)]
+    pub v_r: Option<Vec<RawExpr>>,
+    /// Constants form: Ṽ_{,rs}.
+    #[serde(default)]
+    pub v_rs: Option<Vec<Vec<RawExpr>>>,
+    /// Constants form: D̃_{r,s} = ∂D_r/∂q_s.
+    #[serde(default)]
+    pub d_rs: Option<Vec<Vec<RawExpr>>>,
+    /// Constants form: D̃_{r,ṡ} = ∂D_r/∂q̇_s.
+    #[serde(default)]
+    pub d_rsdot: Option<Vec<Vec<RawExpr>>>,
+}
+
+/// Initial attitude rates.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawInitial {
+    /// ω(0), b-components, rad/s.
+    pub omega: Vec<RawExpr>,
+}
+
+/// Integration settings (the paper's "four integration parameters").
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawIntegration {
+    /// End time t_end in s (start is t = 0).
+    pub t_end: f64,
+    /// Output interval in s.
+    pub dt: f64,
+    /// Relative tolerance of the error-controlled integrator.
+    #[serde(default)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance.
+    #[serde(default)]
+    pub atol: Option<f64>,
+}

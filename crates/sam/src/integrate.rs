@@ -1,0 +1,115 @@
+//! Integration on a fixed output grid with an adaptive 8th-order method.
+//!
+//! sam uses the Dormand–Prince 8(5,3) method (DOP853, Hairer, Nørsett & Wanner, "Solving
+//! Ordinary Differential Equations I", 2nd ed., II.10) of the `ode_solvers` crate, with
+//! error control on every component and its 7th-order dense output to place values on the
+//! grid t_k = k·dt. The test `val_dense_output_meets_tolerance` shows that the values on the
+//! grid meet the requested tolerance.
+
+use crate::engine::{Engine, Row};
+use crate::error::{Result, SamError};
+use crate::model::Integration;
+use nalgebra::DVector;
+use ode_solvers::dop853::Dop853;
+use ode_solvers::dop_shared::{IntegrationError, OutputType};
+use ode_solvers::System as OdeSystem;
+
+/// The motion on the output grid, and what the integrator did.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    /// Engine name ("linear" or "exact").
+    pub model: &'static str,
+    /// Rows on the grid t = 0, dt, 2dt, …, t_end.
+    pub rows: Vec<Row>,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+    /// Accepted steps.
+    pub accepted_steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+}
+
+struct Adapter<'a, E: Engine + ?Sized> {
+    engine: &'a E,
+    progress: &'a mut dyn FnMut(f64),
+}
+
+impl<E: Engine + ?Sized> OdeSystem<f64, DVector<f64>> for Adapter<'_, E> {
+    fn system(&self, _t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
+        self.engine.rhs(y, dy);
+    }
+
+    fn solout(&mut self, t: f64, _y: &DVector<f64>, _dy: &DVector<f64>) -> bool {
+        (self.progress)(t);
+        false
+    }
+}
+
+/// Integrates `engine` from t = 0 to `settings.t_end_s`, reporting the time reached after
+/// each step to `progress`.
+pub fn integrate<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trajectory> {
+    let y0 = engine.initial_state();
+    let t_end = settings.t_end_s;
+    let dt = settings.dt_s;
+    let adapter = Adapter { engine, progress };
+    // ode_solvers 0.6.2 returns a wrong value (error ~1e-6 relative, measured on the paper's
+    // example) for a grid point that falls exactly on x_end; integrating half an interval
+    // past t_end puts every grid point strictly inside a step, where the dense output is
+    // accurate (`val_dense_output_meets_tolerance` checks the last row too).
+    let x_end = t_end + 0.5 * dt;
+    let mut solver = Dop853::from_param(
+        adapter,
+        0.0,
+        x_end,
+        dt,
+        y0,
+        settings.rtol,
+        settings.atol,
+        0.9,
+        0.0,
+        0.333,
+        6.0,
+        x_end,
+        0.0,
+        u32::MAX,
+        u32::MAX, // stiffness test off: a stiff system is slow, not wrong
+        OutputType::Dense,
+    );
+    let stats = solver.integrate().map_err(|e| {
+        let (t_s, reason) = match e {
+            IntegrationError::MaxNumStepReached { x, n_step } => {
+                (x, format!("more than {n_step} steps were needed"))
+            }
+            IntegrationError::StepSizeUnderflow { x } => (
+                x,
+                "the step size fell below round-off; the motion may be singular (e.g. Ĩ + A_r q_r no \
+                 longer invertible) or the tolerances too tight"
+                    .to_string(),
+            ),
+            IntegrationError::StiffnessDetected { x } => (x, "the problem became stiff".to_string()),
+        };
+        SamError::Integration { t_s, reason }
+    })?;
+    let n_rows = (t_end / dt + 1e-9).floor() as usize + 1;
+    let mut rows = Vec::with_capacity(n_rows);
+    for (k, (t, y)) in solver.x_out().iter().zip(solver.y_out()).enumerate() {
+        if k >= n_rows {
+            break;
+        }
+        // The solver accumulates t by repeated addition; report the exact grid time.
+        let t_grid = k as f64 * dt;
+        debug_assert!((t - t_grid).abs() < 1e-6 * dt.max(1.0));
+        rows.push(engine.observe(t_grid, y));
+    }
+    Ok(Trajectory {
+        model: engine.name(),
+        rows,
+        evaluations: u64::from(stats.num_eval),
+        accepted_steps: u64::from(stats.accepted_steps),
+        rejected_steps: u64::from(stats.rejected_steps),
+    })
+}

@@ -1,0 +1,45 @@
+//! # sam: attitude motions of torque-free, deformable spacecraft
+//!
+//! A revival of Roth & Kane's SAM (Satellite Attitude Motions, 1976). A system S of rigid
+//! bodies and particles, joined by springs and dampers, is described once in a TOML file;
+//! sam derives everything the equations of motion need, integrates them, and reports.
+//!
+//! The crate reads in the order the physics flows:
+//!
+//! - [`input`] → [`model`]: the file as written, then the checked system;
+//! - [`expr`], [`jet`], [`forces`]: the user's functions and their derivatives in q;
+//! - [`mass`]: mass properties of S for S* (I, h_u, M_ur and derivatives);
+//! - [`linear`] (SAM's model, linearized in q) behind the [`engine::Engine`] trait;
+//! - [`attitude`]: Euler parameters;
+//! - [`integrate`]: DOP853 on a fixed output grid;
+//! - [`summary`], [`output`]: figures and tables;
+//! - [`problems`]: shared test problems with known answers (tests and benchmarks).
+//!
+//! ```
+//! let system = sam::model::System::from_toml_str(sam::problems::NUTATION_DAMPER, "nutation_damper.toml").unwrap();
+//! let engine = sam::linear::LinearModel::new(&system);
+//! let mut settings = system.integration;
+//! settings.t_end_s = 10.0;
+//! let traj = sam::integrate::integrate(&engine, &settings, &mut |_| {}).unwrap();
+//! assert!((traj.rows[0].alpha_deg - 13.86).abs() < 0.01);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod attitude;
+pub mod engine;
+pub mod error;
+pub mod expr;
+pub mod forces;
+pub mod input;
+pub mod integrate;
+pub mod jet;
+pub mod linear;
+pub mod mass;
+pub mod model;
+pub mod output;
+pub mod problems;
+pub mod report;
+pub mod summary;
+
+pub use error::{Result, SamError};

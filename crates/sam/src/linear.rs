@@ -1,0 +1,242 @@
+//! SAM's model: equations of motion linearized in q, q̇ and exact in attitude.
+//!
+//! Roth & Kane 1976, (46), (48), (49)–(54); EQUATIONS.md, "Linearized equations". With
+//! Ĩ = diag(I_1, I_2, I_3), A_r = Ĩ_{,r}, A_ur = Ĩ_{,ur}, η = Cᵀ H and ω⁰ = Ĩ⁻¹ η:
+//!
+//! ```text
+//! ω  = ω⁰ − Ĩ⁻¹ (A_r ω⁰ q_r + h̃_r q̇_r)                                        (46)
+//! U q̈ = X q̇ + Y q + Z                                                           (54)
+//! X_ur = ω⁰·(h̃_r,u − h̃_u,r) + h̃_u·Ĩ⁻¹A_r ω⁰ − ω⁰·A_u Ĩ⁻¹ h̃_r + D̃_u,ṙ            (50)
+//! Y_ur = Ĩ⁻¹η̇·(A_r Ĩ⁻¹ h̃_u − h̃_u,r) + ω⁰·(½A_ur − A_u Ĩ⁻¹ A_r) ω⁰ − Ṽ_,ur + D̃_u,r (51)
+//! Z_u  = −Ĩ⁻¹η̇·h̃_u + ½ ω⁰·A_u ω⁰ − Ṽ_,u                                          (52)
+//! ```
+//!
+//! X, Y and Z depend on the state only through η and η̇ = η × ω, linearly or
+//! quadratically, so each is a fixed tensor contracted with η: the engine precomputes
+//! U⁻¹ times every such tensor once (U is constant), and a step costs O(n²).
+//!
+//! # Limits
+//! The model drops terms of second degree in q and q̇. It is trustworthy while the
+//! internal motion stays small in the sense that |A_r q_r| ≪ |Ĩ| and |h̃_r q̇_r| ≪ |Ĩ ω|;
+//! the drift of |H_lin| (which is constant in exact motion and drifts at second order here)
+//! is the model's own diagnostic, and `sam compare` measures the error against the exact
+//! equations directly. Attitude may be arbitrarily large: ε is integrated exactly.
+
+use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
+use crate::engine::{eps_of, Engine, Row};
+use crate::jet::{Mat3, Vec3};
+use crate::model::System;
+use nalgebra::{DMatrix, DVector};
+
+/// Pairs (j, l), j ≤ l, for quadratic forms in η.
+const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+/// The linearized engine of one system, with every coefficient tensor precomputed.
+#[derive(Debug, Clone)]
+pub struct LinearModel {
+    n: usize,
+    i_diag: Vec3,
+    i_inv: Vec3,
+    a_r: Vec<Mat3>,
+    h_r: Vec<Vec3>,
+    /// H in N-components (fixed), from the initial state through (39).
+    h_n: Vec3,
+    q0: Vec<f64>,
+    q0_dot: Vec<f64>,
+    /// U⁻¹ X1_j: coefficient of η_j in U⁻¹X.
+    px: [DMatrix<f64>; 3],
+    /// U⁻¹ D̃_{u,ṙ}.
+    pd: DMatrix<f64>,
+    /// U⁻¹ Y1_j: coefficient of η̇_j in U⁻¹Y.
+    py1: [DMatrix<f64>; 3],
+    /// U⁻¹ Y2_(jl): coefficient of η_j η_l in U⁻¹Y, j ≤ l.
+    py2: [DMatrix<f64>; 6],
+    /// U⁻¹ (−Ṽ_{,ur} + D̃_{u,r}).
+    py0: DMatrix<f64>,
+    pz1: [DVector<f64>; 3],
+    pz2: [DVector<f64>; 6],
+    pz0: DVector<f64>,
+}
+
+impl LinearModel {
+    /// Builds the engine from a checked system (its tilde quantities).
+    pub fn new(system: &System) -> Self {
+        let t = &system.tilde;
+        let mp = &t.mass;
+        let n = system.n();
+        let i_diag = mp.inertia.diagonal();
+        let i_inv = i_diag.map(|x| 1.0 / x);
+        let inv = Mat3::from_diagonal(&i_inv);
+        let a = &mp.inertia_r;
+        let h = &mp.h;
+        let h_ur = &mp.h_ur;
+        let zeros = || DMatrix::<f64>::zeros(n, n);
+        let mut x1 = [zeros(), zeros(), zeros()];
+        let mut y1 = [zeros(), zeros(), zeros()];
+        let mut y2 = [zeros(), zeros(), zeros(), zeros(), zeros(), zeros()];
+        let mut z1 = [DVector::zeros(n), DVector::zeros(n), DVector::zeros(n)];
+        let mut z2: [DVector<f64>; 6] = std::array::from_fn(|_| DVector::zeros(n));
+        for u in 0..n {
+            for r in 0..n {
+                // (50): vector whose j-th component, over I_j, multiplies η_j.
+                let xv = (h_ur[r][u] - h_ur[u][r]) + a[r] * inv * h[u] - a[u] * inv * h[r];
+                // (51), η̇ part.
+                let yv = a[r] * inv * h[u] - h_ur[u][r];
+                // (51), quadratic part.
+                let ym = 0.5 * mp.inertia_rs[u][r] - a[u] * inv * a[r];
+                for j in 0..3 {
+                    x1[j][(u, r)] = xv[j] * i_inv[j];
+                    y1[j][(u, r)] = yv[j] * i_inv[j];
+                }
+                for (k, &(j, l)) in PAIRS.iter().enumerate() {
+                    let s = if j == l { ym[(j, j)] } else { ym[(j, l)] + ym[(l, j)] };
+                    y2[k][(u, r)] = s * i_inv[j] * i_inv[l];
+                }
+            }
+            for j in 0..3 {
+                z1[j][u] = -h[u][j] * i_inv[j]; // (52), η̇ part
+            }
+            for (k, &(j, l)) in PAIRS.iter().enumerate() {
+                let s = if j == l { a[u][(j, j)] } else { 2.0 * a[u][(j, l)] };
+                z2[k][u] = 0.5 * s * i_inv[j] * i_inv[l]; // (52), quadratic part
+            }
+        }
+        let f = &t.forces;
+        let y0 = -&f.v_rs + &f.d_rs;
+        let z0 = -&f.v_r;
+        // U is symmetric positive definite (checked at load): factor it once.
+        let chol = t.u.clone().cholesky();
+        let solve_m = |m: &DMatrix<f64>| match &chol {
+            Some(c) => c.solve(m),
+            None => m.clone(),
+        };
+        let solve_v = |v: &DVector<f64>| match &chol {
+            Some(c) => c.solve(v),
+            None => v.clone(),
+        };
+        let q0 = system.q0.clone();
+        let q0_dot = system.q0_dot.clone();
+        let mut model = LinearModel {
+            n,
+            i_diag,
+            i_inv,
+            a_r: a.clone(),
+            h_r: h.clone(),
+            h_n: Vec3::zeros(),
+            q0,
+            q0_dot,
+            px: x1.each_ref().map(solve_m),
+            pd: solve_m(&f.d_rsdot),
+            py1: y1.each_ref().map(solve_m),
+            py2: y2.each_ref().map(solve_m),
+            py0: solve_m(&y0),
+            pz1: z1.each_ref().map(solve_v),
+            pz2: z2.each_ref().map(solve_v),
+            pz0: solve_v(&z0),
+        };
+        // (39) at t = 0, with C = identity: H = (Ĩ + A_r q_r) ω + h̃_r q̇_r.
+        model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s);
+        model
+    }
+
+    /// b-components of the linearized angular momentum, (39): (Ĩ + A_r q_r) ω + h̃_r q̇_r.
+    fn h_lin_b(&self, q: &[f64], qd: &[f64], w: &Vec3) -> Vec3 {
+        let mut i = Mat3::from_diagonal(&self.i_diag);
+        let mut hq = Vec3::zeros();
+        for r in 0..self.n {
+            i += self.a_r[r] * q[r];
+            hq += self.h_r[r] * qd[r];
+        }
+        i * w + hq
+    }
+
+    /// ω from (46), and η = CᵀH.
+    fn omega(&self, eps: &[f64; 4], q: &[f64], qd: &[f64]) -> (Vec3, Vec3) {
+        let c = direction_cosines(eps);
+        let eta = c.transpose() * self.h_n;
+        let w0 = eta.component_mul(&self.i_inv);
+        let mut aq = Mat3::zeros();
+        let mut hq = Vec3::zeros();
+        for r in 0..self.n {
+            aq += self.a_r[r] * q[r];
+            hq += self.h_r[r] * qd[r];
+        }
+        let w = w0 - (aq * w0 + hq).component_mul(&self.i_inv); // (46)
+        (w, eta)
+    }
+
+    /// H in N-components, fixed by the initial state.
+    pub fn angular_momentum_n(&self) -> Vec3 {
+        self.h_n
+    }
+}
+
+impl Engine for LinearModel {
+    fn dim(&self) -> usize {
+        4 + 2 * self.n
+    }
+
+    fn initial_state(&self) -> DVector<f64> {
+        let mut y = DVector::zeros(self.dim());
+        y[3] = 1.0;
+        for r in 0..self.n {
+            y[4 + r] = self.q0[r];
+            y[4 + self.n + r] = self.q0_dot[r];
+        }
+        y
+    }
+
+    fn rhs(&self, y: &DVector<f64>, dy: &mut DVector<f64>) {
+        let n = self.n;
+        let eps = eps_of(y);
+        let q = y.rows(4, n);
+        let qd = y.rows(4 + n, n);
+        let (w, eta) = self.omega(&eps, q.as_slice(), qd.as_slice());
+        let eta_dot = eta.cross(&w);
+        let e = euler_parameter_rates(&eps, &w); // (48)
+        for i in 0..4 {
+            dy[i] = e[i];
+        }
+        let mut qdd = self.pz0.clone();
+        for j in 0..3 {
+            qdd.gemv(eta[j], &self.px[j], &qd, 1.0);
+            qdd.gemv(eta_dot[j], &self.py1[j], &q, 1.0);
+            qdd.axpy(eta_dot[j], &self.pz1[j], 1.0);
+        }
+        for (k, &(j, l)) in PAIRS.iter().enumerate() {
+            let c = eta[j] * eta[l];
+            qdd.gemv(c, &self.py2[k], &q, 1.0);
+            qdd.axpy(c, &self.pz2[k], 1.0);
+        }
+        qdd.gemv(1.0, &self.pd, &qd, 1.0);
+        qdd.gemv(1.0, &self.py0, &q, 1.0); // (54)
+        dy.rows_mut(4, n).copy_from(&qd);
+        dy.rows_mut(4 + n, n).copy_from(&qdd);
+    }
+
+    fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row {
+        let n = self.n;
+        let eps = eps_of(y);
+        let q: Vec<f64> = y.rows(4, n).iter().copied().collect();
+        let qd: Vec<f64> = y.rows(4 + n, n).iter().copied().collect();
+        let (w, _) = self.omega(&eps, &q, &qd);
+        let h_b = self.h_lin_b(&q, &qd, &w);
+        let h_n = direction_cosines(&eps) * h_b;
+        Row {
+            t_s,
+            alpha_deg: angle_from_b1_deg(&h_b),
+            h_mag: h_n.norm(),
+            h_n,
+            omega: w,
+            eps,
+            q,
+            q_dot: qd,
+            energy_balance_j: None,
+            energy_j: None,
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "linear"
+    }
+}

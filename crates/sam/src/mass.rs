@@ -1,0 +1,214 @@
+//! Mass properties of S for S*: I, h_u, M_ur and their derivatives in q.
+//!
+//! Roth & Kane 1976, (10), (11), (14), and their rigid-body forms (55), (61)–(67); restated
+//! in EQUATIONS.md, "Mass quantities". Every quantity is a sum of body contributions taken
+//! about the reference point O, minus the contribution of a fictitious particle of mass
+//! m = Σ m_R at the moving mass centre S*:
+//!
+//! ```text
+//! I    = Σ_R [J^R + m_R (g·g U − g gᵀ)]     − m (g*·g* U − g* g*ᵀ)
+//! h_u  = Σ_R [J^R ω^R_{,u} + m_R g × g_{,u}] − m g* × g*_{,u}
+//! M_ur = Σ_R [m_R g_{,u}·g_{,r} + ω^R_{,u}·J^R ω^R_{,r}] − m g*_{,u}·g*_{,r}
+//! ```
+//!
+//! with g* = Σ m_R g^R / m and J^R = β I^{R/R*} βᵀ. These are exact identities (the terms
+//! in Σ m_R p^R vanish), and they keep each body's sum over the few coordinates it depends
+//! on. The derivatives follow by the product rule; the code below writes each one out.
+
+use crate::jet::{BodyJet, Mat3, Vec3};
+use nalgebra::DMatrix;
+
+/// How many derivatives to form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Needs {
+    /// Form I_{,rs} (the linear model's A_ur).
+    pub inertia_rs: bool,
+    /// Form M_{ur,s} (the exact model's velocity terms).
+    pub m_s: bool,
+}
+
+/// Mass properties of S for S* at one configuration q.
+#[derive(Debug, Clone)]
+pub struct MassProperties {
+    /// Number of internal coordinates.
+    pub n: usize,
+    /// Total mass, kg.
+    pub mass_kg: f64,
+    /// g*, position of S* from O, m.
+    pub mass_centre_m: Vec3,
+    /// I, the central inertia matrix of S, kg m².
+    pub inertia: Mat3,
+    /// I_{,r}.
+    pub inertia_r: Vec<Mat3>,
+    /// I_{,rs} (empty unless asked for).
+    pub inertia_rs: Vec<Vec<Mat3>>,
+    /// h_u.
+    pub h: Vec<Vec3>,
+    /// h_{u,r}, indexed `[u][r]`.
+    pub h_ur: Vec<Vec<Vec3>>,
+    /// M_ur.
+    pub m: DMatrix<f64>,
+    /// M_{ur,s}, indexed `[s]` then (u, r) (empty unless asked for).
+    pub m_s: Vec<DMatrix<f64>>,
+}
+
+/// One contribution: a mass at a point with jet, and optionally a rotational inertia.
+struct Term<'a> {
+    mass: f64,
+    jet: &'a BodyJet,
+    inertia_body: Option<&'a Mat3>,
+}
+
+impl MassProperties {
+    fn zero(n: usize, needs: Needs) -> Self {
+        MassProperties {
+            n,
+            mass_kg: 0.0,
+            mass_centre_m: Vec3::zeros(),
+            inertia: Mat3::zeros(),
+            inertia_r: vec![Mat3::zeros(); n],
+            inertia_rs: if needs.inertia_rs {
+                vec![vec![Mat3::zeros(); n]; n]
+            } else {
+                Vec::new()
+            },
+            h: vec![Vec3::zeros(); n],
+            h_ur: vec![vec![Vec3::zeros(); n]; n],
+            m: DMatrix::zeros(n, n),
+            m_s: if needs.m_s {
+                vec![DMatrix::zeros(n, n); n]
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    /// Sums the bodies' contributions. `bodies` pairs each body's mass (kg) and central
+    /// inertia in its own axes (kg m²) with its jet at the configuration of interest.
+    pub fn from_jets(n: usize, bodies: &[(f64, Mat3, BodyJet)], needs: Needs) -> Self {
+        let mut out = MassProperties::zero(n, needs);
+        let mass: f64 = bodies.iter().map(|b| b.0).sum();
+        out.mass_kg = mass;
+        let centre = centroid_jet(n, bodies);
+        out.mass_centre_m = centre.g;
+        for (m, inertia, jet) in bodies {
+            let has_inertia = inertia.iter().any(|x| *x != 0.0);
+            out.add(&Term {
+                mass: *m,
+                jet,
+                inertia_body: has_inertia.then_some(inertia),
+            });
+        }
+        out.add(&Term {
+            mass: -mass,
+            jet: &centre,
+            inertia_body: None,
+        });
+        out
+    }
+
+    fn add(&mut self, t: &Term<'_>) {
+        let j = t.jet;
+        let d = &j.deps;
+        let k = d.len();
+        let m = t.mass;
+        let g = j.g;
+        let eye = Mat3::identity();
+        // Translational part, about O.
+        self.inertia += m * (g.dot(&g) * eye - g * g.transpose());
+        for a in 0..k {
+            let ga = j.g_r[a];
+            let r = d[a];
+            self.inertia_r[r] += m * (2.0 * g.dot(&ga) * eye - ga * g.transpose() - g * ga.transpose());
+            self.h[r] += m * g.cross(&ga);
+            for b in 0..k {
+                let (gb, gab) = (j.g_r[b], j.g_rs[a][b]);
+                let s = d[b];
+                // h_{u,r} with u = r(a), r = s(b): m (g_{,r} × g_{,u} + g × g_{,ur})
+                self.h_ur[r][s] += m * (gb.cross(&ga) + g.cross(&gab));
+                self.m[(r, s)] += m * ga.dot(&gb);
+                if !self.inertia_rs.is_empty() {
+                    self.inertia_rs[r][s] += m
+                        * (2.0 * (gb.dot(&ga) + g.dot(&gab)) * eye
+                            - gab * g.transpose()
+                            - ga * gb.transpose()
+                            - gb * ga.transpose()
+                            - g * gab.transpose());
+                }
+                if !self.m_s.is_empty() {
+                    for c in 0..k {
+                        // M_{ur,s}: u = d[a], r = d[b], s = d[c]
+                        let v = j.g_rs[a][c].dot(&gb) + ga.dot(&j.g_rs[b][c]);
+                        self.m_s[d[c]][(r, s)] += m * v;
+                    }
+                }
+            }
+        }
+        // Rotational part: J = β I βᵀ and its derivatives.
+        let Some(ib) = t.inertia_body else {
+            return;
+        };
+        let beta = j.beta;
+        let jm = beta * ib * beta.transpose();
+        self.inertia += jm;
+        let j_r: Vec<Mat3> = (0..k)
+            .map(|a| {
+                let x = j.beta_r[a] * ib * beta.transpose();
+                x + x.transpose()
+            })
+            .collect();
+        for a in 0..k {
+            let r = d[a];
+            self.inertia_r[r] += j_r[a];
+            self.h[r] += jm * j.omega_r[a];
+            for b in 0..k {
+                let s = d[b];
+                let wa = j.omega_r[a];
+                let wb = j.omega_r[b];
+                self.h_ur[r][s] += j_r[b] * wa + jm * j.omega_rs[a][b];
+                self.m[(r, s)] += wa.dot(&(jm * wb));
+                if !self.inertia_rs.is_empty() {
+                    let x = j.beta_rs[a][b] * ib * beta.transpose()
+                        + j.beta_r[a] * ib * j.beta_r[b].transpose();
+                    self.inertia_rs[r][s] += x + x.transpose();
+                }
+                if !self.m_s.is_empty() {
+                    for c in 0..k {
+                        let v = j.omega_rs[a][c].dot(&(jm * wb))
+                            + wa.dot(&(j_r[c] * wb))
+                            + wa.dot(&(jm * j.omega_rs[b][c]));
+                        self.m_s[d[c]][(r, s)] += v;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The jet of the mass centre S*: g* = Σ m_R g^R / Σ m_R, over all coordinates used.
+fn centroid_jet(n: usize, bodies: &[(f64, Mat3, BodyJet)]) -> BodyJet {
+    let mut used = vec![false; n];
+    for (_, _, jet) in bodies {
+        for &r in &jet.deps {
+            used[r] = true;
+        }
+    }
+    let deps: Vec<usize> = (0..n).filter(|&r| used[r]).collect();
+    let mut local = vec![usize::MAX; n];
+    for (a, &r) in deps.iter().enumerate() {
+        local[r] = a;
+    }
+    let mut c = BodyJet::zero(deps);
+    let total: f64 = bodies.iter().map(|b| b.0).sum();
+    for (m, _, jet) in bodies {
+        let w = m / total;
+        c.g += w * jet.g;
+        for (a, &r) in jet.deps.iter().enumerate() {
+            c.g_r[local[r]] += w * jet.g_r[a];
+            for (b, &s) in jet.deps.iter().enumerate() {
+                c.g_rs[local[r]][local[s]] += w * jet.g_rs[a][b];
+            }
+        }
+    }
+    c
+}

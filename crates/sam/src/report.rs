@@ -1,0 +1,133 @@
+//! Text the terminal shows: the input echo and the derived quantities (`sam check`).
+
+use crate::forces::Forces;
+use crate::model::{Geometry, System};
+use std::fmt::Write;
+
+/// The input echo: what sam understood of the file.
+pub fn echo(system: &System) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{}", system.title);
+    if let Some(d) = &system.date {
+        let _ = writeln!(s, "date             {d}");
+    }
+    let _ = writeln!(s, "file             {}", system.source);
+    let form = if system.has_functions() { "functions" } else { "constants" };
+    let _ = writeln!(s, "form             {form}");
+    let _ = writeln!(s, "bodies           {}", system.bodies.len());
+    for (k, b) in system.bodies.iter().enumerate() {
+        let kind = if b.inertia_kgm2.iter().all(|x| *x == 0.0) { "particle" } else { "rigid body" };
+        let deps = match &b.geometry {
+            Geometry::Functions(f) => f
+                .deps
+                .iter()
+                .map(|&r| system.coordinates[r].clone())
+                .collect::<Vec<_>>()
+                .join(", "),
+            Geometry::Constants(_) => "(constants)".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "  {:>2} {:<12} {:<10} m = {:.6e} kg   moves with: {}",
+            k + 1,
+            b.name,
+            kind,
+            b.mass_kg,
+            if deps.is_empty() { "-" } else { &deps }
+        );
+    }
+    let _ = writeln!(s, "coordinates      {}", system.n());
+    for r in 0..system.n() {
+        let _ = writeln!(
+            s,
+            "  {:>2} {:<12} q(0) = {:.6e}   q_dot(0) = {:.6e}",
+            r + 1,
+            system.coordinates[r],
+            system.q0[r],
+            system.q0_dot[r]
+        );
+    }
+    let w = system.omega0_rad_s;
+    let _ = writeln!(s, "omega(0)         [{:.6e}, {:.6e}, {:.6e}] rad/s", w[0], w[1], w[2]);
+    let it = &system.integration;
+    let _ = writeln!(
+        s,
+        "integration      t_end = {} s, dt = {} s, rtol = {:e}, atol = {:e}",
+        it.t_end_s, it.dt_s, it.rtol, it.atol
+    );
+    if let Some(r) = &system.b_rotation {
+        let _ = writeln!(s, "B rotated onto the principal axes of S (columns: new b_i in the file's b):");
+        for i in 0..3 {
+            let _ = writeln!(s, "  [{:>10.6} {:>10.6} {:>10.6}]", r[(i, 0)], r[(i, 1)], r[(i, 2)]);
+        }
+    }
+    s
+}
+
+/// Derived quantities at q = 0: S*, Ĩ, M̃, h̃_r, U, and the simple-spin condition (23).
+pub fn derived(system: &System) -> String {
+    let t = &system.tilde;
+    let m = &t.mass;
+    let n = system.n();
+    let mut s = String::new();
+    let g = m.mass_centre_m;
+    let _ = writeln!(s, "total mass       {:.6e} kg", m.mass_kg);
+    let _ = writeln!(s, "S* from O        [{:.6e}, {:.6e}, {:.6e}] m", g[0], g[1], g[2]);
+    let i = m.inertia.diagonal();
+    let _ = writeln!(s, "I~ (I1, I2, I3)  [{:.6e}, {:.6e}, {:.6e}] kg m^2", i[0], i[1], i[2]);
+    for r in 0..n {
+        let h = m.h[r];
+        let _ = writeln!(
+            s,
+            "h~_{:<12} [{:.6e}, {:.6e}, {:.6e}]",
+            system.coordinates[r], h[0], h[1], h[2]
+        );
+    }
+    let matrix = |s: &mut String, name: &str, a: &nalgebra::DMatrix<f64>| {
+        let _ = writeln!(s, "{name}");
+        for u in 0..a.nrows() {
+            let row: Vec<String> = (0..a.ncols()).map(|r| format!("{:>13.6e}", a[(u, r)])).collect();
+            let _ = writeln!(s, "  {}", row.join(" "));
+        }
+    };
+    if n > 0 && n <= 12 {
+        matrix(&mut s, "M~ (kg, kg m, kg m^2)", &m.m);
+        matrix(&mut s, "U = M~ - h~.I~^-1 h~  (49)", &t.u);
+    } else if n > 12 {
+        let _ = writeln!(s, "M~, U            {n}×{n} (not printed; U is positive definite)");
+    }
+    // (23): −½ Ω² b1·Ĩ_{,u}·b1 + Ṽ_{,u} = 0 for all u.
+    let a11: Vec<f64> = (0..n).map(|u| m.inertia_r[u][(0, 0)]).collect();
+    let v = &t.forces.v_r;
+    let scale = m.inertia.diagonal().max();
+    let tiny = |x: f64, sc: f64| x.abs() <= 1e-12 * sc.max(1.0);
+    let verdict = if (0..n).all(|u| tiny(a11[u], scale) && tiny(v[u], 1.0)) {
+        "exists for every spin rate (b1·I~_,u·b1 = 0 and V~_,u = 0 for every u)".to_string()
+    } else {
+        // Ω² = 2 Ṽ_{,u} / (b1·Ĩ_{,u}·b1) must be the same positive number for all u.
+        let mut omega_sq: Option<f64> = None;
+        let mut ok = true;
+        for u in 0..n {
+            if tiny(a11[u], scale) {
+                ok &= tiny(v[u], 1.0);
+                continue;
+            }
+            let w2 = 2.0 * v[u] / a11[u];
+            match omega_sq {
+                None => omega_sq = Some(w2),
+                Some(x) => ok &= (x - w2).abs() <= 1e-9 * x.abs().max(1e-300),
+            }
+        }
+        match omega_sq {
+            Some(w2) if ok && w2 > 0.0 => format!("exists only at the spin rate {:.6e} rad/s", w2.sqrt()),
+            _ => "does not exist: (23) cannot hold for any spin rate".to_string(),
+        }
+    };
+    let _ = writeln!(s, "simple spin about b1 (23): {verdict}");
+    if let Forces::Functions { .. } = system.forces {
+        let _ = writeln!(s, "exact model      available (functions form)");
+    } else {
+        let _ = writeln!(s, "exact model      not available (constants form: values at q = 0 only)");
+    }
+    s
+}

@@ -1,0 +1,141 @@
+//! Figures of a run that an analyst reads first: final α, largest |q_r|, and the drift of
+//! the quantities that exact motion conserves (H in N, ε1²+ε2²+ε3²+ε4², the energy balance).
+
+use crate::integrate::Trajectory;
+
+/// Relative drift of |H_lin| above which `sam run` warns that the linearization degrades.
+pub const H_LIN_DRIFT_WARNING: f64 = 1e-2;
+
+/// Summary of one trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// "linear" or "exact".
+    pub model: &'static str,
+    /// Last time, s.
+    pub t_end_s: f64,
+    /// α at t = 0, deg.
+    pub alpha_initial_deg: f64,
+    /// α at the end, deg.
+    pub alpha_final_deg: f64,
+    /// Largest α, deg.
+    pub alpha_max_deg: f64,
+    /// Largest |q_r| over the run, per coordinate.
+    pub q_max_abs: Vec<f64>,
+    /// Time of the largest |q_r|, per coordinate.
+    pub q_max_time_s: Vec<f64>,
+    /// max |(|H(t)| − |H(0)|)| / |H(0)|.
+    pub h_mag_drift: f64,
+    /// max |H(t) − H(0)| / |H(0)|, H in N-components.
+    pub h_vector_drift: f64,
+    /// max |ε1²+ε2²+ε3²+ε4² − 1|.
+    pub eps_norm_drift: f64,
+    /// max |E_bal(t) − E_bal(0)| / T(0), where E_bal = T + V − W_dissipated (exact only).
+    pub energy_balance_drift: Option<f64>,
+    /// Energy dissipated over the run, J (exact only).
+    pub energy_dissipated_j: Option<f64>,
+}
+
+impl Summary {
+    /// Summarizes a trajectory (which has at least its initial row).
+    pub fn of(traj: &Trajectory) -> Self {
+        let rows = &traj.rows;
+        let first = &rows[0];
+        let last = &rows[rows.len() - 1];
+        let n = first.q.len();
+        let mut q_max_abs = vec![0.0; n];
+        let mut q_max_time_s = vec![0.0; n];
+        let h0 = first.h_n;
+        let h0_mag = h0.norm().max(f64::MIN_POSITIVE);
+        let mut s = Summary {
+            model: traj.model,
+            t_end_s: last.t_s,
+            alpha_initial_deg: first.alpha_deg,
+            alpha_final_deg: last.alpha_deg,
+            alpha_max_deg: 0.0,
+            q_max_abs: Vec::new(),
+            q_max_time_s: Vec::new(),
+            h_mag_drift: 0.0,
+            h_vector_drift: 0.0,
+            eps_norm_drift: 0.0,
+            energy_balance_drift: None,
+            energy_dissipated_j: None,
+        };
+        for row in rows {
+            s.alpha_max_deg = s.alpha_max_deg.max(row.alpha_deg);
+            for r in 0..n {
+                if row.q[r].abs() > q_max_abs[r] {
+                    q_max_abs[r] = row.q[r].abs();
+                    q_max_time_s[r] = row.t_s;
+                }
+            }
+            s.h_mag_drift = s.h_mag_drift.max((row.h_mag - h0_mag).abs() / h0_mag);
+            s.h_vector_drift = s.h_vector_drift.max((row.h_n - h0).norm() / h0_mag);
+            s.eps_norm_drift = s.eps_norm_drift.max((row.eps_sq() - 1.0).abs());
+        }
+        s.q_max_abs = q_max_abs;
+        s.q_max_time_s = q_max_time_s;
+        if let (Some(b0), Some(e0)) = (first.energy_balance_j, first.energy_j) {
+            let scale = e0.abs().max(f64::MIN_POSITIVE);
+            let drift = rows
+                .iter()
+                .filter_map(|r| r.energy_balance_j)
+                .fold(0.0_f64, |m, b| m.max((b - b0).abs() / scale));
+            s.energy_balance_drift = Some(drift);
+            if let (Some(e_end), Some(b_end)) = (last.energy_j, last.energy_balance_j) {
+                // E_bal = E − W with W the (negative) work of D; dissipated = −W = E_bal − E.
+                s.energy_dissipated_j = Some(b_end - e_end);
+            }
+        }
+        s
+    }
+
+    /// Warnings an analyst should see (empty if none).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.model == "linear" && self.h_mag_drift > H_LIN_DRIFT_WARNING {
+            w.push(format!(
+                "|H_lin| drifted by {:.2} % (more than {:.0} %): the internal motion is no longer \
+                 small and the linearized model may be inaccurate; check with `sam compare`",
+                100.0 * self.h_mag_drift,
+                100.0 * H_LIN_DRIFT_WARNING
+            ));
+        }
+        if self.eps_norm_drift > 1e-6 {
+            w.push(format!(
+                "ε1²+ε2²+ε3²+ε4² drifted by {:.2e}: tighten the tolerances",
+                self.eps_norm_drift
+            ));
+        }
+        w
+    }
+
+    /// The summary as the terminal shows it.
+    pub fn render(&self, names: &[String]) -> String {
+        let mut out = String::new();
+        let label = if self.model == "linear" { "H_lin" } else { "H" };
+        out.push_str(&format!("model            {}\n", self.model));
+        out.push_str(&format!(
+            "alpha            {:.6} deg at t = 0, {:.6} deg at t = {} s (max {:.6} deg)\n",
+            self.alpha_initial_deg, self.alpha_final_deg, self.t_end_s, self.alpha_max_deg
+        ));
+        for (r, name) in names.iter().enumerate() {
+            out.push_str(&format!(
+                "max |{name}|{:pad$} {:.6e} at t = {} s\n",
+                "",
+                self.q_max_abs[r],
+                self.q_max_time_s[r],
+                pad = 10usize.saturating_sub(name.len())
+            ));
+        }
+        out.push_str(&format!("drift |{label}|{:pad$} {:.3e} (relative)\n", "", self.h_mag_drift, pad = 9 - label.len()));
+        out.push_str(&format!("drift {label} in N{:pad$} {:.3e} (relative, vector)\n", "", self.h_vector_drift, pad = 6 - label.len()));
+        out.push_str(&format!("drift eps norm   {:.3e}\n", self.eps_norm_drift));
+        if let Some(e) = self.energy_balance_drift {
+            out.push_str(&format!("energy balance   {e:.3e} (relative: T+V+dissipated − (T+V)(0))\n"));
+        }
+        if let Some(d) = self.energy_dissipated_j {
+            out.push_str(&format!("dissipated       {d:.6e} J\n"));
+        }
+        out
+    }
+}
