@@ -510,7 +510,7 @@ impl Parser<'_, '_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use num_dual::{HyperDual64, DualNum};
+    use num_dual::HyperDual64;
 
     fn parse(text: &str, params: &[(&str, f64)], vars: &[&str]) -> Result<Expr, ExprError> {
         let params: HashMap<String, f64> =
@@ -553,7 +553,6 @@ mod tests {
         assert!((v.eps2 - 2.0 * x.sin() * y).abs() < 1e-14);
         assert!((v.eps1eps2 - 2.0 * x.cos() * y).abs() < 1e-14);
         assert_eq!(e.vars_used().into_iter().collect::<Vec<_>>(), vec![0, 1]);
-        let _ = v.re();
     }
 
     #[test]

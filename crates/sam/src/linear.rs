@@ -197,7 +197,9 @@ impl Engine for LinearModel {
         for i in 0..4 {
             dy[i] = e[i];
         }
-        let mut qdd = self.pz0.clone();
+        dy.rows_mut(4, n).copy_from(&qd);
+        let mut qdd = dy.rows_mut(4 + n, n);
+        qdd.copy_from(&self.pz0);
         for j in 0..3 {
             qdd.gemv(eta[j], &self.px[j], &qd, 1.0);
             qdd.gemv(eta_dot[j], &self.py1[j], &q, 1.0);
@@ -210,8 +212,6 @@ impl Engine for LinearModel {
         }
         qdd.gemv(1.0, &self.pd, &qd, 1.0);
         qdd.gemv(1.0, &self.py0, &q, 1.0); // (54)
-        dy.rows_mut(4, n).copy_from(&qd);
-        dy.rows_mut(4 + n, n).copy_from(&qdd);
     }
 
     fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row {

@@ -1,0 +1,44 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code, reason = "each test binary uses a different subset")]
+
+use sam::engine::Row;
+use sam::integrate::{integrate, Trajectory};
+use sam::linear::LinearModel;
+use sam::model::System;
+
+/// Loads a system from text.
+pub fn system(text: &str) -> System {
+    System::from_toml_str(text, "test.toml").expect("valid system")
+}
+
+/// Replaces `key = ...` lines (first occurrence) in a TOML text.
+pub fn with_line(text: &str, key: &str, value: &str) -> String {
+    let mut done = false;
+    text.lines()
+        .map(|l| {
+            if !done && l.trim_start().starts_with(&format!("{key} =")) {
+                done = true;
+                format!("{key} = {value}")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Integrates the linear model with the given end time and tolerances.
+pub fn run_linear(system: &System, t_end: f64, dt: f64, rtol: f64, atol: f64) -> Trajectory {
+    let mut s = system.integration;
+    s.t_end_s = t_end;
+    s.dt_s = dt;
+    s.rtol = rtol;
+    s.atol = atol;
+    integrate(&LinearModel::new(system), &s, &mut |_| {}).expect("integration")
+}
+
+/// Largest difference of a column between two trajectories.
+pub fn max_diff(a: &[Row], b: &[Row], f: impl Fn(&Row) -> f64) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| (f(x) - f(y)).abs()).fold(0.0, f64::max)
+}
