@@ -88,11 +88,17 @@ fn load(file: &Path, o: &Overrides) -> Result<System> {
     let mut system = System::from_file(file)?;
     let label = file.display().to_string();
     if let Some(t) = o.t_end {
-        anyhow::ensure!(t.is_finite() && t > 0.0, "{label}: --t-end must be a positive number, found {t}");
+        anyhow::ensure!(
+            t.is_finite() && t > 0.0,
+            "{label}: --t-end must be a positive number, found {t}"
+        );
         system.integration.t_end_s = t;
     }
     if let Some(dt) = o.dt {
-        anyhow::ensure!(dt.is_finite() && dt > 0.0, "{label}: --dt must be a positive number, found {dt}");
+        anyhow::ensure!(
+            dt.is_finite() && dt > 0.0,
+            "{label}: --dt must be a positive number, found {dt}"
+        );
         system.integration.dt_s = dt;
     }
     let it = system.integration;
@@ -102,7 +108,10 @@ fn load(file: &Path, o: &Overrides) -> Result<System> {
         it.dt_s,
         it.t_end_s
     );
-    anyhow::ensure!(it.t_end_s / it.dt_s <= 1e8, "{label}: more than 10⁸ output rows; use a longer interval");
+    anyhow::ensure!(
+        it.t_end_s / it.dt_s <= 1e8,
+        "{label}: more than 10⁸ output rows; use a longer interval"
+    );
     Ok(system)
 }
 
@@ -142,7 +151,10 @@ fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Traject
 }
 
 fn default_output(file: &Path, suffix: &str) -> PathBuf {
-    let stem = file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "sam".into());
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "sam".into());
     PathBuf::from(format!("{stem}{suffix}.csv"))
 }
 
@@ -155,7 +167,10 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
     let traj = match args.model {
         Model::Linear => simulate(&LinearModel::new(&system), &system, args.overrides.quiet)?,
     };
-    let out = args.output.clone().unwrap_or_else(|| default_output(&args.file, ""));
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(&args.file, ""));
     sam::output::write_table(&out, &traj.rows, &system.coordinates)
         .with_context(|| format!("writing the table for {}", args.file.display()))?;
     let summary = Summary::of(&traj);
@@ -164,7 +179,11 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
         "steps            {} accepted, {} rejected, {} evaluations",
         traj.accepted_steps, traj.rejected_steps, traj.evaluations
     );
-    println!("table            {} ({} rows)", out.display(), traj.rows.len());
+    println!(
+        "table            {} ({} rows)",
+        out.display(),
+        traj.rows.len()
+    );
     for w in summary.warnings() {
         eprintln!("warning: {w}");
     }
@@ -176,6 +195,9 @@ fn cmd_check(file: &Path) -> Result<()> {
     print!("{}", sam::report::echo(&system));
     println!();
     print!("{}", sam::report::derived(&system));
-    println!("check            OK: {} is ready to integrate", file.display());
+    println!(
+        "check            OK: {} is ready to integrate",
+        file.display()
+    );
     Ok(())
 }

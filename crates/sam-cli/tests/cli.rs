@@ -12,7 +12,9 @@ fn sam(args: &[&str], dir: &Path) -> Output {
 }
 
 fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
 }
 
 fn text(b: &[u8]) -> String {
@@ -23,10 +25,16 @@ fn text(b: &[u8]) -> String {
 fn run_writes_the_paper_table() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("nutation_damper.toml");
-    let out = sam(&["run", file.to_str().unwrap(), "--t-end", "100"], dir.path());
+    let out = sam(
+        &["run", file.to_str().unwrap(), "--t-end", "100"],
+        dir.path(),
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
-    assert!(stdout.contains("Spacecraft with passive nutation damper"), "no echo: {stdout}");
+    assert!(
+        stdout.contains("Spacecraft with passive nutation damper"),
+        "no echo: {stdout}"
+    );
     assert!(stdout.contains("drift |H_lin|") && stdout.contains("max |x|"));
     let csv = std::fs::read_to_string(dir.path().join("nutation_damper.csv")).unwrap();
     let mut lines = csv.lines();
@@ -35,7 +43,12 @@ fn run_writes_the_paper_table() {
         "t,alpha_deg,H_mag,omega1,omega2,omega3,eps1,eps2,eps3,eps4,eps_sq,x,x_dot"
     );
     assert_eq!(csv.lines().count(), 1 + 101);
-    let first: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    let first: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
     assert_eq!(first.len(), 13);
     assert!((first[1] - 13.856).abs() < 1e-3);
 }
@@ -43,16 +56,44 @@ fn run_writes_the_paper_table() {
 #[test]
 fn run_both_forms_and_options() {
     let dir = tempfile::tempdir().unwrap();
-    for (f, o) in [("nutation_damper.toml", "a.csv"), ("nutation_damper_constants.toml", "b.csv")] {
+    for (f, o) in [
+        ("nutation_damper.toml", "a.csv"),
+        ("nutation_damper_constants.toml", "b.csv"),
+    ] {
         let file = example(f);
-        let out = sam(&["run", file.to_str().unwrap(), "-o", o, "--t-end", "50", "--dt", "0.5", "--quiet"], dir.path());
+        let out = sam(
+            &[
+                "run",
+                file.to_str().unwrap(),
+                "-o",
+                o,
+                "--t-end",
+                "50",
+                "--dt",
+                "0.5",
+                "--quiet",
+            ],
+            dir.path(),
+        );
         assert!(out.status.success(), "{}", text(&out.stderr));
-        assert!(!text(&out.stdout).contains("integration      t_end"), "--quiet still echoes");
+        assert!(
+            !text(&out.stdout).contains("integration      t_end"),
+            "--quiet still echoes"
+        );
     }
     let a = std::fs::read_to_string(dir.path().join("a.csv")).unwrap();
     let b = std::fs::read_to_string(dir.path().join("b.csv")).unwrap();
     assert_eq!(a.lines().count(), 102);
-    let last = |s: &str| -> f64 { s.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap() };
+    let last = |s: &str| -> f64 {
+        s.lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
     assert!((last(&a) - last(&b)).abs() < 1e-6);
 }
 
@@ -63,10 +104,20 @@ fn check_prints_derived_quantities() {
     let out = sam(&["check", file.to_str().unwrap()], dir.path());
     assert!(out.status.success());
     let s = text(&out.stdout);
-    for part in ["S* from O", "I~ (I1, I2, I3)", "h~_x", "U = M~", "simple spin about b1 (23): exists"] {
+    for part in [
+        "S* from O",
+        "I~ (I1, I2, I3)",
+        "h~_x",
+        "U = M~",
+        "simple spin about b1 (23): exists",
+    ] {
         assert!(s.contains(part), "`{part}` missing: {s}");
     }
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "check wrote a file");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "check wrote a file"
+    );
 }
 
 #[test]
@@ -78,7 +129,12 @@ fn bad_file_fails_cleanly_and_writes_nothing() {
     let out = sam(&["run", "bad.toml", "-o", "bad.csv"], dir.path());
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("bad.toml") && err.contains("bodies[1] (P).mass") && err.contains("must be positive"), "{err}");
+    assert!(
+        err.contains("bad.toml")
+            && err.contains("bodies[1] (P).mass")
+            && err.contains("must be positive"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"));
     assert!(!dir.path().join("bad.csv").exists());
     let out = sam(&["run", "missing.toml"], dir.path());

@@ -164,9 +164,7 @@ impl Expr {
                 message: format!("unexpected {}", tok.kind.describe()),
             });
         }
-        Ok(Expr {
-            root: fold(root),
-        })
+        Ok(Expr { root: fold(root) })
     }
 
     /// The value at `vars` (indexed by slot), over any dual-number type.
@@ -392,7 +390,9 @@ impl Parser<'_, '_> {
             let found = self
                 .tokens
                 .get(self.pos)
-                .map_or("the end of the expression".to_string(), |t| t.kind.describe());
+                .map_or("the end of the expression".to_string(), |t| {
+                    t.kind.describe()
+                });
             Err(ExprError {
                 position: self.here(),
                 message: format!("expected `{op}`, found {found}"),
@@ -516,10 +516,13 @@ mod tests {
         let params: HashMap<String, f64> =
             params.iter().map(|(k, v)| (k.to_string(), *v)).collect();
         let vars: Vec<String> = vars.iter().map(|v| v.to_string()).collect();
-        Expr::parse(text, &Scope {
-            params: &params,
-            vars: &vars,
-        })
+        Expr::parse(
+            text,
+            &Scope {
+                params: &params,
+                vars: &vars,
+            },
+        )
     }
 
     #[test]
@@ -534,7 +537,12 @@ mod tests {
 
     #[test]
     fn parameters_fold_to_constants() {
-        let e = parse("m*(L2^2+L3^2)/12", &[("m", 12.0), ("L2", 1.0), ("L3", 2.0)], &[]).unwrap();
+        let e = parse(
+            "m*(L2^2+L3^2)/12",
+            &[("m", 12.0), ("L2", 1.0), ("L3", 2.0)],
+            &[],
+        )
+        .unwrap();
         assert_eq!(e.as_constant(), Some(5.0));
         assert!(e.vars_used().is_empty());
     }
@@ -560,16 +568,36 @@ mod tests {
         let err = parse("a*x + b", &[("a", 1.0)], &["x"]).unwrap_err();
         assert_eq!(err.message, "undefined name `b`");
         assert_eq!(err.position, 6);
-        assert!(parse("2*(x", &[], &["x"]).unwrap_err().message.contains("expected `)`"));
-        assert!(parse("foo(x)", &[], &["x"]).unwrap_err().message.contains("unknown function"));
-        assert!(parse("x $ 2", &[], &["x"]).unwrap_err().message.contains("unexpected character"));
-        assert!(parse("", &[], &[]).unwrap_err().message.contains("ends too early"));
-        assert!(parse("x x", &[], &["x"]).unwrap_err().message.contains("unexpected"));
+        assert!(parse("2*(x", &[], &["x"])
+            .unwrap_err()
+            .message
+            .contains("expected `)`"));
+        assert!(parse("foo(x)", &[], &["x"])
+            .unwrap_err()
+            .message
+            .contains("unknown function"));
+        assert!(parse("x $ 2", &[], &["x"])
+            .unwrap_err()
+            .message
+            .contains("unexpected character"));
+        assert!(parse("", &[], &[])
+            .unwrap_err()
+            .message
+            .contains("ends too early"));
+        assert!(parse("x x", &[], &["x"])
+            .unwrap_err()
+            .message
+            .contains("unexpected"));
     }
 
     #[test]
     fn functions_evaluate() {
-        let e = parse("sqrt(exp(ln(4))) + atan2(1, 1)*4/pi + abs(-2) + cos(0)", &[], &[]).unwrap();
+        let e = parse(
+            "sqrt(exp(ln(4))) + atan2(1, 1)*4/pi + abs(-2) + cos(0)",
+            &[],
+            &[],
+        )
+        .unwrap();
         assert!((e.as_constant().unwrap() - 6.0).abs() < 1e-14);
     }
 }

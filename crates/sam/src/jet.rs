@@ -208,12 +208,24 @@ impl BodyJet {
             deps: self.deps.clone(),
             g: v(&self.g),
             g_r: self.g_r.iter().map(v).collect(),
-            g_rs: self.g_rs.iter().map(|row| row.iter().map(v).collect()).collect(),
+            g_rs: self
+                .g_rs
+                .iter()
+                .map(|row| row.iter().map(v).collect())
+                .collect(),
             beta: m(&self.beta),
             beta_r: self.beta_r.iter().map(m).collect(),
-            beta_rs: self.beta_rs.iter().map(|row| row.iter().map(m).collect()).collect(),
+            beta_rs: self
+                .beta_rs
+                .iter()
+                .map(|row| row.iter().map(m).collect())
+                .collect(),
             omega_r: self.omega_r.iter().map(v).collect(),
-            omega_rs: self.omega_rs.iter().map(|row| row.iter().map(v).collect()).collect(),
+            omega_rs: self
+                .omega_rs
+                .iter()
+                .map(|row| row.iter().map(v).collect())
+                .collect(),
         }
     }
 }
@@ -226,7 +238,14 @@ mod tests {
 
     fn e(text: &str, vars: &[String]) -> Expr {
         let params = HashMap::new();
-        Expr::parse(text, &Scope { params: &params, vars }).unwrap()
+        Expr::parse(
+            text,
+            &Scope {
+                params: &params,
+                vars,
+            },
+        )
+        .unwrap()
     }
 
     #[test]
@@ -234,7 +253,11 @@ mod tests {
         // A panel hinged about b3 at (1, 0, 0), its centre 0.5 m out along its own r1.
         let vars = vec!["theta".to_string()];
         let geom = FunctionGeometry {
-            position: [e("1 + 0.5*cos(theta)", &vars), e("0.5*sin(theta)", &vars), e("0", &vars)],
+            position: [
+                e("1 + 0.5*cos(theta)", &vars),
+                e("0.5*sin(theta)", &vars),
+                e("0", &vars),
+            ],
             orientation: Orientation::Rotations(vec![(2, e("theta", &vars))]),
             deps: vec![0],
         };
@@ -243,8 +266,20 @@ mod tests {
             assert!((jet.omega_r[0] - Vec3::new(0.0, 0.0, 1.0)).norm() < 1e-14);
             assert!(jet.omega_rs[0][0].norm() < 1e-14);
             assert!((jet.g_r[0] - Vec3::new(-0.5 * th.sin(), 0.5 * th.cos(), 0.0)).norm() < 1e-14);
-            assert!((jet.g_rs[0][0] - Vec3::new(-0.5 * th.cos(), -0.5 * th.sin(), 0.0)).norm() < 1e-14);
-            let expected_beta_r = Mat3::new(-th.sin(), -th.cos(), 0.0, th.cos(), -th.sin(), 0.0, 0.0, 0.0, 0.0);
+            assert!(
+                (jet.g_rs[0][0] - Vec3::new(-0.5 * th.cos(), -0.5 * th.sin(), 0.0)).norm() < 1e-14
+            );
+            let expected_beta_r = Mat3::new(
+                -th.sin(),
+                -th.cos(),
+                0.0,
+                th.cos(),
+                -th.sin(),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            );
             assert!((jet.beta_r[0] - expected_beta_r).norm() < 1e-14);
         }
     }

@@ -25,6 +25,10 @@
 //! ```
 
 #![warn(missing_docs)]
+#![allow(
+    clippy::needless_range_loop,
+    reason = "index loops over r, s, i, j mirror the paper's index notation"
+)]
 
 pub mod attitude;
 pub mod engine;

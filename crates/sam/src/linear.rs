@@ -89,7 +89,11 @@ impl LinearModel {
                     y1[j][(u, r)] = yv[j] * i_inv[j];
                 }
                 for (k, &(j, l)) in PAIRS.iter().enumerate() {
-                    let s = if j == l { ym[(j, j)] } else { ym[(j, l)] + ym[(l, j)] };
+                    let s = if j == l {
+                        ym[(j, j)]
+                    } else {
+                        ym[(j, l)] + ym[(l, j)]
+                    };
                     y2[k][(u, r)] = s * i_inv[j] * i_inv[l];
                 }
             }
@@ -97,7 +101,11 @@ impl LinearModel {
                 z1[j][u] = -h[u][j] * i_inv[j]; // (52), η̇ part
             }
             for (k, &(j, l)) in PAIRS.iter().enumerate() {
-                let s = if j == l { a[u][(j, j)] } else { 2.0 * a[u][(j, l)] };
+                let s = if j == l {
+                    a[u][(j, j)]
+                } else {
+                    2.0 * a[u][(j, l)]
+                };
                 z2[k][u] = 0.5 * s * i_inv[j] * i_inv[l]; // (52), quadratic part
             }
         }

@@ -119,7 +119,8 @@ impl MassProperties {
         for a in 0..k {
             let ga = j.g_r[a];
             let r = d[a];
-            self.inertia_r[r] += m * (2.0 * g.dot(&ga) * eye - ga * g.transpose() - g * ga.transpose());
+            self.inertia_r[r] +=
+                m * (2.0 * g.dot(&ga) * eye - ga * g.transpose() - g * ga.transpose());
             self.h[r] += m * g.cross(&ga);
             for b in 0..k {
                 let (gb, gab) = (j.g_r[b], j.g_rs[a][b]);

@@ -120,7 +120,8 @@ impl Ctx<'_> {
                     params: &self.params,
                     vars: &[],
                 };
-                let e = Expr::parse(t, &scope).map_err(|e| self.err(field, format!("`{t}`: {e}")))?;
+                let e =
+                    Expr::parse(t, &scope).map_err(|e| self.err(field, format!("`{t}`: {e}")))?;
                 e.as_constant()
                     .ok_or_else(|| self.err(field, "must not depend on the coordinates"))?
             }
@@ -157,7 +158,10 @@ impl Ctx<'_> {
 
     fn mat3(&self, raw: &[Vec<RawExpr>], field: &str) -> Result<Mat3> {
         if raw.len() != 3 {
-            return Err(self.err(field, format!("needs 3 rows of 3, found {} rows", raw.len())));
+            return Err(self.err(
+                field,
+                format!("needs 3 rows of 3, found {} rows", raw.len()),
+            ));
         }
         let mut m = Mat3::zeros();
         for i in 0..3 {
@@ -173,7 +177,10 @@ impl Ctx<'_> {
         if raw.len() != n {
             return Err(self.err(
                 field,
-                format!("needs one {what} per internal coordinate ({n}), found {}", raw.len()),
+                format!(
+                    "needs one {what} per internal coordinate ({n}), found {}",
+                    raw.len()
+                ),
             ));
         }
         Ok(())
@@ -269,7 +276,8 @@ impl System {
             if names.contains(&c.name) || names.iter().any(|x| format!("{x}_dot") == c.name) {
                 return Err(ctx.err(field, format!("`{}` is used twice", c.name)));
             }
-            if ctx.params.contains_key(&c.name) || ctx.params.contains_key(&format!("{}_dot", c.name))
+            if ctx.params.contains_key(&c.name)
+                || ctx.params.contains_key(&format!("{}_dot", c.name))
             {
                 return Err(ctx.err(field, format!("`{}` is also a parameter", c.name)));
             }
@@ -321,7 +329,14 @@ impl System {
             integration,
             b_rotation: None,
             tilde: Tilde {
-                mass: MassProperties::from_jets(0, &[], Needs { inertia_rs: false, m_s: false }),
+                mass: MassProperties::from_jets(
+                    0,
+                    &[],
+                    Needs {
+                        inertia_rs: false,
+                        m_s: false,
+                    },
+                ),
                 forces: ForceTildes {
                     v_r: DVector::zeros(0),
                     v_rs: DMatrix::zeros(0, 0),
@@ -413,7 +428,13 @@ impl System {
             b_rotation: None,
             tilde: self.tilde.clone(),
         };
-        out.tilde.mass = out.mass_properties(&[], Needs { inertia_rs: true, m_s: false });
+        out.tilde.mass = out.mass_properties(
+            &[],
+            Needs {
+                inertia_rs: true,
+                m_s: false,
+            },
+        );
         out.tilde.forces = out.forces.tildes(0);
         out.tilde.u = DMatrix::zeros(0, 0);
         out
@@ -519,7 +540,14 @@ fn is_symmetric(m: &DMatrix<f64>) -> bool {
 fn principal_axes(i: &Mat3) -> Mat3 {
     let eig = SymmetricEigen::new(*i);
     let v = eig.eigenvectors;
-    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    let perms = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
     let best = perms
         .iter()
         .max_by(|a, b| {
@@ -563,7 +591,10 @@ fn check_integration(ctx: &Ctx<'_>, it: &Integration) -> Result<()> {
         return Err(ctx.err("integration.dt", "the output interval is longer than t_end"));
     }
     if it.t_end_s / it.dt_s > 1e8 {
-        return Err(ctx.err("integration.dt", "more than 10⁸ output rows; use a longer interval"));
+        return Err(ctx.err(
+            "integration.dt",
+            "more than 10⁸ output rows; use a longer interval",
+        ));
     }
     Ok(())
 }
@@ -621,7 +652,10 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
     let n = names.len();
     let mass = ctx.number(&b.mass, &format!("{f}.mass"))?;
     if mass <= 0.0 {
-        return Err(ctx.err(format!("{f}.mass"), format!("must be positive, found {mass}")));
+        return Err(ctx.err(
+            format!("{f}.mass"),
+            format!("must be positive, found {mass}"),
+        ));
     }
     let inertia = inertia_of(ctx, b, &f)?;
     let constants_fields = [
@@ -647,10 +681,9 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
                     "belongs to the constants form; this file says form = \"functions\"",
                 ));
             }
-            let pos = b
-                .position
-                .as_ref()
-                .ok_or_else(|| ctx.err(format!("{f}.position"), "is missing (g^R(q), 3 components)"))?;
+            let pos = b.position.as_ref().ok_or_else(|| {
+                ctx.err(format!("{f}.position"), "is missing (g^R(q), 3 components)")
+            })?;
             if pos.len() != 3 {
                 return Err(ctx.err(
                     format!("{f}.position"),
@@ -677,7 +710,8 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
                                 format!("must be 1, 2 or 3, found {}", rot.axis),
                             ));
                         }
-                        let angle = ctx.expr(&rot.angle, names, &format!("{f}.rotations[{j}].angle"))?;
+                        let angle =
+                            ctx.expr(&rot.angle, names, &format!("{f}.rotations[{j}].angle"))?;
                         out.push((rot.axis as usize - 1, angle));
                     }
                     Orientation::Rotations(out)
@@ -688,7 +722,9 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
                     }
                     let mut rows: Vec<[Expr; 3]> = Vec::with_capacity(3);
                     for (i, row) in m.iter().enumerate() {
-                        let e = |j: usize| ctx.expr(&row[j], names, &format!("{f}.orientation_matrix[{i}][{j}]"));
+                        let e = |j: usize| {
+                            ctx.expr(&row[j], names, &format!("{f}.orientation_matrix[{i}][{j}]"))
+                        };
                         rows.push([e(0)?, e(1)?, e(2)?]);
                     }
                     let arr: [[Expr; 3]; 3] = [rows[0].clone(), rows[1].clone(), rows[2].clone()];
@@ -702,10 +738,18 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
             }
             match &orientation {
                 Orientation::Fixed => {}
-                Orientation::Rotations(seq) => seq.iter().for_each(|(_, e)| deps.extend(e.vars_used())),
-                Orientation::Matrix(m) => m.iter().flatten().for_each(|e| deps.extend(e.vars_used())),
+                Orientation::Rotations(seq) => {
+                    seq.iter().for_each(|(_, e)| deps.extend(e.vars_used()))
+                }
+                Orientation::Matrix(m) => {
+                    m.iter().flatten().for_each(|e| deps.extend(e.vars_used()))
+                }
             }
-            let position: [Expr; 3] = [position[0].clone(), position[1].clone(), position[2].clone()];
+            let position: [Expr; 3] = [
+                position[0].clone(),
+                position[1].clone(),
+                position[2].clone(),
+            ];
             let geom = FunctionGeometry {
                 position,
                 orientation,
@@ -736,7 +780,8 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
                 ));
             }
             let g = ctx.vec3(
-                b.g.as_ref().ok_or_else(|| ctx.err(format!("{f}.g"), "is missing (g̃^R, 3 components)"))?,
+                b.g.as_ref()
+                    .ok_or_else(|| ctx.err(format!("{f}.g"), "is missing (g̃^R, 3 components)"))?,
                 &format!("{f}.g"),
             )?;
             let mut jet = BodyJet::zero((0..n).collect());
@@ -760,7 +805,12 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
             jet.beta = match &b.beta {
                 Some(m) => ctx.mat3(m, &format!("{f}.beta"))?,
                 None if is_particle => Mat3::identity(),
-                None => return Err(ctx.err(format!("{f}.beta"), "is missing (β̃, 3×3), needed for a body with inertia")),
+                None => {
+                    return Err(ctx.err(
+                        format!("{f}.beta"),
+                        "is missing (β̃, 3×3), needed for a body with inertia",
+                    ))
+                }
             };
             if is_particle && jet.beta == Mat3::zeros() {
                 // Table 1 sets every rotational quantity of a particle to zero.
@@ -779,7 +829,8 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
                 for r in 0..n {
                     ctx.rows(&t[r], n, &format!("{f}.beta_rs[{r}]"), "3×3 matrix")?;
                     for s in 0..n {
-                        jet.beta_rs[r][s] = ctx.mat3(&t[r][s], &format!("{f}.beta_rs[{r}][{s}]"))?;
+                        jet.beta_rs[r][s] =
+                            ctx.mat3(&t[r][s], &format!("{f}.beta_rs[{r}][{s}]"))?;
                     }
                 }
             }
@@ -794,7 +845,8 @@ fn check_body(ctx: &Ctx<'_>, form: Form, b: &RawBody, k: usize, names: &[String]
                 for r in 0..n {
                     ctx.rows(&t[r], n, &format!("{f}.omega_rs[{r}]"), "row [ω1, ω2, ω3]")?;
                     for s in 0..n {
-                        jet.omega_rs[r][s] = ctx.vec3(&t[r][s], &format!("{f}.omega_rs[{r}][{s}]"))?;
+                        jet.omega_rs[r][s] =
+                            ctx.vec3(&t[r][s], &format!("{f}.omega_rs[{r}][{s}]"))?;
                     }
                 }
             }
@@ -854,8 +906,12 @@ fn check_omega_consistency(ctx: &Ctx<'_>, jet: &BodyJet, f: &str) -> Result<()> 
 
 /// Configurations at which properties that must hold for every q are spot-checked.
 fn sample_configurations(n: usize) -> Vec<(String, Vec<f64>)> {
-    let a: Vec<f64> = (0..n).map(|r| 0.1 * if r % 2 == 0 { 1.0 } else { -0.7 }).collect();
-    let b: Vec<f64> = (0..n).map(|r| -0.05 * (1.0 + r as f64 * 0.37).sin()).collect();
+    let a: Vec<f64> = (0..n)
+        .map(|r| 0.1 * if r % 2 == 0 { 1.0 } else { -0.7 })
+        .collect();
+    let b: Vec<f64> = (0..n)
+        .map(|r| -0.05 * (1.0 + r as f64 * 0.37).sin())
+        .collect();
     let mut out = vec![(String::new(), vec![0.0; n])];
     if n > 0 {
         out.push((format!(" at q = {a:?}"), a));
@@ -864,7 +920,12 @@ fn sample_configurations(n: usize) -> Vec<(String, Vec<f64>)> {
     out
 }
 
-fn check_forces(ctx: &Ctx<'_>, raw: &RawSystem, names: &[String], rate_vars: &[String]) -> Result<Forces> {
+fn check_forces(
+    ctx: &Ctx<'_>,
+    raw: &RawSystem,
+    names: &[String],
+    rate_vars: &[String],
+) -> Result<Forces> {
     let n = names.len();
     let fr = &raw.forces;
     match raw.form {
@@ -886,7 +947,10 @@ fn check_forces(ctx: &Ctx<'_>, raw: &RawSystem, names: &[String], rate_vars: &[S
                 Some(p) => {
                     let e = ctx.expr(p, rate_vars, "forces.potential")?;
                     if e.vars_used().iter().any(|&i| i >= n) {
-                        return Err(ctx.err("forces.potential", "V must depend on q only, not on the rates"));
+                        return Err(ctx.err(
+                            "forces.potential",
+                            "V must depend on q only, not on the rates",
+                        ));
                     }
                     e
                 }
@@ -908,7 +972,11 @@ fn check_forces(ctx: &Ctx<'_>, raw: &RawSystem, names: &[String], rate_vars: &[S
                     x.extend(std::iter::repeat_n(0.0, n));
                     let v: f64 = e.eval(&x);
                     if !v.is_finite() || v.abs() > 1e-12 * scale {
-                        let at = if label.is_empty() { " at q = 0".to_string() } else { label };
+                        let at = if label.is_empty() {
+                            " at q = 0".to_string()
+                        } else {
+                            label
+                        };
                         return Err(ctx.err(
                             field,
                             format!(
@@ -926,9 +994,17 @@ fn check_forces(ctx: &Ctx<'_>, raw: &RawSystem, names: &[String], rate_vars: &[S
         }
         Form::Constants => {
             if fr.potential.is_some() {
-                return Err(ctx.err("forces.potential", "belongs to the functions form; give v_r and v_rs"));
+                return Err(ctx.err(
+                    "forces.potential",
+                    "belongs to the functions form; give v_r and v_rs",
+                ));
             }
-            if let Some((r, _)) = raw.coordinates.iter().enumerate().find(|(_, c)| c.dissipation.is_some()) {
+            if let Some((r, _)) = raw
+                .coordinates
+                .iter()
+                .enumerate()
+                .find(|(_, c)| c.dissipation.is_some())
+            {
                 return Err(ctx.err(
                     format!("coordinates[{r}].dissipation"),
                     "belongs to the functions form; give forces.d_rs and forces.d_rsdot",

@@ -13,7 +13,16 @@ use std::path::Path;
 /// The header of the table for coordinates `names`.
 pub fn header(names: &[String]) -> Vec<String> {
     let mut h: Vec<String> = [
-        "t", "alpha_deg", "H_mag", "omega1", "omega2", "omega3", "eps1", "eps2", "eps3", "eps4",
+        "t",
+        "alpha_deg",
+        "H_mag",
+        "omega1",
+        "omega2",
+        "omega3",
+        "eps1",
+        "eps2",
+        "eps3",
+        "eps4",
         "eps_sq",
     ]
     .iter()

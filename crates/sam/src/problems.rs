@@ -14,7 +14,12 @@ pub const NUTATION_DAMPER_CONSTANTS: &str =
     include_str!("../../../examples/nutation_damper_constants.toml");
 
 /// A rigid box with principal moments `inertia_kgm2`, spinning at `omega0_rad_s` (n = 0).
-pub fn rigid_body(inertia_kgm2: [f64; 3], omega0_rad_s: [f64; 3], t_end_s: f64, dt_s: f64) -> String {
+pub fn rigid_body(
+    inertia_kgm2: [f64; 3],
+    omega0_rad_s: [f64; 3],
+    t_end_s: f64,
+    dt_s: f64,
+) -> String {
     format!(
         r#"title = "Rigid body"
 form = "functions"
@@ -31,7 +36,12 @@ dt = {dt_s}
 rtol = 1e-12
 atol = 1e-14
 "#,
-        inertia_kgm2[0], inertia_kgm2[1], inertia_kgm2[2], omega0_rad_s[0], omega0_rad_s[1], omega0_rad_s[2]
+        inertia_kgm2[0],
+        inertia_kgm2[1],
+        inertia_kgm2[2],
+        omega0_rad_s[0],
+        omega0_rad_s[1],
+        omega0_rad_s[2]
     )
 }
 

@@ -12,11 +12,19 @@ pub fn echo(system: &System) -> String {
         let _ = writeln!(s, "date             {d}");
     }
     let _ = writeln!(s, "file             {}", system.source);
-    let form = if system.has_functions() { "functions" } else { "constants" };
+    let form = if system.has_functions() {
+        "functions"
+    } else {
+        "constants"
+    };
     let _ = writeln!(s, "form             {form}");
     let _ = writeln!(s, "bodies           {}", system.bodies.len());
     for (k, b) in system.bodies.iter().enumerate() {
-        let kind = if b.inertia_kgm2.iter().all(|x| *x == 0.0) { "particle" } else { "rigid body" };
+        let kind = if b.inertia_kgm2.iter().all(|x| *x == 0.0) {
+            "particle"
+        } else {
+            "rigid body"
+        };
         let deps = match &b.geometry {
             Geometry::Functions(f) => f
                 .deps
@@ -48,7 +56,11 @@ pub fn echo(system: &System) -> String {
         );
     }
     let w = system.omega0_rad_s;
-    let _ = writeln!(s, "omega(0)         [{:.6e}, {:.6e}, {:.6e}] rad/s", w[0], w[1], w[2]);
+    let _ = writeln!(
+        s,
+        "omega(0)         [{:.6e}, {:.6e}, {:.6e}] rad/s",
+        w[0], w[1], w[2]
+    );
     let it = &system.integration;
     let _ = writeln!(
         s,
@@ -56,9 +68,18 @@ pub fn echo(system: &System) -> String {
         it.t_end_s, it.dt_s, it.rtol, it.atol
     );
     if let Some(r) = &system.b_rotation {
-        let _ = writeln!(s, "B rotated onto the principal axes of S (columns: new b_i in the file's b):");
+        let _ = writeln!(
+            s,
+            "B rotated onto the principal axes of S (columns: new b_i in the file's b):"
+        );
         for i in 0..3 {
-            let _ = writeln!(s, "  [{:>10.6} {:>10.6} {:>10.6}]", r[(i, 0)], r[(i, 1)], r[(i, 2)]);
+            let _ = writeln!(
+                s,
+                "  [{:>10.6} {:>10.6} {:>10.6}]",
+                r[(i, 0)],
+                r[(i, 1)],
+                r[(i, 2)]
+            );
         }
     }
     s
@@ -72,9 +93,17 @@ pub fn derived(system: &System) -> String {
     let mut s = String::new();
     let g = m.mass_centre_m;
     let _ = writeln!(s, "total mass       {:.6e} kg", m.mass_kg);
-    let _ = writeln!(s, "S* from O        [{:.6e}, {:.6e}, {:.6e}] m", g[0], g[1], g[2]);
+    let _ = writeln!(
+        s,
+        "S* from O        [{:.6e}, {:.6e}, {:.6e}] m",
+        g[0], g[1], g[2]
+    );
     let i = m.inertia.diagonal();
-    let _ = writeln!(s, "I~ (I1, I2, I3)  [{:.6e}, {:.6e}, {:.6e}] kg m^2", i[0], i[1], i[2]);
+    let _ = writeln!(
+        s,
+        "I~ (I1, I2, I3)  [{:.6e}, {:.6e}, {:.6e}] kg m^2",
+        i[0], i[1], i[2]
+    );
     for r in 0..n {
         let h = m.h[r];
         let _ = writeln!(
@@ -86,7 +115,9 @@ pub fn derived(system: &System) -> String {
     let matrix = |s: &mut String, name: &str, a: &nalgebra::DMatrix<f64>| {
         let _ = writeln!(s, "{name}");
         for u in 0..a.nrows() {
-            let row: Vec<String> = (0..a.ncols()).map(|r| format!("{:>13.6e}", a[(u, r)])).collect();
+            let row: Vec<String> = (0..a.ncols())
+                .map(|r| format!("{:>13.6e}", a[(u, r)]))
+                .collect();
             let _ = writeln!(s, "  {}", row.join(" "));
         }
     };
@@ -94,7 +125,10 @@ pub fn derived(system: &System) -> String {
         matrix(&mut s, "M~ (kg, kg m, kg m^2)", &m.m);
         matrix(&mut s, "U = M~ - h~.I~^-1 h~  (49)", &t.u);
     } else if n > 12 {
-        let _ = writeln!(s, "M~, U            {n}×{n} (not printed; U is positive definite)");
+        let _ = writeln!(
+            s,
+            "M~, U            {n}×{n} (not printed; U is positive definite)"
+        );
     }
     // (23): −½ Ω² b1·Ĩ_{,u}·b1 + Ṽ_{,u} = 0 for all u.
     let a11: Vec<f64> = (0..n).map(|u| m.inertia_r[u][(0, 0)]).collect();
@@ -119,7 +153,9 @@ pub fn derived(system: &System) -> String {
             }
         }
         match omega_sq {
-            Some(w2) if ok && w2 > 0.0 => format!("exists only at the spin rate {:.6e} rad/s", w2.sqrt()),
+            Some(w2) if ok && w2 > 0.0 => {
+                format!("exists only at the spin rate {:.6e} rad/s", w2.sqrt())
+            }
             _ => "does not exist: (23) cannot hold for any spin rate".to_string(),
         }
     };
@@ -127,7 +163,10 @@ pub fn derived(system: &System) -> String {
     if let Forces::Functions { .. } = system.forces {
         let _ = writeln!(s, "exact model      available (functions form)");
     } else {
-        let _ = writeln!(s, "exact model      not available (constants form: values at q = 0 only)");
+        let _ = writeln!(
+            s,
+            "exact model      not available (constants form: values at q = 0 only)"
+        );
     }
     s
 }

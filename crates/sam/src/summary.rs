@@ -127,11 +127,23 @@ impl Summary {
                 pad = 10usize.saturating_sub(name.len())
             ));
         }
-        out.push_str(&format!("drift |{label}|{:pad$} {:.3e} (relative)\n", "", self.h_mag_drift, pad = 9 - label.len()));
-        out.push_str(&format!("drift {label} in N{:pad$} {:.3e} (relative, vector)\n", "", self.h_vector_drift, pad = 6 - label.len()));
+        out.push_str(&format!(
+            "drift |{label}|{:pad$} {:.3e} (relative)\n",
+            "",
+            self.h_mag_drift,
+            pad = 9 - label.len()
+        ));
+        out.push_str(&format!(
+            "drift {label} in N{:pad$} {:.3e} (relative, vector)\n",
+            "",
+            self.h_vector_drift,
+            pad = 6 - label.len()
+        ));
         out.push_str(&format!("drift eps norm   {:.3e}\n", self.eps_norm_drift));
         if let Some(e) = self.energy_balance_drift {
-            out.push_str(&format!("energy balance   {e:.3e} (relative: T+V+dissipated − (T+V)(0))\n"));
+            out.push_str(&format!(
+                "energy balance   {e:.3e} (relative: T+V+dissipated − (T+V)(0))\n"
+            ));
         }
         if let Some(d) = self.energy_dissipated_j {
             out.push_str(&format!("dissipated       {d:.6e} J\n"));

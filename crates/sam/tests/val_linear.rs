@@ -46,7 +46,11 @@ fn val_paper_example_damper_destabilizes_minor_axis_spin() {
     let a_end = damped.rows.last().unwrap().alpha_deg;
     assert!(a_end > a0 + 60.0, "alpha went from {a0} to {a_end}");
     // Nearly flat for the locked body (Ĩ2 and Ĩ3 differ by 0.03 %).
-    let spread = rigid.rows.iter().map(|r| (r.alpha_deg - a0).abs()).fold(0.0, f64::max);
+    let spread = rigid
+        .rows
+        .iter()
+        .map(|r| (r.alpha_deg - a0).abs())
+        .fold(0.0, f64::max);
     assert!(spread < 0.05, "locked alpha varied by {spread} deg");
     let x_max = damped.rows.iter().map(|r| r.q[0].abs()).fold(0.0, f64::max);
     assert!(x_max < 0.31 && x_max > 0.2, "max |x| = {x_max}");
@@ -64,7 +68,11 @@ fn val_rigid_body_matches_euler_equations() {
     // Independent RK4 of I ω̇ = (Iω) × ω.
     let f = |w: [f64; 3]| {
         let h = [inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]];
-        let c = [h[1] * w[2] - h[2] * w[1], h[2] * w[0] - h[0] * w[2], h[0] * w[1] - h[1] * w[0]];
+        let c = [
+            h[1] * w[2] - h[2] * w[1],
+            h[2] * w[0] - h[0] * w[2],
+            h[0] * w[1] - h[1] * w[0],
+        ];
         [c[0] / inertia[0], c[1] / inertia[1], c[2] / inertia[2]]
     };
     let mut w = w0;
@@ -77,11 +85,13 @@ fn val_rigid_body_matches_euler_equations() {
                 let k2 = f(std::array::from_fn(|i| w[i] + 0.5 * h * k1[i]));
                 let k3 = f(std::array::from_fn(|i| w[i] + 0.5 * h * k2[i]));
                 let k4 = f(std::array::from_fn(|i| w[i] + h * k3[i]));
-                w = std::array::from_fn(|i| w[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+                w = std::array::from_fn(|i| {
+                    w[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                });
             }
         }
-        for i in 0..3 {
-            worst = worst.max((row.omega[i] - w[i]).abs());
+        for (i, wi) in w.iter().enumerate() {
+            worst = worst.max((row.omega[i] - wi).abs());
         }
         let hb = [inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]];
         let alpha = (hb[1].hypot(hb[2])).atan2(hb[0]).to_degrees();
@@ -90,9 +100,17 @@ fn val_rigid_body_matches_euler_equations() {
     assert!(worst < 1e-8, "max |Δω| = {worst}");
     let sum = sam::summary::Summary::of(&traj);
     assert!(sum.h_vector_drift < 1e-9, "H drift {}", sum.h_vector_drift);
-    assert!(sum.eps_norm_drift < 1e-9, "eps drift {}", sum.eps_norm_drift);
+    assert!(
+        sum.eps_norm_drift < 1e-9,
+        "eps drift {}",
+        sum.eps_norm_drift
+    );
     // The tumbling is large (ω2 reverses), so the comparison is not trivial.
-    let w2_min = traj.rows.iter().map(|r| r.omega[1]).fold(f64::INFINITY, f64::min);
+    let w2_min = traj
+        .rows
+        .iter()
+        .map(|r| r.omega[1])
+        .fold(f64::INFINITY, f64::min);
     assert!(w2_min < -0.5, "min ω2 = {w2_min}");
 }
 

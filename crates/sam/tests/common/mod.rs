@@ -40,5 +40,8 @@ pub fn run_linear(system: &System, t_end: f64, dt: f64, rtol: f64, atol: f64) ->
 /// Largest difference of a column between two trajectories.
 pub fn max_diff(a: &[Row], b: &[Row], f: impl Fn(&Row) -> f64) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(x, y)| (f(x) - f(y)).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (f(x) - f(y)).abs())
+        .fold(0.0, f64::max)
 }
