@@ -5,6 +5,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sam::engine::Engine;
+use sam::exact::ExactModel;
 use sam::integrate::{integrate, Trajectory};
 use sam::linear::LinearModel;
 use sam::model::System;
@@ -25,6 +26,8 @@ struct Cli {
 enum Command {
     /// Integrate a system and write its motion table (CSV).
     Run(RunArgs),
+    /// Run the linear and the exact model and report where the linearization holds.
+    Compare(CompareArgs),
     /// Check a system file and print the derived quantities, without integrating.
     Check {
         /// The system file (TOML).
@@ -49,6 +52,22 @@ struct Overrides {
 enum Model {
     /// SAM's equations, linearized in q (the paper's (46)-(54)).
     Linear,
+    /// The exact equations, nonlinear in q (the paper's (16) and (19)); functions form only.
+    Exact,
+}
+
+#[derive(Args, Debug)]
+struct CompareArgs {
+    /// The system file (TOML), functions form.
+    file: PathBuf,
+    /// Folder for linear.csv and exact.csv (created if needed).
+    #[arg(short, long, value_name = "DIR", default_value = "compare")]
+    output: PathBuf,
+    /// |Δα| in degrees beyond which the linearization is judged untrustworthy.
+    #[arg(long, value_name = "DEG", default_value_t = sam::compare::DEFAULT_THRESHOLD_DEG)]
+    threshold: f64,
+    #[command(flatten)]
+    overrides: Overrides,
 }
 
 #[derive(Args, Debug)]
@@ -79,6 +98,7 @@ fn run() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(args) => cmd_run(&args),
+        Command::Compare(args) => cmd_compare(&args),
         Command::Check { file } => cmd_check(&file),
     }
 }
@@ -160,12 +180,16 @@ fn default_output(file: &Path, suffix: &str) -> PathBuf {
 
 fn cmd_run(args: &RunArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides)?;
+    if args.model == Model::Exact {
+        ExactModel::new(&system)?; // fail before echoing or integrating
+    }
     if !args.overrides.quiet {
         print!("{}", sam::report::echo(&system));
         println!();
     }
     let traj = match args.model {
         Model::Linear => simulate(&LinearModel::new(&system), &system, args.overrides.quiet)?,
+        Model::Exact => simulate(&ExactModel::new(&system)?, &system, args.overrides.quiet)?,
     };
     let out = args
         .output
@@ -199,5 +223,57 @@ fn cmd_check(file: &Path) -> Result<()> {
         "check            OK: {} is ready to integrate",
         file.display()
     );
+    Ok(())
+}
+
+fn cmd_compare(args: &CompareArgs) -> Result<()> {
+    let system = load(&args.file, &args.overrides)?;
+    anyhow::ensure!(
+        args.threshold.is_finite() && args.threshold > 0.0,
+        "--threshold must be a positive number of degrees, found {}",
+        args.threshold
+    );
+    let quiet = args.overrides.quiet;
+    // Fail before echoing or integrating if the exact model is not available.
+    let exact_engine = ExactModel::new(&system)?;
+    if !quiet {
+        print!("{}", sam::report::echo(&system));
+        println!();
+    }
+    let linear = simulate(&LinearModel::new(&system), &system, quiet)?;
+    let exact = simulate(&exact_engine, &system, quiet)?;
+    let c = sam::compare::Comparison::of(linear, exact, args.threshold);
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("creating the output folder {}", args.output.display()))?;
+    let names = &system.coordinates;
+    sam::output::write_table(&args.output.join("linear.csv"), &c.linear.rows, names)?;
+    sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
+    for traj in [&c.linear, &c.exact] {
+        print!("{}", Summary::of(traj).render(names));
+        println!();
+    }
+    println!(
+        "max |delta alpha|  {:.6e} deg at t = {} s",
+        c.max_dalpha_deg, c.max_dalpha_time_s
+    );
+    for (r, name) in names.iter().enumerate() {
+        println!(
+            "max |delta {name}|{:pad$} {:.6e}    max |delta {name}_dot| {:.6e}",
+            "",
+            c.max_dq[r],
+            c.max_dq_dot[r],
+            pad = 6usize.saturating_sub(name.len())
+        );
+    }
+    match c.first_exceed_s {
+        Some(t) => println!("|delta alpha| > {} deg first at t = {t} s", c.threshold_deg),
+        None => println!("|delta alpha| > {} deg never", c.threshold_deg),
+    }
+    println!(
+        "tables             {} and {}",
+        args.output.join("linear.csv").display(),
+        args.output.join("exact.csv").display()
+    );
+    println!("{}", c.verdict());
     Ok(())
 }

@@ -153,3 +153,81 @@ fn overrides_are_checked() {
     assert!(text(&out.stderr).contains("--dt must be a positive number"));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+const FUNCTION_EXAMPLES: [&str; 4] = [
+    "nutation_damper.toml",
+    "hinged_panel.toml",
+    "two_dampers_and_panel.toml",
+    "flexible_boom.toml",
+];
+
+#[test]
+fn exact_run_and_compare_on_every_shipped_example() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in FUNCTION_EXAMPLES {
+        let file = example(name);
+        let f = file.to_str().unwrap();
+        let out = sam(
+            &[
+                "run",
+                f,
+                "--model",
+                "exact",
+                "-o",
+                "exact.csv",
+                "--t-end",
+                "20",
+                "-q",
+            ],
+            dir.path(),
+        );
+        assert!(out.status.success(), "{name}: {}", text(&out.stderr));
+        let s = text(&out.stdout);
+        assert!(
+            s.contains("model            exact")
+                && s.contains("energy balance")
+                && s.contains("drift H in N"),
+            "{s}"
+        );
+        let out = sam(
+            &[
+                "compare", f, "-o", "cmp", "--t-end", "20", "--dt", "0.5", "-q",
+            ],
+            dir.path(),
+        );
+        assert!(out.status.success(), "{name}: {}", text(&out.stderr));
+        let s = text(&out.stdout);
+        assert!(s.lines().last().unwrap().starts_with("verdict: "), "{s}");
+        assert!(s.contains("max |delta alpha|"));
+        for t in ["linear.csv", "exact.csv"] {
+            let csv = std::fs::read_to_string(dir.path().join("cmp").join(t)).unwrap();
+            assert_eq!(csv.lines().count(), 42, "{name} {t}");
+        }
+    }
+}
+
+#[test]
+fn exact_model_of_a_constants_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = example("nutation_damper_constants.toml");
+    let out = sam(
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--model",
+            "exact",
+            "-o",
+            "x.csv",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("the exact model needs the functions form"));
+    assert!(!dir.path().join("x.csv").exists());
+    let out = sam(
+        &["compare", file.to_str().unwrap(), "-o", "cmp"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!dir.path().join("cmp").exists());
+}

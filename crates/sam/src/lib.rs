@@ -9,7 +9,8 @@
 //! - [`input`] → [`model`]: the file as written, then the checked system;
 //! - [`expr`], [`jet`], [`forces`]: the user's functions and their derivatives in q;
 //! - [`mass`]: mass properties of S for S* (I, h_u, M_ur and derivatives);
-//! - [`linear`] (SAM's model, linearized in q) behind the [`engine::Engine`] trait;
+//! - [`linear`] (SAM's model, linearized in q) and [`exact`] (nonlinear in q), behind the
+//!   [`engine::Engine`] trait; [`compare`] runs both;
 //! - [`attitude`]: Euler parameters;
 //! - [`integrate`]: DOP853 on a fixed output grid;
 //! - [`summary`], [`output`]: figures and tables;
@@ -31,8 +32,10 @@
 )]
 
 pub mod attitude;
+pub mod compare;
 pub mod engine;
 pub mod error;
+pub mod exact;
 pub mod expr;
 pub mod forces;
 pub mod input;

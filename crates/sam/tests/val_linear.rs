@@ -65,31 +65,9 @@ fn val_rigid_body_matches_euler_equations() {
     let s = system(&rigid_body(inertia, w0, 40.0, 0.5));
     assert_eq!(s.n(), 0);
     let traj = run_linear(&s, 40.0, 0.5, 1e-12, 1e-14);
-    // Independent RK4 of I ω̇ = (Iω) × ω.
-    let f = |w: [f64; 3]| {
-        let h = [inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]];
-        let c = [
-            h[1] * w[2] - h[2] * w[1],
-            h[2] * w[0] - h[0] * w[2],
-            h[0] * w[1] - h[1] * w[0],
-        ];
-        [c[0] / inertia[0], c[1] / inertia[1], c[2] / inertia[2]]
-    };
-    let mut w = w0;
-    let h = 1e-3;
+    let reference = euler_equations_rk4(inertia, w0, 0.5, traj.rows.len());
     let mut worst: f64 = 0.0;
-    for (k, row) in traj.rows.iter().enumerate() {
-        if k > 0 {
-            for _ in 0..500 {
-                let k1 = f(w);
-                let k2 = f(std::array::from_fn(|i| w[i] + 0.5 * h * k1[i]));
-                let k3 = f(std::array::from_fn(|i| w[i] + 0.5 * h * k2[i]));
-                let k4 = f(std::array::from_fn(|i| w[i] + h * k3[i]));
-                w = std::array::from_fn(|i| {
-                    w[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                });
-            }
-        }
+    for (row, w) in traj.rows.iter().zip(&reference) {
         for (i, wi) in w.iter().enumerate() {
             worst = worst.max((row.omega[i] - wi).abs());
         }

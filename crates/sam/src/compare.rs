@@ -1,0 +1,98 @@
+//! Linear versus exact: how far SAM's linearization can be trusted for a given motion.
+//!
+//! Both models are integrated on the same grid with the same tolerances; the comparison
+//! reports the largest differences in α, q_r and q̇_r and the first time |Δα| exceeds a
+//! threshold (default 0.2°, the paper's figure for its example).
+
+use crate::exact::ExactModel;
+use crate::integrate::{integrate, Trajectory};
+use crate::linear::LinearModel;
+use crate::model::System;
+use crate::Result;
+
+/// The paper's agreement figure for its example, degrees.
+pub const DEFAULT_THRESHOLD_DEG: f64 = 0.2;
+
+/// Differences between the two models over a run.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// The linear model's motion.
+    pub linear: Trajectory,
+    /// The exact model's motion.
+    pub exact: Trajectory,
+    /// max |α_lin − α_exact|, deg.
+    pub max_dalpha_deg: f64,
+    /// Time of that maximum, s.
+    pub max_dalpha_time_s: f64,
+    /// max |Δq_r| per coordinate.
+    pub max_dq: Vec<f64>,
+    /// max |Δq̇_r| per coordinate.
+    pub max_dq_dot: Vec<f64>,
+    /// The threshold used, deg.
+    pub threshold_deg: f64,
+    /// First time |Δα| exceeded the threshold, if it did.
+    pub first_exceed_s: Option<f64>,
+}
+
+impl Comparison {
+    /// Runs both models of `system` with `progress` told the time reached (model, t).
+    pub fn run(
+        system: &System,
+        threshold_deg: f64,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<Self> {
+        let exact_engine = ExactModel::new(system)?;
+        let linear = integrate(&LinearModel::new(system), &system.integration, &mut |t| {
+            progress("linear", t)
+        })?;
+        let exact = integrate(&exact_engine, &system.integration, &mut |t| {
+            progress("exact", t)
+        })?;
+        Ok(Self::of(linear, exact, threshold_deg))
+    }
+
+    /// Compares two trajectories on the same grid.
+    pub fn of(linear: Trajectory, exact: Trajectory, threshold_deg: f64) -> Self {
+        let n = linear.rows.first().map_or(0, |r| r.q.len());
+        let mut c = Comparison {
+            max_dalpha_deg: 0.0,
+            max_dalpha_time_s: 0.0,
+            max_dq: vec![0.0; n],
+            max_dq_dot: vec![0.0; n],
+            threshold_deg,
+            first_exceed_s: None,
+            linear,
+            exact,
+        };
+        for (a, b) in c.linear.rows.iter().zip(&c.exact.rows) {
+            let d = (a.alpha_deg - b.alpha_deg).abs();
+            if d > c.max_dalpha_deg {
+                c.max_dalpha_deg = d;
+                c.max_dalpha_time_s = a.t_s;
+            }
+            if d > threshold_deg && c.first_exceed_s.is_none() {
+                c.first_exceed_s = Some(a.t_s);
+            }
+            for r in 0..n {
+                c.max_dq[r] = c.max_dq[r].max((a.q[r] - b.q[r]).abs());
+                c.max_dq_dot[r] = c.max_dq_dot[r].max((a.q_dot[r] - b.q_dot[r]).abs());
+            }
+        }
+        c
+    }
+
+    /// The one-sentence verdict.
+    pub fn verdict(&self) -> String {
+        let t_end = self.linear.rows.last().map_or(0.0, |r| r.t_s);
+        match self.first_exceed_s {
+            None => format!(
+                "verdict: the linearized model is trustworthy for this motion: its alpha stays within {:.3e} deg of the exact equations' (threshold {} deg) over 0..{} s.",
+                self.max_dalpha_deg, self.threshold_deg, t_end
+            ),
+            Some(t) => format!(
+                "verdict: the linearized model is NOT trustworthy beyond t = {t} s: |delta alpha| exceeds {} deg there (max {:.3e} deg at t = {} s); use the exact model or a smaller disturbance.",
+                self.threshold_deg, self.max_dalpha_deg, self.max_dalpha_time_s
+            ),
+        }
+    }
+}

@@ -1,0 +1,238 @@
+//! The exact equations of motion, nonlinear in q: the reference SAM is checked against.
+//!
+//! Roth & Kane 1976, (14), (16) and (19); EQUATIONS.md, "Exact equations of motion". At
+//! every step I(q), h_u(q), M_ur(q) and their partial derivatives are evaluated at the
+//! current q by automatic differentiation of the user's functions ([`crate::jet`],
+//! [`crate::mass`]); V and D_r are used exactly as written.
+//!
+//! State: y = (ε1..ε4, q, q̇, ω1..ω3, W), where W = ∫ D_r q̇_r dt is the work done by the
+//! dissipative forces. With η = I ω + h_r q̇_r (the b-components of H, (14)), the time
+//! derivative of (16) gives I ω̇ = η × ω − İ ω − ḣ_r q̇_r − h_r q̈_r, and (19) becomes
+//!
+//! ```text
+//! (M_ur − h_u·I⁻¹h_r) q̈_r = −(M_ur,s − ½M_rs,u) q̇_r q̇_s − ω·(h_u,r − h_r,u) q̇_r
+//!     − h_u·I⁻¹(η × ω − İ ω − ḣ_r q̇_r) + ½ ω·I_,u ω − V_,u + D_u
+//! ```
+//!
+//! Integrating ω (rather than recovering it from a fixed H) makes the constancy of H in N
+//! a real check of these equations: `Summary::h_vector_drift` measures it, and the
+//! energy balance T + V − W = const measures the internal equations.
+
+use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
+use crate::engine::{eps_of, Engine, Row};
+use crate::error::{Result, SamError};
+use crate::forces::{gradient, Forces};
+use crate::jet::{Mat3, Vec3};
+use crate::mass::{MassProperties, Needs};
+use crate::model::System;
+use nalgebra::{DMatrix, DVector};
+
+/// The exact engine of a functions-form system.
+#[derive(Debug, Clone)]
+pub struct ExactModel {
+    system: System,
+}
+
+/// Everything the equations need at one state.
+struct Point {
+    mp: MassProperties,
+    omega: Vec3,
+    eta: Vec3,
+    q_ddot: DVector<f64>,
+    omega_dot: Vec3,
+    power_w: f64,
+}
+
+impl ExactModel {
+    /// Builds the exact engine; the system must give its geometry as functions of q.
+    pub fn new(system: &System) -> Result<Self> {
+        if !system.has_functions() {
+            return Err(SamError::Unsupported {
+                file: system.source.clone(),
+                reason: "the exact model needs the functions form: a constants-form file holds \
+                         the geometry only at q = 0 (values and derivatives there), not at the \
+                         configurations the exact equations visit"
+                    .to_string(),
+            });
+        }
+        Ok(ExactModel {
+            system: system.clone(),
+        })
+    }
+
+    fn n(&self) -> usize {
+        self.system.n()
+    }
+
+    fn point(&self, y: &DVector<f64>) -> Point {
+        let n = self.n();
+        let q: Vec<f64> = y.rows(4, n).iter().copied().collect();
+        let qd: Vec<f64> = y.rows(4 + n, n).iter().copied().collect();
+        let w = Vec3::new(y[4 + 2 * n], y[5 + 2 * n], y[6 + 2 * n]);
+        let mp = self.system.mass_properties(
+            &q,
+            Needs {
+                inertia_rs: false,
+                m_s: true,
+            },
+        );
+        let i_inv = mp.inertia.try_inverse().unwrap_or_else(Mat3::zeros);
+        let mut hq = Vec3::zeros();
+        let mut i_dot = Mat3::zeros();
+        for r in 0..n {
+            hq += mp.h[r] * qd[r];
+            i_dot += mp.inertia_r[r] * qd[r];
+        }
+        let eta = mp.inertia * w + hq; // (14)
+                                       // ḣ_r q̇_r = h_{r,s} q̇_s q̇_r
+        let mut hdot_qd = Vec3::zeros();
+        for r in 0..n {
+            for s in 0..n {
+                hdot_qd += mp.h_ur[r][s] * (qd[s] * qd[r]);
+            }
+        }
+        let free = eta.cross(&w) - i_dot * w - hdot_qd; // I ω̇ + h_r q̈_r = free
+        let (v_u, d_u) = self.forces(&q, &qd);
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DVector::zeros(n);
+        for u in 0..n {
+            let ih_u = i_inv * mp.h[u];
+            for r in 0..n {
+                a[(u, r)] = mp.m[(u, r)] - ih_u.dot(&mp.h[r]);
+            }
+            let mut rhs = -ih_u.dot(&free) + 0.5 * w.dot(&(mp.inertia_r[u] * w)) - v_u[u] + d_u[u];
+            for r in 0..n {
+                rhs -= w.dot(&(mp.h_ur[u][r] - mp.h_ur[r][u])) * qd[r];
+                for s in 0..n {
+                    rhs -= (mp.m_s[s][(u, r)] - 0.5 * mp.m_s[u][(r, s)]) * qd[r] * qd[s];
+                }
+            }
+            b[u] = rhs;
+        }
+        let q_ddot = if n == 0 {
+            DVector::zeros(0)
+        } else {
+            a.lu()
+                .solve(&b)
+                .unwrap_or_else(|| DVector::from_element(n, f64::NAN))
+        };
+        let mut hqdd = Vec3::zeros();
+        for r in 0..n {
+            hqdd += mp.h[r] * q_ddot[r];
+        }
+        let omega_dot = i_inv * (free - hqdd);
+        let power_w: f64 = (0..n).map(|r| d_u[r] * qd[r]).sum();
+        Point {
+            mp,
+            omega: w,
+            eta,
+            q_ddot,
+            omega_dot,
+            power_w,
+        }
+    }
+
+    /// V_{,u}(q) and D_u(q, q̇).
+    fn forces(&self, q: &[f64], qd: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = self.n();
+        let mut x = q.to_vec();
+        x.extend_from_slice(qd);
+        match &self.system.forces {
+            Forces::Functions {
+                potential,
+                dissipation,
+            } => (
+                gradient(potential, &x, n, 0),
+                dissipation.iter().map(|d| d.eval(&x)).collect(),
+            ),
+            // Unreachable: `new` admits functions-form systems only.
+            Forces::Constants(_) => (vec![0.0; n], vec![0.0; n]),
+        }
+    }
+
+    /// T + V at a state, J.
+    fn energy(&self, p: &Point, q: &[f64], qd: &[f64]) -> f64 {
+        let n = self.n();
+        let w = p.omega;
+        let mut t = 0.5 * w.dot(&(p.mp.inertia * w));
+        for r in 0..n {
+            t += w.dot(&p.mp.h[r]) * qd[r];
+            for s in 0..n {
+                t += 0.5 * p.mp.m[(r, s)] * qd[r] * qd[s];
+            }
+        }
+        let v = match &self.system.forces {
+            Forces::Functions { potential, .. } => {
+                let mut x = q.to_vec();
+                x.extend_from_slice(qd);
+                potential.eval(&x)
+            }
+            Forces::Constants(_) => 0.0,
+        };
+        t + v
+    }
+}
+
+impl Engine for ExactModel {
+    fn dim(&self) -> usize {
+        4 + 2 * self.n() + 3 + 1
+    }
+
+    fn initial_state(&self) -> DVector<f64> {
+        let n = self.n();
+        let mut y = DVector::zeros(self.dim());
+        y[3] = 1.0;
+        for r in 0..n {
+            y[4 + r] = self.system.q0[r];
+            y[4 + n + r] = self.system.q0_dot[r];
+        }
+        for i in 0..3 {
+            y[4 + 2 * n + i] = self.system.omega0_rad_s[i];
+        }
+        y
+    }
+
+    fn rhs(&self, y: &DVector<f64>, dy: &mut DVector<f64>) {
+        let n = self.n();
+        let p = self.point(y);
+        let e = euler_parameter_rates(&eps_of(y), &p.omega); // (48)
+        for i in 0..4 {
+            dy[i] = e[i];
+        }
+        for r in 0..n {
+            dy[4 + r] = y[4 + n + r];
+            dy[4 + n + r] = p.q_ddot[r];
+        }
+        for i in 0..3 {
+            dy[4 + 2 * n + i] = p.omega_dot[i];
+        }
+        dy[7 + 2 * n] = p.power_w;
+    }
+
+    fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row {
+        let n = self.n();
+        let eps = eps_of(y);
+        let q: Vec<f64> = y.rows(4, n).iter().copied().collect();
+        let qd: Vec<f64> = y.rows(4 + n, n).iter().copied().collect();
+        let p = self.point(y);
+        let h_n = direction_cosines(&eps) * p.eta;
+        let energy = self.energy(&p, &q, &qd);
+        let work = y[7 + 2 * n];
+        Row {
+            t_s,
+            alpha_deg: angle_from_b1_deg(&p.eta),
+            h_mag: h_n.norm(),
+            h_n,
+            omega: p.omega,
+            eps,
+            q,
+            q_dot: qd,
+            energy_balance_j: Some(energy - work),
+            energy_j: Some(energy),
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "exact"
+    }
+}

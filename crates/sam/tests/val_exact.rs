@@ -1,0 +1,184 @@
+//! Validation of the exact model, and of the linear model against it.
+
+mod common;
+use common::*;
+use sam::model::System;
+use sam::problems::{rigid_body, NUTATION_DAMPER};
+use sam::summary::Summary;
+
+/// n = 0: the exact equations are Euler's; compare with an independent RK4.
+#[test]
+fn val_exact_rigid_body_matches_euler_equations() {
+    let inertia = [3.0, 5.0, 7.0];
+    let w0 = [0.2, 1.0, 0.1];
+    let s = system(&rigid_body(inertia, w0, 40.0, 0.5));
+    let traj = run_exact(&s, 40.0, 0.5, 1e-12, 1e-14);
+    let reference = euler_equations_rk4(inertia, w0, 0.5, traj.rows.len());
+    let worst = traj
+        .rows
+        .iter()
+        .zip(&reference)
+        .flat_map(|(r, w)| (0..3).map(move |i| (r.omega[i] - w[i]).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-8, "max |Δω| = {worst}");
+    let sum = Summary::of(&traj);
+    assert!(sum.h_vector_drift < 1e-9 && sum.eps_norm_drift < 1e-9);
+}
+
+/// H (a vector in N), the ε-norm and the energy balance T + V − W are conserved to tight
+/// tolerances, while energy is really dissipated (so the balance is not trivially met).
+#[test]
+fn val_exact_conserves_momentum_and_balances_energy() {
+    for (name, t_end) in [
+        ("nutation_damper.toml", 400.0),
+        ("hinged_panel.toml", 200.0),
+        ("two_dampers_and_panel.toml", 300.0),
+        ("flexible_boom.toml", 60.0),
+    ] {
+        let s = System::from_toml_str(&example(name), name).unwrap();
+        let traj = run_exact(&s, t_end, 1.0, 1e-11, 1e-13);
+        let sum = Summary::of(&traj);
+        assert!(
+            sum.h_vector_drift < 1e-8,
+            "{name}: H drift {}",
+            sum.h_vector_drift
+        );
+        assert!(
+            sum.eps_norm_drift < 1e-8,
+            "{name}: eps drift {}",
+            sum.eps_norm_drift
+        );
+        let balance = sum.energy_balance_drift.unwrap();
+        assert!(balance < 1e-8, "{name}: energy balance off by {balance}");
+        let first = traj.rows[0].energy_j.unwrap();
+        let last = traj.rows.last().unwrap().energy_j.unwrap();
+        let dissipated = sum.energy_dissipated_j.unwrap();
+        assert!(
+            dissipated > 1e3 * balance * first.abs(),
+            "{name}: too little dissipation to test"
+        );
+        assert!(
+            ((first - last) - dissipated).abs() < 1e-8 * first.abs(),
+            "{name}: decay ≠ dissipated"
+        );
+    }
+}
+
+/// The paper's claim: SAM's α never differs from the exact equations' α by more than 0.2°
+/// over the interval of its Fig. 2.
+#[test]
+fn val_paper_claim_linear_within_0_2_deg_of_exact() {
+    let s = system(NUTATION_DAMPER);
+    let c = sam::compare::Comparison::run(&s, 0.2, &mut |_, _| {}).unwrap();
+    assert!(
+        c.first_exceed_s.is_none(),
+        "max Δα = {} at {}",
+        c.max_dalpha_deg,
+        c.max_dalpha_time_s
+    );
+    assert!(c.max_dalpha_deg > 1e-3, "suspiciously identical models");
+    assert!(c.verdict().contains("trustworthy"));
+}
+
+/// Ratio of the linear-vs-exact difference max |Δq| (and of the relative difference
+/// max|Δq| / max|q|) between a disturbance scaled by k and by k/10.
+fn convergence_ratios(
+    text: &str,
+    scale: impl Fn(&str, f64) -> String,
+    t_end: f64,
+    k: f64,
+) -> (f64, f64) {
+    let measure = |k: f64| {
+        let s = System::from_toml_str(&scale(text, k), "scaled.toml").unwrap();
+        let lin = run_linear(&s, t_end, 1.0, 1e-12, 1e-15);
+        let ex = run_exact(&s, t_end, 1.0, 1e-12, 1e-15);
+        let n = s.n();
+        let dq = (0..n)
+            .map(|r| max_diff(&lin.rows, &ex.rows, |row| row.q[r]))
+            .fold(0.0, f64::max);
+        let q = ex
+            .rows
+            .iter()
+            .flat_map(|row| row.q.iter().map(|x| x.abs()))
+            .fold(0.0, f64::max);
+        (dq, dq / q)
+    };
+    let (d1, rel1) = measure(k);
+    let (d2, rel2) = measure(0.1 * k);
+    assert!(d1 > 1e-9, "the two models do not differ measurably: {d1:e}");
+    (d1 / d2, rel1 / rel2)
+}
+
+/// With a spring that is not symmetric in x (a cubic term, dropped by the linearization),
+/// the error is exactly of second order: 1/10 of the disturbance, 1/100 of max |Δq| and
+/// 1/10 of the relative difference.
+#[test]
+fn val_linearization_error_is_quadratic_asymmetric_spring() {
+    let text = NUTATION_DAMPER.replace("\"sigma*x^2/2\"", "\"sigma*x^2/2 + sigma*x^3\"");
+    let scale = |t: &str, k: f64| {
+        let t = with_line(t, "omega", &format!("[1.0, {}, 0.0]", 0.1 * k));
+        with_line(&t, "initial", &format!("{}", 0.05 * k))
+    };
+    let (ratio, rel) = convergence_ratios(&text, scale, 100.0, 0.1);
+    assert!(
+        (60.0..160.0).contains(&ratio),
+        "Δq ratio {ratio}, want ≈ 100"
+    );
+    assert!(
+        (6.0..16.0).contains(&rel),
+        "relative ratio {rel}, want ≈ 10"
+    );
+}
+
+// On the shipped systems the second-order terms that the linearization drops cancel by
+// symmetry (e.g. for the paper's example I(x) is exactly quadratic, h is constant and
+// Ĩ_11,xx = 0, so the first neglected effect on q is of third order): the error shrinks at
+// least like the square of the disturbance, and in fact about like its cube.
+
+#[test]
+fn val_linearization_error_at_least_quadratic_nutation_damper() {
+    let scale = |t: &str, k: f64| with_line(t, "omega", &format!("[1.0, {}, 0.0]", 0.1 * k));
+    let (ratio, rel) = convergence_ratios(NUTATION_DAMPER, scale, 100.0, 1.0);
+    assert!(
+        ratio > 60.0 && rel > 6.0,
+        "Δq ratio {ratio}, relative {rel}"
+    );
+}
+
+#[test]
+fn val_linearization_error_at_least_quadratic_two_dampers_and_panel() {
+    // n = 3 with a rotating body: exercises the ω·(h_u,r − h_r,u) coupling (zero for n = 1).
+    let scale = |t: &str, k: f64| {
+        let t = with_line(t, "omega", &format!("[1.0, {}, 0.0]", 0.05 * k));
+        with_line(&t, "initial", &format!("{}", 0.01 * k))
+    };
+    let (ratio, rel) =
+        convergence_ratios(&example("two_dampers_and_panel.toml"), scale, 100.0, 1.0);
+    assert!(
+        ratio > 60.0 && rel > 6.0,
+        "Δq ratio {ratio}, relative {rel}"
+    );
+}
+
+#[test]
+fn val_linearization_error_at_least_quadratic_hinged_panel() {
+    let scale = |t: &str, k: f64| {
+        let t = with_line(t, "omega", &format!("[0.4, {}, {}]", 0.02 * k, 0.01 * k));
+        with_line(&t, "initial", &format!("{}", 0.02 * k))
+    };
+    let (ratio, rel) = convergence_ratios(&example("hinged_panel.toml"), scale, 100.0, 1.0);
+    assert!(
+        ratio > 60.0 && rel > 6.0,
+        "Δq ratio {ratio}, relative {rel}"
+    );
+}
+
+#[test]
+fn err_exact_model_of_constants_file() {
+    let s = system(sam::problems::NUTATION_DAMPER_CONSTANTS);
+    let err = sam::exact::ExactModel::new(&s).unwrap_err().to_string();
+    assert!(
+        err.contains("test.toml") && err.contains("functions form"),
+        "{err}"
+    );
+}
