@@ -43,19 +43,13 @@ pub struct LinearModel {
     h_n: Vec3,
     q0: Vec<f64>,
     q0_dot: Vec<f64>,
-    /// U⁻¹ X1_j: coefficient of η_j in U⁻¹X.
-    px: [DMatrix<f64>; 3],
-    /// U⁻¹ D̃_{u,ṙ}.
-    pd: DMatrix<f64>,
-    /// U⁻¹ Y1_j: coefficient of η̇_j in U⁻¹Y.
-    py1: [DMatrix<f64>; 3],
-    /// U⁻¹ Y2_(jl): coefficient of η_j η_l in U⁻¹Y, j ≤ l.
-    py2: [DMatrix<f64>; 6],
-    /// U⁻¹ (−Ṽ_{,ur} + D̃_{u,r}).
-    py0: DMatrix<f64>,
-    pz1: [DVector<f64>; 3],
-    pz2: [DVector<f64>; 6],
-    pz0: DVector<f64>,
+    /// [U⁻¹X1_1 | U⁻¹X1_2 | U⁻¹X1_3 | U⁻¹D̃_{u,ṙ}]: U⁻¹X q̇ = this × [η_1 q̇; η_2 q̇; η_3 q̇; q̇].
+    px: DMatrix<f64>,
+    /// [U⁻¹Y1_j (3) | U⁻¹Y2_(jl) (6, j ≤ l) | U⁻¹(−Ṽ_{,ur} + D̃_{u,r})]: U⁻¹Y q = this ×
+    /// [η̇_j q; η_j η_l q; q].
+    py: DMatrix<f64>,
+    /// Columns U⁻¹Z1_j (3), U⁻¹Z2_(jl) (6), U⁻¹Z0: U⁻¹Z = this × [η̇_j, η_j η_l, 1].
+    pz: DMatrix<f64>,
 }
 
 impl LinearModel {
@@ -133,14 +127,19 @@ impl LinearModel {
             h_n: Vec3::zeros(),
             q0,
             q0_dot,
-            px: x1.each_ref().map(solve_m),
-            pd: solve_m(&f.d_rsdot),
-            py1: y1.each_ref().map(solve_m),
-            py2: y2.each_ref().map(solve_m),
-            py0: solve_m(&y0),
-            pz1: z1.each_ref().map(solve_v),
-            pz2: z2.each_ref().map(solve_v),
-            pz0: solve_v(&z0),
+            px: hstack(&[solve_m(&x1[0]), solve_m(&x1[1]), solve_m(&x1[2]), solve_m(&f.d_rsdot)]),
+            py: {
+                let mut blocks: Vec<DMatrix<f64>> = y1.iter().map(solve_m).collect();
+                blocks.extend(y2.iter().map(solve_m));
+                blocks.push(solve_m(&y0));
+                hstack(&blocks)
+            },
+            pz: {
+                let mut cols: Vec<DVector<f64>> = z1.iter().map(solve_v).collect();
+                cols.extend(z2.iter().map(solve_v));
+                cols.push(solve_v(&z0));
+                DMatrix::from_columns(&cols)
+            },
         };
         // (39) at t = 0, with C = identity: H = (Ĩ + A_r q_r) ω + h̃_r q̇_r.
         model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s);
@@ -206,20 +205,28 @@ impl Engine for LinearModel {
             dy[i] = e[i];
         }
         dy.rows_mut(4, n).copy_from(&qd);
-        let mut qdd = dy.rows_mut(4 + n, n);
-        qdd.copy_from(&self.pz0);
+        // Coefficient vectors of the stacked tensors (see the field docs): O(n) to form,
+        // then three matrix-vector products, O(n²) in all.
+        let mut vx = DVector::zeros(4 * n);
+        let mut vy = DVector::zeros(10 * n);
+        let mut cz = DVector::zeros(10);
         for j in 0..3 {
-            qdd.gemv(eta[j], &self.px[j], &qd, 1.0);
-            qdd.gemv(eta_dot[j], &self.py1[j], &q, 1.0);
-            qdd.axpy(eta_dot[j], &self.pz1[j], 1.0);
+            vx.rows_mut(j * n, n).axpy(eta[j], &qd, 0.0);
+            vy.rows_mut(j * n, n).axpy(eta_dot[j], &q, 0.0);
+            cz[j] = eta_dot[j];
         }
+        vx.rows_mut(3 * n, n).copy_from(&qd);
         for (k, &(j, l)) in PAIRS.iter().enumerate() {
             let c = eta[j] * eta[l];
-            qdd.gemv(c, &self.py2[k], &q, 1.0);
-            qdd.axpy(c, &self.pz2[k], 1.0);
+            vy.rows_mut((3 + k) * n, n).axpy(c, &q, 0.0);
+            cz[3 + k] = c;
         }
-        qdd.gemv(1.0, &self.pd, &qd, 1.0);
-        qdd.gemv(1.0, &self.py0, &q, 1.0); // (54)
+        vy.rows_mut(9 * n, n).copy_from(&q);
+        cz[9] = 1.0;
+        let mut qdd = dy.rows_mut(4 + n, n);
+        qdd.gemv(1.0, &self.pz, &cz, 0.0);
+        qdd.gemv(1.0, &self.px, &vx, 1.0);
+        qdd.gemv(1.0, &self.py, &vy, 1.0); // (54)
     }
 
     fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row {
@@ -247,4 +254,17 @@ impl Engine for LinearModel {
     fn name(&self) -> &'static str {
         "linear"
     }
+}
+
+/// Blocks side by side (all with the same number of rows).
+fn hstack(blocks: &[DMatrix<f64>]) -> DMatrix<f64> {
+    let rows = blocks.first().map_or(0, |b| b.nrows());
+    let cols: usize = blocks.iter().map(|b| b.ncols()).sum();
+    let mut out = DMatrix::zeros(rows, cols);
+    let mut c0 = 0;
+    for b in blocks {
+        out.columns_mut(c0, b.ncols()).copy_from(b);
+        c0 += b.ncols();
+    }
+    out
 }
