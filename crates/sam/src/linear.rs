@@ -127,7 +127,12 @@ impl LinearModel {
             h_n: Vec3::zeros(),
             q0,
             q0_dot,
-            px: hstack(&[solve_m(&x1[0]), solve_m(&x1[1]), solve_m(&x1[2]), solve_m(&f.d_rsdot)]),
+            px: hstack(&[
+                solve_m(&x1[0]),
+                solve_m(&x1[1]),
+                solve_m(&x1[2]),
+                solve_m(&f.d_rsdot),
+            ]),
             py: {
                 let mut blocks: Vec<DMatrix<f64>> = y1.iter().map(solve_m).collect();
                 blocks.extend(y2.iter().map(solve_m));

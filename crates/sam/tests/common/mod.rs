@@ -29,12 +29,18 @@ pub fn with_line(text: &str, key: &str, value: &str) -> String {
 
 /// Integrates the linear model with the given end time and tolerances.
 pub fn run_linear(system: &System, t_end: f64, dt: f64, rtol: f64, atol: f64) -> Trajectory {
-    let mut s = system.integration;
-    s.t_end_s = t_end;
-    s.dt_s = dt;
-    s.rtol = rtol;
-    s.atol = atol;
+    let s = settings(t_end, dt, rtol, atol);
     integrate(&LinearModel::new(system), &s, &mut |_| {}).expect("integration")
+}
+
+/// Integration settings.
+pub fn settings(t_end_s: f64, dt_s: f64, rtol: f64, atol: f64) -> sam::model::Integration {
+    sam::model::Integration {
+        t_end_s,
+        dt_s,
+        rtol,
+        atol,
+    }
 }
 
 /// Largest difference of a column between two trajectories.
@@ -48,11 +54,7 @@ pub fn max_diff(a: &[Row], b: &[Row], f: impl Fn(&Row) -> f64) -> f64 {
 
 /// Integrates the exact model with the given end time and tolerances.
 pub fn run_exact(system: &System, t_end: f64, dt: f64, rtol: f64, atol: f64) -> Trajectory {
-    let mut s = system.integration;
-    s.t_end_s = t_end;
-    s.dt_s = dt;
-    s.rtol = rtol;
-    s.atol = atol;
+    let s = settings(t_end, dt, rtol, atol);
     let engine = sam::exact::ExactModel::new(system).expect("functions form");
     integrate(&engine, &s, &mut |_| {}).expect("integration")
 }
