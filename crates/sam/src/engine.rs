@@ -4,7 +4,6 @@
 //! append states of its own (the exact engine integrates the dissipated work).
 
 use crate::jet::Vec3;
-use nalgebra::DVector;
 
 /// One output row: the paper's list, plus the invariants sam monitors.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,16 +42,16 @@ pub trait Engine {
     /// Length of the state vector.
     fn dim(&self) -> usize;
     /// y(0).
-    fn initial_state(&self) -> DVector<f64>;
-    /// f(y) into `dy`.
-    fn rhs(&self, y: &DVector<f64>, dy: &mut DVector<f64>);
+    fn initial_state(&self) -> Vec<f64>;
+    /// f(y) into `dy` (both of length [`Engine::dim`]).
+    fn rhs(&self, y: &[f64], dy: &mut [f64]);
     /// The output row at (t, y).
-    fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row;
+    fn observe(&self, t_s: f64, y: &[f64]) -> Row;
     /// Short name: "linear" or "exact".
     fn name(&self) -> &'static str;
 }
 
 /// ε from the state.
-pub fn eps_of(y: &DVector<f64>) -> [f64; 4] {
+pub fn eps_of(y: &[f64]) -> [f64; 4] {
     [y[0], y[1], y[2], y[3]]
 }

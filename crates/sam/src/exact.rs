@@ -64,10 +64,10 @@ impl ExactModel {
         self.system.n()
     }
 
-    fn point(&self, y: &DVector<f64>) -> Point {
+    fn point(&self, y: &[f64]) -> Point {
         let n = self.n();
-        let q: Vec<f64> = y.rows(4, n).iter().copied().collect();
-        let qd: Vec<f64> = y.rows(4 + n, n).iter().copied().collect();
+        let q = &y[4..4 + n];
+        let qd = &y[4 + n..4 + 2 * n];
         let w = Vec3::new(y[4 + 2 * n], y[5 + 2 * n], y[6 + 2 * n]);
         let mp = self.system.mass_properties(
             &q,
@@ -92,7 +92,7 @@ impl ExactModel {
             }
         }
         let free = eta.cross(&w) - i_dot * w - hdot_qd; // I ω̇ + h_r q̈_r = free
-        let (v_u, d_u) = self.forces(&q, &qd);
+        let (v_u, d_u) = self.forces(q, qd);
         let mut a = DMatrix::zeros(n, n);
         let mut b = DVector::zeros(n);
         for u in 0..n {
@@ -178,9 +178,9 @@ impl Engine for ExactModel {
         4 + 2 * self.n() + 3 + 1
     }
 
-    fn initial_state(&self) -> DVector<f64> {
+    fn initial_state(&self) -> Vec<f64> {
         let n = self.n();
-        let mut y = DVector::zeros(self.dim());
+        let mut y = vec![0.0; self.dim()];
         y[3] = 1.0;
         for r in 0..n {
             y[4 + r] = self.system.q0[r];
@@ -192,7 +192,7 @@ impl Engine for ExactModel {
         y
     }
 
-    fn rhs(&self, y: &DVector<f64>, dy: &mut DVector<f64>) {
+    fn rhs(&self, y: &[f64], dy: &mut [f64]) {
         let n = self.n();
         let p = self.point(y);
         let e = euler_parameter_rates(&eps_of(y), &p.omega); // (48)
@@ -209,11 +209,11 @@ impl Engine for ExactModel {
         dy[7 + 2 * n] = p.power_w;
     }
 
-    fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row {
+    fn observe(&self, t_s: f64, y: &[f64]) -> Row {
         let n = self.n();
         let eps = eps_of(y);
-        let q: Vec<f64> = y.rows(4, n).iter().copied().collect();
-        let qd: Vec<f64> = y.rows(4 + n, n).iter().copied().collect();
+        let q = y[4..4 + n].to_vec();
+        let qd = y[4 + n..4 + 2 * n].to_vec();
         let p = self.point(y);
         let h_n = direction_cosines(&eps) * p.eta;
         let energy = self.energy(&p, &q, &qd);

@@ -9,7 +9,8 @@
 use crate::engine::{Engine, Row};
 use crate::error::{Result, SamError};
 use crate::model::Integration;
-use nalgebra::DVector;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DVector, DefaultAllocator, Dim, OVector, SVector};
 use ode_solvers::dop853::Dop853;
 use ode_solvers::dop_shared::{IntegrationError, OutputType};
 use ode_solvers::System as OdeSystem;
@@ -34,12 +35,15 @@ struct Adapter<'a, E: Engine + ?Sized> {
     progress: &'a mut dyn FnMut(f64),
 }
 
-impl<E: Engine + ?Sized> OdeSystem<f64, DVector<f64>> for Adapter<'_, E> {
-    fn system(&self, _t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
-        self.engine.rhs(y, dy);
+impl<E: Engine + ?Sized, D: Dim> OdeSystem<f64, OVector<f64, D>> for Adapter<'_, E>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    fn system(&self, _t: f64, y: &OVector<f64, D>, dy: &mut OVector<f64, D>) {
+        self.engine.rhs(y.as_slice(), dy.as_mut_slice());
     }
 
-    fn solout(&mut self, t: f64, _y: &DVector<f64>, _dy: &DVector<f64>) -> bool {
+    fn solout(&mut self, t: f64, _y: &OVector<f64, D>, _dy: &OVector<f64, D>) -> bool {
         (self.progress)(t);
         false
     }
@@ -53,6 +57,29 @@ pub fn integrate<E: Engine + ?Sized>(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory> {
     let y0 = engine.initial_state();
+    // Small states live on the stack (no allocation in the solver's stages); the method and
+    // its results are the same either way.
+    macro_rules! by_size {
+        ($($dim:literal)*) => {
+            match y0.len() {
+                $($dim => integrate_state(engine, settings, progress, SVector::<f64, $dim>::from_column_slice(&y0)),)*
+                _ => integrate_state(engine, settings, progress, DVector::from_vec(y0)),
+            }
+        };
+    }
+    by_size!(4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+fn integrate_state<E: Engine + ?Sized, D: Dim>(
+    engine: &E,
+    settings: &Integration,
+    progress: &mut dyn FnMut(f64),
+    y0: OVector<f64, D>,
+) -> Result<Trajectory>
+where
+    DefaultAllocator: Allocator<D>,
+    OVector<f64, D>: std::ops::Mul<f64, Output = OVector<f64, D>>,
+{
     let t_end = settings.t_end_s;
     let dt = settings.dt_s;
     let adapter = Adapter { engine, progress };
@@ -103,7 +130,7 @@ pub fn integrate<E: Engine + ?Sized>(
         // The solver accumulates t by repeated addition; report the exact grid time.
         let t_grid = k as f64 * dt;
         debug_assert!((t - t_grid).abs() < 1e-6 * dt.max(1.0));
-        rows.push(engine.observe(t_grid, y));
+        rows.push(engine.observe(t_grid, y.as_slice()));
     }
     Ok(Trajectory {
         model: engine.name(),

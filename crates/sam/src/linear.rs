@@ -26,7 +26,7 @@ use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rate
 use crate::engine::{eps_of, Engine, Row};
 use crate::jet::{Mat3, Vec3};
 use crate::model::System;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 /// Pairs (j, l), j ≤ l, for quadratic forms in η.
 const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
@@ -188,8 +188,8 @@ impl Engine for LinearModel {
         4 + 2 * self.n
     }
 
-    fn initial_state(&self) -> DVector<f64> {
-        let mut y = DVector::zeros(self.dim());
+    fn initial_state(&self) -> Vec<f64> {
+        let mut y = vec![0.0; self.dim()];
         y[3] = 1.0;
         for r in 0..self.n {
             y[4 + r] = self.q0[r];
@@ -198,18 +198,18 @@ impl Engine for LinearModel {
         y
     }
 
-    fn rhs(&self, y: &DVector<f64>, dy: &mut DVector<f64>) {
+    fn rhs(&self, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
         let eps = eps_of(y);
-        let q = y.rows(4, n);
-        let qd = y.rows(4 + n, n);
-        let (w, eta) = self.omega(&eps, q.as_slice(), qd.as_slice());
+        let q = DVectorView::from_slice(&y[4..4 + n], n);
+        let qd = DVectorView::from_slice(&y[4 + n..4 + 2 * n], n);
+        let (w, eta) = self.omega(&eps, &y[4..4 + n], &y[4 + n..4 + 2 * n]);
         let eta_dot = eta.cross(&w);
         let e = euler_parameter_rates(&eps, &w); // (48)
         for i in 0..4 {
             dy[i] = e[i];
         }
-        dy.rows_mut(4, n).copy_from(&qd);
+        dy[4..4 + n].copy_from_slice(&y[4 + n..4 + 2 * n]);
         // Coefficient vectors of the stacked tensors (see the field docs): O(n) to form,
         // then three matrix-vector products, O(n²) in all.
         let mut vx = DVector::zeros(4 * n);
@@ -228,17 +228,17 @@ impl Engine for LinearModel {
         }
         vy.rows_mut(9 * n, n).copy_from(&q);
         cz[9] = 1.0;
-        let mut qdd = dy.rows_mut(4 + n, n);
+        let mut qdd = DVectorViewMut::from_slice(&mut dy[4 + n..4 + 2 * n], n);
         qdd.gemv(1.0, &self.pz, &cz, 0.0);
         qdd.gemv(1.0, &self.px, &vx, 1.0);
         qdd.gemv(1.0, &self.py, &vy, 1.0); // (54)
     }
 
-    fn observe(&self, t_s: f64, y: &DVector<f64>) -> Row {
+    fn observe(&self, t_s: f64, y: &[f64]) -> Row {
         let n = self.n;
         let eps = eps_of(y);
-        let q: Vec<f64> = y.rows(4, n).iter().copied().collect();
-        let qd: Vec<f64> = y.rows(4 + n, n).iter().copied().collect();
+        let q = y[4..4 + n].to_vec();
+        let qd = y[4 + n..4 + 2 * n].to_vec();
         let (w, _) = self.omega(&eps, &q, &qd);
         let h_b = self.h_lin_b(&q, &qd, &w);
         let h_n = direction_cosines(&eps) * h_b;
