@@ -70,7 +70,7 @@ impl ExactModel {
         let qd = &y[4 + n..4 + 2 * n];
         let w = Vec3::new(y[4 + 2 * n], y[5 + 2 * n], y[6 + 2 * n]);
         let mp = self.system.mass_properties(
-            &q,
+            q,
             Needs {
                 inertia_rs: false,
                 m_s: true,
@@ -196,9 +196,7 @@ impl Engine for ExactModel {
         let n = self.n();
         let p = self.point(y);
         let e = euler_parameter_rates(&eps_of(y), &p.omega); // (48)
-        for i in 0..4 {
-            dy[i] = e[i];
-        }
+        dy[..4].copy_from_slice(&e);
         for r in 0..n {
             dy[4 + r] = y[4 + n + r];
             dy[4 + n + r] = p.q_ddot[r];

@@ -206,9 +206,7 @@ impl Engine for LinearModel {
         let (w, eta) = self.omega(&eps, &y[4..4 + n], &y[4 + n..4 + 2 * n]);
         let eta_dot = eta.cross(&w);
         let e = euler_parameter_rates(&eps, &w); // (48)
-        for i in 0..4 {
-            dy[i] = e[i];
-        }
+        dy[..4].copy_from_slice(&e);
         dy[4..4 + n].copy_from_slice(&y[4 + n..4 + 2 * n]);
         // Coefficient vectors of the stacked tensors (see the field docs): O(n) to form,
         // then three matrix-vector products, O(n²) in all.
