@@ -106,32 +106,20 @@ fn run() -> Result<()> {
 /// Loads a system and applies the command-line overrides, re-checking them.
 fn load(file: &Path, o: &Overrides) -> Result<System> {
     let mut system = System::from_file(file)?;
-    let label = file.display().to_string();
     if let Some(t) = o.t_end {
-        anyhow::ensure!(
-            t.is_finite() && t > 0.0,
-            "{label}: --t-end must be a positive number, found {t}"
-        );
         system.integration.t_end_s = t;
     }
     if let Some(dt) = o.dt {
-        anyhow::ensure!(
-            dt.is_finite() && dt > 0.0,
-            "{label}: --dt must be a positive number, found {dt}"
-        );
         system.integration.dt_s = dt;
     }
-    let it = system.integration;
-    anyhow::ensure!(
-        it.dt_s <= it.t_end_s,
-        "{label}: the output interval ({} s) is longer than the end time ({} s)",
-        it.dt_s,
-        it.t_end_s
-    );
-    anyhow::ensure!(
-        it.t_end_s / it.dt_s <= 1e8,
-        "{label}: more than 10⁸ output rows; use a longer interval"
-    );
+    system.integration.validate().map_err(|(key, reason)| {
+        let name = match key {
+            "t_end" if o.t_end.is_some() => "--t-end".to_string(),
+            "dt" if o.dt.is_some() => "--dt".to_string(),
+            _ => format!("integration.{key} (from the file)"),
+        };
+        anyhow::anyhow!("{}: {name} {reason}", file.display())
+    })?;
     Ok(system)
 }
 

@@ -21,6 +21,7 @@
 use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
 use crate::engine::{eps_of, Engine, Row};
 use crate::error::{Result, SamError};
+use crate::expr::Expr;
 use crate::forces::{gradient, Forces};
 use crate::jet::{Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
@@ -31,6 +32,10 @@ use nalgebra::{DMatrix, DVector};
 #[derive(Debug, Clone)]
 pub struct ExactModel {
     system: System,
+    /// V(q) over the slots (q, q̇).
+    potential: Expr,
+    /// D_r(q, q̇).
+    dissipation: Vec<Expr>,
 }
 
 /// Everything the equations need at one state.
@@ -46,18 +51,23 @@ struct Point {
 impl ExactModel {
     /// Builds the exact engine; the system must give its geometry as functions of q.
     pub fn new(system: &System) -> Result<Self> {
-        if !system.has_functions() {
-            return Err(SamError::Unsupported {
+        match &system.forces {
+            Forces::Functions {
+                potential,
+                dissipation,
+            } if system.has_functions() => Ok(ExactModel {
+                system: system.clone(),
+                potential: potential.clone(),
+                dissipation: dissipation.clone(),
+            }),
+            _ => Err(SamError::Unsupported {
                 file: system.source.clone(),
                 reason: "the exact model needs the functions form: a constants-form file holds \
                          the geometry only at q = 0 (values and derivatives there), not at the \
                          configurations the exact equations visit"
                     .to_string(),
-            });
+            }),
         }
-        Ok(ExactModel {
-            system: system.clone(),
-        })
     }
 
     fn n(&self) -> usize {
@@ -134,20 +144,9 @@ impl ExactModel {
 
     /// V_{,u}(q) and D_u(q, q̇).
     fn forces(&self, q: &[f64], qd: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let n = self.n();
-        let mut x = q.to_vec();
-        x.extend_from_slice(qd);
-        match &self.system.forces {
-            Forces::Functions {
-                potential,
-                dissipation,
-            } => (
-                gradient(potential, &x, n, 0),
-                dissipation.iter().map(|d| d.eval(&x)).collect(),
-            ),
-            // Unreachable: `new` admits functions-form systems only.
-            Forces::Constants(_) => (vec![0.0; n], vec![0.0; n]),
-        }
+        let x = [q, qd].concat();
+        let d_u = self.dissipation.iter().map(|d| d.eval(&x)).collect();
+        (gradient(&self.potential, &x, self.n(), 0), d_u)
     }
 
     /// T + V at a state, J.
@@ -161,15 +160,7 @@ impl ExactModel {
                 t += 0.5 * p.mp.m[(r, s)] * qd[r] * qd[s];
             }
         }
-        let v = match &self.system.forces {
-            Forces::Functions { potential, .. } => {
-                let mut x = q.to_vec();
-                x.extend_from_slice(qd);
-                potential.eval(&x)
-            }
-            Forces::Constants(_) => 0.0,
-        };
-        t + v
+        t + self.potential.eval(&[q, qd].concat())
     }
 }
 

@@ -316,7 +316,10 @@ impl System {
         };
         check_integration(&ctx, &integration)?;
 
-        let mut system = System {
+        let (b_rotation, tilde) = derive(&ctx, n, &bodies, &forces, raw.align_b_to_principal_axes)?;
+        // ω(0) was given in the file's axes.
+        let omega0_rad_s = b_rotation.map_or(omega0, |r| r.transpose() * omega0);
+        Ok(System {
             source: file.to_string(),
             title: raw.title.clone(),
             date: raw.date.clone(),
@@ -325,29 +328,11 @@ impl System {
             forces,
             q0,
             q0_dot,
-            omega0_rad_s: omega0,
+            omega0_rad_s,
             integration,
-            b_rotation: None,
-            tilde: Tilde {
-                mass: MassProperties::from_jets(
-                    0,
-                    &[],
-                    Needs {
-                        inertia_rs: false,
-                        m_s: false,
-                    },
-                ),
-                forces: ForceTildes {
-                    v_r: DVector::zeros(0),
-                    v_rs: DMatrix::zeros(0, 0),
-                    d_rs: DMatrix::zeros(0, 0),
-                    d_rsdot: DMatrix::zeros(0, 0),
-                },
-                u: DMatrix::zeros(0, 0),
-            },
-        };
-        system.derive(&ctx, raw.align_b_to_principal_axes)?;
-        Ok(system)
+            b_rotation,
+            tilde,
+        })
     }
 
     /// Number n of internal coordinates.
@@ -368,20 +353,7 @@ impl System {
     /// Constants-form bodies are known at q = 0 only; their jet is returned whatever `q`
     /// is, which is what the linear model needs. Use [`System::has_functions`] first.
     pub fn jets(&self, q: &[f64]) -> Vec<(f64, Mat3, BodyJet)> {
-        self.bodies
-            .iter()
-            .map(|b| {
-                let jet = match &b.geometry {
-                    Geometry::Functions(f) => f.jet(q),
-                    Geometry::Constants(j) => j.clone(),
-                };
-                let jet = match &self.b_rotation {
-                    Some(r) => jet.rotated(r),
-                    None => jet,
-                };
-                (b.mass_kg, b.inertia_kgm2, jet)
-            })
-            .collect()
+        body_jets(&self.bodies, self.b_rotation.as_ref(), q)
     }
 
     /// Mass properties of S at configuration `q`.
@@ -393,7 +365,7 @@ impl System {
     /// (n = 0) with the same inertia and initial ω. Fig. 2's "rigid body motion".
     pub fn locked(&self) -> System {
         let zero = vec![0.0; self.n()];
-        let bodies = self
+        let bodies: Vec<Body> = self
             .jets(&zero)
             .into_iter()
             .zip(&self.bodies)
@@ -409,47 +381,77 @@ impl System {
                 }),
             })
             .collect();
-        let mut out = System {
+        let forces = Forces::Constants(ForceTildes {
+            v_r: DVector::zeros(0),
+            v_rs: DMatrix::zeros(0, 0),
+            d_rs: DMatrix::zeros(0, 0),
+            d_rsdot: DMatrix::zeros(0, 0),
+        });
+        // The locked body has the unlocked system's Ĩ, already principal: no re-check.
+        let tilde = tilde_of(0, &bodies, None, &forces);
+        System {
             source: self.source.clone(),
             title: format!("{} (locked: rigid body)", self.title),
             date: self.date.clone(),
             coordinates: Vec::new(),
             bodies,
-            forces: Forces::Constants(ForceTildes {
-                v_r: DVector::zeros(0),
-                v_rs: DMatrix::zeros(0, 0),
-                d_rs: DMatrix::zeros(0, 0),
-                d_rsdot: DMatrix::zeros(0, 0),
-            }),
+            forces,
             q0: Vec::new(),
             q0_dot: Vec::new(),
             omega0_rad_s: self.omega0_rad_s,
             integration: self.integration,
             b_rotation: None,
-            tilde: self.tilde.clone(),
-        };
-        out.tilde.mass = out.mass_properties(
-            &[],
-            Needs {
-                inertia_rs: true,
-                m_s: false,
-            },
-        );
-        out.tilde.forces = out.forces.tildes(0);
-        out.tilde.u = DMatrix::zeros(0, 0);
-        out
+            tilde,
+        }
     }
+}
 
-    /// Computes the tilde quantities and runs the checks that need them.
-    fn derive(&mut self, ctx: &Ctx<'_>, align: bool) -> Result<()> {
-        let n = self.n();
-        let zero = vec![0.0; n];
-        let needs = Needs {
-            inertia_rs: true,
-            m_s: false,
-        };
-        let mut mass = self.mass_properties(&zero, needs);
-        let i = mass.inertia;
+/// Each body's mass, inertia and jet at `q`, in B rotated by `rotation` if given.
+fn body_jets(bodies: &[Body], rotation: Option<&Mat3>, q: &[f64]) -> Vec<(f64, Mat3, BodyJet)> {
+    bodies
+        .iter()
+        .map(|b| {
+            let jet = match &b.geometry {
+                Geometry::Functions(f) => f.jet(q),
+                Geometry::Constants(j) => j.clone(),
+            };
+            let jet = match rotation {
+                Some(r) => jet.rotated(r),
+                None => jet,
+            };
+            (b.mass_kg, b.inertia_kgm2, jet)
+        })
+        .collect()
+}
+
+/// The quantities at q = 0, unchecked.
+fn tilde_of(n: usize, bodies: &[Body], rotation: Option<&Mat3>, forces: &Forces) -> Tilde {
+    let needs = Needs {
+        inertia_rs: true,
+        m_s: false,
+    };
+    let mass = MassProperties::from_jets(n, &body_jets(bodies, rotation, &vec![0.0; n]), needs);
+    let u = u_matrix(&mass);
+    Tilde {
+        mass,
+        forces: forces.tildes(n),
+        u,
+    }
+}
+
+/// Computes the tilde quantities and runs the checks that need them; returns the rotation
+/// of B onto the principal axes, if `align` asked for one and it was needed.
+fn derive(
+    ctx: &Ctx<'_>,
+    n: usize,
+    bodies: &[Body],
+    forces: &Forces,
+    align: bool,
+) -> Result<(Option<Mat3>, Tilde)> {
+    let mut rotation = None;
+    let mut tilde = tilde_of(n, bodies, None, forces);
+    {
+        let i = tilde.mass.inertia;
         let scale = i.diagonal().abs().max().max(f64::MIN_POSITIVE);
         let off = [(0, 1), (0, 2), (1, 2)];
         let nonzero: Vec<String> = off
@@ -484,11 +486,10 @@ impl System {
                     ),
                 ));
             }
-            self.b_rotation = Some(r);
-            self.omega0_rad_s = r.transpose() * self.omega0_rad_s;
-            mass = self.mass_properties(&zero, needs);
+            rotation = Some(r);
+            tilde = tilde_of(n, bodies, rotation.as_ref(), forces);
         }
-        let d = mass.inertia.diagonal();
+        let d = tilde.mass.inertia.diagonal();
         if d.iter().any(|&x| x <= 1e-12 * scale) {
             return Err(ctx.err(
                 "bodies",
@@ -499,13 +500,11 @@ impl System {
                 ),
             ));
         }
-        let forces = self.forces.tildes(n);
-        if !is_symmetric(&forces.v_rs) {
+        if !is_symmetric(&tilde.forces.v_rs) {
             return Err(ctx.err("forces.v_rs", "Ṽ_{,rs} must be symmetric (it is a Hessian)"));
         }
-        let u = u_matrix(&mass);
-        if n > 0 && u.clone().cholesky().is_none() {
-            let eig = SymmetricEigen::new(u.clone()).eigenvalues;
+        if n > 0 && tilde.u.clone().cholesky().is_none() {
+            let eig = SymmetricEigen::new(tilde.u.clone()).eigenvalues;
             let list: Vec<String> = eig.iter().map(|x| format!("{x:.6e}")).collect();
             return Err(ctx.err(
                 "coordinates",
@@ -516,9 +515,8 @@ impl System {
                 ),
             ));
         }
-        self.tilde = Tilde { mass, forces, u };
-        Ok(())
     }
+    Ok((rotation, tilde))
 }
 
 /// U_ur = M̃_ur − h̃_u · Ĩ⁻¹ h̃_r, (49). Ĩ is diagonal here.
@@ -576,27 +574,41 @@ fn principal_axes(i: &Mat3) -> Mat3 {
 }
 
 fn check_integration(ctx: &Ctx<'_>, it: &Integration) -> Result<()> {
-    let positive = |v: f64, field: &str| {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(ctx.err(field, format!("must be a positive number, found {v}")))
+    it.validate()
+        .map_err(|(key, reason)| ctx.err(format!("integration.{key}"), reason))
+}
+
+impl Integration {
+    /// Checks the settings (also after command-line overrides). On failure: the offending
+    /// key (`t_end`, `dt`, `rtol` or `atol`) and a reason that reads after the key's name.
+    pub fn validate(&self) -> std::result::Result<(), (&'static str, String)> {
+        for (key, v) in [
+            ("t_end", self.t_end_s),
+            ("dt", self.dt_s),
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((key, format!("must be a positive number, found {v}")));
+            }
         }
-    };
-    positive(it.t_end_s, "integration.t_end")?;
-    positive(it.dt_s, "integration.dt")?;
-    positive(it.rtol, "integration.rtol")?;
-    positive(it.atol, "integration.atol")?;
-    if it.dt_s > it.t_end_s {
-        return Err(ctx.err("integration.dt", "the output interval is longer than t_end"));
+        if self.dt_s > self.t_end_s {
+            return Err((
+                "dt",
+                format!(
+                    "is longer than t_end ({} s > {} s)",
+                    self.dt_s, self.t_end_s
+                ),
+            ));
+        }
+        if self.t_end_s / self.dt_s > 1e8 {
+            return Err((
+                "dt",
+                "gives more than 10⁸ output rows; use a longer interval".to_string(),
+            ));
+        }
+        Ok(())
     }
-    if it.t_end_s / it.dt_s > 1e8 {
-        return Err(ctx.err(
-            "integration.dt",
-            "more than 10⁸ output rows; use a longer interval",
-        ));
-    }
-    Ok(())
 }
 
 fn inertia_of(ctx: &Ctx<'_>, b: &RawBody, f: &str) -> Result<Mat3> {
