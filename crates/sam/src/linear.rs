@@ -212,7 +212,7 @@ impl Engine for LinearModel {
         // then three matrix-vector products, O(n²) in all.
         let mut vx = DVector::zeros(4 * n);
         let mut vy = DVector::zeros(10 * n);
-        let mut cz = DVector::zeros(10);
+        let mut cz = nalgebra::SVector::<f64, 10>::zeros();
         for j in 0..3 {
             vx.rows_mut(j * n, n).axpy(eta[j], &qd, 0.0);
             vy.rows_mut(j * n, n).axpy(eta_dot[j], &q, 0.0);
