@@ -6,12 +6,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum SamError {
     /// The file could not be read.
-    #[error("{file}: cannot read the file: {source}")]
+    #[error("{file}: cannot read the file: {io}")]
     Read {
         /// The file.
         file: String,
         /// The operating system's reason.
-        source: std::io::Error,
+        io: std::io::Error,
     },
     /// The file is not valid TOML, or does not have the documented layout.
     #[error("{file}: {message}")]
@@ -48,12 +48,12 @@ pub enum SamError {
         reason: String,
     },
     /// An output could not be written.
-    #[error("{}: cannot write: {source}", path.display())]
+    #[error("{}: cannot write: {io}", path.display())]
     Write {
         /// The output path.
         path: PathBuf,
         /// The operating system's reason.
-        source: std::io::Error,
+        io: std::io::Error,
     },
 }
 

@@ -244,9 +244,9 @@ impl System {
     pub fn from_file(path: impl AsRef<Path>) -> Result<System> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SamError::Read {
+        let text = std::fs::read_to_string(path).map_err(|io| SamError::Read {
             file: file.clone(),
-            source,
+            io,
         })?;
         System::from_toml_str(&text, &file)
     }

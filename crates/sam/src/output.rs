@@ -40,7 +40,7 @@ pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let io = |e: csv::Error| SamError::Write {
         path: "table".into(),
-        source: std::io::Error::other(e.to_string()),
+        io: std::io::Error::other(e.to_string()),
     };
     w.write_record(header(names)).map_err(io)?;
     let mut rec: Vec<String> = Vec::new();
@@ -60,15 +60,15 @@ pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
     }
     w.into_inner().map_err(|e| SamError::Write {
         path: "table".into(),
-        source: std::io::Error::other(e.to_string()),
+        io: std::io::Error::other(e.to_string()),
     })
 }
 
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let err = |source| SamError::Write {
+    let err = |io| SamError::Write {
         path: path.to_path_buf(),
-        source,
+        io,
     };
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
