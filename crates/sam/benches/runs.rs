@@ -43,6 +43,10 @@ fn bench(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("per_step_n", n), |b| {
             b.iter(|| black_box(run().rows.len()))
         });
+        g.throughput(Throughput::Elements(20));
+        g.bench_function(BenchmarkId::new("per_simulated_second_n", n), |b| {
+            b.iter(|| black_box(run().rows.len()))
+        });
     }
     g.finish();
 }
