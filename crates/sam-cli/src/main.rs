@@ -33,6 +33,34 @@ enum Command {
         /// The system file (TOML).
         file: PathBuf,
     },
+    /// Plot tables written by `run` or `compare` (overlaid): alpha, q_r, omega, drift.
+    Plot {
+        /// One or more CSV tables.
+        #[arg(required = true, value_name = "TABLE.csv")]
+        tables: Vec<PathBuf>,
+        /// The image to write: .png or .svg.
+        #[arg(short, long, value_name = "FILE.png|.svg", default_value = "plot.png")]
+        output: PathBuf,
+        /// Title across the top (default: the table names).
+        #[arg(long)]
+        title: Option<String>,
+    },
+    /// Run a system and write a one-page, self-contained HTML report with plots.
+    Report(ReportArgs),
+}
+
+#[derive(Args, Debug)]
+struct ReportArgs {
+    /// The system file (TOML).
+    file: PathBuf,
+    /// Folder for report.html and the tables (created if needed).
+    #[arg(short, long, value_name = "DIR", default_value = "report")]
+    output: PathBuf,
+    /// |delta alpha| in degrees for the linear-versus-exact verdict (functions form).
+    #[arg(long, value_name = "DEG", default_value_t = sam::compare::DEFAULT_THRESHOLD_DEG)]
+    threshold: f64,
+    #[command(flatten)]
+    overrides: Overrides,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -66,6 +94,9 @@ struct CompareArgs {
     /// |Δα| in degrees beyond which the linearization is judged untrustworthy.
     #[arg(long, value_name = "DEG", default_value_t = sam::compare::DEFAULT_THRESHOLD_DEG)]
     threshold: f64,
+    /// Also draw both models and their difference to this .png or .svg file.
+    #[arg(long, value_name = "FILE.png|.svg")]
+    plot: Option<PathBuf>,
     #[command(flatten)]
     overrides: Overrides,
 }
@@ -80,6 +111,9 @@ struct RunArgs {
     /// Which equations to integrate.
     #[arg(long, value_enum, default_value = "linear")]
     model: Model,
+    /// Also draw the motion (the paper's Fig. 2 view and more) to this .png or .svg file.
+    #[arg(long, value_name = "FILE.png|.svg")]
+    plot: Option<PathBuf>,
     #[command(flatten)]
     overrides: Overrides,
 }
@@ -100,6 +134,12 @@ fn run() -> Result<()> {
         Command::Run(args) => cmd_run(&args),
         Command::Compare(args) => cmd_compare(&args),
         Command::Check { file } => cmd_check(&file),
+        Command::Plot {
+            tables,
+            output,
+            title,
+        } => cmd_plot(&tables, &output, title.as_deref()),
+        Command::Report(args) => cmd_report(&args),
     }
 }
 
@@ -121,6 +161,17 @@ fn load(file: &Path, o: &Overrides) -> Result<System> {
         anyhow::anyhow!("{}: {name} {reason}", file.display())
     })?;
     Ok(system)
+}
+
+/// On a terminal (and without --quiet) the input echo; otherwise only the title, so that
+/// piped output is the summary alone.
+fn intro(system: &System, quiet: bool) {
+    if interactive() && !quiet {
+        print!("{}", sam::report::echo(system));
+        println!();
+    } else {
+        println!("{}", system.title);
+    }
 }
 
 fn interactive() -> bool {
@@ -168,13 +219,13 @@ fn default_output(file: &Path, suffix: &str) -> PathBuf {
 
 fn cmd_run(args: &RunArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides)?;
+    if let Some(p) = &args.plot {
+        sam::plot::Format::of(p)?; // a bad extension fails before the run
+    }
     if args.model == Model::Exact {
         ExactModel::new(&system)?; // fail before echoing or integrating
     }
-    if !args.overrides.quiet {
-        print!("{}", sam::report::echo(&system));
-        println!();
-    }
+    intro(&system, args.overrides.quiet);
     let traj = match args.model {
         Model::Linear => simulate(&LinearModel::new(&system), &system, args.overrides.quiet)?,
         Model::Exact => simulate(&ExactModel::new(&system)?, &system, args.overrides.quiet)?,
@@ -185,6 +236,18 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
         .unwrap_or_else(|| default_output(&args.file, ""));
     sam::output::write_table(&out, &traj.rows, &system.coordinates)
         .with_context(|| format!("writing the table for {}", args.file.display()))?;
+    if let Some(p) = &args.plot {
+        let rigid = rigid_body_run(&system)?;
+        let fig = sam::plot::run_figure(
+            &system.title,
+            system.date.as_deref(),
+            &traj.rows,
+            &system.coordinates,
+            traj.model,
+            Some(&rigid.rows),
+        );
+        sam::plot::write_figure(&fig, p)?;
+    }
     let summary = Summary::of(&traj);
     print!("{}", summary.render(&system.coordinates));
     println!(
@@ -221,13 +284,13 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         "--threshold must be a positive number of degrees, found {}",
         args.threshold
     );
+    if let Some(p) = &args.plot {
+        sam::plot::Format::of(p)?;
+    }
     let quiet = args.overrides.quiet;
     // Fail before echoing or integrating if the exact model is not available.
     let exact_engine = ExactModel::new(&system)?;
-    if !quiet {
-        print!("{}", sam::report::echo(&system));
-        println!();
-    }
+    intro(&system, quiet);
     let linear = simulate(&LinearModel::new(&system), &system, quiet)?;
     let exact = simulate(&exact_engine, &system, quiet)?;
     let c = sam::compare::Comparison::of(linear, exact, args.threshold);
@@ -240,22 +303,11 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         print!("{}", Summary::of(traj).render(names));
         println!();
     }
-    println!(
-        "max |delta alpha|  {:.6e} deg at t = {} s",
-        c.max_dalpha_deg, c.max_dalpha_time_s
-    );
-    for (r, name) in names.iter().enumerate() {
-        println!(
-            "max |delta {name}|{:pad$} {:.6e}    max |delta {name}_dot| {:.6e}",
-            "",
-            c.max_dq[r],
-            c.max_dq_dot[r],
-            pad = 6usize.saturating_sub(name.len())
-        );
-    }
-    match c.first_exceed_s {
-        Some(t) => println!("|delta alpha| > {} deg first at t = {t} s", c.threshold_deg),
-        None => println!("|delta alpha| > {} deg never", c.threshold_deg),
+    print!("{}", c.render(names));
+    if let Some(p) = &args.plot {
+        let fig = sam::plot::compare_figure(&system.title, system.date.as_deref(), &c, names);
+        sam::plot::write_figure(&fig, p)?;
+        println!("plot               {}", p.display());
     }
     println!(
         "tables             {} and {}",
@@ -263,5 +315,108 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         args.output.join("exact.csv").display()
     );
     println!("{}", c.verdict());
+    Ok(())
+}
+
+/// The same system with its coordinates locked (a rigid body): the paper's reference line.
+fn rigid_body_run(system: &System) -> Result<Trajectory> {
+    let locked = system.locked();
+    Ok(integrate(
+        &LinearModel::new(&locked),
+        &locked.integration,
+        &mut |_| {},
+    )?)
+}
+
+fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()> {
+    sam::plot::Format::of(output)?;
+    let mut read = Vec::with_capacity(tables.len());
+    for path in tables {
+        let label = path.file_stem().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().to_string(),
+        );
+        read.push((label, sam::output::read_table(path)?));
+    }
+    let title = title.map_or_else(
+        || {
+            read.iter()
+                .map(|(l, _)| l.as_str())
+                .collect::<Vec<_>>()
+                .join(" vs ")
+        },
+        str::to_string,
+    );
+    sam::plot::write_figure(&sam::plot::tables_figure(&title, &read), output)?;
+    println!("plot             {}", output.display());
+    Ok(())
+}
+
+fn cmd_report(args: &ReportArgs) -> Result<()> {
+    use sam::report::Section;
+    let system = load(&args.file, &args.overrides)?;
+    anyhow::ensure!(
+        args.threshold.is_finite() && args.threshold > 0.0,
+        "--threshold must be a positive number of degrees, found {}",
+        args.threshold
+    );
+    let quiet = args.overrides.quiet;
+    let names = &system.coordinates;
+    let linear = simulate(&LinearModel::new(&system), &system, quiet)?;
+    let rigid = rigid_body_run(&system)?;
+    let mut sections = vec![
+        Section::Text("Input".into(), sam::report::echo(&system)),
+        Section::Text(
+            "Derived quantities at q = 0".into(),
+            sam::report::derived(&system),
+        ),
+        Section::Text(
+            "Summary: linear model (SAM)".into(),
+            Summary::of(&linear).render(names),
+        ),
+    ];
+    let run_fig = sam::plot::run_figure(
+        &system.title,
+        system.date.as_deref(),
+        &linear.rows,
+        names,
+        "linear",
+        Some(&rigid.rows),
+    );
+    let mut figures = vec![Section::Figure(
+        "Motion, linear model, with the rigid-body line".into(),
+        sam::plot::to_svg(&run_fig)?,
+    )];
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("creating the output folder {}", args.output.display()))?;
+    sam::output::write_table(&args.output.join("linear.csv"), &linear.rows, names)?;
+    if system.has_functions() {
+        let exact = simulate(&ExactModel::new(&system)?, &system, quiet)?;
+        let c = sam::compare::Comparison::of(linear, exact, args.threshold);
+        sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
+        sections.push(Section::Text(
+            "Summary: exact model".into(),
+            Summary::of(&c.exact).render(names),
+        ));
+        sections.push(Section::Text(
+            "Linear versus exact".into(),
+            format!("{}{}\n", c.render(names), c.verdict()),
+        ));
+        let fig = sam::plot::compare_figure(&system.title, system.date.as_deref(), &c, names);
+        figures.push(Section::Figure(
+            "Linear versus exact".into(),
+            sam::plot::to_svg(&fig)?,
+        ));
+    } else {
+        sections.push(Section::Text(
+            "Linear versus exact".into(),
+            "not available: a constants-form file gives the geometry at q = 0 only\n".into(),
+        ));
+    }
+    sections.extend(figures);
+    let page = sam::report::html_page(&system.title, &sections);
+    let path = args.output.join("report.html");
+    sam::output::write_atomic(&path, page.as_bytes())?;
+    println!("report           {}", path.display());
     Ok(())
 }

@@ -81,6 +81,31 @@ impl Comparison {
         c
     }
 
+    /// The differences as the terminal shows them (without the verdict).
+    pub fn render(&self, names: &[String]) -> String {
+        let mut out = format!(
+            "max |delta alpha|  {:.6e} deg at t = {} s\n",
+            self.max_dalpha_deg, self.max_dalpha_time_s
+        );
+        for (r, name) in names.iter().enumerate() {
+            out.push_str(&format!(
+                "max |delta {name}|{:pad$} {:.6e}    max |delta {name}_dot| {:.6e}\n",
+                "",
+                self.max_dq[r],
+                self.max_dq_dot[r],
+                pad = 6usize.saturating_sub(name.len())
+            ));
+        }
+        out.push_str(&match self.first_exceed_s {
+            Some(t) => format!(
+                "|delta alpha| > {} deg first at t = {t} s\n",
+                self.threshold_deg
+            ),
+            None => format!("|delta alpha| > {} deg never\n", self.threshold_deg),
+        });
+        out
+    }
+
     /// The one-sentence verdict.
     pub fn verdict(&self) -> String {
         let t_end = self.linear.rows.last().map_or(0.0, |r| r.t_s);

@@ -45,6 +45,7 @@ pub mod linear;
 pub mod mass;
 pub mod model;
 pub mod output;
+pub mod plot;
 pub mod problems;
 pub mod report;
 pub mod summary;

@@ -7,6 +7,7 @@
 
 use crate::engine::Row;
 use crate::error::{Result, SamError};
+use crate::jet::Vec3;
 use std::io::Write;
 use std::path::Path;
 
@@ -64,24 +65,145 @@ pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
     })
 }
 
-/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let err = |io| SamError::Write {
-        path: path.to_path_buf(),
-        io,
-    };
+/// A temporary file in the folder of `path`, ending in `suffix`: write it, then
+/// [`persist`] it onto `path`, so that `path` is never seen half-written.
+pub fn temp_beside(path: &Path, suffix: &str) -> Result<tempfile::NamedTempFile> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
-    tmp.write_all(bytes).map_err(err)?;
-    tmp.flush().map_err(err)?;
-    tmp.persist(path).map_err(|e| err(e.error))?;
+    tempfile::Builder::new()
+        .suffix(suffix)
+        .tempfile_in(dir)
+        .map_err(|io| write_error(path, io))
+}
+
+/// Renames a finished temporary file onto `path`, readable by all like any output
+/// (a temporary file is created private).
+pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
+            .map_err(|io| write_error(path, io))?;
+    }
+    tmp.persist(path).map_err(|e| write_error(path, e.error))?;
     Ok(())
+}
+
+fn write_error(path: &Path, io: std::io::Error) -> SamError {
+    SamError::Write {
+        path: path.to_path_buf(),
+        io,
+    }
+}
+
+/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut tmp = temp_beside(path, ".tmp")?;
+    tmp.write_all(bytes).map_err(|io| write_error(path, io))?;
+    tmp.flush().map_err(|io| write_error(path, io))?;
+    persist(tmp, path)
 }
 
 /// Writes the table of `rows` to `path` atomically.
 pub fn write_table(path: &Path, rows: &[Row], names: &[String]) -> Result<()> {
     write_atomic(path, &to_csv(rows, names)?)
+}
+
+/// A table read back from a CSV file that sam wrote.
+#[derive(Debug, Clone)]
+pub struct Table {
+    /// Coordinate names, from the `NAME, NAME_dot` column pairs.
+    pub coordinates: Vec<String>,
+    /// The rows. The table holds |H| only, so `h_n` is (|H|, 0, 0) and the energy fields
+    /// are empty.
+    pub rows: Vec<Row>,
+}
+
+/// Reads a table written by `sam run` or `sam compare`; errors name the file, the line and
+/// the column.
+pub fn read_table(path: &Path) -> Result<Table> {
+    let file = path.display().to_string();
+    let bad = |field: String, reason: String| SamError::Input {
+        file: file.clone(),
+        field,
+        reason,
+    };
+    let mut reader = csv::Reader::from_path(path).map_err(|e| match e.into_kind() {
+        csv::ErrorKind::Io(io) => SamError::Read {
+            file: file.clone(),
+            io,
+        },
+        other => bad("header".into(), format!("{other:?}")),
+    })?;
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| bad("header".into(), e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let fixed = header_of_fixed_columns();
+    if header.len() < fixed.len() || header[..fixed.len()] != fixed[..] {
+        return Err(bad(
+            "header".into(),
+            format!(
+                "not a sam table: the columns must start with {}",
+                fixed.join(",")
+            ),
+        ));
+    }
+    let extra = &header[fixed.len()..];
+    if !extra.len().is_multiple_of(2) || extra.chunks(2).any(|p| p[1] != format!("{}_dot", p[0])) {
+        return Err(bad(
+            "header".into(),
+            "after eps_sq the columns must come in pairs NAME, NAME_dot".into(),
+        ));
+    }
+    let coordinates: Vec<String> = extra.chunks(2).map(|p| p[0].clone()).collect();
+    let n = coordinates.len();
+    let mut rows = Vec::new();
+    for (line, rec) in reader.records().enumerate() {
+        let rec = rec.map_err(|e| bad(format!("line {}", line + 2), e.to_string()))?;
+        let mut v = Vec::with_capacity(rec.len());
+        for (k, cell) in rec.iter().enumerate() {
+            let x: f64 = cell.trim().parse().map_err(|_| {
+                bad(
+                    format!(
+                        "line {}, column {}",
+                        line + 2,
+                        header.get(k).map_or("?", |s| s)
+                    ),
+                    format!("`{cell}` is not a number"),
+                )
+            })?;
+            v.push(x);
+        }
+        if v.len() != header.len() {
+            return Err(bad(
+                format!("line {}", line + 2),
+                "wrong number of columns".into(),
+            ));
+        }
+        rows.push(Row {
+            t_s: v[0],
+            alpha_deg: v[1],
+            h_mag: v[2],
+            h_n: Vec3::new(v[2], 0.0, 0.0),
+            omega: Vec3::new(v[3], v[4], v[5]),
+            eps: [v[6], v[7], v[8], v[9]],
+            q: (0..n).map(|r| v[11 + 2 * r]).collect(),
+            q_dot: (0..n).map(|r| v[12 + 2 * r]).collect(),
+            energy_balance_j: None,
+            energy_j: None,
+        });
+    }
+    if rows.is_empty() {
+        return Err(bad("rows".into(), "the table has no rows".into()));
+    }
+    Ok(Table { coordinates, rows })
+}
+
+fn header_of_fixed_columns() -> Vec<String> {
+    header(&[])
 }

@@ -109,44 +109,45 @@ impl Summary {
         w
     }
 
-    /// The summary as the terminal shows it.
+    /// The summary as the terminal shows it: one `label value` line per figure.
     pub fn render(&self, names: &[String]) -> String {
         let mut out = String::new();
-        let label = if self.model == "linear" { "H_lin" } else { "H" };
-        out.push_str(&format!("model            {}\n", self.model));
-        out.push_str(&format!(
-            "alpha            {:.6} deg at t = 0, {:.6} deg at t = {} s (max {:.6} deg)\n",
-            self.alpha_initial_deg, self.alpha_final_deg, self.t_end_s, self.alpha_max_deg
-        ));
+        let mut line = |label: &str, value: String| out.push_str(&format!("{label:<17}{value}\n"));
+        let h = if self.model == "linear" { "H_lin" } else { "H" };
+        line("model", self.model.to_string());
+        line(
+            "alpha",
+            format!(
+                "{:.6} deg at t = 0, {:.6} deg at t = {} s (max {:.6} deg)",
+                self.alpha_initial_deg, self.alpha_final_deg, self.t_end_s, self.alpha_max_deg
+            ),
+        );
         for (r, name) in names.iter().enumerate() {
-            out.push_str(&format!(
-                "max |{name}|{:pad$} {:.6e} at t = {} s\n",
-                "",
-                self.q_max_abs[r],
-                self.q_max_time_s[r],
-                pad = 10usize.saturating_sub(name.len())
-            ));
+            line(
+                &format!("max |{name}|"),
+                format!(
+                    "{:.6e} at t = {} s",
+                    self.q_max_abs[r], self.q_max_time_s[r]
+                ),
+            );
         }
-        out.push_str(&format!(
-            "drift |{label}|{:pad$} {:.3e} (relative)\n",
-            "",
-            self.h_mag_drift,
-            pad = 9 - label.len()
-        ));
-        out.push_str(&format!(
-            "drift {label} in N{:pad$} {:.3e} (relative, vector)\n",
-            "",
-            self.h_vector_drift,
-            pad = 6 - label.len()
-        ));
-        out.push_str(&format!("drift eps norm   {:.3e}\n", self.eps_norm_drift));
+        line(
+            &format!("drift |{h}|"),
+            format!("{:.3e} (relative)", self.h_mag_drift),
+        );
+        line(
+            &format!("drift {h} in N"),
+            format!("{:.3e} (relative, vector)", self.h_vector_drift),
+        );
+        line("drift eps norm", format!("{:.3e}", self.eps_norm_drift));
         if let Some(e) = self.energy_balance_drift {
-            out.push_str(&format!(
-                "energy balance   {e:.3e} (relative: T+V+dissipated − (T+V)(0))\n"
-            ));
+            line(
+                "energy balance",
+                format!("{e:.3e} (relative: T+V+dissipated − (T+V)(0))"),
+            );
         }
         if let Some(d) = self.energy_dissipated_j {
-            out.push_str(&format!("dissipated       {d:.6e} J\n"));
+            line("dissipated", format!("{d:.6e} J"));
         }
         out
     }

@@ -1,0 +1,278 @@
+//! Plots and the report as a user gets them: valid PNG/SVG/HTML for every shipped example,
+//! text drawn with the bundled font, and a report page that a headless browser renders.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sam(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("sam runs")
+}
+
+fn example(name: &str) -> String {
+    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name);
+    p.to_str().unwrap().to_string()
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Decodes a PNG: (width, height, RGB(A) bytes, bytes per pixel).
+fn decode(path: &Path) -> (u32, u32, Vec<u8>, usize) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "not a PNG: {}",
+        path.display()
+    );
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf, info.color_type.samples())
+}
+
+/// Fraction of pixels in rows y0..y1 that are far from white.
+fn ink(img: &(u32, u32, Vec<u8>, usize), y0: u32, y1: u32) -> f64 {
+    let (w, _, data, k) = img;
+    let mut dark = 0usize;
+    let mut all = 0usize;
+    for y in y0..y1 {
+        for x in 0..*w {
+            let i = ((y * w + x) as usize) * k;
+            let sum: u32 = data[i..i + 3].iter().map(|&c| c as u32).sum();
+            all += 1;
+            dark += usize::from(sum < 600);
+        }
+    }
+    dark as f64 / all as f64
+}
+
+/// Pixels of the palette's first colour (the first curve), anywhere.
+fn has_blue_curve(img: &(u32, u32, Vec<u8>, usize)) -> bool {
+    let (_, _, data, k) = img;
+    data.chunks(*k)
+        .filter(|p| p[0] < 60 && (100..140).contains(&p[1]) && p[2] > 160)
+        .count()
+        > 500
+}
+
+const ALL: [&str; 5] = [
+    "nutation_damper.toml",
+    "nutation_damper_constants.toml",
+    "hinged_panel.toml",
+    "two_dampers_and_panel.toml",
+    "flexible_boom.toml",
+];
+
+#[test]
+fn run_plot_png_and_svg_for_every_example() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ALL {
+        let f = example(name);
+        ok(&sam(
+            &[
+                "run", &f, "-q", "-o", "t.csv", "--t-end", "60", "--plot", "fig.png",
+            ],
+            dir.path(),
+        ));
+        let img = decode(&dir.path().join("fig.png"));
+        assert_eq!((img.0, img.1), (1400, 1000), "{name}");
+        // The title band holds text drawn with the bundled font (no system fonts needed).
+        assert!(ink(&img, 0, 40) > 0.01, "{name}: no title text");
+        assert!(has_blue_curve(&img), "{name}: no curve");
+        ok(&sam(
+            &[
+                "run", &f, "-q", "-o", "t.csv", "--t-end", "60", "--plot", "fig.svg",
+            ],
+            dir.path(),
+        ));
+        let svg = std::fs::read_to_string(dir.path().join("fig.svg")).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{name}"
+        );
+        assert!(svg.contains("width=\"1400\"") && svg.contains("height=\"1000\""));
+        for text in [
+            "with internal motion (linear model)",
+            "rigid body (coordinates locked)",
+            "alpha (deg)",
+            "t (s)",
+            "omega1",
+        ] {
+            assert!(svg.contains(text), "{name}: SVG lacks `{text}`");
+        }
+        assert!(
+            svg.matches("<polyline").count() >= 6,
+            "{name}: too few series"
+        );
+    }
+}
+
+#[test]
+fn compare_plot_overlays_both_models() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    ok(&sam(
+        &[
+            "compare", &f, "-q", "-o", "cmp", "--t-end", "100", "--plot", "cmp.svg",
+        ],
+        dir.path(),
+    ));
+    let svg = std::fs::read_to_string(dir.path().join("cmp.svg")).unwrap();
+    for text in [
+        "linear model (SAM)",
+        "exact equations",
+        "alpha_linear - alpha_exact",
+        "delta alpha (deg)",
+        "linear x",
+        "exact x",
+    ] {
+        assert!(svg.contains(text), "SVG lacks `{text}`");
+    }
+    // Overlay tables with `sam plot`.
+    ok(&sam(
+        &["plot", "cmp/linear.csv", "cmp/exact.csv", "-o", "both.png"],
+        dir.path(),
+    ));
+    let img = decode(&dir.path().join("both.png"));
+    assert_eq!((img.0, img.1), (1400, 1000));
+    ok(&sam(
+        &[
+            "plot",
+            "cmp/linear.csv",
+            "cmp/exact.csv",
+            "-o",
+            "both.svg",
+            "--title",
+            "Damper",
+        ],
+        dir.path(),
+    ));
+    let svg = std::fs::read_to_string(dir.path().join("both.svg")).unwrap();
+    assert!(
+        svg.contains("Damper") && svg.contains("linear: alpha") && svg.contains("exact: alpha")
+    );
+}
+
+#[test]
+fn plot_errors_are_clean() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.csv"), "a,b\n1,2\n").unwrap();
+    let out = sam(&["plot", "bad.csv", "-o", "x.png"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.csv") && err.contains("not a sam table"),
+        "{err}"
+    );
+    assert!(!dir.path().join("x.png").exists());
+    let f = example("nutation_damper.toml");
+    let out = sam(
+        &["run", &f, "-q", "-o", "t.csv", "--plot", "fig.jpg"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains(".png or .svg"));
+    assert!(
+        !dir.path().join("t.csv").exists(),
+        "ran although the plot could not be written"
+    );
+}
+
+fn chromium() -> Option<PathBuf> {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists())
+}
+
+#[test]
+fn report_for_every_example_and_it_renders_offline() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ALL {
+        let f = example(name);
+        ok(&sam(
+            &["report", &f, "-q", "-o", "rep", "--t-end", "60"],
+            dir.path(),
+        ));
+        let html = std::fs::read_to_string(dir.path().join("rep/report.html")).unwrap();
+        assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+        for part in [
+            "<h1>",
+            "Derived quantities at q = 0",
+            "Summary: linear model",
+            "<svg",
+            "rigid body (coordinates locked)",
+        ] {
+            assert!(html.contains(part), "{name}: report lacks `{part}`");
+        }
+        // Self-contained: nothing is fetched (the SVG namespace is a name, not a fetch).
+        assert!(
+            !html.contains("src=") && !html.contains("href=") && !html.contains("<script"),
+            "{name}"
+        );
+        let functions = name != "nutation_damper_constants.toml";
+        assert_eq!(html.contains("verdict: "), functions, "{name}");
+        assert_eq!(html.contains("exact equations"), functions, "{name}");
+    }
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must install chromium (see .ci/run)"
+        );
+        eprintln!("chromium not installed: skipping the browser check (CI runs it)");
+        return;
+    };
+    let f = example("nutation_damper.toml");
+    ok(&sam(
+        &["report", &f, "-q", "-o", "rep", "--t-end", "300"],
+        dir.path(),
+    ));
+    let page = dir.path().join("rep/report.html");
+    let shot = dir.path().join("shot.png");
+    let profile = tempfile::tempdir().unwrap();
+    let out = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
+            &format!("--user-data-dir={}", profile.path().display()),
+            "--window-size=1400,2600",
+            &format!("--screenshot={}", shot.display()),
+            &format!("file://{}", page.display()),
+        ])
+        .output()
+        .expect("chromium runs");
+    assert!(
+        shot.exists(),
+        "no screenshot: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = decode(&shot);
+    assert_eq!((img.0, img.1), (1400, 2600));
+    // Text near the top, and the figures' curves further down: the page really rendered.
+    assert!(ink(&img, 0, 300) > 0.005, "the top of the page is blank");
+    assert!(
+        has_blue_curve(&img),
+        "no plotted curve in the rendered page"
+    );
+}
