@@ -237,18 +237,33 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("flexible_boom.toml");
     let f = file.to_str().unwrap();
-    let out = sam(&["run", f, "--model", "exact", "--t-end", "100", "-o", "a.csv"], dir.path());
+    let out = sam(
+        &[
+            "run", f, "--model", "exact", "--t-end", "100", "-o", "a.csv",
+        ],
+        dir.path(),
+    );
     assert!(out.status.success());
     let s = text(&out.stdout);
-    assert!(!s.contains("integration      t_end") && !s.contains("eta"), "{s}");
-    assert!(s.lines().next().unwrap().starts_with("Hub with a lumped-mass flexible boom"));
+    assert!(
+        !s.contains("integration      t_end") && !s.contains("eta"),
+        "{s}"
+    );
+    assert!(s
+        .lines()
+        .next()
+        .unwrap()
+        .starts_with("Hub with a lumped-mass flexible boom"));
     assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
     // On a terminal (a pseudo-terminal made by `script`): the echo and a progress bar.
     if !Path::new("/usr/bin/script").exists() {
         eprintln!("no `script` here: skipping the terminal half");
         return;
     }
-    let cmd = format!("{} run {f} --model exact --t-end 400 -o b.csv", env!("CARGO_BIN_EXE_sam"));
+    let cmd = format!(
+        "{} run {f} --model exact --t-end 400 -o b.csv",
+        env!("CARGO_BIN_EXE_sam")
+    );
     let out = Command::new("/usr/bin/script")
         .args(["-qec", &cmd, "/dev/null"])
         .current_dir(dir.path())
@@ -256,6 +271,12 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
         .unwrap();
     assert!(out.status.success());
     let s = text(&out.stdout);
-    assert!(s.contains("integration      t_end"), "no echo on a terminal: {s}");
-    assert!(s.contains("eta") && s.contains("s/s"), "no progress bar on a terminal: {s}");
+    assert!(
+        s.contains("integration      t_end"),
+        "no echo on a terminal: {s}"
+    );
+    assert!(
+        s.contains("eta") && s.contains("s/s"),
+        "no progress bar on a terminal: {s}"
+    );
 }

@@ -104,15 +104,40 @@ fn drift_series(rows: &[Row], prefix: &str) -> Vec<Series> {
     ]
 }
 
+/// At most this many coordinates are drawn in a q_r panel (the largest), to keep it legible.
+pub const MAX_COORDINATES_DRAWN: usize = 4;
+
 fn q_panel(groups: &[(&str, &[Row])], names: &[String]) -> Panel {
+    let peak = |k: usize| {
+        groups
+            .iter()
+            .flat_map(|(_, rows)| rows.iter().map(move |r| r.q[k].abs()))
+            .fold(0.0, f64::max)
+    };
+    let mut shown: Vec<usize> = (0..names.len()).collect();
+    shown.sort_by(|&a, &b| peak(b).total_cmp(&peak(a)));
+    shown.truncate(MAX_COORDINATES_DRAWN);
+    shown.sort_unstable();
     let mut s = Vec::new();
     for (prefix, rows) in groups {
-        for (k, name) in names.iter().enumerate() {
-            s.push(series(format!("{prefix}{name}"), column(rows, |r| r.q[k])));
+        for &k in &shown {
+            s.push(series(
+                format!("{prefix}{}", names[k]),
+                column(rows, |r| r.q[k]),
+            ));
         }
     }
+    let caption = if shown.len() < names.len() {
+        format!(
+            "Internal coordinates q_r ({} largest of {})",
+            shown.len(),
+            names.len()
+        )
+    } else {
+        "Internal coordinates q_r".to_string()
+    };
     Panel {
-        caption: "Internal coordinates q_r".into(),
+        caption,
         y_label: "q_r (m or rad)".into(),
         series: s,
     }
@@ -226,6 +251,7 @@ pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
     };
     let mut alpha = Vec::new();
     let mut q = Vec::new();
+    let mut q_caption = String::new();
     let mut omega = Vec::new();
     let mut drift = Vec::new();
     for (label, t) in tables {
@@ -234,8 +260,10 @@ pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
             format!("{p}alpha"),
             t.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),
         ));
-        for (k, name) in t.coordinates.iter().enumerate() {
-            q.push(series(format!("{p}{name}"), column(&t.rows, |r| r.q[k])));
+        if !t.coordinates.is_empty() {
+            let panel = q_panel(&[(p.as_str(), &t.rows)], &t.coordinates);
+            q_caption = panel.caption;
+            q.extend(panel.series);
         }
         for i in 0..3 {
             omega.push(series(
@@ -252,7 +280,7 @@ pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
     }];
     if !q.is_empty() {
         panels.push(Panel {
-            caption: "Internal coordinates q_r".into(),
+            caption: q_caption,
             y_label: "q_r (m or rad)".into(),
             series: q,
         });
