@@ -1,6 +1,6 @@
 //! What both engines (linear and exact) offer the integrator and the output.
 //!
-//! The state is y = (ε1..ε4, q_1..q_n, q̇_1..q̇_n, [extra]) in that order; an engine may
+//! The state is y = (ε1..ε4, q_1..q_n, q̇_1..q̇_n, extra…) in that order; an engine may
 //! append states of its own (the exact engine integrates the dissipated work).
 
 use crate::jet::Vec3;

@@ -22,7 +22,7 @@ pub type Mat3 = Matrix3<f64>;
 /// Geometry of one body at one configuration, with derivatives in the coordinates `deps`.
 ///
 /// Local index `a` refers to the global coordinate `deps[a]`. Second derivatives are
-/// stored as `[a][b]`; `omega_rs[a][b]` is ∂(ω_{,deps[a]})/∂q_{deps[b]}.
+/// stored as `[a][b]`; `omega_rs[a][b]` is `∂(ω_{,deps[a]})/∂q_{deps[b]}`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyJet {
     /// Global indices of the coordinates the body depends on.
@@ -113,7 +113,7 @@ impl Orientation {
     }
 }
 
-/// The vector ω of a skew matrix [ω]× (its skew part, to be robust to round-off).
+/// The vector ω of a skew matrix `[ω]×` (its skew part, to be robust to round-off).
 pub fn unskew(s: &Mat3) -> Vec3 {
     Vec3::new(
         0.5 * (s[(2, 1)] - s[(1, 2)]),

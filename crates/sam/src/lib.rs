@@ -13,7 +13,7 @@
 //!   [`engine::Engine`] trait; [`compare`] runs both;
 //! - [`attitude`]: Euler parameters;
 //! - [`integrate`]: DOP853 on a fixed output grid;
-//! - [`summary`], [`output`]: figures and tables;
+//! - [`summary`], [`output`], [`plot`], [`report`]: figures, tables, plots, the HTML report;
 //! - [`problems`]: shared test problems with known answers (tests and benchmarks).
 //!
 //! ```
