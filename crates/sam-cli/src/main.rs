@@ -163,6 +163,14 @@ fn load(file: &Path, o: &Overrides) -> Result<System> {
     Ok(system)
 }
 
+fn check_threshold(deg: f64) -> Result<()> {
+    anyhow::ensure!(
+        deg.is_finite() && deg > 0.0,
+        "--threshold must be a positive number of degrees, found {deg}"
+    );
+    Ok(())
+}
+
 /// On a terminal (and without --quiet) the input echo; otherwise only the title, so that
 /// piped output is the summary alone.
 fn intro(system: &System, quiet: bool) {
@@ -209,12 +217,12 @@ fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Traject
     Ok(traj?)
 }
 
-fn default_output(file: &Path, suffix: &str) -> PathBuf {
+fn default_output(file: &Path) -> PathBuf {
     let stem = file
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_else(|| "sam".into());
-    PathBuf::from(format!("{stem}{suffix}.csv"))
+    PathBuf::from(format!("{stem}.csv"))
 }
 
 fn cmd_run(args: &RunArgs) -> Result<()> {
@@ -222,18 +230,17 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
     if let Some(p) = &args.plot {
         sam::plot::Format::of(p)?; // a bad extension fails before the run
     }
-    if args.model == Model::Exact {
-        ExactModel::new(&system)?; // fail before echoing or integrating
-    }
-    intro(&system, args.overrides.quiet);
-    let traj = match args.model {
-        Model::Linear => simulate(&LinearModel::new(&system), &system, args.overrides.quiet)?,
-        Model::Exact => simulate(&ExactModel::new(&system)?, &system, args.overrides.quiet)?,
+    // Built before echoing, so that a constants file asked for the exact model fails first.
+    let engine: Box<dyn Engine> = match args.model {
+        Model::Linear => Box::new(LinearModel::new(&system)),
+        Model::Exact => Box::new(ExactModel::new(&system)?),
     };
+    intro(&system, args.overrides.quiet);
+    let traj = simulate(engine.as_ref(), &system, args.overrides.quiet)?;
     let out = args
         .output
         .clone()
-        .unwrap_or_else(|| default_output(&args.file, ""));
+        .unwrap_or_else(|| default_output(&args.file));
     sam::output::write_table(&out, &traj.rows, &system.coordinates)
         .with_context(|| format!("writing the table for {}", args.file.display()))?;
     if let Some(p) = &args.plot {
@@ -279,11 +286,7 @@ fn cmd_check(file: &Path) -> Result<()> {
 
 fn cmd_compare(args: &CompareArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides)?;
-    anyhow::ensure!(
-        args.threshold.is_finite() && args.threshold > 0.0,
-        "--threshold must be a positive number of degrees, found {}",
-        args.threshold
-    );
+    check_threshold(args.threshold)?;
     if let Some(p) = &args.plot {
         sam::plot::Format::of(p)?;
     }
@@ -355,11 +358,7 @@ fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()
 fn cmd_report(args: &ReportArgs) -> Result<()> {
     use sam::report::Section;
     let system = load(&args.file, &args.overrides)?;
-    anyhow::ensure!(
-        args.threshold.is_finite() && args.threshold > 0.0,
-        "--threshold must be a positive number of degrees, found {}",
-        args.threshold
-    );
+    check_threshold(args.threshold)?;
     let quiet = args.overrides.quiet;
     let names = &system.coordinates;
     let linear = simulate(&LinearModel::new(&system), &system, quiet)?;

@@ -182,3 +182,25 @@ fn err_exact_model_of_constants_file() {
         "{err}"
     );
 }
+
+/// The generated spring chain of the benchmarks: the exact model conserves H and balances
+/// energy, and the linear model follows it closely (small disturbance).
+#[test]
+fn val_spring_chain_linear_follows_exact() {
+    let s = system(&sam::problems::spring_chain(8, 30.0, 0.5));
+    assert_eq!(s.n(), 8);
+    let lin = run_linear(&s, 30.0, 0.5, 1e-11, 1e-13);
+    let ex = run_exact(&s, 30.0, 0.5, 1e-11, 1e-13);
+    let sum = Summary::of(&ex);
+    assert!(sum.h_vector_drift < 1e-9 && sum.energy_balance_drift.unwrap() < 1e-9);
+    let dq = (0..8)
+        .map(|r| max_diff(&lin.rows, &ex.rows, |row| row.q[r]))
+        .fold(0.0, f64::max);
+    let q = ex
+        .rows
+        .iter()
+        .flat_map(|r| r.q.iter().map(|x| x.abs()))
+        .fold(0.0, f64::max);
+    assert!(q > 5e-3 && dq < 1e-2 * q, "max |Δq| = {dq}, max |q| = {q}");
+    assert!(max_diff(&lin.rows, &ex.rows, |r| r.alpha_deg) < 1e-3);
+}
