@@ -1,25 +1,9 @@
 //! The `sam` program as a user meets it: commands, files written, exit codes.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn sam(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("sam runs")
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).to_string()
-}
+mod common;
+use common::{example, sam, text};
+use std::path::Path;
+use std::process::Command;
 
 #[test]
 fn run_writes_the_paper_table() {

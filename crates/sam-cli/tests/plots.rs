@@ -1,22 +1,13 @@
 //! Plots and the report as a user gets them: valid PNG/SVG/HTML for every shipped example,
 //! text drawn with the bundled font, and a report page that a headless browser renders.
 
+mod common;
+use common::sam;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn sam(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("sam runs")
-}
-
 fn example(name: &str) -> String {
-    let p: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name);
-    p.to_str().unwrap().to_string()
+    common::example(name).to_string_lossy().to_string()
 }
 
 fn ok(out: &Output) {
