@@ -6,7 +6,8 @@
 //!
 //! The crate reads in the order the physics flows:
 //!
-//! - [`input`] → [`model`]: the file as written, then the checked system;
+//! - [`input`] → [`model`]: the file as written, then the checked system; [`overrides`]
+//!   changes parameters and initial conditions of the file as written (sweeps);
 //! - [`expr`], [`jet`], [`forces`]: the user's functions and their derivatives in q;
 //! - [`mass`]: mass properties of S for S* (I, h_u, M_ur and derivatives);
 //! - [`linear`] (SAM's model, linearized in q) and [`exact`] (nonlinear in q), behind the
@@ -45,6 +46,7 @@ pub mod linear;
 pub mod mass;
 pub mod model;
 pub mod output;
+pub mod overrides;
 pub mod plot;
 pub mod problems;
 pub mod report;
