@@ -264,3 +264,78 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
         "no progress bar on a terminal: {s}"
     );
 }
+
+/// Parses a CSV table: (header, rows of numbers).
+fn table(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let csv = std::fs::read_to_string(path).unwrap();
+    let mut lines = csv.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn exact_table_appends_energy_work_and_h_in_n_which_balance() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = example("hinged_panel.toml");
+    let out = sam(
+        &[
+            "run",
+            file.to_str().unwrap(),
+            "--model",
+            "exact",
+            "-o",
+            "exact.csv",
+            "-q",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let (header, rows) = table(&dir.path().join("exact.csv"));
+    assert_eq!(
+        header.join(","),
+        "t,alpha_deg,H_mag,omega1,omega2,omega3,eps1,eps2,eps3,eps4,eps_sq,theta,theta_dot,\
+         T_plus_V,W_dissipated,H_N1,H_N2,H_N3"
+    );
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (e, w) = (col("T_plus_V"), col("W_dissipated"));
+    let first = &rows[0];
+    let last = rows.last().unwrap();
+    assert_eq!(first[w], 0.0, "no work is dissipated at t = 0");
+    // The damper takes energy out (most of T + V is the spin's): W grows, never falls.
+    assert!(last[w] > 1e-3 * first[e], "{} -> {}", first[e], last[e]);
+    assert!(rows
+        .windows(2)
+        .all(|p| p[1][w] >= p[0][w] - 1e-12 * first[e]));
+    // T + V + W_dissipated is constant (the energy balance), as is H in N, and |H| = H_mag.
+    let h0 = [first[col("H_N1")], first[col("H_N2")], first[col("H_N3")]];
+    let h0_mag = h0.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for r in &rows {
+        let balance = r[e] + r[w];
+        assert!(
+            (balance - (first[e] + first[w])).abs() < 1e-6 * first[e],
+            "energy balance broken at t = {}: {balance}",
+            r[0]
+        );
+        let h = [r[col("H_N1")], r[col("H_N2")], r[col("H_N3")]];
+        let dh = (0..3).map(|i| (h[i] - h0[i]).powi(2)).sum::<f64>().sqrt();
+        assert!(dh < 1e-6 * h0_mag, "H in N moved by {dh} at t = {}", r[0]);
+        let h_mag = h.iter().map(|x| x * x).sum::<f64>().sqrt();
+        assert!((h_mag - r[col("H_mag")]).abs() < 1e-9 * h0_mag);
+    }
+    // The linear model's table keeps the paper's columns only.
+    let out = sam(
+        &["run", file.to_str().unwrap(), "-o", "linear.csv", "-q"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let (header, _) = table(&dir.path().join("linear.csv"));
+    assert_eq!(header.last().unwrap(), "theta_dot");
+}

@@ -1,9 +1,10 @@
 //! Tables: the paper's output list as CSV that loads straight into pandas or Excel.
 //!
 //! Columns, in order: `t, alpha_deg, H_mag, omega1, omega2, omega3, eps1, eps2, eps3, eps4,
-//! eps_sq`, then `NAME, NAME_dot` for each internal coordinate. Files are written to a
-//! temporary file beside the target and renamed into place, so a failed run never leaves
-//! a half-written table.
+//! eps_sq`, then `NAME, NAME_dot` for each internal coordinate; the exact model's table
+//! appends [`EXACT_COLUMNS`] (T + V, the dissipated work, H in N). Units are in
+//! `docs/output.md`. Files are written to a temporary file beside the target and renamed
+//! into place, so a failed run never leaves a half-written table.
 
 use crate::engine::Row;
 use crate::error::{Result, SamError};
@@ -11,8 +12,18 @@ use crate::jet::Vec3;
 use std::io::Write;
 use std::path::Path;
 
-/// The header of the table for coordinates `names`.
-pub fn header(names: &[String]) -> Vec<String> {
+/// Columns the exact model's table appends after the coordinates: T + V (J), the work
+/// dissipated by the D_r since t = 0 (J, positive), and the N-components of H (N m s).
+pub const EXACT_COLUMNS: [&str; 5] = ["T_plus_V", "W_dissipated", "H_N1", "H_N2", "H_N3"];
+
+/// Whether a table of `rows` carries [`EXACT_COLUMNS`]: rows of the exact model do.
+pub fn has_energy(rows: &[Row]) -> bool {
+    rows.first()
+        .is_some_and(|r| r.energy_j.is_some() && r.energy_balance_j.is_some())
+}
+
+/// The header of the table for coordinates `names`, with [`EXACT_COLUMNS`] if `exact`.
+pub fn header(names: &[String], exact: bool) -> Vec<String> {
     let mut h: Vec<String> = [
         "t",
         "alpha_deg",
@@ -33,6 +44,9 @@ pub fn header(names: &[String]) -> Vec<String> {
         h.push(n.clone());
         h.push(format!("{n}_dot"));
     }
+    if exact {
+        h.extend(EXACT_COLUMNS.iter().map(|s| s.to_string()));
+    }
     h
 }
 
@@ -43,7 +57,8 @@ pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
         path: "table".into(),
         io: std::io::Error::other(e.to_string()),
     };
-    w.write_record(header(names)).map_err(io)?;
+    let exact = has_energy(rows);
+    w.write_record(header(names, exact)).map_err(io)?;
     let mut rec: Vec<String> = Vec::new();
     for r in rows {
         rec.clear();
@@ -56,6 +71,16 @@ pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
         for k in 0..r.q.len() {
             rec.push(r.q[k].to_string());
             rec.push(r.q_dot[k].to_string());
+        }
+        if exact {
+            let (e, b) = (
+                r.energy_j.unwrap_or(f64::NAN),
+                r.energy_balance_j.unwrap_or(f64::NAN),
+            );
+            rec.push(e.to_string());
+            // E_bal = T + V − W_D with W_D ≤ 0 the work of the D_r: dissipated = −W_D = E_bal − E.
+            rec.push((b - e).to_string());
+            rec.extend(r.h_n.iter().map(|x| x.to_string()));
         }
         w.write_record(&rec).map_err(io)?;
     }
@@ -116,9 +141,12 @@ pub fn write_table(path: &Path, rows: &[Row], names: &[String]) -> Result<()> {
 pub struct Table {
     /// Coordinate names, from the `NAME, NAME_dot` column pairs.
     pub coordinates: Vec<String>,
-    /// The rows. The table holds |H| only, so `h_n` is (|H|, 0, 0) and the energy fields
-    /// are empty.
+    /// The rows. A linear model's table holds |H| only, so there `h_n` is (|H|, 0, 0) and
+    /// the energy fields are empty; an exact model's table fills them from its
+    /// [`EXACT_COLUMNS`].
     pub rows: Vec<Row>,
+    /// Whether the table has the [`EXACT_COLUMNS`].
+    pub exact: bool,
 }
 
 /// Reads a table written by `sam run` or `sam compare`; errors name the file, the line and
@@ -153,7 +181,9 @@ pub fn read_table(path: &Path) -> Result<Table> {
             ),
         ));
     }
-    let extra = &header[fixed.len()..];
+    let exact = header.len() >= fixed.len() + EXACT_COLUMNS.len()
+        && header[header.len() - EXACT_COLUMNS.len()..] == EXACT_COLUMNS[..];
+    let extra = &header[fixed.len()..header.len() - if exact { EXACT_COLUMNS.len() } else { 0 }];
     if !extra.len().is_multiple_of(2) || extra.chunks(2).any(|p| p[1] != format!("{}_dot", p[0])) {
         return Err(bad(
             "header".into(),
@@ -185,25 +215,34 @@ pub fn read_table(path: &Path) -> Result<Table> {
                 "wrong number of columns".into(),
             ));
         }
+        let e = 11 + 2 * n; // first of the exact columns, if any
         rows.push(Row {
             t_s: v[0],
             alpha_deg: v[1],
             h_mag: v[2],
-            h_n: Vec3::new(v[2], 0.0, 0.0),
+            h_n: if exact {
+                Vec3::new(v[e + 2], v[e + 3], v[e + 4])
+            } else {
+                Vec3::new(v[2], 0.0, 0.0)
+            },
             omega: Vec3::new(v[3], v[4], v[5]),
             eps: [v[6], v[7], v[8], v[9]],
             q: (0..n).map(|r| v[11 + 2 * r]).collect(),
             q_dot: (0..n).map(|r| v[12 + 2 * r]).collect(),
-            energy_balance_j: None,
-            energy_j: None,
+            energy_balance_j: exact.then(|| v[e] + v[e + 1]),
+            energy_j: exact.then(|| v[e]),
         });
     }
     if rows.is_empty() {
         return Err(bad("rows".into(), "the table has no rows".into()));
     }
-    Ok(Table { coordinates, rows })
+    Ok(Table {
+        coordinates,
+        rows,
+        exact,
+    })
 }
 
 fn header_of_fixed_columns() -> Vec<String> {
-    header(&[])
+    header(&[], false)
 }
