@@ -145,22 +145,23 @@ fn run() -> Result<()> {
 
 /// Loads a system and applies the command-line overrides, re-checking them.
 fn load(file: &Path, o: &Overrides) -> Result<System> {
-    let mut system = System::from_file(file)?;
+    let system = System::from_file(file)?;
+    let mut settings = *system.integration();
     if let Some(t) = o.t_end {
-        system.integration.t_end_s = t;
+        settings.t_end_s = t;
     }
     if let Some(dt) = o.dt {
-        system.integration.dt_s = dt;
+        settings.dt_s = dt;
     }
-    system.integration.validate().map_err(|(key, reason)| {
+    system.with_integration(settings).map_err(|e| {
+        let key = e.setting().key();
         let name = match key {
             "t_end" if o.t_end.is_some() => "--t-end".to_string(),
             "dt" if o.dt.is_some() => "--dt".to_string(),
             _ => format!("integration.{key} (from the file)"),
         };
-        anyhow::anyhow!("{}: {name} {reason}", file.display())
-    })?;
-    Ok(system)
+        anyhow::anyhow!("{}: {name} {e}", file.display())
+    })
 }
 
 fn check_threshold(deg: f64) -> Result<()> {
@@ -178,7 +179,7 @@ fn intro(system: &System, quiet: bool) {
         print!("{}", sam::report::echo(system));
         println!();
     } else {
-        println!("{}", system.title);
+        println!("{}", system.title());
     }
 }
 
@@ -188,7 +189,7 @@ fn interactive() -> bool {
 
 /// Integrates with a progress bar on a terminal, silently otherwise.
 fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Trajectory> {
-    let t_end = system.integration.t_end_s;
+    let t_end = system.integration().t_end_s;
     let bar = if interactive() && !quiet {
         let bar = ProgressBar::new(1000);
         bar.set_style(
@@ -210,7 +211,7 @@ fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Traject
             bar.set_message(format!("{} t = {t:.1} s ({rate:.0} s/s)", engine.name()));
         }
     };
-    let traj = integrate(engine, &system.integration, &mut progress);
+    let traj = integrate(engine, system.integration(), &mut progress);
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
@@ -241,22 +242,22 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.file));
-    sam::output::write_table(&out, &traj.rows, &system.coordinates)
+    sam::output::write_table(&out, &traj.rows, system.coordinates())
         .with_context(|| format!("writing the table for {}", args.file.display()))?;
     if let Some(p) = &args.plot {
         let rigid = rigid_body_run(&system)?;
         let fig = sam::plot::run_figure(
-            &system.title,
-            system.date.as_deref(),
+            system.title(),
+            system.date(),
             &traj.rows,
-            &system.coordinates,
+            system.coordinates(),
             traj.model,
             Some(&rigid.rows),
         );
         sam::plot::write_figure(&fig, p)?;
     }
     let summary = Summary::of(&traj);
-    print!("{}", summary.render(&system.coordinates));
+    print!("{}", summary.render(system.coordinates()));
     println!(
         "steps            {} accepted, {} rejected, {} evaluations",
         traj.accepted_steps, traj.rejected_steps, traj.evaluations
@@ -299,7 +300,7 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     let c = sam::compare::Comparison::of(linear, exact, args.threshold);
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating the output folder {}", args.output.display()))?;
-    let names = &system.coordinates;
+    let names = system.coordinates();
     sam::output::write_table(&args.output.join("linear.csv"), &c.linear.rows, names)?;
     sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
     for traj in [&c.linear, &c.exact] {
@@ -308,7 +309,7 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     }
     print!("{}", c.render(names));
     if let Some(p) = &args.plot {
-        let fig = sam::plot::compare_figure(&system.title, system.date.as_deref(), &c, names);
+        let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names);
         sam::plot::write_figure(&fig, p)?;
         println!("plot               {}", p.display());
     }
@@ -326,7 +327,7 @@ fn rigid_body_run(system: &System) -> Result<Trajectory> {
     let locked = system.locked();
     Ok(integrate(
         &LinearModel::new(&locked),
-        &locked.integration,
+        locked.integration(),
         &mut |_| {},
     )?)
 }
@@ -360,7 +361,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides)?;
     check_threshold(args.threshold)?;
     let quiet = args.overrides.quiet;
-    let names = &system.coordinates;
+    let names = system.coordinates();
     let linear = simulate(&LinearModel::new(&system), &system, quiet)?;
     let rigid = rigid_body_run(&system)?;
     let mut sections = vec![
@@ -375,8 +376,8 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         ),
     ];
     let run_fig = sam::plot::run_figure(
-        &system.title,
-        system.date.as_deref(),
+        system.title(),
+        system.date(),
         &linear.rows,
         names,
         "linear",
@@ -401,7 +402,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
             "Linear versus exact".into(),
             format!("{}{}\n", c.render(names), c.verdict()),
         ));
-        let fig = sam::plot::compare_figure(&system.title, system.date.as_deref(), &c, names);
+        let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names);
         figures.push(Section::Figure(
             "Linear versus exact".into(),
             sam::plot::to_svg(&fig)?,
@@ -413,7 +414,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         ));
     }
     sections.extend(figures);
-    let page = sam::report::html_page(&system.title, &sections);
+    let page = sam::report::html_page(system.title(), &sections);
     let path = args.output.join("report.html");
     sam::output::write_atomic(&path, page.as_bytes())?;
     println!("report           {}", path.display());

@@ -13,7 +13,7 @@ use std::hint::black_box;
 fn whole_run(text: &str) -> (usize, u64) {
     let system = System::from_toml_str(text, "bench.toml").expect("valid");
     let engine = LinearModel::new(&system);
-    let traj = integrate(&engine, &system.integration, &mut |_| {}).expect("integrates");
+    let traj = integrate(&engine, system.integration(), &mut |_| {}).expect("integrates");
     (traj.rows.len(), traj.accepted_steps)
 }
 
@@ -38,7 +38,7 @@ fn bench(c: &mut Criterion) {
         let system =
             System::from_toml_str(&spring_chain(n, 20.0, 1.0), "chain.toml").expect("valid");
         let engine = LinearModel::new(&system);
-        let run = || integrate(&engine, &system.integration, &mut |_| {}).expect("integrates");
+        let run = || integrate(&engine, system.integration(), &mut |_| {}).expect("integrates");
         g.throughput(Throughput::Elements(run().accepted_steps));
         g.bench_function(BenchmarkId::new("per_step_n", n), |b| {
             b.iter(|| black_box(run().rows.len()))

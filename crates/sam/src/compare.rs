@@ -42,10 +42,10 @@ impl Comparison {
         progress: &mut dyn FnMut(&str, f64),
     ) -> Result<Self> {
         let exact_engine = ExactModel::new(system)?;
-        let linear = integrate(&LinearModel::new(system), &system.integration, &mut |t| {
+        let linear = integrate(&LinearModel::new(system), system.integration(), &mut |t| {
             progress("linear", t)
         })?;
-        let exact = integrate(&exact_engine, &system.integration, &mut |t| {
+        let exact = integrate(&exact_engine, system.integration(), &mut |t| {
             progress("exact", t)
         })?;
         Ok(Self::of(linear, exact, threshold_deg))

@@ -26,7 +26,7 @@ use crate::forces::{gradient, Forces};
 use crate::jet::{Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
 use crate::model::System;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 /// The exact engine of a functions-form system.
 #[derive(Debug, Clone)]
@@ -51,7 +51,7 @@ struct Point {
 impl ExactModel {
     /// Builds the exact engine; the system must give its geometry as functions of q.
     pub fn new(system: &System) -> Result<Self> {
-        match &system.forces {
+        match system.forces() {
             Forces::Functions {
                 potential,
                 dissipation,
@@ -61,7 +61,7 @@ impl ExactModel {
                 dissipation: dissipation.clone(),
             }),
             _ => Err(SamError::Unsupported {
-                file: system.source.clone(),
+                file: system.source().to_string(),
                 reason: "the exact model needs the functions form: a constants-form file holds \
                          the geometry only at q = 0 (values and derivatives there), not at the \
                          configurations the exact equations visit"
@@ -103,13 +103,10 @@ impl ExactModel {
         }
         let free = eta.cross(&w) - i_dot * w - hdot_qd; // I ω̇ + h_r q̈_r = free
         let (v_u, d_u) = self.forces(q, qd);
-        let mut a = DMatrix::zeros(n, n);
+        let a = mp.u_matrix(&i_inv); // (49) at q: M_ur − h_u·I⁻¹h_r
         let mut b = DVector::zeros(n);
         for u in 0..n {
             let ih_u = i_inv * mp.h[u];
-            for r in 0..n {
-                a[(u, r)] = mp.m[(u, r)] - ih_u.dot(&mp.h[r]);
-            }
             let mut rhs = -ih_u.dot(&free) + 0.5 * w.dot(&(mp.inertia_r[u] * w)) - v_u[u] + d_u[u];
             for r in 0..n {
                 rhs -= w.dot(&(mp.h_ur[u][r] - mp.h_ur[r][u])) * qd[r];
@@ -174,11 +171,11 @@ impl Engine for ExactModel {
         let mut y = vec![0.0; self.dim()];
         y[3] = 1.0;
         for r in 0..n {
-            y[4 + r] = self.system.q0[r];
-            y[4 + n + r] = self.system.q0_dot[r];
+            y[4 + r] = self.system.q0()[r];
+            y[4 + n + r] = self.system.q0_dot()[r];
         }
         for i in 0..3 {
-            y[4 + 2 * n + i] = self.system.omega0_rad_s[i];
+            y[4 + 2 * n + i] = self.system.omega0_rad_s()[i];
         }
         y
     }

@@ -77,6 +77,12 @@ enum Func {
     Abs,
 }
 
+/// Whether `name` is reserved by the expression language (a function or the constant
+/// `pi`), so that no parameter or coordinate may take it.
+pub fn is_reserved(name: &str) -> bool {
+    name == "pi" || name == "atan2" || Func::from_name(name).is_some()
+}
+
 impl Func {
     fn from_name(name: &str) -> Option<Self> {
         Some(match name {

@@ -8,12 +8,123 @@
 
 use crate::engine::{Engine, Row};
 use crate::error::{Result, SamError};
-use crate::model::Integration;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DVector, DefaultAllocator, Dim, OVector, SVector};
 use ode_solvers::dop853::Dop853;
 use ode_solvers::dop_shared::{IntegrationError, OutputType};
 use ode_solvers::System as OdeSystem;
+
+/// Default relative tolerance of the integrator.
+pub const DEFAULT_RTOL: f64 = 1e-10;
+/// Default absolute tolerance of the integrator.
+pub const DEFAULT_ATOL: f64 = 1e-12;
+
+/// End time, output interval and tolerances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Integration {
+    /// t_end, s.
+    pub t_end_s: f64,
+    /// Output interval, s.
+    pub dt_s: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+/// One of the four integration settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Setting {
+    /// End time t_end.
+    TEnd,
+    /// Output interval dt.
+    Dt,
+    /// Relative tolerance.
+    Rtol,
+    /// Absolute tolerance.
+    Atol,
+}
+
+impl Setting {
+    /// The key in the file's `[integration]` table.
+    pub fn key(self) -> &'static str {
+        match self {
+            Setting::TEnd => "t_end",
+            Setting::Dt => "dt",
+            Setting::Rtol => "rtol",
+            Setting::Atol => "atol",
+        }
+    }
+}
+
+/// Why integration settings cannot be used. The message reads after the setting's name.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// A setting is zero, negative or not finite.
+    #[error("must be a positive number, found {value}")]
+    NotPositive {
+        /// Which setting.
+        setting: Setting,
+        /// Its value.
+        value: f64,
+    },
+    /// The output interval is longer than the run.
+    #[error("is longer than t_end ({dt_s} s > {t_end_s} s)")]
+    DtLongerThanEnd {
+        /// dt, s.
+        dt_s: f64,
+        /// t_end, s.
+        t_end_s: f64,
+    },
+    /// The table would have more rows than sam will write.
+    #[error("gives more than 10⁸ output rows; use a longer interval")]
+    TooManyRows {
+        /// t_end / dt.
+        rows: f64,
+    },
+}
+
+impl SettingsError {
+    /// The setting at fault.
+    pub fn setting(&self) -> Setting {
+        match self {
+            SettingsError::NotPositive { setting, .. } => *setting,
+            SettingsError::DtLongerThanEnd { .. } | SettingsError::TooManyRows { .. } => {
+                Setting::Dt
+            }
+        }
+    }
+}
+
+/// The most output rows sam will write (t_end / dt).
+pub const MAX_ROWS: f64 = 1e8;
+
+impl Integration {
+    /// Checks the settings (also after command-line overrides).
+    pub fn validate(&self) -> std::result::Result<(), SettingsError> {
+        for (setting, value) in [
+            (Setting::TEnd, self.t_end_s),
+            (Setting::Dt, self.dt_s),
+            (Setting::Rtol, self.rtol),
+            (Setting::Atol, self.atol),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(SettingsError::NotPositive { setting, value });
+            }
+        }
+        if self.dt_s > self.t_end_s {
+            return Err(SettingsError::DtLongerThanEnd {
+                dt_s: self.dt_s,
+                t_end_s: self.t_end_s,
+            });
+        }
+        let rows = self.t_end_s / self.dt_s;
+        if rows > MAX_ROWS {
+            return Err(SettingsError::TooManyRows { rows });
+        }
+        Ok(())
+    }
+}
 
 /// The motion on the output grid, and what the integrator did.
 #[derive(Debug, Clone)]

@@ -20,7 +20,7 @@
 //! ```
 //! let system = sam::model::System::from_toml_str(sam::problems::NUTATION_DAMPER, "nutation_damper.toml").unwrap();
 //! let engine = sam::linear::LinearModel::new(&system);
-//! let mut settings = system.integration;
+//! let mut settings = *system.integration();
 //! settings.t_end_s = 10.0;
 //! let traj = sam::integrate::integrate(&engine, &settings, &mut |_| {}).unwrap();
 //! assert!((traj.rows[0].alpha_deg - 13.86).abs() < 0.01);

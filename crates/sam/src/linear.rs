@@ -55,7 +55,7 @@ pub struct LinearModel {
 impl LinearModel {
     /// Builds the engine from a checked system (its tilde quantities).
     pub fn new(system: &System) -> Self {
-        let t = &system.tilde;
+        let t = system.tilde();
         let mp = &t.mass;
         let n = system.n();
         let i_diag = mp.inertia.diagonal();
@@ -116,8 +116,8 @@ impl LinearModel {
             Some(c) => c.solve(v),
             None => v.clone(),
         };
-        let q0 = system.q0.clone();
-        let q0_dot = system.q0_dot.clone();
+        let q0 = system.q0().to_vec();
+        let q0_dot = system.q0_dot().to_vec();
         let mut model = LinearModel {
             n,
             i_diag,
@@ -147,7 +147,7 @@ impl LinearModel {
             },
         };
         // (39) at t = 0, with C = identity: H = (Ĩ + A_r q_r) ω + h̃_r q̇_r.
-        model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s);
+        model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s());
         model
     }
 

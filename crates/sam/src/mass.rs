@@ -107,6 +107,14 @@ impl MassProperties {
         out
     }
 
+    /// U_ur = M_ur − h_u·I⁻¹h_r, the paper's (49) at q = 0 (with Ĩ⁻¹); at any q, the matrix
+    /// of q̈ in the exact equations (19) once ω̇ is eliminated. `inertia_inv` is I⁻¹.
+    pub fn u_matrix(&self, inertia_inv: &Mat3) -> DMatrix<f64> {
+        DMatrix::from_fn(self.n, self.n, |u, r| {
+            self.m[(u, r)] - (inertia_inv * self.h[u]).dot(&self.h[r]) // (49)
+        })
+    }
+
     fn add(&mut self, t: &Term<'_>) {
         let j = t.jet;
         let d = &j.deps;

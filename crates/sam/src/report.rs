@@ -8,19 +8,19 @@ use std::fmt::Write;
 /// The input echo: what sam understood of the file.
 pub fn echo(system: &System) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "{}", system.title);
-    if let Some(d) = &system.date {
+    let _ = writeln!(s, "{}", system.title());
+    if let Some(d) = system.date() {
         let _ = writeln!(s, "date             {d}");
     }
-    let _ = writeln!(s, "file             {}", system.source);
+    let _ = writeln!(s, "file             {}", system.source());
     let form = if system.has_functions() {
         "functions"
     } else {
         "constants"
     };
     let _ = writeln!(s, "form             {form}");
-    let _ = writeln!(s, "bodies           {}", system.bodies.len());
-    for (k, b) in system.bodies.iter().enumerate() {
+    let _ = writeln!(s, "bodies           {}", system.bodies().len());
+    for (k, b) in system.bodies().iter().enumerate() {
         let kind = if b.inertia_kgm2.iter().all(|x| *x == 0.0) {
             "particle"
         } else {
@@ -30,7 +30,7 @@ pub fn echo(system: &System) -> String {
             Geometry::Functions(f) => f
                 .deps
                 .iter()
-                .map(|&r| system.coordinates[r].clone())
+                .map(|&r| system.coordinates()[r].clone())
                 .collect::<Vec<_>>()
                 .join(", "),
             Geometry::Constants(_) => "(constants)".to_string(),
@@ -51,24 +51,24 @@ pub fn echo(system: &System) -> String {
             s,
             "  {:>2} {:<12} q(0) = {:.6e}   q_dot(0) = {:.6e}",
             r + 1,
-            system.coordinates[r],
-            system.q0[r],
-            system.q0_dot[r]
+            system.coordinates()[r],
+            system.q0()[r],
+            system.q0_dot()[r]
         );
     }
-    let w = system.omega0_rad_s;
+    let w = system.omega0_rad_s();
     let _ = writeln!(
         s,
         "omega(0)         [{:.6e}, {:.6e}, {:.6e}] rad/s",
         w[0], w[1], w[2]
     );
-    let it = &system.integration;
+    let it = system.integration();
     let _ = writeln!(
         s,
         "integration      t_end = {} s, dt = {} s, rtol = {:e}, atol = {:e}",
         it.t_end_s, it.dt_s, it.rtol, it.atol
     );
-    if let Some(r) = &system.b_rotation {
+    if let Some(r) = system.b_rotation() {
         let _ = writeln!(
             s,
             "B rotated onto the principal axes of S (columns: new b_i in the file's b):"
@@ -88,7 +88,7 @@ pub fn echo(system: &System) -> String {
 
 /// Derived quantities at q = 0: S*, Ĩ, M̃, h̃_r, U, and the simple-spin condition (23).
 pub fn derived(system: &System) -> String {
-    let t = &system.tilde;
+    let t = system.tilde();
     let m = &t.mass;
     let n = system.n();
     let mut s = String::new();
@@ -110,7 +110,10 @@ pub fn derived(system: &System) -> String {
         let _ = writeln!(
             s,
             "h~_{:<12} [{:.6e}, {:.6e}, {:.6e}]",
-            system.coordinates[r], h[0], h[1], h[2]
+            system.coordinates()[r],
+            h[0],
+            h[1],
+            h[2]
         );
     }
     let matrix = |s: &mut String, name: &str, a: &nalgebra::DMatrix<f64>| {
@@ -131,37 +134,8 @@ pub fn derived(system: &System) -> String {
             "M~, U            {n}×{n} (not printed; U is positive definite)"
         );
     }
-    // (23): −½ Ω² b1·Ĩ_{,u}·b1 + Ṽ_{,u} = 0 for all u.
-    let a11: Vec<f64> = (0..n).map(|u| m.inertia_r[u][(0, 0)]).collect();
-    let v = &t.forces.v_r;
-    let scale = m.inertia.diagonal().max();
-    let tiny = |x: f64, sc: f64| x.abs() <= 1e-12 * sc.max(1.0);
-    let verdict = if (0..n).all(|u| tiny(a11[u], scale) && tiny(v[u], 1.0)) {
-        "exists for every spin rate (b1·I~_,u·b1 = 0 and V~_,u = 0 for every u)".to_string()
-    } else {
-        // Ω² = 2 Ṽ_{,u} / (b1·Ĩ_{,u}·b1) must be the same positive number for all u.
-        let mut omega_sq: Option<f64> = None;
-        let mut ok = true;
-        for u in 0..n {
-            if tiny(a11[u], scale) {
-                ok &= tiny(v[u], 1.0);
-                continue;
-            }
-            let w2 = 2.0 * v[u] / a11[u];
-            match omega_sq {
-                None => omega_sq = Some(w2),
-                Some(x) => ok &= (x - w2).abs() <= 1e-9 * x.abs().max(1e-300),
-            }
-        }
-        match omega_sq {
-            Some(w2) if ok && w2 > 0.0 => {
-                format!("exists only at the spin rate {:.6e} rad/s", w2.sqrt())
-            }
-            _ => "does not exist: (23) cannot hold for any spin rate".to_string(),
-        }
-    };
-    let _ = writeln!(s, "simple spin about b1 (23): {verdict}");
-    if let Forces::Functions { .. } = system.forces {
+    let _ = writeln!(s, "simple spin about b1 (23): {}", system.simple_spin());
+    if let Forces::Functions { .. } = system.forces() {
         let _ = writeln!(s, "exact model      available (functions form)");
     } else {
         let _ = writeln!(

@@ -184,12 +184,12 @@ fn err_b_axes_not_principal_and_the_option_that_aligns_them() {
         "form = \"functions\"\nalign_b_to_principal_axes = true",
     );
     let s = System::from_toml_str(&aligned, "ok.toml").expect("aligned system loads");
-    let r = s.b_rotation.expect("B was rotated");
+    let r = s.b_rotation().expect("B was rotated");
     assert!((r.transpose() * r - nalgebra::Matrix3::identity()).amax() < 1e-12);
-    let i = s.tilde.mass.inertia;
+    let i = s.tilde().mass.inertia;
     assert!(i[(1, 2)].abs() < 1e-9 * i.amax() && i[(0, 1)].abs() < 1e-9 * i.amax());
     // ω(0) is re-expressed in the new axes: same vector, same magnitude.
-    assert!((s.omega0_rad_s.norm() - (1.0f64 + 0.01).sqrt()).abs() < 1e-12);
+    assert!((s.omega0_rad_s().norm() - (1.0f64 + 0.01).sqrt()).abs() < 1e-12);
 }
 
 #[test]

@@ -11,8 +11,8 @@ fn val_functions_and_constants_forms_agree() {
     let f = system(NUTATION_DAMPER);
     let c = system(NUTATION_DAMPER_CONSTANTS);
     // Same tilde quantities, derived by AD on one side and typed from Table 1 on the other.
-    assert!((f.tilde.mass.inertia - c.tilde.mass.inertia).amax() < 1e-9);
-    assert!((&f.tilde.u - &c.tilde.u).amax() < 1e-12);
+    assert!((f.tilde().mass.inertia - c.tilde().mass.inertia).amax() < 1e-9);
+    assert!((&f.tilde().u - &c.tilde().u).amax() < 1e-12);
     let a = run_linear(&f, 2000.0, 1.0, 1e-11, 1e-13);
     let b = run_linear(&c, 2000.0, 1.0, 1e-11, 1e-13);
     assert!(max_diff(&a.rows, &b.rows, |r| r.alpha_deg) < 1e-8);

@@ -34,8 +34,8 @@ pub fn run_linear(system: &System, t_end: f64, dt: f64, rtol: f64, atol: f64) ->
 }
 
 /// Integration settings.
-pub fn settings(t_end_s: f64, dt_s: f64, rtol: f64, atol: f64) -> sam::model::Integration {
-    sam::model::Integration {
+pub fn settings(t_end_s: f64, dt_s: f64, rtol: f64, atol: f64) -> sam::integrate::Integration {
+    sam::integrate::Integration {
         t_end_s,
         dt_s,
         rtol,

@@ -2,7 +2,10 @@
 //!
 //! The functions form gives V(q) and each D_r(q, q̇) as expressions over the coordinates
 //! and their rates (`x`, `x_dot`); the constants form gives the tilde derivatives the
-//! linear model needs (Ṽ_{,r}, Ṽ_{,rs}, D̃_{r,s}, D̃_{r,ṡ}).
+//! linear model needs (Ṽ_{,r}, Ṽ_{,rs}, D̃_{r,s}, D̃_{r,ṡ}). The submodule `check` reads and checks
+//! them from the input.
+
+pub(crate) mod check;
 
 use crate::expr::Expr;
 use nalgebra::{DMatrix, DVector};

@@ -1,0 +1,138 @@
+//! Checking the internal forces of the input: V(q) and each D_r(q, q̇) (functions form),
+//! with D_r(q, 0) = 0 (the paper's (3)), or their tilde derivatives (constants form).
+
+use super::{gradient, ForceTildes, Forces};
+use crate::error::Result;
+use crate::expr::Expr;
+use crate::input::{Form, RawExpr, RawSystem};
+use crate::model::fields::{sample_configurations, Ctx};
+use nalgebra::{DMatrix, DVector};
+
+/// Reads and checks the forces of `raw`; `names` are the coordinates, `rate_vars` the
+/// coordinates followed by their rates (`x`, …, `x_dot`, …).
+pub(crate) fn check_forces(
+    ctx: &Ctx<'_>,
+    raw: &RawSystem,
+    names: &[String],
+    rate_vars: &[String],
+) -> Result<Forces> {
+    match raw.form {
+        Form::Functions => functions(ctx, raw, names.len(), rate_vars),
+        Form::Constants => constants(ctx, raw, names.len()),
+    }
+}
+
+fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> Result<Forces> {
+    let fr = &raw.forces;
+    for (field, present) in [
+        ("v_r", fr.v_r.is_some()),
+        ("v_rs", fr.v_rs.is_some()),
+        ("d_rs", fr.d_rs.is_some()),
+        ("d_rsdot", fr.d_rsdot.is_some()),
+    ] {
+        if present {
+            return Err(ctx.err(
+                format!("forces.{field}"),
+                "belongs to the constants form; give `potential` and each coordinate's `dissipation`",
+            ));
+        }
+    }
+    let potential = match &fr.potential {
+        Some(p) => {
+            let e = ctx.expr(p, rate_vars, "forces.potential")?;
+            if e.vars_used().iter().any(|&i| i >= n) {
+                return Err(ctx.err(
+                    "forces.potential",
+                    "V must depend on q only, not on the rates",
+                ));
+            }
+            e
+        }
+        None => Expr::constant(0.0),
+    };
+    let mut dissipation = Vec::with_capacity(n);
+    for (r, c) in raw.coordinates.iter().enumerate() {
+        let field = format!("coordinates[{r}].dissipation");
+        let e = match &c.dissipation {
+            Some(d) => ctx.expr(d, rate_vars, &field)?,
+            None => Expr::constant(0.0),
+        };
+        // (3): D_r(q, 0) = 0.
+        let scale = gradient(&e, &vec![0.0; 2 * n], n, n)
+            .iter()
+            .fold(1.0_f64, |m, x| m.max(x.abs()));
+        for (label, q) in sample_configurations(n) {
+            let mut x = q.clone();
+            x.extend(std::iter::repeat_n(0.0, n));
+            let v: f64 = e.eval(&x);
+            if !v.is_finite() || v.abs() > 1e-12 * scale {
+                let at = if label.is_empty() {
+                    " at q = 0".to_string()
+                } else {
+                    label
+                };
+                return Err(ctx.err(
+                    field,
+                    format!(
+                        "D_r(q, 0) must vanish (the paper's (3)): with all rates zero it is {v:.6e}{at}"
+                    ),
+                ));
+            }
+        }
+        dissipation.push(e);
+    }
+    Ok(Forces::Functions {
+        potential,
+        dissipation,
+    })
+}
+
+fn constants(ctx: &Ctx<'_>, raw: &RawSystem, n: usize) -> Result<Forces> {
+    let fr = &raw.forces;
+    if fr.potential.is_some() {
+        return Err(ctx.err(
+            "forces.potential",
+            "belongs to the functions form; give v_r and v_rs",
+        ));
+    }
+    if let Some((r, _)) = raw
+        .coordinates
+        .iter()
+        .enumerate()
+        .find(|(_, c)| c.dissipation.is_some())
+    {
+        return Err(ctx.err(
+            format!("coordinates[{r}].dissipation"),
+            "belongs to the functions form; give forces.d_rs and forces.d_rsdot",
+        ));
+    }
+    let vec = |raw: &Option<Vec<RawExpr>>, field: &str| -> Result<DVector<f64>> {
+        let mut v = DVector::zeros(n);
+        if let Some(rows) = raw {
+            ctx.rows(rows, n, field, "value")?;
+            for r in 0..n {
+                v[r] = ctx.number(&rows[r], &format!("{field}[{r}]"))?;
+            }
+        }
+        Ok(v)
+    };
+    let mat = |raw: &Option<Vec<Vec<RawExpr>>>, field: &str| -> Result<DMatrix<f64>> {
+        let mut m = DMatrix::zeros(n, n);
+        if let Some(rows) = raw {
+            ctx.rows(rows, n, field, "row")?;
+            for r in 0..n {
+                ctx.rows(&rows[r], n, &format!("{field}[{r}]"), "value")?;
+                for s in 0..n {
+                    m[(r, s)] = ctx.number(&rows[r][s], &format!("{field}[{r}][{s}]"))?;
+                }
+            }
+        }
+        Ok(m)
+    };
+    Ok(Forces::Constants(ForceTildes {
+        v_r: vec(&fr.v_r, "forces.v_r")?,
+        v_rs: mat(&fr.v_rs, "forces.v_rs")?,
+        d_rs: mat(&fr.d_rs, "forces.d_rs")?,
+        d_rsdot: mat(&fr.d_rsdot, "forces.d_rsdot")?,
+    }))
+}

@@ -1,0 +1,111 @@
+//! A body in the functions form: g^R(q) and β^R(q) as expressions over the coordinates,
+//! checked to be finite and (for a matrix) a rotation at q = 0 and nearby.
+
+use super::check_orthonormal;
+use crate::error::Result;
+use crate::expr::Expr;
+use crate::input::RawBody;
+use crate::jet::{FunctionGeometry, Mat3, Orientation};
+use crate::model::fields::{sample_configurations, Ctx};
+use std::collections::BTreeSet;
+
+/// The geometry of body `b` (field path `f`) over the coordinates `names`.
+pub(super) fn geometry(
+    ctx: &Ctx<'_>,
+    b: &RawBody,
+    f: &str,
+    names: &[String],
+) -> Result<FunctionGeometry> {
+    let n = names.len();
+    let pos = b
+        .position
+        .as_ref()
+        .ok_or_else(|| ctx.err(format!("{f}.position"), "is missing (g^R(q), 3 components)"))?;
+    if pos.len() != 3 {
+        return Err(ctx.err(
+            format!("{f}.position"),
+            format!("needs 3 components, found {}", pos.len()),
+        ));
+    }
+    let mut position = Vec::with_capacity(3);
+    for (i, p) in pos.iter().enumerate() {
+        position.push(ctx.expr(p, names, &format!("{f}.position[{i}]"))?);
+    }
+    let orientation = orientation(ctx, b, f, names)?;
+    let mut deps = BTreeSet::new();
+    for e in &position {
+        deps.extend(e.vars_used());
+    }
+    match &orientation {
+        Orientation::Fixed => {}
+        Orientation::Rotations(seq) => seq.iter().for_each(|(_, e)| deps.extend(e.vars_used())),
+        Orientation::Matrix(m) => m.iter().flatten().for_each(|e| deps.extend(e.vars_used())),
+    }
+    let position: [Expr; 3] = [
+        position[0].clone(),
+        position[1].clone(),
+        position[2].clone(),
+    ];
+    let geom = FunctionGeometry {
+        position,
+        orientation,
+        deps: deps.into_iter().collect(),
+    };
+    // β must be a rotation wherever it is evaluated: check at q = 0 and nearby.
+    if matches!(geom.orientation, Orientation::Matrix(_)) {
+        for (label, q) in sample_configurations(n) {
+            let m = geom.orientation.eval(&q);
+            let m = Mat3::from_fn(|i, j| m[i][j]);
+            check_orthonormal(ctx, &m, &format!("{f}.orientation_matrix"), &label)?;
+        }
+    }
+    for (label, q) in sample_configurations(n) {
+        let jet = geom.jet(&q);
+        let bad = jet.g.iter().chain(jet.beta.iter()).any(|x| !x.is_finite());
+        if bad {
+            return Err(ctx.err(format!("{f}.position"), format!("is not finite{label}")));
+        }
+    }
+    Ok(geom)
+}
+
+/// β^R(q): fixed, a sequence of body-fixed rotations, or a matrix of expressions.
+fn orientation(ctx: &Ctx<'_>, b: &RawBody, f: &str, names: &[String]) -> Result<Orientation> {
+    Ok(match (&b.rotations, &b.orientation_matrix) {
+        (Some(_), Some(_)) => {
+            return Err(ctx.err(
+                format!("{f}.rotations"),
+                "give either `rotations` or `orientation_matrix`, not both",
+            ))
+        }
+        (Some(seq), None) => {
+            let mut out = Vec::with_capacity(seq.len());
+            for (j, rot) in seq.iter().enumerate() {
+                if !(1..=3).contains(&rot.axis) {
+                    return Err(ctx.err(
+                        format!("{f}.rotations[{j}].axis"),
+                        format!("must be 1, 2 or 3, found {}", rot.axis),
+                    ));
+                }
+                let angle = ctx.expr(&rot.angle, names, &format!("{f}.rotations[{j}].angle"))?;
+                out.push((rot.axis as usize - 1, angle));
+            }
+            Orientation::Rotations(out)
+        }
+        (None, Some(m)) => {
+            if m.len() != 3 || m.iter().any(|row| row.len() != 3) {
+                return Err(ctx.err(format!("{f}.orientation_matrix"), "needs 3 rows of 3"));
+            }
+            let mut rows: Vec<[Expr; 3]> = Vec::with_capacity(3);
+            for (i, row) in m.iter().enumerate() {
+                let e = |j: usize| {
+                    ctx.expr(&row[j], names, &format!("{f}.orientation_matrix[{i}][{j}]"))
+                };
+                rows.push([e(0)?, e(1)?, e(2)?]);
+            }
+            let arr: [[Expr; 3]; 3] = [rows[0].clone(), rows[1].clone(), rows[2].clone()];
+            Orientation::Matrix(Box::new(arr))
+        }
+        (None, None) => Orientation::Fixed,
+    })
+}

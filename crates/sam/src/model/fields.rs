@@ -1,0 +1,123 @@
+//! Reading one field of the raw input: numbers, expressions, vectors and matrices, each
+//! checked for its shape and named by its path in the file when it is wrong.
+
+use crate::error::{Result, SamError};
+use crate::expr::{Expr, Scope};
+use crate::input::RawExpr;
+use crate::jet::{Mat3, Vec3};
+use std::collections::HashMap;
+
+/// The file being checked and the parameters resolved so far.
+pub(crate) struct Ctx<'a> {
+    /// The file, for messages.
+    pub file: &'a str,
+    /// Parameter values by name.
+    pub params: HashMap<String, f64>,
+}
+
+impl Ctx<'_> {
+    /// An input error at `field`.
+    pub fn err(&self, field: impl Into<String>, reason: impl Into<String>) -> SamError {
+        SamError::Input {
+            file: self.file.to_string(),
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// A number from a number or a parameter expression (no coordinates allowed).
+    pub fn number(&self, raw: &RawExpr, field: &str) -> Result<f64> {
+        let v = match raw {
+            RawExpr::Number(x) => *x,
+            RawExpr::Text(t) => {
+                let scope = Scope {
+                    params: &self.params,
+                    vars: &[],
+                };
+                let e =
+                    Expr::parse(t, &scope).map_err(|e| self.err(field, format!("`{t}`: {e}")))?;
+                e.as_constant()
+                    .ok_or_else(|| self.err(field, "must not depend on the coordinates"))?
+            }
+        };
+        if !v.is_finite() {
+            return Err(self.err(field, format!("value {v} is not finite")));
+        }
+        Ok(v)
+    }
+
+    /// An expression over `vars` (and the parameters).
+    pub fn expr(&self, raw: &RawExpr, vars: &[String], field: &str) -> Result<Expr> {
+        match raw {
+            RawExpr::Number(x) => Ok(Expr::constant(*x)),
+            RawExpr::Text(t) => {
+                let scope = Scope {
+                    params: &self.params,
+                    vars,
+                };
+                Expr::parse(t, &scope).map_err(|e| self.err(field, format!("`{t}`: {e}")))
+            }
+        }
+    }
+
+    /// Three numbers.
+    pub fn vec3(&self, raw: &[RawExpr], field: &str) -> Result<Vec3> {
+        if raw.len() != 3 {
+            return Err(self.err(field, format!("needs 3 components, found {}", raw.len())));
+        }
+        let mut v = Vec3::zeros();
+        for i in 0..3 {
+            v[i] = self.number(&raw[i], &format!("{field}[{i}]"))?;
+        }
+        Ok(v)
+    }
+
+    /// Three rows of three numbers.
+    pub fn mat3(&self, raw: &[Vec<RawExpr>], field: &str) -> Result<Mat3> {
+        if raw.len() != 3 {
+            return Err(self.err(
+                field,
+                format!("needs 3 rows of 3, found {} rows", raw.len()),
+            ));
+        }
+        let mut m = Mat3::zeros();
+        for i in 0..3 {
+            let row = self.vec3(&raw[i], &format!("{field}[{i}]"))?;
+            for j in 0..3 {
+                m[(i, j)] = row[j];
+            }
+        }
+        Ok(m)
+    }
+
+    /// Checks that `raw` has one `what` per internal coordinate (n of them).
+    pub fn rows<T>(&self, raw: &[T], n: usize, field: &str, what: &str) -> Result<()> {
+        if raw.len() != n {
+            return Err(self.err(
+                field,
+                format!(
+                    "needs one {what} per internal coordinate ({n}), found {}",
+                    raw.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Configurations at which properties that must hold for every q are spot-checked: q = 0
+/// first (with an empty label), then two others labelled " at q = [...]".
+pub(crate) fn sample_configurations(n: usize) -> Vec<(String, Vec<f64>)> {
+    let a: Vec<f64> = (0..n)
+        .map(|r| 0.1 * if r % 2 == 0 { 1.0 } else { -0.7 })
+        .collect();
+    let b: Vec<f64> = (0..n)
+        .map(|r| -0.05 * (1.0 + r as f64 * 0.37).sin())
+        .collect();
+    let mut out = vec![(String::new(), vec![0.0; n])];
+    if n > 0 {
+        out.push((format!(" at q = {a:?}"), a));
+        out.push((format!(" at q = {b:?}"), b));
+    }
+    out
+}

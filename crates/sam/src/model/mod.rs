@@ -1,0 +1,309 @@
+//! The checked model of a system S: what the physics code works on.
+//!
+//! [`System::from_file`] reads a TOML file ([`crate::input`]), checks every field once, and
+//! returns a [`System`] that is known to be usable: names resolve, dimensions fit, masses
+//! are positive, β̃ is orthonormal, ω̃ agrees with β̃, D_r(q, 0) = 0, b_1, b_2, b_3 are
+//! principal axes of S for S* at q = 0 (or B was rotated onto them on request), Ĩ and U
+//! (the paper's (49)) are positive definite. Like SAM, sam stops with a message naming the
+//! file, the field and the problem before integrating anything. Its fields are private, so
+//! a [`System`] stays checked.
+//!
+//! The checks, in the order [`System::from_raw`] runs them: parameters and coordinates
+//! (`parameters`), each body (`bodies`, one file per input form), the forces
+//! ([`crate::forces`]), the integration settings ([`crate::integrate::Integration`]), then
+//! the quantities at q = 0 ([`tilde`]) and the principal axes (`axes`).
+
+mod axes;
+mod bodies;
+pub(crate) mod fields;
+mod parameters;
+pub mod tilde;
+
+pub use tilde::{SimpleSpin, Tilde};
+
+use crate::error::{Result, SamError};
+use crate::forces::check::check_forces;
+use crate::forces::{ForceTildes, Forces};
+use crate::input::RawSystem;
+use crate::integrate::{Integration, SettingsError, DEFAULT_ATOL, DEFAULT_RTOL};
+use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
+use crate::mass::{MassProperties, Needs};
+use fields::Ctx;
+use nalgebra::{DMatrix, DVector};
+use std::path::Path;
+
+/// How a body's geometry is known.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    /// As functions of q (exact at any q).
+    Functions(FunctionGeometry),
+    /// As tilde values and derivatives at q = 0 only (Table 1).
+    Constants(BodyJet),
+}
+
+/// One rigid body or particle R.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Name from the file.
+    pub name: String,
+    /// m_R, kg.
+    pub mass_kg: f64,
+    /// I^{R/R*} in the body axes r_1..r_3, kg m² (zero for a particle).
+    pub inertia_kgm2: Mat3,
+    /// g^R and β^R.
+    pub geometry: Geometry,
+}
+
+/// A checked system, ready for the engines.
+#[derive(Debug, Clone)]
+pub struct System {
+    source: String,
+    title: String,
+    date: Option<String>,
+    coordinates: Vec<String>,
+    bodies: Vec<Body>,
+    forces: Forces,
+    q0: Vec<f64>,
+    q0_dot: Vec<f64>,
+    omega0_rad_s: Vec3,
+    integration: Integration,
+    b_rotation: Option<Mat3>,
+    tilde: Tilde,
+}
+
+impl System {
+    /// Reads and checks a system file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<System> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|io| SamError::Read {
+            file: file.clone(),
+            io,
+        })?;
+        System::from_toml_str(&text, &file)
+    }
+
+    /// Checks a system given as TOML text; `file` names it in messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<System> {
+        let raw: RawSystem = toml::from_str(text).map_err(|e| SamError::Syntax {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        System::from_raw(&raw, file)
+    }
+
+    /// Checks raw input.
+    pub fn from_raw(raw: &RawSystem, file: &str) -> Result<System> {
+        let params = parameters::resolve_parameters(raw, file)?;
+        let ctx = Ctx { file, params };
+        let coords = parameters::check_coordinates(&ctx, raw)?;
+        let names = coords.names;
+        let n = names.len();
+        let mut rate_vars = names.clone();
+        rate_vars.extend(names.iter().map(|x| format!("{x}_dot")));
+
+        if raw.bodies.is_empty() {
+            return Err(ctx.err("bodies", "the system needs at least one body"));
+        }
+        let mut bodies = Vec::with_capacity(raw.bodies.len());
+        for (k, b) in raw.bodies.iter().enumerate() {
+            bodies.push(bodies::check_body(&ctx, raw.form, b, k, &names)?);
+        }
+
+        let forces = check_forces(&ctx, raw, &names, &rate_vars)?;
+
+        let omega0 = ctx.vec3(&raw.initial.omega, "initial.omega")?;
+        let it = &raw.integration;
+        let integration = Integration {
+            t_end_s: it.t_end,
+            dt_s: it.dt,
+            rtol: it.rtol.unwrap_or(DEFAULT_RTOL),
+            atol: it.atol.unwrap_or(DEFAULT_ATOL),
+        };
+        integration
+            .validate()
+            .map_err(|e| ctx.err(format!("integration.{}", e.setting().key()), e.to_string()))?;
+
+        let (b_rotation, tilde) =
+            tilde::derive(&ctx, n, &bodies, &forces, raw.align_b_to_principal_axes)?;
+        // ω(0) was given in the file's axes.
+        let omega0_rad_s = b_rotation.map_or(omega0, |r| r.transpose() * omega0);
+        Ok(System {
+            source: file.to_string(),
+            title: raw.title.clone(),
+            date: raw.date.clone(),
+            coordinates: names,
+            bodies,
+            forces,
+            q0: coords.q0,
+            q0_dot: coords.q0_dot,
+            omega0_rad_s,
+            integration,
+            b_rotation,
+            tilde,
+        })
+    }
+
+    /// The file it came from (for messages).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Title.
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+
+    /// Date, free text.
+    pub fn date(&self) -> Option<&str> {
+        self.date.as_deref()
+    }
+
+    /// Names of q_1..q_n.
+    pub fn coordinates(&self) -> &[String] {
+        &self.coordinates
+    }
+
+    /// Bodies R = 1..γ.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// V and D.
+    pub fn forces(&self) -> &Forces {
+        &self.forces
+    }
+
+    /// q(0).
+    pub fn q0(&self) -> &[f64] {
+        &self.q0
+    }
+
+    /// q̇(0).
+    pub fn q0_dot(&self) -> &[f64] {
+        &self.q0_dot
+    }
+
+    /// ω(0) in b-components, rad/s (in the rotated B if [`System::b_rotation`] is set).
+    pub fn omega0_rad_s(&self) -> Vec3 {
+        self.omega0_rad_s
+    }
+
+    /// Integration settings (checked).
+    pub fn integration(&self) -> &Integration {
+        &self.integration
+    }
+
+    /// The same system with other integration settings, checked.
+    pub fn with_integration(
+        mut self,
+        integration: Integration,
+    ) -> std::result::Result<System, SettingsError> {
+        integration.validate()?;
+        self.integration = integration;
+        Ok(self)
+    }
+
+    /// If sam rotated B onto the principal axes: the new axes (columns) in the file's B.
+    pub fn b_rotation(&self) -> Option<&Mat3> {
+        self.b_rotation.as_ref()
+    }
+
+    /// Quantities at q = 0.
+    pub fn tilde(&self) -> &Tilde {
+        &self.tilde
+    }
+
+    /// The simple-spin condition (23) about b1.
+    pub fn simple_spin(&self) -> SimpleSpin {
+        self.tilde.simple_spin()
+    }
+
+    /// Number n of internal coordinates.
+    pub fn n(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// Whether the geometry is known at any q (functions form), as the exact model needs.
+    pub fn has_functions(&self) -> bool {
+        self.bodies
+            .iter()
+            .all(|b| matches!(b.geometry, Geometry::Functions(_)))
+            && matches!(self.forces, Forces::Functions { .. })
+    }
+
+    /// Each body's mass, inertia and jet at configuration `q`, in the (possibly rotated) B.
+    ///
+    /// Constants-form bodies are known at q = 0 only; their jet is returned whatever `q`
+    /// is, which is what the linear model needs. Use [`System::has_functions`] first.
+    pub fn jets(&self, q: &[f64]) -> Vec<(f64, Mat3, BodyJet)> {
+        body_jets(&self.bodies, self.b_rotation.as_ref(), q)
+    }
+
+    /// Mass properties of S at configuration `q`.
+    pub fn mass_properties(&self, q: &[f64], needs: Needs) -> MassProperties {
+        MassProperties::from_jets(self.n(), &self.jets(q), needs)
+    }
+
+    /// The same system with every internal coordinate locked at q = 0: a rigid body
+    /// (n = 0) with the same inertia and initial ω. Fig. 2's "rigid body motion".
+    pub fn locked(&self) -> System {
+        let zero = vec![0.0; self.n()];
+        let bodies: Vec<Body> = self
+            .jets(&zero)
+            .into_iter()
+            .zip(&self.bodies)
+            .map(|((m, i, jet), b)| Body {
+                name: b.name.clone(),
+                mass_kg: m,
+                inertia_kgm2: i,
+                geometry: Geometry::Constants(BodyJet {
+                    deps: Vec::new(),
+                    g: jet.g,
+                    beta: jet.beta,
+                    ..BodyJet::zero(Vec::new())
+                }),
+            })
+            .collect();
+        let forces = Forces::Constants(ForceTildes {
+            v_r: DVector::zeros(0),
+            v_rs: DMatrix::zeros(0, 0),
+            d_rs: DMatrix::zeros(0, 0),
+            d_rsdot: DMatrix::zeros(0, 0),
+        });
+        // The locked body has the unlocked system's Ĩ, already principal: no re-check.
+        let tilde = Tilde::of(0, &bodies, None, &forces);
+        System {
+            source: self.source.clone(),
+            title: format!("{} (locked: rigid body)", self.title),
+            date: self.date.clone(),
+            coordinates: Vec::new(),
+            bodies,
+            forces,
+            q0: Vec::new(),
+            q0_dot: Vec::new(),
+            omega0_rad_s: self.omega0_rad_s,
+            integration: self.integration,
+            b_rotation: None,
+            tilde,
+        }
+    }
+}
+
+/// Each body's mass, inertia and jet at `q`, in B rotated by `rotation` if given.
+fn body_jets(bodies: &[Body], rotation: Option<&Mat3>, q: &[f64]) -> Vec<(f64, Mat3, BodyJet)> {
+    bodies
+        .iter()
+        .map(|b| {
+            let jet = match &b.geometry {
+                Geometry::Functions(f) => f.jet(q),
+                Geometry::Constants(j) => j.clone(),
+            };
+            let jet = match rotation {
+                Some(r) => jet.rotated(r),
+                None => jet,
+            };
+            (b.mass_kg, b.inertia_kgm2, jet)
+        })
+        .collect()
+}

@@ -1,0 +1,160 @@
+//! The derived quantities at q = 0 (the paper's tilde quantities): Ĩ, h̃_r, M̃ and their
+//! derivatives, Ṽ and D̃, and U of (49); the checks that need them; and the simple-spin
+//! condition (23).
+
+use super::fields::Ctx;
+use super::{axes, body_jets, Body};
+use crate::error::Result;
+use crate::forces::{ForceTildes, Forces};
+use crate::jet::Mat3;
+use crate::mass::{MassProperties, Needs};
+use nalgebra::{DMatrix, SymmetricEigen};
+use std::fmt;
+
+/// Derived quantities at q = 0, computed once at load.
+#[derive(Debug, Clone)]
+pub struct Tilde {
+    /// Mass properties of S at q = 0, with I_{,rs}.
+    pub mass: MassProperties,
+    /// Ṽ and D̃ derivatives.
+    pub forces: ForceTildes,
+    /// U = M̃ − h̃_u·Ĩ⁻¹h̃_r, (49).
+    pub u: DMatrix<f64>,
+}
+
+impl Tilde {
+    /// The quantities at q = 0 of `bodies` (in B rotated by `rotation`, if given), unchecked.
+    pub(super) fn of(n: usize, bodies: &[Body], rotation: Option<&Mat3>, forces: &Forces) -> Tilde {
+        let needs = Needs {
+            inertia_rs: true,
+            m_s: false,
+        };
+        let mass = MassProperties::from_jets(n, &body_jets(bodies, rotation, &vec![0.0; n]), needs);
+        // Ĩ is diagonal (principal axes): Ĩ⁻¹ = diag(1/I_1, 1/I_2, 1/I_3).
+        let i_inv = Mat3::from_diagonal(&mass.inertia.diagonal().map(|x| 1.0 / x));
+        let u = mass.u_matrix(&i_inv); // (49)
+        Tilde {
+            mass,
+            forces: forces.tildes(n),
+            u,
+        }
+    }
+
+    /// Whether S can spin steadily about b1 with q ≡ 0, (23): −½ Ω² b1·Ĩ_{,u}·b1 + Ṽ_{,u} = 0
+    /// for every u.
+    pub fn simple_spin(&self) -> SimpleSpin {
+        let m = &self.mass;
+        let n = m.n;
+        let a11: Vec<f64> = (0..n).map(|u| m.inertia_r[u][(0, 0)]).collect();
+        let v = &self.forces.v_r;
+        let scale = m.inertia.diagonal().max();
+        let tiny = |x: f64, sc: f64| x.abs() <= 1e-12 * sc.max(1.0);
+        if (0..n).all(|u| tiny(a11[u], scale) && tiny(v[u], 1.0)) {
+            return SimpleSpin::AnyRate;
+        }
+        // Ω² = 2 Ṽ_{,u} / (b1·Ĩ_{,u}·b1) must be the same positive number for all u.
+        let mut omega_sq: Option<f64> = None;
+        let mut ok = true;
+        for u in 0..n {
+            if tiny(a11[u], scale) {
+                ok &= tiny(v[u], 1.0);
+                continue;
+            }
+            let w2 = 2.0 * v[u] / a11[u]; // (23)
+            match omega_sq {
+                None => omega_sq = Some(w2),
+                Some(x) => ok &= (x - w2).abs() <= 1e-9 * x.abs().max(1e-300),
+            }
+        }
+        match omega_sq {
+            Some(w2) if ok && w2 > 0.0 => SimpleSpin::OnlyAt {
+                omega_rad_s: w2.sqrt(),
+            },
+            _ => SimpleSpin::Never,
+        }
+    }
+}
+
+/// The answer of the simple-spin condition (23) about b1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SimpleSpin {
+    /// b1·Ĩ_{,u}·b1 = 0 and Ṽ_{,u} = 0 for every u: a simple spin at any rate.
+    AnyRate,
+    /// Only at this spin rate Ω, rad/s.
+    OnlyAt {
+        /// Ω, rad/s.
+        omega_rad_s: f64,
+    },
+    /// (23) holds for no spin rate.
+    Never,
+}
+
+impl fmt::Display for SimpleSpin {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimpleSpin::AnyRate => write!(
+                f,
+                "exists for every spin rate (b1·I~_,u·b1 = 0 and V~_,u = 0 for every u)"
+            ),
+            SimpleSpin::OnlyAt { omega_rad_s } => {
+                write!(f, "exists only at the spin rate {omega_rad_s:.6e} rad/s")
+            }
+            SimpleSpin::Never => write!(f, "does not exist: (23) cannot hold for any spin rate"),
+        }
+    }
+}
+
+/// Computes the tilde quantities and runs the checks that need them; returns the rotation
+/// of B onto the principal axes, if `align` asked for one and it was needed.
+pub(super) fn derive(
+    ctx: &Ctx<'_>,
+    n: usize,
+    bodies: &[Body],
+    forces: &Forces,
+    align: bool,
+) -> Result<(Option<Mat3>, Tilde)> {
+    let mut tilde = Tilde::of(n, bodies, None, forces);
+    let scale = tilde
+        .mass
+        .inertia
+        .diagonal()
+        .abs()
+        .max()
+        .max(f64::MIN_POSITIVE);
+    let rotation = axes::alignment(ctx, &tilde.mass.inertia, align)?;
+    if rotation.is_some() {
+        tilde = Tilde::of(n, bodies, rotation.as_ref(), forces);
+    }
+    let d = tilde.mass.inertia.diagonal();
+    if d.iter().any(|&x| x <= 1e-12 * scale) {
+        return Err(ctx.err(
+            "bodies",
+            format!(
+                "the central principal moments of inertia of S at q = 0 ({:.6e}, {:.6e}, {:.6e} kg m²) \
+                 must all be positive",
+                d[0], d[1], d[2]
+            ),
+        ));
+    }
+    if !is_symmetric(&tilde.forces.v_rs) {
+        return Err(ctx.err("forces.v_rs", "Ṽ_{,rs} must be symmetric (it is a Hessian)"));
+    }
+    if n > 0 && tilde.u.clone().cholesky().is_none() {
+        let eig = SymmetricEigen::new(tilde.u.clone()).eigenvalues;
+        let list: Vec<String> = eig.iter().map(|x| format!("{x:.6e}")).collect();
+        return Err(ctx.err(
+            "coordinates",
+            format!(
+                "U = M̃ − h̃·Ĩ⁻¹h̃ (the paper's (49)) is not positive definite (eigenvalues {}): \
+                 some coordinate moves no mass, or the coordinates are not independent",
+                list.join(", ")
+            ),
+        ));
+    }
+    Ok((rotation, tilde))
+}
+
+fn is_symmetric(m: &DMatrix<f64>) -> bool {
+    let scale = m.amax().max(f64::MIN_POSITIVE);
+    (m - m.transpose()).amax() <= 1e-9 * scale
+}
