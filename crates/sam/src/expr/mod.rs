@@ -1,0 +1,288 @@
+//! Math expressions written in input files: parsed once, evaluated generically.
+//!
+//! A system file gives positions g^R(q), rotation angles, the potential V(q) and the
+//! dissipation D_r(q, q̇) as text such as `"m_P*a^2 + sigma*x^2/2"`. This module parses such
+//! text into a tree whose leaves are constants (numbers and named parameters, folded at
+//! parse time) and variables (internal coordinates and their rates, addressed by slot).
+//! The tree is evaluated over any [`DualNum`] type, so the same expression yields a value
+//! (`f64`) or a value with first and second derivatives (`HyperDual64`): sam never asks
+//! the user to differentiate by hand.
+//!
+//! Grammar (usual precedence, `^` right-associative and binding tighter than unary minus,
+//! so `-x^2` is `-(x^2)`):
+//!
+//! ```text
+//! expr  := term (('+' | '-') term)*
+//! term  := unary (('*' | '/') unary)*
+//! unary := ('-' | '+') unary | power
+//! power := atom ('^' unary)?
+//! atom  := number | name | name '(' expr (',' expr)* ')' | '(' expr ')'
+//! ```
+//!
+//! Functions: `sin cos tan asin acos atan atan2 sinh cosh tanh sqrt exp ln log10 abs`.
+//! Constant: `pi`.
+//!
+//! There is no limit on length or nesting depth: the parser ([`parse`](self) module, an
+//! operator-precedence parser with its own heap stack) emits a flat postfix program, and
+//! folding, evaluation and drop are loops over it, so no input can overflow the stack.
+//!
+//! ```
+//! use sam::expr::{Expr, Scope};
+//! let params = [("a".to_string(), 2.0)].into_iter().collect();
+//! let vars = vec!["x".to_string()];
+//! let e = Expr::parse("a*x^2 + sin(pi/2)", &Scope { params: &params, vars: &vars }).unwrap();
+//! assert_eq!(e.eval(&[3.0_f64]), 19.0);
+//! ```
+
+use num_dual::DualNum;
+use std::collections::{BTreeSet, HashMap};
+
+mod parse;
+use std::fmt;
+
+/// Names an expression may use: parameters (folded to constants) and variables (slots).
+pub struct Scope<'a> {
+    /// Named parameters and their values.
+    pub params: &'a HashMap<String, f64>,
+    /// Variable names; the position of a name is its slot in [`Expr::eval`].
+    pub vars: &'a [String],
+}
+
+/// Why a text is not a valid expression.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExprError {
+    /// Byte offset in the text where the problem was found.
+    pub position: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ExprError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} (at character {})", self.message, self.position + 1)
+    }
+}
+
+impl std::error::Error for ExprError {}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Sqrt,
+    Exp,
+    Ln,
+    Log10,
+    Abs,
+}
+
+/// Whether `name` is reserved by the expression language (a function or the constant
+/// `pi`), so that no parameter or coordinate may take it.
+pub fn is_reserved(name: &str) -> bool {
+    name == "pi" || name == "atan2" || Func::from_name(name).is_some()
+}
+
+impl Func {
+    fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "sin" => Func::Sin,
+            "cos" => Func::Cos,
+            "tan" => Func::Tan,
+            "asin" => Func::Asin,
+            "acos" => Func::Acos,
+            "atan" => Func::Atan,
+            "sinh" => Func::Sinh,
+            "cosh" => Func::Cosh,
+            "tanh" => Func::Tanh,
+            "sqrt" => Func::Sqrt,
+            "exp" => Func::Exp,
+            "ln" => Func::Ln,
+            "log10" => Func::Log10,
+            "abs" => Func::Abs,
+            _ => return None,
+        })
+    }
+
+    fn apply<T: DualNum<Primitive = f64> + Copy>(self, x: T) -> T {
+        match self {
+            Func::Sin => x.sin(),
+            Func::Cos => x.cos(),
+            Func::Tan => x.tan(),
+            Func::Asin => x.asin(),
+            Func::Acos => x.acos(),
+            Func::Atan => x.atan(),
+            Func::Sinh => x.sinh(),
+            Func::Cosh => x.cosh(),
+            Func::Tanh => x.tanh(),
+            Func::Sqrt => x.sqrt(),
+            Func::Exp => x.exp(),
+            Func::Ln => x.ln(),
+            Func::Log10 => x.log10(),
+            Func::Abs => x.abs(),
+        }
+    }
+}
+
+/// One instruction of the postfix program an expression compiles to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Op {
+    /// Push a number.
+    Const(f64),
+    /// Push the variable in this slot.
+    Var(usize),
+    /// Negate the top.
+    Neg,
+    /// Replace the top two (a, b) by a + b.
+    Add,
+    /// a − b.
+    Sub,
+    /// a·b.
+    Mul,
+    /// a / b.
+    Div,
+    /// Top to a constant integer power.
+    PowI(i32),
+    /// Top to a constant real power.
+    PowF(f64),
+    /// a^b.
+    Pow,
+    /// A one-argument function of the top.
+    Call(Func),
+    /// atan2(a, b).
+    Atan2,
+}
+
+/// Operand-stack depth up to which evaluation needs no allocation.
+const SMALL_STACK: usize = 16;
+
+/// A parsed expression, ready to evaluate over `f64` or dual numbers.
+///
+/// It is stored as a flat postfix program, not a tree: parsing, folding, evaluation and
+/// dropping are all loops, so an expression of any length or nesting depth is safe (sam
+/// sets no depth limit; the only cost of a deep expression is its length).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Expr {
+    ops: Vec<Op>,
+    /// Largest number of operands on the stack while evaluating.
+    max_stack: usize,
+}
+
+impl Expr {
+    /// The expression that is the constant `value`.
+    pub fn constant(value: f64) -> Self {
+        Expr::from_ops(vec![Op::Const(value)])
+    }
+
+    /// Parses `text`, resolving names against `scope`.
+    pub fn parse(text: &str, scope: &Scope<'_>) -> Result<Self, ExprError> {
+        parse::parse(text, scope)
+    }
+
+    /// A program known to be well formed (each op finds its operands; one value remains).
+    fn from_ops(ops: Vec<Op>) -> Self {
+        let mut depth = 0usize;
+        let mut max_stack = 0usize;
+        for op in &ops {
+            match op {
+                Op::Const(_) | Op::Var(_) => depth += 1,
+                Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
+                    depth = depth.saturating_sub(1)
+                }
+                Op::Neg | Op::PowI(_) | Op::PowF(_) | Op::Call(_) => {}
+            }
+            max_stack = max_stack.max(depth);
+        }
+        Expr { ops, max_stack }
+    }
+
+    /// The value at `vars` (indexed by slot), over any dual-number type.
+    ///
+    /// # Panics
+    /// If `vars` is shorter than the scope the expression was parsed in; the checked model
+    /// always passes full slices.
+    pub fn eval<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T]) -> T {
+        if self.max_stack <= SMALL_STACK {
+            let mut stack = [T::from(0.0); SMALL_STACK];
+            run(&self.ops, vars, &mut stack)
+        } else {
+            let mut stack = vec![T::from(0.0); self.max_stack];
+            run(&self.ops, vars, &mut stack)
+        }
+    }
+
+    /// The value if the expression uses no variable.
+    pub fn as_constant(&self) -> Option<f64> {
+        match self.ops.as_slice() {
+            [Op::Const(c)] => Some(*c),
+            _ => None,
+        }
+    }
+
+    /// The slots of the variables the expression uses.
+    pub fn vars_used(&self) -> BTreeSet<usize> {
+        self.ops
+            .iter()
+            .filter_map(|op| match op {
+                Op::Var(i) => Some(*i),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+/// Runs a postfix program on an operand stack at least `max_stack` long.
+fn run<T: DualNum<Primitive = f64> + Copy>(ops: &[Op], v: &[T], stack: &mut [T]) -> T {
+    let mut sp = 0;
+    for op in ops {
+        match *op {
+            Op::Const(c) => {
+                stack[sp] = T::from(c);
+                sp += 1;
+            }
+            Op::Var(i) => {
+                stack[sp] = v[i];
+                sp += 1;
+            }
+            Op::Neg => stack[sp - 1] = -stack[sp - 1],
+            Op::PowI(n) => stack[sp - 1] = stack[sp - 1].powi(n),
+            Op::PowF(p) => stack[sp - 1] = stack[sp - 1].powf(p),
+            Op::Call(f) => stack[sp - 1] = f.apply(stack[sp - 1]),
+            Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
+                sp -= 1;
+                let (a, b) = (stack[sp - 1], stack[sp]);
+                stack[sp - 1] = match *op {
+                    Op::Add => a + b,
+                    Op::Sub => a - b,
+                    Op::Mul => a * b,
+                    Op::Div => a / b,
+                    Op::Pow => a.powd(b),
+                    _ => a.atan2(b),
+                };
+            }
+        }
+    }
+    stack[0]
+}
+
+/// `text` as one short line for a message: its first line, cut to `max_chars` characters,
+/// with `…` where anything was left out. Error messages quote user input through this, so
+/// a huge or multi-line value never floods the terminal.
+pub fn one_line(text: &str, max_chars: usize) -> String {
+    let first = text.lines().next().unwrap_or("");
+    let cut = first.char_indices().nth(max_chars).map(|(i, _)| i);
+    match cut {
+        Some(i) => format!("{}…", &first[..i]),
+        None if first.len() < text.trim_end().len() => format!("{first}…"),
+        None => first.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests;

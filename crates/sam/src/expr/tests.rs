@@ -1,0 +1,165 @@
+//! Unit tests of expression parsing, folding and evaluation.
+
+use super::*;
+use num_dual::HyperDual64;
+
+fn parse(text: &str, params: &[(&str, f64)], vars: &[&str]) -> Result<Expr, ExprError> {
+    let params: HashMap<String, f64> =
+        params.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    let vars: Vec<String> = vars.iter().map(|v| v.to_string()).collect();
+    Expr::parse(
+        text,
+        &Scope {
+            params: &params,
+            vars: &vars,
+        },
+    )
+}
+
+#[test]
+fn precedence_and_associativity() {
+    let e = parse("-x^2 + 2*3 - 4/2/2 + 2^3^2", &[], &["x"]).unwrap();
+    assert_eq!(e.eval(&[3.0_f64]), -9.0 + 6.0 - 1.0 + 512.0);
+    let e = parse("(1+x)*(1-x)", &[], &["x"]).unwrap();
+    assert_eq!(e.eval(&[0.5_f64]), 0.75);
+    let e = parse("2^-1 + 1e-3*1E3 + .5", &[], &[]).unwrap();
+    assert_eq!(e.as_constant(), Some(2.0));
+}
+
+#[test]
+fn parameters_fold_to_constants() {
+    let e = parse(
+        "m*(L2^2+L3^2)/12",
+        &[("m", 12.0), ("L2", 1.0), ("L3", 2.0)],
+        &[],
+    )
+    .unwrap();
+    assert_eq!(e.as_constant(), Some(5.0));
+    assert!(e.vars_used().is_empty());
+}
+
+#[test]
+fn derivatives_by_hyperdual() {
+    // f = sin(x)*y^2: f_x = cos(x) y², f_y = 2 sin(x) y, f_xy = 2 cos(x) y
+    let e = parse("sin(x)*y^2", &[], &["x", "y"]).unwrap();
+    let (x, y) = (0.3_f64, 1.7_f64);
+    let v = e.eval(&[
+        HyperDual64::new(x, 1.0, 0.0, 0.0),
+        HyperDual64::new(y, 0.0, 1.0, 0.0),
+    ]);
+    assert!((v.re - x.sin() * y * y).abs() < 1e-15);
+    assert!((v.eps1 - x.cos() * y * y).abs() < 1e-14);
+    assert!((v.eps2 - 2.0 * x.sin() * y).abs() < 1e-14);
+    assert!((v.eps1eps2 - 2.0 * x.cos() * y).abs() < 1e-14);
+    assert_eq!(e.vars_used().into_iter().collect::<Vec<_>>(), vec![0, 1]);
+}
+
+#[test]
+fn errors_say_what_and_where() {
+    let err = parse("a*x + b", &[("a", 1.0)], &["x"]).unwrap_err();
+    assert_eq!(err.message, "undefined name `b`");
+    assert_eq!(err.position, 6);
+    assert!(parse("2*(x", &[], &["x"])
+        .unwrap_err()
+        .message
+        .contains("expected `)`"));
+    assert!(parse("foo(x)", &[], &["x"])
+        .unwrap_err()
+        .message
+        .contains("unknown function"));
+    assert!(parse("x $ 2", &[], &["x"])
+        .unwrap_err()
+        .message
+        .contains("unexpected character"));
+    assert!(parse("", &[], &[])
+        .unwrap_err()
+        .message
+        .contains("ends too early"));
+    assert!(parse("x x", &[], &["x"])
+        .unwrap_err()
+        .message
+        .contains("unexpected"));
+}
+
+#[test]
+fn functions_evaluate() {
+    let e = parse(
+        "sqrt(exp(ln(4))) + atan2(1, 1)*4/pi + abs(-2) + cos(0)",
+        &[],
+        &[],
+    )
+    .unwrap();
+    assert!((e.as_constant().unwrap() - 6.0).abs() < 1e-14);
+}
+
+/// Nesting far beyond any recursion limit, in every form the grammar allows: parses,
+/// folds, evaluates and drops without touching the call stack.
+#[test]
+fn deep_nesting_is_safe() {
+    let n = 200_000;
+    let parens = format!("{}x{}", "(".repeat(n), ")".repeat(n));
+    assert_eq!(parse(&parens, &[], &["x"]).unwrap().eval(&[2.0_f64]), 2.0);
+    let minus = format!("{}x", "-".repeat(n + 1));
+    assert_eq!(parse(&minus, &[], &["x"]).unwrap().eval(&[2.0_f64]), -2.0);
+    let calls = format!("{}x{}", "abs(".repeat(n), ")".repeat(n));
+    assert_eq!(parse(&calls, &[], &["x"]).unwrap().eval(&[-2.0_f64]), 2.0);
+    let chain = format!("x{}", "+x".repeat(n));
+    assert_eq!(
+        parse(&chain, &[], &["x"]).unwrap().eval(&[1.0_f64]),
+        (n + 1) as f64
+    );
+    // Right-nested: the operand stack grows with n (the heap fallback).
+    let right = format!("{}x{}", "(x+".repeat(n), ")".repeat(n));
+    assert_eq!(
+        parse(&right, &[], &["x"]).unwrap().eval(&[1.0_f64]),
+        (n + 1) as f64
+    );
+    let tower = format!("1{}", "^1".repeat(n));
+    assert_eq!(parse(&tower, &[], &[]).unwrap().as_constant(), Some(1.0));
+    // Unbalanced, deep: an error, not a crash.
+    let open = "(".repeat(n);
+    assert!(parse(&open, &[], &[]).is_err());
+}
+
+#[test]
+fn constants_fold_inside_variable_expressions() {
+    let e = parse("x*(2*3) + sin(0)*x + 2^(1+1)", &[], &["x"]).unwrap();
+    assert_eq!(e.eval(&[1.0_f64]), 10.0);
+    assert_eq!(e, parse("x*6 + 0*x + 4", &[], &["x"]).unwrap());
+    // Constant exponents become powi/powf and keep their derivatives.
+    let e = parse("x^3 + x^0.5", &[], &["x"]).unwrap();
+    let v = e.eval(&[HyperDual64::new(4.0, 1.0, 1.0, 0.0)]);
+    assert!((v.re - 66.0).abs() < 1e-12);
+    assert!((v.eps1 - (48.0 + 0.25)).abs() < 1e-12);
+    assert!((v.eps1eps2 - (24.0 - 0.25 / 8.0)).abs() < 1e-12);
+}
+
+#[test]
+fn function_arguments_are_checked() {
+    let msg = |t: &str| parse(t, &[], &["x"]).unwrap_err().message;
+    assert_eq!(msg("atan2(x)"), "expected `,`, found `)` (atan2 takes two arguments)");
+    assert_eq!(msg("sin(x, x)"), "expected `)`, found `,`");
+    assert_eq!(msg("atan2(x, x, x)"), "expected `)`, found `,`");
+    assert_eq!(msg("x, x"), "unexpected `,`");
+    assert_eq!(msg("(x, x)"), "unexpected `,`");
+    assert_eq!(msg("sin()"), "unexpected `)`");
+    assert_eq!(msg("x)"), "unexpected `)`");
+    assert_eq!(msg("(x"), "expected `)`, found the end of the expression");
+    assert_eq!(msg("x +"), "expression ends too early");
+    assert_eq!(msg("x * * x"), "unexpected `*`");
+    assert_eq!(msg("2 x"), "unexpected name `x`");
+    assert_eq!(msg("x 2"), "unexpected number 2");
+    let e = parse("atan2(x, 1) + atan2(1, x)", &[], &["x"]).unwrap();
+    assert!((e.eval(&[1.0_f64]) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+}
+
+#[test]
+fn messages_quote_at_most_a_short_name() {
+    let long = "y".repeat(10_000);
+    let err = parse(&format!("x + {long}"), &[], &["x"]).unwrap_err();
+    assert!(err.message.chars().count() < 80, "{}", err.message);
+    assert!(err.message.starts_with("undefined name `yyyy"));
+    assert_eq!(one_line("abc\ndef", 80), "abc…");
+    assert_eq!(one_line(&"é".repeat(100), 3), "ééé…");
+    assert_eq!(one_line("short", 80), "short");
+}
