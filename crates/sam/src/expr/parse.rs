@@ -228,7 +228,13 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
                     want_operand = false;
                 }
                 TokKind::Name(name) => {
-                    let is_call = matches!(tokens.get(k), Some(Tok { kind: TokKind::Op('('), .. }));
+                    let is_call = matches!(
+                        tokens.get(k),
+                        Some(Tok {
+                            kind: TokKind::Op('('),
+                            ..
+                        })
+                    );
                     if is_call {
                         k += 1;
                         let call = if name == "atan2" {

@@ -4,8 +4,7 @@ use super::*;
 use num_dual::HyperDual64;
 
 fn parse(text: &str, params: &[(&str, f64)], vars: &[&str]) -> Result<Expr, ExprError> {
-    let params: HashMap<String, f64> =
-        params.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    let params: HashMap<String, f64> = params.iter().map(|(k, v)| (k.to_string(), *v)).collect();
     let vars: Vec<String> = vars.iter().map(|v| v.to_string()).collect();
     Expr::parse(
         text,
@@ -137,7 +136,10 @@ fn constants_fold_inside_variable_expressions() {
 #[test]
 fn function_arguments_are_checked() {
     let msg = |t: &str| parse(t, &[], &["x"]).unwrap_err().message;
-    assert_eq!(msg("atan2(x)"), "expected `,`, found `)` (atan2 takes two arguments)");
+    assert_eq!(
+        msg("atan2(x)"),
+        "expected `,`, found `)` (atan2 takes two arguments)"
+    );
     assert_eq!(msg("sin(x, x)"), "expected `)`, found `,`");
     assert_eq!(msg("atan2(x, x, x)"), "expected `)`, found `,`");
     assert_eq!(msg("x, x"), "unexpected `,`");
