@@ -15,8 +15,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM, revived).
+///
+/// Describe the spacecraft once, in a TOML file (docs/input.md; examples/ has some):
+/// `sam check FILE` validates it and prints the derived quantities, `sam run FILE
+/// --plot fig.png` integrates it, `sam compare FILE` judges the linearization.
 #[derive(Parser, Debug)]
-#[command(name = "sam", version, about)]
+#[command(name = "sam", version, term_width = 80)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -164,6 +168,10 @@ fn load(file: &Path, o: &Overrides) -> Result<System> {
     })
 }
 
+fn units(system: &System) -> Vec<sam::units::Unit> {
+    sam::units::coordinate_units(system)
+}
+
 fn check_threshold(deg: f64) -> Result<()> {
     anyhow::ensure!(
         deg.is_finite() && deg > 0.0,
@@ -193,11 +201,9 @@ fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Traject
     let bar = if interactive() && !quiet {
         let bar = ProgressBar::new(1000);
         bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:30}] {percent:>3}%  elapsed {elapsed}  eta {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+            ProgressStyle::with_template("{spinner} {msg} [{wide_bar}] {percent:>3}% eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
         );
         Some(bar)
     } else {
@@ -208,7 +214,7 @@ fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Traject
         if let Some(bar) = &bar {
             let rate = t / started.elapsed().as_secs_f64().max(1e-9);
             bar.set_position(((t / t_end) * 1000.0) as u64);
-            bar.set_message(format!("{} t = {t:.1} s ({rate:.0} s/s)", engine.name()));
+            bar.set_message(format!("{} t = {t:.1} s, {rate:.0} s/s", engine.name()));
         }
     };
     let traj = integrate(engine, system.integration(), &mut progress);
@@ -257,7 +263,7 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
         sam::plot::write_figure(&fig, p)?;
     }
     let summary = Summary::of(&traj);
-    print!("{}", summary.render(system.coordinates()));
+    print!("{}", summary.render(system.coordinates(), &units(&system)));
     println!(
         "steps            {} accepted, {} rejected, {} evaluations",
         traj.accepted_steps, traj.rejected_steps, traj.evaluations
@@ -267,6 +273,9 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
         out.display(),
         traj.rows.len()
     );
+    if let Some(p) = &args.plot {
+        println!("plot             {}", p.display());
+    }
     for w in summary.warnings() {
         eprintln!("warning: {w}");
     }
@@ -303,22 +312,23 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     let names = system.coordinates();
     sam::output::write_table(&args.output.join("linear.csv"), &c.linear.rows, names)?;
     sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
+    let units = units(&system);
     for traj in [&c.linear, &c.exact] {
-        print!("{}", Summary::of(traj).render(names));
+        print!("{}", Summary::of(traj).render(names, &units));
         println!();
     }
-    print!("{}", c.render(names));
+    print!("{}", c.render(names, &units));
     if let Some(p) = &args.plot {
         let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names);
         sam::plot::write_figure(&fig, p)?;
-        println!("plot               {}", p.display());
+        println!("plot             {}", p.display());
     }
     println!(
-        "tables             {} and {}",
+        "tables           {} and {}",
         args.output.join("linear.csv").display(),
         args.output.join("exact.csv").display()
     );
-    println!("{}", c.verdict());
+    println!("{}", sam::summary::wrap(&c.verdict(), 80, 9));
     Ok(())
 }
 
@@ -372,7 +382,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         ),
         Section::Text(
             "Summary: linear model (SAM)".into(),
-            Summary::of(&linear).render(names),
+            Summary::of(&linear).render(names, &units(&system)),
         ),
     ];
     let run_fig = sam::plot::run_figure(
@@ -396,11 +406,15 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
         sections.push(Section::Text(
             "Summary: exact model".into(),
-            Summary::of(&c.exact).render(names),
+            Summary::of(&c.exact).render(names, &units(&system)),
         ));
         sections.push(Section::Text(
             "Linear versus exact".into(),
-            format!("{}{}\n", c.render(names), c.verdict()),
+            format!(
+                "{}{}\n",
+                c.render(names, &units(&system)),
+                sam::summary::wrap(&c.verdict(), 80, 9)
+            ),
         ));
         let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names);
         figures.push(Section::Figure(

@@ -181,7 +181,12 @@ fn exact_run_and_compare_on_every_shipped_example() {
         );
         assert!(out.status.success(), "{name}: {}", text(&out.stderr));
         let s = text(&out.stdout);
-        assert!(s.lines().last().unwrap().starts_with("verdict: "), "{s}");
+        // The verdict comes last, folded at 80 columns with a hanging indent.
+        let (_, verdict) = s.rsplit_once("\nverdict: ").expect("a verdict");
+        assert!(
+            verdict.lines().skip(1).all(|l| l.starts_with("         ")),
+            "{s}"
+        );
         assert!(s.contains("max |delta alpha|"));
         for t in ["linear.csv", "exact.csv"] {
             let csv = std::fs::read_to_string(dir.path().join("cmp").join(t)).unwrap();
@@ -244,8 +249,10 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
         eprintln!("no `script` here: skipping the terminal half");
         return;
     }
+    // (A short relative path, so that the echo's `file` line is short too.)
+    std::fs::copy(&file, dir.path().join("boom.toml")).unwrap();
     let cmd = format!(
-        "{} run {f} --model exact --t-end 400 -o b.csv",
+        "stty cols 80 rows 24; {} run boom.toml --model exact --t-end 400 -o b.csv",
         env!("CARGO_BIN_EXE_sam")
     );
     let out = Command::new("/usr/bin/script")
@@ -263,6 +270,148 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
         s.contains("eta") && s.contains("s/s"),
         "no progress bar on a terminal: {s}"
     );
+    // Everything drawn, progress bar included, fits the 80-column terminal: each stretch of
+    // text between carriage returns and newlines, escape sequences removed.
+    for drawn in strip_escapes(&s).split(['\r', '\n']) {
+        assert!(
+            drawn.chars().count() <= 80,
+            "wider than 80 columns ({}): {drawn}",
+            drawn.chars().count()
+        );
+    }
+}
+
+/// `s` without ANSI escape sequences (ESC [ … final byte, and ESC + one character).
+fn strip_escapes(s: &str) -> String {
+    let mut out = String::new();
+    let mut chars = s.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '\u{1b}' {
+            out.push(c);
+            continue;
+        }
+        if chars.next_if_eq(&'[').is_some() {
+            // Parameters and intermediates, then one final byte in @..~.
+            for k in chars.by_ref() {
+                if ('@'..='~').contains(&k) {
+                    break;
+                }
+            }
+        } else {
+            chars.next();
+        }
+    }
+    out
+}
+
+/// Asserts that no line of `s` is wider than 80 columns.
+fn fits_80_columns(s: &str) {
+    for line in s.lines() {
+        assert!(
+            line.chars().count() <= 80,
+            "wider than 80 columns ({}): {line}",
+            line.chars().count()
+        );
+    }
+}
+
+#[test]
+fn help_says_what_sam_does_and_fits_80_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = sam(&["--help"], dir.path());
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    assert!(
+        s.starts_with("Attitude motions of torque-free, deformable spacecraft"),
+        "{s}"
+    );
+    assert!(!s.contains("command-line program"), "{s}");
+    for args in [
+        &["--help"][..],
+        &["-h"],
+        &["run", "--help"],
+        &["compare", "--help"],
+        &["check", "--help"],
+        &["plot", "--help"],
+        &["report", "--help"],
+    ] {
+        let out = sam(args, dir.path());
+        assert!(out.status.success(), "{args:?}");
+        fits_80_columns(&text(&out.stdout));
+    }
+}
+
+#[test]
+fn summary_gives_every_figure_its_unit_in_plain_decimals_within_80_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = example("nutation_damper.toml");
+    let out = sam(
+        &["run", file.to_str().unwrap(), "--plot", "fig.png"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    // The paper's figure, to the digits sam prints (the paper: "|x| < 0.31 m").
+    assert!(
+        s.contains("max |x|          0.3049244 m at t = 236 s"),
+        "{s}"
+    );
+    for part in [
+        "alpha            13.856",
+        " deg at t = 0 s, 83.",
+        " deg at t = 2000 s",
+        "drift |H_lin|    1.02e-4 (relative to |H_lin(0)|)",
+        "plot             fig.png",
+        "table            nutation_damper.csv (2001 rows)",
+    ] {
+        assert!(s.contains(part), "`{part}` missing: {s}");
+    }
+    assert!(dir.path().join("fig.png").exists());
+    fits_80_columns(&s);
+    no_unreadable_numbers(&s);
+    // The exact model's summary and `compare`'s, with units on the differences.
+    let file = example("two_dampers_and_panel.toml");
+    let out = sam(
+        &["compare", file.to_str().unwrap(), "--t-end", "200", "-q"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    for part in [
+        "max |theta|      0.16",
+        " rad at t = ",
+        "max |x1|         0.3",
+        "dissipated       ",
+        " J\n",
+        "max |delta alpha|  0.3",
+        " m/s\n",
+        " rad/s\n",
+        "|delta alpha| > 0.2 deg first at t = 1",
+    ] {
+        assert!(s.contains(part), "`{part}` missing: {s}");
+    }
+    fits_80_columns(&s);
+    no_unreadable_numbers(&s);
+    assert!(
+        s.contains("\nverdict: the linearized model is NOT trustworthy"),
+        "{s}"
+    );
+}
+
+/// No `-0`, no `e0` exponents, no padded mantissas like `1.500000e3`.
+fn no_unreadable_numbers(s: &str) {
+    for word in s.split(|c: char| c.is_whitespace() || "[],()".contains(c)) {
+        assert!(
+            word.parse::<f64>() != Ok(0.0) || !word.starts_with('-'),
+            "negative zero `{word}` in {s}"
+        );
+        if let Some((mantissa, _)) = word.split_once('e') {
+            if mantissa.parse::<f64>().is_ok() {
+                assert!(!word.ends_with("e0"), "`{word}` in {s}");
+                assert!(!mantissa.ends_with('0'), "padded `{word}` in {s}");
+            }
+        }
+    }
 }
 
 /// Parses a CSV table: (header, rows of numbers).

@@ -8,6 +8,7 @@ use crate::exact::ExactModel;
 use crate::integrate::{integrate, Trajectory};
 use crate::linear::LinearModel;
 use crate::model::System;
+use crate::units::{num, with_unit, Unit};
 use crate::Result;
 
 /// The paper's agreement figure for its example, degrees.
@@ -81,42 +82,58 @@ impl Comparison {
         c
     }
 
-    /// The differences as the terminal shows them (without the verdict).
-    pub fn render(&self, names: &[String]) -> String {
+    /// The differences as the terminal shows them (without the verdict), with units;
+    /// `units` are the coordinates' (see [`crate::units::coordinate_units`]).
+    pub fn render(&self, names: &[String], units: &[Unit]) -> String {
         let mut out = format!(
-            "max |delta alpha|  {:.6e} deg at t = {} s\n",
-            self.max_dalpha_deg, self.max_dalpha_time_s
+            "max |delta alpha|  {} at t = {}\n",
+            with_unit(self.max_dalpha_deg, "deg"),
+            with_unit(self.max_dalpha_time_s, "s")
         );
         for (r, name) in names.iter().enumerate() {
+            let (u, u_dot) = units
+                .get(r)
+                .map_or(("", ""), |u| (u.symbol(), u.rate_symbol()));
             out.push_str(&format!(
-                "max |delta {name}|{:pad$} {:.6e}    max |delta {name}_dot| {:.6e}\n",
+                "max |delta {name}|{:pad$} {}    max |delta {name}_dot| {}\n",
                 "",
-                self.max_dq[r],
-                self.max_dq_dot[r],
+                with_unit(self.max_dq[r], u),
+                with_unit(self.max_dq_dot[r], u_dot),
                 pad = 6usize.saturating_sub(name.len())
             ));
         }
         out.push_str(&match self.first_exceed_s {
             Some(t) => format!(
-                "|delta alpha| > {} deg first at t = {t} s\n",
-                self.threshold_deg
+                "|delta alpha| > {} deg first at t = {}\n",
+                num(self.threshold_deg, 7),
+                with_unit(t, "s")
             ),
-            None => format!("|delta alpha| > {} deg never\n", self.threshold_deg),
+            None => format!("|delta alpha| > {} deg never\n", num(self.threshold_deg, 7)),
         });
         out
     }
 
-    /// The one-sentence verdict.
+    /// The one-sentence verdict (one line; [`crate::summary::wrap`] folds it for a terminal).
     pub fn verdict(&self) -> String {
         let t_end = self.linear.rows.last().map_or(0.0, |r| r.t_s);
+        let deg = |x: f64| with_unit(x, "deg");
+        let s = |x: f64| with_unit(x, "s");
         match self.first_exceed_s {
             None => format!(
-                "verdict: the linearized model is trustworthy for this motion: its alpha stays within {:.3e} deg of the exact equations' (threshold {} deg) over 0..{} s.",
-                self.max_dalpha_deg, self.threshold_deg, t_end
+                "verdict: the linearized model is trustworthy for this motion: its alpha stays \
+                 within {} of the exact equations' (threshold {}) over 0..{}.",
+                deg(self.max_dalpha_deg),
+                deg(self.threshold_deg),
+                s(t_end)
             ),
             Some(t) => format!(
-                "verdict: the linearized model is NOT trustworthy beyond t = {t} s: |delta alpha| exceeds {} deg there (max {:.3e} deg at t = {} s); use the exact model or a smaller disturbance.",
-                self.threshold_deg, self.max_dalpha_deg, self.max_dalpha_time_s
+                "verdict: the linearized model is NOT trustworthy beyond t = {}: |delta alpha| \
+                 exceeds {} there (max {} at t = {}); use the exact model or a smaller \
+                 disturbance.",
+                s(t),
+                deg(self.threshold_deg),
+                deg(self.max_dalpha_deg),
+                s(self.max_dalpha_time_s)
             ),
         }
     }

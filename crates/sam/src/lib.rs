@@ -15,6 +15,7 @@
 //! - [`attitude`]: Euler parameters;
 //! - [`integrate`]: DOP853 on a fixed output grid;
 //! - [`summary`], [`output`], [`plot`], [`report`]: figures, tables, plots, the HTML report;
+//!   [`units`]: the coordinates' units and numbers as people read them;
 //! - [`problems`]: shared test problems with known answers (tests and benchmarks).
 //!
 //! ```
@@ -51,5 +52,6 @@ pub mod plot;
 pub mod problems;
 pub mod report;
 pub mod summary;
+pub mod units;
 
 pub use error::{Result, SamError};

@@ -2,6 +2,7 @@
 //! the quantities that exact motion conserves (H in N, ε1²+ε2²+ε3²+ε4², the energy balance).
 
 use crate::integrate::Trajectory;
+use crate::units::{num, small, with_unit, Unit};
 
 /// Relative drift of |H_lin| above which `sam run` warns that the linearization degrades.
 pub const H_LIN_DRIFT_WARNING: f64 = 1e-2;
@@ -19,6 +20,8 @@ pub struct Summary {
     pub alpha_final_deg: f64,
     /// Largest α, deg.
     pub alpha_max_deg: f64,
+    /// Time of the largest α, s.
+    pub alpha_max_time_s: f64,
     /// Largest |q_r| over the run, per coordinate.
     pub q_max_abs: Vec<f64>,
     /// Time of the largest |q_r|, per coordinate.
@@ -51,7 +54,8 @@ impl Summary {
             t_end_s: last.t_s,
             alpha_initial_deg: first.alpha_deg,
             alpha_final_deg: last.alpha_deg,
-            alpha_max_deg: 0.0,
+            alpha_max_deg: f64::NEG_INFINITY,
+            alpha_max_time_s: 0.0,
             q_max_abs: Vec::new(),
             q_max_time_s: Vec::new(),
             h_mag_drift: 0.0,
@@ -61,7 +65,10 @@ impl Summary {
             energy_dissipated_j: None,
         };
         for row in rows {
-            s.alpha_max_deg = s.alpha_max_deg.max(row.alpha_deg);
+            if row.alpha_deg > s.alpha_max_deg {
+                s.alpha_max_deg = row.alpha_deg;
+                s.alpha_max_time_s = row.t_s;
+            }
             for r in 0..n {
                 if row.q[r].abs() > q_max_abs[r] {
                     q_max_abs[r] = row.q[r].abs();
@@ -109,46 +116,109 @@ impl Summary {
         w
     }
 
-    /// The summary as the terminal shows it: one `label value` line per figure.
-    pub fn render(&self, names: &[String]) -> String {
+    /// The summary as the terminal shows it: one `label value` line per figure, each with
+    /// its unit, no line wider than 80 columns (for coordinate names of up to 10 characters).
+    /// `names` and `units` are the coordinates' (see [`crate::units::coordinate_units`]).
+    pub fn render(&self, names: &[String], units: &[Unit]) -> String {
         let mut out = String::new();
         let mut line = |label: &str, value: String| out.push_str(&format!("{label:<17}{value}\n"));
         let h = if self.model == "linear" { "H_lin" } else { "H" };
+        let deg = |x: f64| with_unit(x, "deg");
+        let t = |x: f64| with_unit(x, "s");
         line("model", self.model.to_string());
         line(
             "alpha",
             format!(
-                "{:.6} deg at t = 0, {:.6} deg at t = {} s (max {:.6} deg)",
-                self.alpha_initial_deg, self.alpha_final_deg, self.t_end_s, self.alpha_max_deg
+                "{} at t = 0 s, {} at t = {}",
+                deg(self.alpha_initial_deg),
+                deg(self.alpha_final_deg),
+                t(self.t_end_s)
+            ),
+        );
+        line(
+            "max alpha",
+            format!(
+                "{} at t = {}",
+                deg(self.alpha_max_deg),
+                t(self.alpha_max_time_s)
             ),
         );
         for (r, name) in names.iter().enumerate() {
+            let unit = units.get(r).map_or("", |u| u.symbol());
             line(
                 &format!("max |{name}|"),
                 format!(
-                    "{:.6e} at t = {} s",
-                    self.q_max_abs[r], self.q_max_time_s[r]
+                    "{} at t = {}",
+                    with_unit(self.q_max_abs[r], unit),
+                    t(self.q_max_time_s[r])
                 ),
             );
         }
         line(
             &format!("drift |{h}|"),
-            format!("{:.3e} (relative)", self.h_mag_drift),
+            format!("{} (relative to |{h}(0)|)", small(self.h_mag_drift)),
         );
         line(
             &format!("drift {h} in N"),
-            format!("{:.3e} (relative, vector)", self.h_vector_drift),
+            format!(
+                "{} (vector, relative to |{h}(0)|)",
+                small(self.h_vector_drift)
+            ),
         );
-        line("drift eps norm", format!("{:.3e}", self.eps_norm_drift));
+        line(
+            "drift eps norm",
+            format!(
+                "{} (max |eps1²+eps2²+eps3²+eps4² - 1|)",
+                small(self.eps_norm_drift)
+            ),
+        );
         if let Some(e) = self.energy_balance_drift {
             line(
                 "energy balance",
-                format!("{e:.3e} (relative: T+V+dissipated − (T+V)(0))"),
+                format!("{} (T+V+dissipated, relative to (T+V)(0))", small(e)),
             );
         }
         if let Some(d) = self.energy_dissipated_j {
-            line("dissipated", format!("{d:.6e} J"));
+            line("dissipated", format!("{} J", num(d, 7)));
         }
         out
+    }
+}
+
+/// `text` folded at spaces into lines of at most `width` characters, every line after the
+/// first indented by `indent` spaces (a word longer than a line stays whole).
+pub fn wrap(text: &str, width: usize, indent: usize) -> String {
+    let mut out = String::new();
+    let mut len = 0;
+    for word in text.split_whitespace() {
+        let w = word.chars().count();
+        if len > 0 && len + 1 + w > width {
+            out.push('\n');
+            out.push_str(&" ".repeat(indent));
+            len = indent;
+        } else if len > 0 {
+            out.push(' ');
+            len += 1;
+        }
+        out.push_str(word);
+        len += w;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap;
+
+    #[test]
+    fn wrap_folds_at_spaces_with_a_hanging_indent() {
+        let text = "verdict: the linearized model is trustworthy for this motion";
+        let w = wrap(text, 30, 9);
+        assert_eq!(
+            w,
+            "verdict: the linearized model\n         is trustworthy for\n         this motion"
+        );
+        assert!(w.lines().all(|l| l.chars().count() <= 30));
+        assert_eq!(wrap("short", 80, 9), "short");
     }
 }

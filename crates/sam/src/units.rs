@@ -1,0 +1,149 @@
+//! Units and numbers as sam prints them for people: each internal coordinate's unit,
+//! derived from the model (an angle if it turns a body, a length otherwise), and values
+//! written with a fixed number of significant digits, in plain decimals where those read
+//! better than powers of ten, never as `-0`.
+
+use crate::model::System;
+
+/// The unit of an internal coordinate q_r (SI, as the input is).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    /// A length, m (a particle's or a body's displacement).
+    Metre,
+    /// An angle, rad (a rotation of a body relative to B).
+    Radian,
+}
+
+impl Unit {
+    /// The unit's symbol: `m` or `rad`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Unit::Metre => "m",
+            Unit::Radian => "rad",
+        }
+    }
+
+    /// The symbol of the coordinate's rate: `m/s` or `rad/s`.
+    pub fn rate_symbol(self) -> &'static str {
+        match self {
+            Unit::Metre => "m/s",
+            Unit::Radian => "rad/s",
+        }
+    }
+}
+
+/// The unit of each coordinate of `system`, in order.
+///
+/// q_r is an angle if some body's partial angular velocity ω^R_{,r} at q = 0 is nonzero (q_r
+/// turns that body relative to B: β^R depends on it), and a length otherwise (q_r then
+/// moves mass centres only, g^R depends on it). The input is SI, so these are rad and m.
+pub fn coordinate_units(system: &System) -> Vec<Unit> {
+    let n = system.n();
+    let mut turns = vec![false; n];
+    for (_, _, jet) in system.jets(&vec![0.0; n]) {
+        for (a, &r) in jet.deps.iter().enumerate() {
+            // ω_{,r} is rad per unit of q_r: 1 for a rotation angle, 0 for a translation.
+            if jet.omega_r.get(a).is_some_and(|w| w.norm() > 1e-12) {
+                turns[r] = true;
+            }
+        }
+    }
+    turns
+        .into_iter()
+        .map(|t| if t { Unit::Radian } else { Unit::Metre })
+        .collect()
+}
+
+/// `x` with `sig` significant digits: plain decimals for 1e-4 ≤ |x| < 1e7, otherwise
+/// scientific (`1.234568e-7`); trailing zeros dropped (`1500`, not `1.500000e3`), zero
+/// written `0` (never `-0`), and non-finite values as Rust writes them (`NaN`, `inf`).
+pub fn num(x: f64, sig: usize) -> String {
+    let sig = sig.max(1);
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let text = if (1e-4..1e7).contains(&x.abs()) {
+        // Digits before the point: floor(log10 |x|) + 1 (may be ≤ 0 for |x| < 1).
+        let magnitude = x.abs().log10().floor() as i64 + 1;
+        let decimals = (sig as i64 - magnitude).max(0) as usize;
+        trim_zeros(format!("{x:.decimals$}"))
+    } else {
+        let s = format!("{x:.*e}", sig - 1);
+        match s.split_once('e') {
+            Some((mantissa, exp)) => format!("{}e{exp}", trim_zeros(mantissa.to_string())),
+            None => s,
+        }
+    };
+    no_negative_zero(text)
+}
+
+/// `x` with 7 significant digits and its unit: `0.3049244 m`.
+pub fn with_unit(x: f64, unit: &str) -> String {
+    format!("{} {unit}", num(x, 7))
+}
+
+/// A relative drift or other small figure: 3 significant digits, scientific below 0.01
+/// (`1.02e-4`, where plain decimals would hide the magnitude among zeros).
+pub fn small(x: f64) -> String {
+    if x != 0.0 && x.abs() < 1e-2 {
+        no_negative_zero(match format!("{x:.2e}").split_once('e') {
+            Some((mantissa, exp)) => format!("{}e{exp}", trim_zeros(mantissa.to_string())),
+            None => x.to_string(),
+        })
+    } else {
+        num(x, 3)
+    }
+}
+
+fn trim_zeros(s: String) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// `-0`, `-0.000` and the like, which rounding makes of tiny negative numbers, become `0`.
+fn no_negative_zero(s: String) -> String {
+    match s.strip_prefix('-') {
+        Some(rest) if rest.parse::<f64>() == Ok(0.0) => rest.to_string(),
+        _ => s,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plain_decimals_where_they_read_better() {
+        assert_eq!(num(0.304924412, 7), "0.3049244");
+        assert_eq!(num(1500.0, 7), "1500");
+        assert_eq!(num(5274.824, 7), "5274.824");
+        assert_eq!(num(13.855810, 7), "13.85581");
+        assert_eq!(num(-2.5, 7), "-2.5");
+        assert_eq!(num(2000.0, 7), "2000");
+    }
+
+    #[test]
+    fn scientific_for_the_tiny_and_the_huge() {
+        assert_eq!(num(1.2345678e-9, 3), "1.23e-9");
+        assert_eq!(num(-4.0e-12, 3), "-4e-12");
+        assert_eq!(num(3.0e9, 7), "3e9");
+        assert_eq!(small(1.0234e-4), "1.02e-4");
+        assert_eq!(small(0.25), "0.25");
+    }
+
+    #[test]
+    fn never_negative_zero() {
+        assert_eq!(num(0.0, 7), "0");
+        assert_eq!(num(-0.0, 7), "0");
+        assert_eq!(num(-1e-300, 7), "-1e-300");
+        // Rounding a tiny negative number to plain decimals must not leave a sign.
+        assert_eq!(no_negative_zero("-0.000000".into()), "0.000000");
+        assert_eq!(with_unit(-0.0, "kg"), "0 kg");
+    }
+}
