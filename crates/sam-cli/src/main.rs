@@ -6,7 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sam::engine::Engine;
 use sam::exact::ExactModel;
-use sam::integrate::{integrate, Trajectory};
+use sam::integrate::{integrate, Setting, SettingsError, Trajectory};
 use sam::linear::LinearModel;
 use sam::model::System;
 use sam::summary::Summary;
@@ -157,15 +157,37 @@ fn load(file: &Path, o: &Overrides) -> Result<System> {
     if let Some(dt) = o.dt {
         settings.dt_s = dt;
     }
-    system.with_integration(settings).map_err(|e| {
-        let key = e.setting().key();
-        let name = match key {
-            "t_end" if o.t_end.is_some() => "--t-end".to_string(),
-            "dt" if o.dt.is_some() => "--dt".to_string(),
-            _ => format!("integration.{key} (from the file)"),
-        };
-        anyhow::anyhow!("{}: {name} {e}", file.display())
-    })
+    system
+        .with_integration(settings)
+        .map_err(|e| anyhow::anyhow!("{}: {}", file.display(), settings_message(&e, o)))
+}
+
+/// A settings error blamed on what the user gave: an option, or the file's key. An error of
+/// t_end and dt together names the one given on the command line, with the other's source.
+fn settings_message(e: &SettingsError, o: &Overrides) -> String {
+    let from = |given: bool, option: &str, key: &str| {
+        if given {
+            option.to_string()
+        } else {
+            format!("integration.{key} (from the file)")
+        }
+    };
+    let (t_end, dt) = (
+        from(o.t_end.is_some(), "--t-end", "t_end"),
+        from(o.dt.is_some(), "--dt", "dt"),
+    );
+    match e {
+        SettingsError::DtLongerThanEnd { dt_s, t_end_s } if o.t_end.is_some() && o.dt.is_none() => {
+            format!("{t_end} {t_end_s} s is shorter than {dt}, {dt_s} s")
+        }
+        SettingsError::TooManyRows { rows } if o.t_end.is_some() => format!(
+            "{t_end} with {dt} gives {rows:.1e} output rows, more than 10⁸; \
+             shorten the run or lengthen the interval"
+        ),
+        _ if e.setting() == Setting::TEnd => format!("{t_end} {e}"),
+        _ if e.setting() == Setting::Dt => format!("{dt} {e}"),
+        _ => format!("integration.{} (from the file) {e}", e.setting().key()),
+    }
 }
 
 fn units(system: &System) -> Vec<sam::units::Unit> {
@@ -287,10 +309,7 @@ fn cmd_check(file: &Path) -> Result<()> {
     print!("{}", sam::report::echo(&system));
     println!();
     print!("{}", sam::report::derived(&system));
-    println!(
-        "check            OK: {} is ready to integrate",
-        file.display()
-    );
+    println!("check            OK: ready to integrate");
     Ok(())
 }
 

@@ -88,15 +88,43 @@ fn check_prints_derived_quantities() {
     let out = sam(&["check", file.to_str().unwrap()], dir.path());
     assert!(out.status.success());
     let s = text(&out.stdout);
+    // Every figure with its unit (x is a length: it moves P and turns nothing).
     for part in [
-        "S* from O",
-        "I~ (I1, I2, I3)",
-        "h~_x",
-        "U = M~",
-        "simple spin about b1 (23): exists",
+        "  2 P            particle   m = 52.748 kg      moves with: x\n",
+        "  1 x            q(0) = 0 m            q_dot(0) = 0 m/s\n",
+        "omega(0)         [1, 0.1, 0] rad/s\n",
+        "total mass       5327.572 kg\n",
+        "S* from O        [0, 0.009900945, 0] m\n",
+        "I~ (I1, I2, I3)  [893.8978, 2204.905, 2205.543] kg m^2\n",
+        "h~_x             [0, 0, -52.22574] kg m\n",
+        "M~ (kg)\n",
+        "U (49) = M~ - h~.I~^-1 h~ (kg)\n",
+        "simple spin (23) exists at any rate",
+        "check            OK: ready to integrate",
     ] {
         assert!(s.contains(part), "`{part}` missing: {s}");
     }
+    no_unreadable_numbers(&s);
+    // An angle (theta turns the panel) beside two lengths; the panel's file is short-named.
+    std::fs::copy(
+        example("two_dampers_and_panel.toml"),
+        dir.path().join("p.toml"),
+    )
+    .unwrap();
+    let out = sam(&["check", "p.toml"], dir.path());
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    for part in [
+        "  3 theta        q(0) = 0.01 rad       q_dot(0) = 0 rad/s\n",
+        "h~_x1            [0, -0.3667768, -52.748] kg m\n",
+        "h~_theta         [0, 33.68455, 0] kg m^2\n",
+        "M~ (kg, kg m or kg m^2 as q_r and q_s are m or rad)\n",
+    ] {
+        assert!(s.contains(part), "`{part}` missing: {s}");
+    }
+    fits_80_columns(&s);
+    no_unreadable_numbers(&s);
+    std::fs::remove_file(dir.path().join("p.toml")).unwrap();
     assert_eq!(
         std::fs::read_dir(dir.path()).unwrap().count(),
         0,
@@ -135,6 +163,33 @@ fn overrides_are_checked() {
     let out = sam(&["run", file.to_str().unwrap(), "--dt", "0"], dir.path());
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("--dt must be a positive number"));
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    // A run too long for the file's dt is blamed on --t-end, the option given, not on dt.
+    let out = sam(
+        &["run", file.to_str().unwrap(), "--t-end", "1e12"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--t-end with integration.dt (from the file) gives 1.0e12 output rows"),
+        "{err}"
+    );
+    let out = sam(
+        &["run", file.to_str().unwrap(), "--t-end", "0.5"],
+        dir.path(),
+    );
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--t-end 0.5 s is shorter than integration.dt (from the file), 1 s"),
+        "{err}"
+    );
+    let out = sam(&["run", file.to_str().unwrap(), "--dt", "1e-6"], dir.path());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--dt gives more than 10⁸ output rows"),
+        "{err}"
+    );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
 

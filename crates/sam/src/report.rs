@@ -2,11 +2,13 @@
 //! the one-page HTML report (`sam report`) that gathers them with the summaries and plots.
 
 use crate::forces::Forces;
-use crate::model::{Geometry, System};
+use crate::model::{Geometry, SimpleSpin, System};
+use crate::units::{coordinate_units, num, with_unit, Unit};
 use std::fmt::Write;
 
-/// The input echo: what sam understood of the file.
+/// The input echo: what sam understood of the file, each figure with its unit.
 pub fn echo(system: &System) -> String {
+    let units = coordinate_units(system);
     let mut s = String::new();
     let _ = writeln!(s, "{}", system.title());
     if let Some(d) = system.date() {
@@ -37,36 +39,38 @@ pub fn echo(system: &System) -> String {
         };
         let _ = writeln!(
             s,
-            "  {:>2} {:<12} {:<10} m = {:.6e} kg   moves with: {}",
+            "  {:>2} {:<12} {:<10} m = {:<14} moves with: {}",
             k + 1,
             b.name,
             kind,
-            b.mass_kg,
+            with_unit(b.mass_kg, "kg"),
             if deps.is_empty() { "-" } else { &deps }
         );
     }
     let _ = writeln!(s, "coordinates      {}", system.n());
-    for r in 0..system.n() {
+    for (r, unit) in units.iter().enumerate() {
         let _ = writeln!(
             s,
-            "  {:>2} {:<12} q(0) = {:.6e}   q_dot(0) = {:.6e}",
+            "  {:>2} {:<12} q(0) = {:<14} q_dot(0) = {}",
             r + 1,
             system.coordinates()[r],
-            system.q0()[r],
-            system.q0_dot()[r]
+            with_unit(system.q0()[r], unit.symbol()),
+            with_unit(system.q0_dot()[r], unit.rate_symbol())
         );
     }
-    let w = system.omega0_rad_s();
     let _ = writeln!(
         s,
-        "omega(0)         [{:.6e}, {:.6e}, {:.6e}] rad/s",
-        w[0], w[1], w[2]
+        "omega(0)         {} rad/s",
+        vector(system.omega0_rad_s().as_slice())
     );
     let it = system.integration();
     let _ = writeln!(
         s,
-        "integration      t_end = {} s, dt = {} s, rtol = {:e}, atol = {:e}",
-        it.t_end_s, it.dt_s, it.rtol, it.atol
+        "integration      t_end = {}, dt = {}, rtol = {}, atol = {}",
+        with_unit(it.t_end_s, "s"),
+        with_unit(it.dt_s, "s"),
+        num(it.rtol, 3),
+        num(it.atol, 3)
     );
     if let Some(r) = system.b_rotation() {
         let _ = writeln!(
@@ -74,67 +78,98 @@ pub fn echo(system: &System) -> String {
             "B rotated onto the principal axes of S (columns: new b_i in the file's b):"
         );
         for i in 0..3 {
-            let _ = writeln!(
-                s,
-                "  [{:>10.6} {:>10.6} {:>10.6}]",
-                r[(i, 0)],
-                r[(i, 1)],
-                r[(i, 2)]
-            );
+            let row: Vec<String> = (0..3)
+                .map(|j| format!("{:>10}", num(r[(i, j)], 6)))
+                .collect();
+            let _ = writeln!(s, "  [{}]", row.join(" "));
         }
     }
     s
 }
 
-/// Derived quantities at q = 0: S*, Ĩ, M̃, h̃_r, U, and the simple-spin condition (23).
+/// `[a, b, c]` with 7 significant digits each.
+fn vector(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|x| num(*x, 7)).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+/// Unit of h̃_r (kg m² per unit of q_r: kg m for a length, kg m^2 for an angle).
+fn h_unit(u: Unit) -> &'static str {
+    match u {
+        Unit::Metre => "kg m",
+        Unit::Radian => "kg m^2",
+    }
+}
+
+/// Unit of the entries of M̃ and U (kg m² per unit of q_r and of q_s).
+fn m_unit(units: &[Unit]) -> &'static str {
+    if units.iter().all(|u| *u == Unit::Metre) {
+        "kg"
+    } else if units.iter().all(|u| *u == Unit::Radian) {
+        "kg m^2"
+    } else {
+        "kg, kg m or kg m^2 as q_r and q_s are m or rad"
+    }
+}
+
+/// At most this many coordinates have M̃ and U printed in full (wider would not fit in 80
+/// columns).
+pub const MAX_MATRIX_PRINTED: usize = 6;
+
+/// Derived quantities at q = 0: S*, Ĩ, M̃, h̃_r, U, and the simple-spin condition (23),
+/// each with its unit.
 pub fn derived(system: &System) -> String {
+    let units = coordinate_units(system);
     let t = system.tilde();
     let m = &t.mass;
     let n = system.n();
     let mut s = String::new();
-    let g = m.mass_centre_m;
-    let _ = writeln!(s, "total mass       {:.6e} kg", m.mass_kg);
+    let _ = writeln!(s, "total mass       {}", with_unit(m.mass_kg, "kg"));
     let _ = writeln!(
         s,
-        "S* from O        [{:.6e}, {:.6e}, {:.6e}] m",
-        g[0], g[1], g[2]
+        "S* from O        {} m",
+        vector(m.mass_centre_m.as_slice())
     );
-    let i = m.inertia.diagonal();
     let _ = writeln!(
         s,
-        "I~ (I1, I2, I3)  [{:.6e}, {:.6e}, {:.6e}] kg m^2",
-        i[0], i[1], i[2]
+        "I~ (I1, I2, I3)  {} kg m^2",
+        vector(m.inertia.diagonal().as_slice())
     );
-    for r in 0..n {
-        let h = m.h[r];
+    for (r, unit) in units.iter().enumerate() {
         let _ = writeln!(
             s,
-            "h~_{:<12} [{:.6e}, {:.6e}, {:.6e}]",
+            "h~_{:<13} {} {}",
             system.coordinates()[r],
-            h[0],
-            h[1],
-            h[2]
+            vector(m.h[r].as_slice()),
+            h_unit(*unit)
         );
     }
     let matrix = |s: &mut String, name: &str, a: &nalgebra::DMatrix<f64>| {
-        let _ = writeln!(s, "{name}");
+        let _ = writeln!(s, "{name} ({})", m_unit(&units));
         for u in 0..a.nrows() {
             let row: Vec<String> = (0..a.ncols())
-                .map(|r| format!("{:>13.6e}", a[(u, r)]))
+                .map(|r| format!("{:>12}", num(a[(u, r)], 7)))
                 .collect();
             let _ = writeln!(s, "  {}", row.join(" "));
         }
     };
-    if n > 0 && n <= 12 {
-        matrix(&mut s, "M~ (kg, kg m, kg m^2)", &m.m);
-        matrix(&mut s, "U = M~ - h~.I~^-1 h~  (49)", &t.u);
-    } else if n > 12 {
+    if n > 0 && n <= MAX_MATRIX_PRINTED {
+        matrix(&mut s, "M~", &m.m);
+        matrix(&mut s, "U (49) = M~ - h~.I~^-1 h~", &t.u);
+    } else if n > MAX_MATRIX_PRINTED {
         let _ = writeln!(
             s,
-            "M~, U            {n}×{n} (not printed; U is positive definite)"
+            "M~, U            {n}×{n}, not printed; U is positive definite"
         );
     }
-    let _ = writeln!(s, "simple spin about b1 (23): {}", system.simple_spin());
+    let spin = match system.simple_spin() {
+        SimpleSpin::AnyRate => "exists at any rate (b1·I~_,u·b1 = V~_,u = 0 for all u)".to_string(),
+        SimpleSpin::OnlyAt { omega_rad_s } => {
+            format!("exists only at {}", with_unit(omega_rad_s, "rad/s"))
+        }
+        SimpleSpin::Never => "does not exist at any spin rate".to_string(),
+    };
+    let _ = writeln!(s, "simple spin (23) {spin}");
     if let Forces::Functions { .. } = system.forces() {
         let _ = writeln!(s, "exact model      available (functions form)");
     } else {

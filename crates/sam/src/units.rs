@@ -138,6 +138,26 @@ mod tests {
     }
 
     #[test]
+    fn a_coordinate_that_turns_a_body_is_an_angle_one_that_moves_it_a_length() {
+        let units = |text: &str, file: &str| {
+            coordinate_units(&System::from_toml_str(text, file).expect("a valid example"))
+        };
+        let both = include_str!("../../../examples/two_dampers_and_panel.toml");
+        assert_eq!(
+            units(both, "two_dampers_and_panel.toml"),
+            [Unit::Metre, Unit::Metre, Unit::Radian]
+        );
+        // The constants form gives ω̃_{,r} directly: the same answer.
+        let constants = crate::problems::NUTATION_DAMPER_CONSTANTS;
+        assert_eq!(
+            units(constants, "nutation_damper_constants.toml"),
+            [Unit::Metre]
+        );
+        let panel = include_str!("../../../examples/hinged_panel.toml");
+        assert_eq!(units(panel, "hinged_panel.toml"), [Unit::Radian]);
+    }
+
+    #[test]
     fn never_negative_zero() {
         assert_eq!(num(0.0, 7), "0");
         assert_eq!(num(-0.0, 7), "0");
