@@ -279,6 +279,7 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
             system.date(),
             &traj.rows,
             system.coordinates(),
+            &units(&system),
             traj.model,
             Some(&rigid.rows),
         );
@@ -338,7 +339,7 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     }
     print!("{}", c.render(names, &units));
     if let Some(p) = &args.plot {
-        let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names);
+        let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names, &units);
         sam::plot::write_figure(&fig, p)?;
         println!("plot             {}", p.display());
     }
@@ -380,6 +381,9 @@ fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()
         },
         str::to_string,
     );
+    if let Some(w) = sam::plot::unrelated_tables(&read) {
+        eprintln!("warning: {w}");
+    }
     sam::plot::write_figure(&sam::plot::tables_figure(&title, &read), output)?;
     println!("plot             {}", output.display());
     Ok(())
@@ -409,6 +413,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         system.date(),
         &linear.rows,
         names,
+        &units(&system),
         "linear",
         Some(&rigid.rows),
     );
@@ -435,7 +440,8 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
                 sam::summary::wrap(&c.verdict(), 80, 9)
             ),
         ));
-        let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names);
+        let fig =
+            sam::plot::compare_figure(system.title(), system.date(), &c, names, &units(&system));
         figures.push(Section::Figure(
             "Linear versus exact".into(),
             sam::plot::to_svg(&fig)?,

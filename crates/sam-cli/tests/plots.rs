@@ -128,11 +128,40 @@ fn compare_plot_overlays_both_models() {
         "exact equations",
         "alpha_linear - alpha_exact",
         "delta alpha (deg)",
-        "linear x",
-        "exact x",
+        "linear x (m)",
+        "exact x (m)",
+        "q_r (m)",
+        // The threshold the panel names is drawn, with its legend entry.
+        "threshold ±0.2 deg",
+        // The drift panel is on a log scale of |drift|, with decade ticks.
+        "|drift| (log scale)",
+        "1e-4",
+        "1e-10",
     ] {
         assert!(svg.contains(text), "SVG lacks `{text}`");
     }
+    // Legends sit in a column right of each panel's axes, beyond every curve of the panel.
+    let legend = [
+        "linear model (SAM)",
+        "alpha_linear - alpha_exact",
+        "threshold ±0.2 deg",
+        "exact x (m)",
+        "exact eps norm - 1",
+    ];
+    for label in legend {
+        let x = text_x(&svg, label);
+        let panel_left = if x >= 700.0 { 700.0 } else { 0.0 };
+        let rightmost = curves_right_edge(&svg, panel_left, panel_left + 700.0);
+        assert!(
+            rightmost > panel_left + 300.0,
+            "no curves found left of `{label}`"
+        );
+        assert!(
+            x > rightmost,
+            "legend `{label}` at x = {x}, a curve reaches {rightmost}"
+        );
+    }
+    assert!(!svg.contains("m or rad"));
     // Overlay tables with `sam plot`.
     ok(&sam(
         &["plot", "cmp/linear.csv", "cmp/exact.csv", "-o", "both.png"],
@@ -158,6 +187,132 @@ fn compare_plot_overlays_both_models() {
     );
 }
 
+/// The x of the SVG text element whose content is `label`.
+fn text_x(svg: &str, label: &str) -> f64 {
+    let end = svg
+        .find(&format!(">\n{label}\n</text>"))
+        .or_else(|| svg.find(&format!(">{label}</text>")))
+        .unwrap_or_else(|| panic!("no text `{label}`"));
+    let start = svg[..end].rfind("<text").unwrap();
+    attr(&svg[start..end], "x")
+}
+
+fn attr(element: &str, name: &str) -> f64 {
+    let key = format!(" {name}=\"");
+    let i = element.find(&key).unwrap() + key.len();
+    let j = element[i..].find('"').unwrap();
+    element[i..i + j].parse().unwrap()
+}
+
+/// The largest x of the points of polylines with more than 20 points (curves, not legend
+/// samples or grid lines) whose points lie in left..right.
+fn curves_right_edge(svg: &str, left: f64, right: f64) -> f64 {
+    let mut edge = f64::NEG_INFINITY;
+    for chunk in svg.split("<polyline").skip(1) {
+        let Some(i) = chunk.find("points=\"") else {
+            continue;
+        };
+        let points = &chunk[i + 8..chunk[i + 8..].find('"').unwrap() + i + 8];
+        let xs: Vec<f64> = points
+            .split_whitespace()
+            .filter_map(|p| p.split(',').next()?.parse().ok())
+            .collect();
+        if xs.len() > 20 && xs.iter().all(|x| (left..right).contains(x)) {
+            edge = xs.iter().copied().fold(edge, f64::max);
+        }
+    }
+    edge
+}
+
+#[test]
+fn plot_warns_about_tables_of_unrelated_systems() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, out) in [
+        ("nutation_damper.toml", "a.csv"),
+        ("hinged_panel.toml", "b.csv"),
+    ] {
+        ok(&sam(
+            &["run", &example(name), "-q", "-o", out, "--t-end", "20"],
+            dir.path(),
+        ));
+    }
+    let out = sam(&["plot", "a.csv", "b.csv", "-o", "ab.png"], dir.path());
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: b and a are tables of different systems (coordinates theta vs x)"),
+        "{err}"
+    );
+    assert!(
+        dir.path().join("ab.png").exists(),
+        "the overlay is still drawn"
+    );
+    // Same coordinates, different motion: the constants form of the damper started faster.
+    let text = std::fs::read_to_string(common::example("nutation_damper_constants.toml"))
+        .unwrap()
+        .replace("omega = [1.0, 0.1, 0.0]", "omega = [1.2, 0.1, 0.0]");
+    std::fs::write(dir.path().join("fast.toml"), text).unwrap();
+    ok(&sam(
+        &["run", "fast.toml", "-q", "-o", "c.csv", "--t-end", "20"],
+        dir.path(),
+    ));
+    let out = sam(&["plot", "a.csv", "c.csv", "-o", "ac.svg"], dir.path());
+    ok(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("start from different motions"), "{err}");
+    // The two models of one system overlay without a word, paired by colour.
+    ok(&sam(
+        &[
+            "compare",
+            &example("nutation_damper.toml"),
+            "-q",
+            "-o",
+            "cmp",
+            "--t-end",
+            "20",
+        ],
+        dir.path(),
+    ));
+    let out = sam(
+        &["plot", "cmp/linear.csv", "cmp/exact.csv", "-o", "lx.svg"],
+        dir.path(),
+    );
+    ok(&out);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn plot_axes_name_each_coordinates_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, label) in [
+        ("nutation_damper.toml", "q_r (m)"),
+        ("hinged_panel.toml", "q_r (rad)"),
+        ("two_dampers_and_panel.toml", "q_r (m, rad)"),
+    ] {
+        ok(&sam(
+            &[
+                "run",
+                &example(name),
+                "-q",
+                "-o",
+                "t.csv",
+                "--t-end",
+                "20",
+                "--plot",
+                "f.svg",
+            ],
+            dir.path(),
+        ));
+        let svg = std::fs::read_to_string(dir.path().join("f.svg")).unwrap();
+        assert!(svg.contains(label), "{name}: no `{label}`");
+        assert!(!svg.contains("m or rad"), "{name}");
+    }
+}
+
 #[test]
 fn plot_errors_are_clean() {
     let dir = tempfile::tempdir().unwrap();
@@ -181,6 +336,23 @@ fn plot_errors_are_clean() {
         !dir.path().join("t.csv").exists(),
         "ran although the plot could not be written"
     );
+    // The same refusal from `compare` (before integrating) and from `plot` (before reading).
+    let out = sam(
+        &["compare", &f, "-q", "-o", "cmp", "--plot", "fig"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("fig") && err.contains(".png or .svg"), "{err}");
+    assert!(!dir.path().join("cmp").exists());
+    let out = sam(&["plot", "missing.csv", "-o", "fig.pdf"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("fig.pdf") && err.contains(".png or .svg"),
+        "{err}"
+    );
+    assert!(!dir.path().join("fig.pdf").exists());
 }
 
 fn chromium() -> Option<PathBuf> {

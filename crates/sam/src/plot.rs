@@ -9,28 +9,29 @@ use crate::compare::Comparison;
 use crate::engine::Row;
 use crate::error::{Result, SamError};
 use crate::output::{persist, temp_beside, write_atomic, Table};
-use plotters::coord::Shift;
-use plotters::prelude::*;
+use crate::units::{num, Unit};
 use std::path::Path;
-use std::sync::Once;
+
+mod draw;
 
 /// Size of a figure in pixels (PNG) or user units (SVG).
 pub const FIGURE_SIZE: (u32, u32) = (1400, 1000);
 
-const FONT: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-static REGISTER: Once = Once::new();
-
 /// One curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// Legend text.
+    /// Legend text (empty: no legend entry, e.g. the second of a pair of threshold lines).
     pub label: String,
     /// (t, value) points.
     pub points: Vec<(f64, f64)>,
+    /// Colour, an index into the palette: the curves of one quantity from two models (or
+    /// two tables) share it and differ by [`Series::dashed`].
+    pub colour: usize,
+    /// Drawn dashed: the exact model's curve beside the linear one's, a threshold line.
+    pub dashed: bool,
 }
 
-/// One set of axes.
+/// One set of axes, its legend beside it (outside the data).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
     /// Caption above the axes.
@@ -39,6 +40,8 @@ pub struct Panel {
     pub y_label: String,
     /// The curves.
     pub series: Vec<Series>,
+    /// A log-scale y axis (values ≤ 0 are not drawn): for drifts spanning decades.
+    pub log_y: bool,
 }
 
 /// A titled grid of panels (two columns).
@@ -82,36 +85,89 @@ fn column(rows: &[Row], f: impl Fn(&Row) -> f64) -> Vec<(f64, f64)> {
     rows.iter().map(|r| (r.t_s, f(r))).collect()
 }
 
-fn series(label: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+fn series(
+    label: impl Into<String>,
+    points: Vec<(f64, f64)>,
+    colour: usize,
+    dashed: bool,
+) -> Series {
     Series {
         label: label.into(),
         points,
+        colour,
+        dashed,
     }
 }
 
-/// Relative drift of |H| and the ε-norm error of a run.
-fn drift_series(rows: &[Row], prefix: &str) -> Vec<Series> {
-    let h0 = rows.first().map_or(1.0, |r| r.h_mag);
-    vec![
-        series(
-            format!("{prefix}|H|/|H(0)| - 1"),
-            column(rows, |r| r.h_mag / h0 - 1.0),
-        ),
-        series(
-            format!("{prefix}eps norm - 1"),
-            column(rows, |r| r.eps_sq() - 1.0),
-        ),
-    ]
+fn panel(caption: impl Into<String>, y_label: impl Into<String>, series: Vec<Series>) -> Panel {
+    Panel {
+        caption: caption.into(),
+        y_label: y_label.into(),
+        series,
+        log_y: false,
+    }
+}
+
+/// One run's rows in a figure: a legend prefix, the rows, whether its curves are dashed,
+/// and whether they are the linear model's (its H is H_lin).
+struct Group<'a> {
+    prefix: String,
+    rows: &'a [Row],
+    dashed: bool,
+    colour_offset: usize,
+    linear: bool,
+}
+
+/// |(|H|/|H(0)| − 1)| and |ε1²+ε2²+ε3²+ε4² − 1| of each group, for a log axis: colour 0
+/// for H, 1 for ε, so the two models' curves of one invariant pair up.
+fn drift_panel(groups: &[Group<'_>]) -> Panel {
+    let mut s = Vec::new();
+    for g in groups {
+        let h0 = g.rows.first().map_or(1.0, |r| r.h_mag);
+        let h = if g.linear { "H_lin" } else { "H" };
+        s.push(series(
+            format!("{}|{h}| / |{h}(0)| - 1", g.prefix),
+            column(g.rows, |r| (r.h_mag / h0 - 1.0).abs()),
+            g.colour_offset,
+            g.dashed,
+        ));
+        s.push(series(
+            format!("{}eps norm - 1", g.prefix),
+            column(g.rows, |r| (r.eps_sq() - 1.0).abs()),
+            g.colour_offset + 1,
+            g.dashed,
+        ));
+    }
+    Panel {
+        log_y: true,
+        ..panel("Drift of the invariants", "|drift| (log scale)", s)
+    }
 }
 
 /// At most this many coordinates are drawn in a q_r panel (the largest), to keep it legible.
 pub const MAX_COORDINATES_DRAWN: usize = 4;
 
-fn q_panel(groups: &[(&str, &[Row])], names: &[String]) -> Panel {
+/// The y-axis label of a q_r panel: the units of the coordinates drawn, or, for tables read
+/// back (which do not record units), the SI unit of each coordinate in general terms.
+fn q_label(shown: &[usize], units: Option<&[Unit]>) -> String {
+    let Some(units) = units else {
+        return "q_r (SI: m or rad, by coordinate)".into();
+    };
+    let mut symbols: Vec<&str> = Vec::new();
+    for &k in shown {
+        let s = units.get(k).map_or("", |u| u.symbol());
+        if !symbols.contains(&s) {
+            symbols.push(s);
+        }
+    }
+    format!("q_r ({})", symbols.join(", "))
+}
+
+fn q_panel(groups: &[Group<'_>], names: &[String], units: Option<&[Unit]>) -> Panel {
     let peak = |k: usize| {
         groups
             .iter()
-            .flat_map(|(_, rows)| rows.iter().map(move |r| r.q[k].abs()))
+            .flat_map(|g| g.rows.iter().map(move |r| r.q[k].abs()))
             .fold(0.0, f64::max)
     };
     let mut shown: Vec<usize> = (0..names.len()).collect();
@@ -119,11 +175,16 @@ fn q_panel(groups: &[(&str, &[Row])], names: &[String]) -> Panel {
     shown.truncate(MAX_COORDINATES_DRAWN);
     shown.sort_unstable();
     let mut s = Vec::new();
-    for (prefix, rows) in groups {
-        for &k in &shown {
+    for g in groups {
+        for (c, &k) in shown.iter().enumerate() {
+            let unit = units
+                .and_then(|u| u.get(k))
+                .map_or(String::new(), |u| format!(" ({})", u.symbol()));
             s.push(series(
-                format!("{prefix}{}", names[k]),
-                column(rows, |r| r.q[k]),
+                format!("{}{}{unit}", g.prefix, names[k]),
+                column(g.rows, |r| r.q[k]),
+                g.colour_offset + c,
+                g.dashed,
             ));
         }
     }
@@ -136,22 +197,29 @@ fn q_panel(groups: &[(&str, &[Row])], names: &[String]) -> Panel {
     } else {
         "Internal coordinates q_r".to_string()
     };
-    Panel {
-        caption,
-        y_label: "q_r (m or rad)".into(),
-        series: s,
-    }
+    panel(caption, q_label(&shown, units), s)
 }
 
-fn omega_panel(rows: &[Row]) -> Panel {
-    Panel {
-        caption: "Angular velocity of B in N (b-components)".into(),
-        y_label: "omega_i (rad/s)".into(),
-        series: (0..3)
-            .map(|i| series(format!("omega{}", i + 1), column(rows, |r| r.omega[i])))
-            .collect(),
+fn omega_panel(groups: &[Group<'_>]) -> Panel {
+    let mut s = Vec::new();
+    for g in groups {
+        for i in 0..3 {
+            s.push(series(
+                format!("{}omega{}", g.prefix, i + 1),
+                column(g.rows, |r| r.omega[i]),
+                g.colour_offset + i,
+                g.dashed,
+            ));
+        }
     }
+    panel(
+        "Angular velocity of B in N (b-components)",
+        "omega_i (rad/s)",
+        s,
+    )
 }
+
+const ALPHA_CAPTION: &str = "Angle alpha between b1 and the angular momentum";
 
 fn heading(title: &str, date: Option<&str>) -> String {
     match date {
@@ -161,79 +229,114 @@ fn heading(title: &str, date: Option<&str>) -> String {
 }
 
 /// The figure of one run: α (with the locked system's α, the paper's "rigid body motion"
-/// line, when given), q_r, ω and the drift of the invariants.
+/// line, when given), q_r with each coordinate's unit, ω and the drift of the invariants.
 pub fn run_figure(
     title: &str,
     date: Option<&str>,
     rows: &[Row],
     names: &[String],
+    units: &[Unit],
     model: &str,
     rigid: Option<&[Row]>,
 ) -> Figure {
     let mut alpha = vec![series(
         format!("with internal motion ({model} model)"),
         column(rows, |r| r.alpha_deg),
+        0,
+        false,
     )];
     if let Some(rigid) = rigid {
         alpha.push(series(
             "rigid body (coordinates locked)",
             column(rigid, |r| r.alpha_deg),
+            1,
+            true,
         ));
     }
-    let mut panels = vec![Panel {
-        caption: "Angle alpha between b1 and the angular momentum".into(),
-        y_label: "alpha (deg)".into(),
-        series: alpha,
+    let group = [Group {
+        prefix: String::new(),
+        rows,
+        dashed: false,
+        colour_offset: 0,
+        linear: model == "linear",
     }];
+    let mut panels = vec![panel(ALPHA_CAPTION, "alpha (deg)", alpha)];
     if !names.is_empty() {
-        panels.push(q_panel(&[("", rows)], names));
+        panels.push(q_panel(&group, names, Some(units)));
     }
-    panels.push(omega_panel(rows));
-    panels.push(Panel {
-        caption: "Drift of the invariants".into(),
-        y_label: "relative drift".into(),
-        series: drift_series(rows, ""),
-    });
+    panels.push(omega_panel(&group));
+    panels.push(drift_panel(&group));
     Figure {
         title: heading(title, date),
         panels,
     }
 }
 
-/// The figure of `sam compare`: α of both models overlaid, their difference, q_r of both,
-/// and the drift of the invariants of both.
-pub fn compare_figure(title: &str, date: Option<&str>, c: &Comparison, names: &[String]) -> Figure {
+/// The figure of `sam compare`: α of both models overlaid, their difference with the
+/// threshold it is judged by, q_r of both, and the drift of the invariants of both. A
+/// quantity's linear and exact curves share a colour: solid linear, dashed exact.
+pub fn compare_figure(
+    title: &str,
+    date: Option<&str>,
+    c: &Comparison,
+    names: &[String],
+    units: &[Unit],
+) -> Figure {
     let (lin, ex) = (&c.linear.rows, &c.exact.rows);
     let dalpha: Vec<(f64, f64)> = lin
         .iter()
         .zip(ex)
         .map(|(a, b)| (a.t_s, a.alpha_deg - b.alpha_deg))
         .collect();
-    let mut drift = drift_series(lin, "linear: ");
-    drift.extend(drift_series(ex, "exact: "));
-    let mut panels = vec![
-        Panel {
-            caption: "Angle alpha between b1 and the angular momentum".into(),
-            y_label: "alpha (deg)".into(),
-            series: vec![
-                series("linear model (SAM)", column(lin, |r| r.alpha_deg)),
-                series("exact equations", column(ex, |r| r.alpha_deg)),
-            ],
+    let (t0, t1) = (
+        lin.first().map_or(0.0, |r| r.t_s),
+        lin.last().map_or(1.0, |r| r.t_s),
+    );
+    let thr = c.threshold_deg;
+    let groups = [
+        Group {
+            prefix: "linear ".into(),
+            rows: lin,
+            dashed: false,
+            colour_offset: 0,
+            linear: true,
         },
-        Panel {
-            caption: format!("Linear minus exact (threshold {} deg)", c.threshold_deg),
-            y_label: "delta alpha (deg)".into(),
-            series: vec![series("alpha_linear - alpha_exact", dalpha)],
+        Group {
+            prefix: "exact ".into(),
+            rows: ex,
+            dashed: true,
+            colour_offset: 0,
+            linear: false,
         },
     ];
+    let mut panels = vec![
+        panel(
+            ALPHA_CAPTION,
+            "alpha (deg)",
+            vec![
+                series("linear model (SAM)", column(lin, |r| r.alpha_deg), 0, false),
+                series("exact equations", column(ex, |r| r.alpha_deg), 0, true),
+            ],
+        ),
+        panel(
+            format!("Linear minus exact (threshold {} deg)", num(thr, 7)),
+            "delta alpha (deg)",
+            vec![
+                series("alpha_linear - alpha_exact", dalpha, 0, false),
+                series(
+                    format!("threshold ±{} deg", num(thr, 7)),
+                    vec![(t0, thr), (t1, thr)],
+                    1,
+                    true,
+                ),
+                series("", vec![(t0, -thr), (t1, -thr)], 1, true),
+            ],
+        ),
+    ];
     if !names.is_empty() {
-        panels.push(q_panel(&[("linear ", lin), ("exact ", ex)], names));
+        panels.push(q_panel(&groups, names, Some(units)));
     }
-    panels.push(Panel {
-        caption: "Drift of the invariants".into(),
-        y_label: "relative drift".into(),
-        series: drift,
-    });
+    panels.push(drift_panel(&groups));
     Figure {
         title: heading(title, date),
         panels,
@@ -241,202 +344,99 @@ pub fn compare_figure(title: &str, date: Option<&str>, c: &Comparison, names: &[
 }
 
 /// The figure of `sam plot`: tables read back from CSV, overlaid, labelled by `labels`.
+/// The first two tables' curves of one quantity pair up (solid, dashed; the usual pair is
+/// `linear.csv` and `exact.csv`); further tables take further colours.
 pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
-    let prefix = |label: &str| {
-        if tables.len() > 1 {
-            format!("{label}: ")
-        } else {
-            String::new()
-        }
-    };
-    let mut alpha = Vec::new();
+    let many = tables.len() > 1;
+    let groups: Vec<Group<'_>> = tables
+        .iter()
+        .enumerate()
+        .map(|(i, (label, t))| Group {
+            prefix: if many {
+                format!("{label}: ")
+            } else {
+                String::new()
+            },
+            rows: &t.rows,
+            dashed: i % 2 == 1,
+            colour_offset: (i / 2) * (MAX_COORDINATES_DRAWN + 1),
+            linear: !t.exact,
+        })
+        .collect();
+    let alpha = groups
+        .iter()
+        .map(|g| {
+            series(
+                format!("{}alpha", g.prefix),
+                column(g.rows, |r| r.alpha_deg),
+                g.colour_offset,
+                g.dashed,
+            )
+        })
+        .collect();
+    let mut panels = vec![panel(ALPHA_CAPTION, "alpha (deg)", alpha)];
+    // Coordinates overlay by name: the union of the tables' coordinates, each table
+    // drawing those it has.
     let mut q = Vec::new();
     let mut q_caption = String::new();
-    let mut omega = Vec::new();
-    let mut drift = Vec::new();
-    for (label, t) in tables {
-        let p = prefix(label);
-        alpha.push(series(
-            format!("{p}alpha"),
-            t.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),
-        ));
+    for (g, (_, t)) in groups.iter().zip(tables) {
         if !t.coordinates.is_empty() {
-            let panel = q_panel(&[(p.as_str(), &t.rows)], &t.coordinates);
-            q_caption = panel.caption;
-            q.extend(panel.series);
+            let p = q_panel(std::slice::from_ref(g), &t.coordinates, None);
+            q_caption = p.caption;
+            q.extend(p.series);
         }
-        for i in 0..3 {
-            omega.push(series(
-                format!("{p}omega{}", i + 1),
-                column(&t.rows, |r| r.omega[i]),
-            ));
-        }
-        drift.extend(drift_series(&t.rows, &p));
     }
-    let mut panels = vec![Panel {
-        caption: "Angle alpha between b1 and the angular momentum".into(),
-        y_label: "alpha (deg)".into(),
-        series: alpha,
-    }];
     if !q.is_empty() {
-        panels.push(Panel {
-            caption: q_caption,
-            y_label: "q_r (m or rad)".into(),
-            series: q,
-        });
+        panels.push(panel(q_caption, q_label(&[], None), q));
     }
-    panels.push(Panel {
-        caption: "Angular velocity of B in N (b-components)".into(),
-        y_label: "omega_i (rad/s)".into(),
-        series: omega,
-    });
-    panels.push(Panel {
-        caption: "Drift of the invariants".into(),
-        y_label: "relative drift".into(),
-        series: drift,
-    });
+    panels.push(omega_panel(&groups));
+    panels.push(drift_panel(&groups));
     Figure {
         title: title.to_string(),
         panels,
     }
 }
 
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
-
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-    if !lo.is_finite() {
-        return (-1.0, 1.0);
-    }
-    let pad = ((hi - lo) * 0.05)
-        .max(1e-12 * lo.abs().max(hi.abs()))
-        .max(1e-15);
-    (lo - pad, hi + pad)
-}
-
-/// Tick labels with as many decimals as the axis range needs (scientific when tiny or
-/// huge), and no "-0".
-fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
-    let span = (hi - lo).abs();
-    let scientific = span < 1e-2 || lo.abs().max(hi.abs()) >= 1e5;
-    let decimals = ((-span.log10()).ceil() as i64 + 1).clamp(0, 6) as usize;
-    move |v: &f64| {
-        let v = if v.abs() < 1e-9 * span { 0.0 } else { *v };
-        let text = if scientific {
-            format!("{v:.2e}")
-        } else {
-            format!("{v:.decimals$}")
-        };
-        match text.strip_prefix('-') {
-            Some(rest) if text.parse::<f64>() == Ok(0.0) => rest.to_string(),
-            _ => text,
+/// A warning for `sam plot` when the tables overlaid do not describe the same system
+/// (different coordinates, or different motions at t = 0), naming the tables; None when
+/// they agree.
+pub fn unrelated_tables(tables: &[(String, Table)]) -> Option<String> {
+    let (first_label, first) = tables.first()?;
+    // ω(0) comes from the file, the same for both models; |H(0)| does not (H_lin and H
+    // differ at second order in q(0)).
+    let start = |t: &Table| t.rows.first().map(|r| r.omega);
+    for (label, t) in &tables[1..] {
+        if t.coordinates != first.coordinates {
+            return Some(format!(
+                "{label} and {first_label} are tables of different systems (coordinates {} \
+                 vs {}): their curves are overlaid but do not compare",
+                names_or_none(&t.coordinates),
+                names_or_none(&first.coordinates)
+            ));
+        }
+        if let (Some(w), Some(w0)) = (start(t), start(first)) {
+            if (w - w0).norm() > 1e-9 * w0.norm().max(f64::MIN_POSITIVE) {
+                return Some(format!(
+                    "{label} and {first_label} start from different motions (omega at t = 0 \
+                     differs): their curves are overlaid but do not compare"
+                ));
+            }
         }
     }
+    None
 }
 
-fn draw_err<E: std::error::Error + Send + Sync>(path: &Path, e: E) -> SamError {
-    SamError::Write {
-        path: path.to_path_buf(),
-        io: std::io::Error::other(format!("drawing the plot: {e}")),
+fn names_or_none(names: &[String]) -> String {
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
     }
-}
-
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure, path: &Path) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
-    let e = |err| draw_err(path, err);
-    root.fill(&WHITE).map_err(e)?;
-    let body = root.titled(&fig.title, (FONT, 28)).map_err(e)?;
-    let rows = fig.panels.len().div_ceil(2).max(1);
-    let areas = body.split_evenly((rows, 2));
-    for (panel, area) in fig.panels.iter().zip(areas.iter()) {
-        let (x0, x1) = range(
-            panel
-                .series
-                .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.0)),
-        );
-        let (y0, y1) = range(
-            panel
-                .series
-                .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.1)),
-        );
-        let mut chart = ChartBuilder::on(area)
-            .caption(&panel.caption, (FONT, 18))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(e)?;
-        let y_format = tick_format(y0, y1);
-        chart
-            .configure_mesh()
-            .x_desc("t (s)")
-            .y_desc(&panel.y_label)
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 15))
-            .y_label_formatter(&y_format)
-            .x_label_formatter(&|v| format!("{v}"))
-            .draw()
-            .map_err(e)?;
-        for (k, s) in panel.series.iter().enumerate() {
-            let color = PALETTE[k % PALETTE.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().copied().filter(|p| p.1.is_finite()),
-                    color.stroke_width(2),
-                ))
-                .map_err(e)?
-                .label(&s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 13))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(e)?;
-    }
-    root.present().map_err(e)?;
-    Ok(())
-}
-
-fn register_font() {
-    REGISTER.call_once(|| {
-        // The bundled font is a valid TrueType file (checked by the tests); should it ever
-        // fail to load, plots lose their text but are still drawn.
-        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
-    });
 }
 
 /// The figure as SVG text.
 pub fn to_svg(fig: &Figure) -> Result<String> {
-    register_font();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, FIGURE_SIZE).into_drawing_area();
-        draw(root, fig, Path::new("figure.svg"))?;
-    }
-    Ok(svg)
+    draw::svg(fig, FIGURE_SIZE)
 }
 
 /// Writes the figure to `path` (PNG or SVG, by extension), atomically.
@@ -444,13 +444,97 @@ pub fn write_figure(fig: &Figure, path: &Path) -> Result<()> {
     match Format::of(path)? {
         Format::Svg => write_atomic(path, to_svg(fig)?.as_bytes()),
         Format::Png => {
-            register_font();
             let tmp = temp_beside(path, ".png")?;
-            {
-                let root = BitMapBackend::new(tmp.path(), FIGURE_SIZE).into_drawing_area();
-                draw(root, fig, path)?;
-            }
+            draw::png(fig, FIGURE_SIZE, tmp.path(), path)?;
             persist(tmp, path)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::integrate;
+    use crate::model::System;
+
+    fn comparison() -> (System, Comparison) {
+        let text = include_str!("../../../examples/two_dampers_and_panel.toml");
+        let system = System::from_toml_str(text, "two_dampers_and_panel.toml").unwrap();
+        let mut settings = *system.integration();
+        settings.t_end_s = 5.0;
+        let lin = integrate(
+            &crate::linear::LinearModel::new(&system),
+            &settings,
+            &mut |_| {},
+        );
+        let exact = crate::exact::ExactModel::new(&system).unwrap();
+        let ex = integrate(&exact, &settings, &mut |_| {});
+        let c = Comparison::of(lin.unwrap(), ex.unwrap(), 0.2);
+        (system, c)
+    }
+
+    #[test]
+    fn compare_pairs_each_quantitys_linear_and_exact_curves_by_colour() {
+        let (system, c) = comparison();
+        let units = crate::units::coordinate_units(&system);
+        let fig = compare_figure("t", None, &c, system.coordinates(), &units);
+        let mut pairs = 0;
+        for panel in &fig.panels[1..] {
+            for lin in panel
+                .series
+                .iter()
+                .filter(|s| s.label.starts_with("linear "))
+            {
+                let partner = lin
+                    .label
+                    .replacen("linear ", "exact ", 1)
+                    .replace("H_lin", "H");
+                let ex = panel
+                    .series
+                    .iter()
+                    .find(|s| s.label == partner)
+                    .unwrap_or_else(|| panic!("no `{partner}` beside `{}`", lin.label));
+                assert_eq!(lin.colour, ex.colour, "{}", lin.label);
+                assert!(!lin.dashed && ex.dashed, "{}", lin.label);
+                pairs += 1;
+            }
+            // Within a panel, different quantities of one model have different colours.
+            let mut linear: Vec<usize> = panel
+                .series
+                .iter()
+                .filter(|s| s.label.starts_with("linear "))
+                .map(|s| s.colour)
+                .collect();
+            let n = linear.len();
+            linear.dedup();
+            assert_eq!(linear.len(), n, "{}", panel.caption);
+        }
+        assert_eq!(pairs, 3 + 2, "x1, x2, theta; |H| and the eps norm");
+        let alpha = &fig.panels[0].series;
+        assert_eq!(alpha[0].colour, alpha[1].colour);
+        let drift = fig.panels.last().unwrap();
+        assert!(
+            drift.log_y
+                && drift
+                    .series
+                    .iter()
+                    .all(|s| s.points.iter().all(|p| p.1 >= 0.0))
+        );
+    }
+
+    #[test]
+    fn the_delta_alpha_panel_draws_the_threshold_it_names() {
+        let (system, c) = comparison();
+        let units = crate::units::coordinate_units(&system);
+        let fig = compare_figure("t", None, &c, system.coordinates(), &units);
+        let panel = &fig.panels[1];
+        assert!(panel.caption.contains("threshold 0.2 deg"));
+        let lines: Vec<f64> = panel
+            .series
+            .iter()
+            .filter(|s| s.dashed)
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .collect();
+        assert_eq!(lines, [0.2, 0.2, -0.2, -0.2]);
     }
 }
