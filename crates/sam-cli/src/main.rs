@@ -10,9 +10,11 @@ use sam::integrate::{integrate, Setting, SettingsError, Trajectory};
 use sam::linear::LinearModel;
 use sam::model::System;
 use sam::summary::Summary;
+use std::cell::RefCell;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
 /// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM, revived).
 ///
@@ -217,33 +219,62 @@ fn interactive() -> bool {
     std::io::stdout().is_terminal() && std::io::stderr().is_terminal()
 }
 
-/// Integrates with a progress bar on a terminal, silently otherwise.
-fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Trajectory> {
-    let t_end = system.integration().t_end_s;
-    let bar = if interactive() && !quiet {
-        let bar = ProgressBar::new(1000);
-        bar.set_style(
-            ProgressStyle::with_template("{spinner} {msg} [{wide_bar}] {percent:>3}% eta {eta}")
+/// A progress bar on a terminal (without --quiet): simulated time, rate and ETA of the
+/// model being integrated; nothing otherwise. Cleared when dropped.
+struct Progress {
+    bar: Option<ProgressBar>,
+    t_end_s: f64,
+    /// The model being integrated and when it started (the rate is per model).
+    current: RefCell<(String, Instant)>,
+}
+
+impl Progress {
+    fn new(system: &System, quiet: bool) -> Self {
+        let bar = (interactive() && !quiet).then(|| {
+            let bar = ProgressBar::new(1000);
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{spinner} {msg} [{wide_bar}] {percent:>3}% eta {eta}",
+                )
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> "),
-        );
-        Some(bar)
-    } else {
-        None
-    };
-    let started = std::time::Instant::now();
-    let mut progress = |t: f64| {
-        if let Some(bar) = &bar {
-            let rate = t / started.elapsed().as_secs_f64().max(1e-9);
-            bar.set_position(((t / t_end) * 1000.0) as u64);
-            bar.set_message(format!("{} t = {t:.1} s, {rate:.0} s/s", engine.name()));
+            );
+            bar
+        });
+        Progress {
+            bar,
+            t_end_s: system.integration().t_end_s,
+            current: RefCell::new((String::new(), Instant::now())),
         }
-    };
-    let traj = integrate(engine, system.integration(), &mut progress);
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
     }
-    Ok(traj?)
+
+    fn update(&self, model: &str, t: f64) {
+        let Some(bar) = &self.bar else { return };
+        let mut current = self.current.borrow_mut();
+        if current.0 != model {
+            *current = (model.to_string(), Instant::now());
+            bar.reset_eta();
+        }
+        let rate = t / current.1.elapsed().as_secs_f64().max(1e-9);
+        bar.set_position(((t / self.t_end_s) * 1000.0) as u64);
+        bar.set_message(format!("{model} t = {t:.1} s, {rate:.0} s/s"));
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Integrates with a progress bar on a terminal, silently otherwise.
+fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Trajectory> {
+    let progress = Progress::new(system, quiet);
+    Ok(integrate(engine, system.integration(), &mut |t| {
+        progress.update(engine.name(), t)
+    })?)
 }
 
 fn default_output(file: &Path) -> PathBuf {
@@ -273,7 +304,7 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
     sam::output::write_table(&out, &traj.rows, system.coordinates())
         .with_context(|| format!("writing the table for {}", args.file.display()))?;
     if let Some(p) = &args.plot {
-        let rigid = rigid_body_run(&system)?;
+        let rigid = sam::compare::rigid_body(&system)?;
         let fig = sam::plot::run_figure(
             system.title(),
             system.date(),
@@ -352,16 +383,6 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     Ok(())
 }
 
-/// The same system with its coordinates locked (a rigid body): the paper's reference line.
-fn rigid_body_run(system: &System) -> Result<Trajectory> {
-    let locked = system.locked();
-    Ok(integrate(
-        &LinearModel::new(&locked),
-        locked.integration(),
-        &mut |_| {},
-    )?)
-}
-
 fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()> {
     sam::plot::Format::of(output)?;
     let mut read = Vec::with_capacity(tables.len());
@@ -390,72 +411,38 @@ fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()
 }
 
 fn cmd_report(args: &ReportArgs) -> Result<()> {
-    use sam::report::Section;
     let system = load(&args.file, &args.overrides)?;
     check_threshold(args.threshold)?;
-    let quiet = args.overrides.quiet;
-    let names = system.coordinates();
-    let linear = simulate(&LinearModel::new(&system), &system, quiet)?;
-    let rigid = rigid_body_run(&system)?;
-    let mut sections = vec![
-        Section::Text("Input".into(), sam::report::echo(&system)),
-        Section::Text(
-            "Derived quantities at q = 0".into(),
-            sam::report::derived(&system),
-        ),
-        Section::Text(
-            "Summary: linear model (SAM)".into(),
-            Summary::of(&linear).render(names, &units(&system)),
-        ),
-    ];
-    let run_fig = sam::plot::run_figure(
-        system.title(),
-        system.date(),
-        &linear.rows,
-        names,
-        &units(&system),
-        "linear",
-        Some(&rigid.rows),
-    );
-    let mut figures = vec![Section::Figure(
-        "Motion, linear model, with the rigid-body line".into(),
-        sam::plot::to_svg(&run_fig)?,
-    )];
-    std::fs::create_dir_all(&args.output)
-        .with_context(|| format!("creating the output folder {}", args.output.display()))?;
-    sam::output::write_table(&args.output.join("linear.csv"), &linear.rows, names)?;
-    if system.has_functions() {
-        let exact = simulate(&ExactModel::new(&system)?, &system, quiet)?;
-        let c = sam::compare::Comparison::of(linear, exact, args.threshold);
-        sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
-        sections.push(Section::Text(
-            "Summary: exact model".into(),
-            Summary::of(&c.exact).render(names, &units(&system)),
-        ));
-        sections.push(Section::Text(
-            "Linear versus exact".into(),
-            format!(
-                "{}{}\n",
-                c.render(names, &units(&system)),
-                sam::summary::wrap(&c.verdict(), 80, 9)
-            ),
-        ));
-        let fig =
-            sam::plot::compare_figure(system.title(), system.date(), &c, names, &units(&system));
-        figures.push(Section::Figure(
-            "Linear versus exact".into(),
-            sam::plot::to_svg(&fig)?,
-        ));
-    } else {
-        sections.push(Section::Text(
-            "Linear versus exact".into(),
-            "not available: a constants-form file gives the geometry at q = 0 only\n".into(),
-        ));
-    }
-    sections.extend(figures);
-    let page = sam::report::html_page(system.title(), &sections);
-    let path = args.output.join("report.html");
-    sam::output::write_atomic(&path, page.as_bytes())?;
-    println!("report           {}", path.display());
+    let options = sam::report::Options {
+        threshold_deg: args.threshold,
+        command_line: command_line(),
+        input_name: args.file.display().to_string(),
+        input_text: std::fs::read_to_string(&args.file)
+            .with_context(|| format!("{}: cannot read the file", args.file.display()))?,
+    };
+    let progress = Progress::new(&system, args.overrides.quiet);
+    let report = sam::report::Report::build(&system, &options, &mut |m, t| progress.update(m, t))?;
+    drop(progress);
+    let page = report.write(&args.output)?;
+    println!("report           {}", page.display());
+    println!("{}", sam::summary::wrap(&report.verdict(), 80, 9));
     Ok(())
+}
+
+/// The command line as typed (program name `sam`), quoted where a shell would need it.
+fn command_line() -> String {
+    let quote = |a: String| {
+        if !a.is_empty()
+            && a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@".contains(c))
+        {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        }
+    };
+    std::iter::once("sam".to_string())
+        .chain(std::env::args().skip(1).map(quote))
+        .collect::<Vec<_>>()
+        .join(" ")
 }

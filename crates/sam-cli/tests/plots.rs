@@ -388,9 +388,62 @@ fn report_for_every_example_and_it_renders_offline() {
             "{name}"
         );
         let functions = name != "nutation_damper_constants.toml";
-        assert_eq!(html.contains("verdict: "), functions, "{name}");
+        assert_eq!(
+            html.contains("verdict: the linearized model"),
+            functions,
+            "{name}"
+        );
         assert_eq!(html.contains("exact equations"), functions, "{name}");
+        // Provenance: sam's version, the date, the command line; the input file embedded.
+        for part in [
+            format!("sam              {}\n", env!("CARGO_PKG_VERSION")),
+            "date             20".into(),
+            format!("command          sam report {f} -q -o rep --t-end 60\n"),
+            "<h2>Input file: ".into(),
+        ] {
+            assert!(html.contains(&part), "{name}: report lacks `{part}`");
+        }
+        let input = std::fs::read_to_string(&f).unwrap();
+        let escaped = input
+            .replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;");
+        assert!(
+            html.contains(&escaped),
+            "{name}: the input file is not embedded whole"
+        );
+        // Every heading says what is under it: none twice.
+        let headings: Vec<&str> = html
+            .split("<h2>")
+            .skip(1)
+            .map(|h| h.split("</h2>").next().unwrap())
+            .collect();
+        let mut unique = headings.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), headings.len(), "{name}: {headings:?}");
     }
+    // `report -q` prints where the page went and the verdict.
+    let f = example("two_dampers_and_panel.toml");
+    let out = sam(
+        &["report", &f, "-q", "-o", "rep", "--t-end", "200"],
+        dir.path(),
+    );
+    ok(&out);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.starts_with("report           rep/report.html\n"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("\nverdict: the linearized model is NOT trustworthy beyond t = 1"),
+        "{stdout}"
+    );
+    let f = example("nutation_damper_constants.toml");
+    let out = sam(&["report", &f, "-q", "-o", "rep"], dir.path());
+    ok(&out);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("verdict: not available"), "{stdout}");
     let Some(browser) = chromium() else {
         assert!(
             std::env::var_os("CI").is_none(),

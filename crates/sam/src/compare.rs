@@ -14,6 +14,18 @@ use crate::Result;
 /// The paper's agreement figure for its example, degrees.
 pub const DEFAULT_THRESHOLD_DEG: f64 = 0.2;
 
+/// The same system with every coordinate locked (a rigid body with the same inertia and
+/// ω(0)), integrated on the same grid: the paper's Fig. 2 "rigid body motion" line, which
+/// `run --plot` and the report draw beside the motion.
+pub fn rigid_body(system: &System) -> Result<Trajectory> {
+    let locked = system.locked();
+    integrate(
+        &LinearModel::new(&locked),
+        locked.integration(),
+        &mut |_| {},
+    )
+}
+
 /// Differences between the two models over a run.
 #[derive(Debug, Clone)]
 pub struct Comparison {

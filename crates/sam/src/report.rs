@@ -1,10 +1,17 @@
 //! What sam shows a person: the input echo and the derived quantities (`sam check`), and
-//! the one-page HTML report (`sam report`) that gathers them with the summaries and plots.
+//! the one-page HTML report (`sam report`, assembled in [`build`], laid out in [`html`])
+//! that gathers them with the summaries, the plots, its provenance and the input file.
 
 use crate::forces::Forces;
 use crate::model::{Geometry, SimpleSpin, System};
 use crate::units::{coordinate_units, num, with_unit, Unit};
 use std::fmt::Write;
+
+pub mod build;
+pub mod html;
+
+pub use build::{Options, Report};
+pub use html::{html_page, Section};
 
 /// The input echo: what sam understood of the file, each figure with its unit.
 pub fn echo(system: &System) -> String {
@@ -178,57 +185,5 @@ pub fn derived(system: &System) -> String {
             "exact model      not available (constants form: values at q = 0 only)"
         );
     }
-    s
-}
-
-/// A part of the HTML report.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Section {
-    /// Preformatted text (escaped), under a heading.
-    Text(String, String),
-    /// An inline SVG figure, under a heading.
-    Figure(String, String),
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-/// A self-contained HTML page: no scripts, no style sheets or images from elsewhere; the
-/// figures are inline SVG, so the page opens offline.
-pub fn html_page(title: &str, sections: &[Section]) -> String {
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n\
-         <style>\nbody {{ font-family: sans-serif; margin: 2em auto; max-width: 1450px; color: #222; }}\n\
-         pre {{ background: #f6f6f6; padding: 0.8em; overflow-x: auto; }}\n\
-         figure {{ margin: 0; }} figure svg {{ width: 100%; height: auto; }}\n</style>\n</head>\n<body>\n\
-         <h1>{}</h1>\n",
-        escape(title),
-        escape(title)
-    );
-    for section in sections {
-        match section {
-            Section::Text(heading, text) => {
-                let _ = write!(
-                    s,
-                    "<h2>{}</h2>\n<pre>{}</pre>\n",
-                    escape(heading),
-                    escape(text)
-                );
-            }
-            Section::Figure(heading, svg) => {
-                let _ = write!(
-                    s,
-                    "<h2>{}</h2>\n<figure>\n{svg}\n</figure>\n",
-                    escape(heading)
-                );
-            }
-        }
-    }
-    s.push_str("</body>\n</html>\n");
     s
 }
