@@ -331,7 +331,7 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
         println!("plot             {}", p.display());
     }
     for w in summary.warnings() {
-        eprintln!("warning: {w}");
+        eprintln!("{}", sam::summary::wrap(&format!("warning: {w}"), 80, 9));
     }
     Ok(())
 }

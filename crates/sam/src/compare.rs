@@ -8,7 +8,7 @@ use crate::exact::ExactModel;
 use crate::integrate::{integrate, Trajectory};
 use crate::linear::LinearModel;
 use crate::model::System;
-use crate::units::{num, with_unit, Unit};
+use crate::units::{with_unit, Unit};
 use crate::Result;
 
 /// The paper's agreement figure for its example, degrees.
@@ -94,34 +94,35 @@ impl Comparison {
         c
     }
 
-    /// The differences as the terminal shows them (without the verdict), with units;
+    /// The differences as the terminal shows them (without the verdict), with units, one
+    /// figure a line, within 80 columns for coordinate names of up to 10 characters;
     /// `units` are the coordinates' (see [`crate::units::coordinate_units`]).
     pub fn render(&self, names: &[String], units: &[Unit]) -> String {
-        let mut out = format!(
-            "max |delta alpha|  {} at t = {}\n",
-            with_unit(self.max_dalpha_deg, "deg"),
-            with_unit(self.max_dalpha_time_s, "s")
+        let mut out = String::new();
+        let mut line = |label: &str, value: String| out.push_str(&format!("{label:<20} {value}\n"));
+        line(
+            "max |delta alpha|",
+            format!(
+                "{} at t = {}",
+                with_unit(self.max_dalpha_deg, "deg"),
+                with_unit(self.max_dalpha_time_s, "s")
+            ),
         );
         for (r, name) in names.iter().enumerate() {
             let (u, u_dot) = units
                 .get(r)
                 .map_or(("", ""), |u| (u.symbol(), u.rate_symbol()));
-            out.push_str(&format!(
-                "max |delta {name}|{:pad$} {}    max |delta {name}_dot| {}\n",
-                "",
-                with_unit(self.max_dq[r], u),
+            line(&format!("max |delta {name}|"), with_unit(self.max_dq[r], u));
+            line(
+                &format!("max |delta {name}_dot|"),
                 with_unit(self.max_dq_dot[r], u_dot),
-                pad = 6usize.saturating_sub(name.len())
-            ));
+            );
         }
-        out.push_str(&match self.first_exceed_s {
-            Some(t) => format!(
-                "|delta alpha| > {} deg first at t = {}\n",
-                num(self.threshold_deg, 7),
-                with_unit(t, "s")
-            ),
-            None => format!("|delta alpha| > {} deg never\n", num(self.threshold_deg, 7)),
-        });
+        let threshold = format!("|delta alpha| > {}", with_unit(self.threshold_deg, "deg"));
+        match self.first_exceed_s {
+            Some(t) => line(&threshold, format!("first at t = {}", with_unit(t, "s"))),
+            None => line(&threshold, "never".into()),
+        }
         out
     }
 

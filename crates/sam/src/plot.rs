@@ -397,13 +397,17 @@ pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
     }
 }
 
+/// Relative difference of ω at t = 0 beyond which two tables start from different motions.
+const START_TOLERANCE: f64 = 1e-3;
+
 /// A warning for `sam plot` when the tables overlaid do not describe the same system
 /// (different coordinates, or different motions at t = 0), naming the tables; None when
 /// they agree.
 pub fn unrelated_tables(tables: &[(String, Table)]) -> Option<String> {
     let (first_label, first) = tables.first()?;
-    // ω(0) comes from the file, the same for both models; |H(0)| does not (H_lin and H
-    // differ at second order in q(0)).
+    // ω(0) comes from the file; the linear model's ω(0), from (46), differs from it at
+    // second order in q(0), q̇(0) (4e-8 relative on the boom example), so the two models'
+    // tables agree to far better than the tolerance below, and unrelated runs do not.
     let start = |t: &Table| t.rows.first().map(|r| r.omega);
     for (label, t) in &tables[1..] {
         if t.coordinates != first.coordinates {
@@ -415,7 +419,7 @@ pub fn unrelated_tables(tables: &[(String, Table)]) -> Option<String> {
             ));
         }
         if let (Some(w), Some(w0)) = (start(t), start(first)) {
-            if (w - w0).norm() > 1e-9 * w0.norm().max(f64::MIN_POSITIVE) {
+            if (w - w0).norm() > START_TOLERANCE * w0.norm().max(f64::MIN_POSITIVE) {
                 return Some(format!(
                     "{label} and {first_label} start from different motions (omega at t = 0 \
                      differs): their curves are overlaid but do not compare"
