@@ -16,6 +16,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod sweep;
+
 /// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM, revived).
 ///
 /// Describe the spacecraft once, in a TOML file (docs/input.md; examples/ has some):
@@ -53,6 +55,8 @@ enum Command {
     },
     /// Run a system and write a one-page, self-contained HTML report with plots.
     Report(ReportArgs),
+    /// Run a design sweep or Monte Carlo of a system on every core (see docs/sweep.md).
+    Sweep(sweep::SweepArgs),
 }
 
 #[derive(Args, Debug)]
@@ -146,6 +150,7 @@ fn run() -> Result<()> {
             title,
         } => cmd_plot(&tables, &output, title.as_deref()),
         Command::Report(args) => cmd_report(&args),
+        Command::Sweep(args) => sweep::cmd_sweep(&args),
     }
 }
 

@@ -16,6 +16,7 @@
 //! - [`integrate`]: DOP853 on a fixed output grid;
 //! - [`summary`], [`output`], [`plot`], [`report`]: figures, tables, plots, the HTML report;
 //!   [`units`]: the coordinates' units and numbers as people read them;
+//! - [`sweep`]: design sweeps and Monte Carlo over many cases, on every core;
 //! - [`problems`]: shared test problems with known answers (tests and benchmarks).
 //!
 //! ```
@@ -52,6 +53,7 @@ pub mod plot;
 pub mod problems;
 pub mod report;
 pub mod summary;
+pub mod sweep;
 pub mod units;
 
 pub use error::{Result, SamError};

@@ -12,7 +12,7 @@ use crate::output::{persist, temp_beside, write_atomic, Table};
 use crate::units::{num, Unit};
 use std::path::Path;
 
-mod draw;
+pub(crate) mod draw;
 
 /// Size of a figure in pixels (PNG) or user units (SVG).
 pub const FIGURE_SIZE: (u32, u32) = (1400, 1000);

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
@@ -82,7 +82,7 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// Tick labels with as many decimals as the axis range needs (scientific when tiny or
 /// huge), and no "-0".
-fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+pub(crate) fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     let span = (hi - lo).abs();
     let scientific = span < 1e-2 || lo.abs().max(hi.abs()) >= 1e5;
     let decimals = ((-span.log10()).ceil() as i64 + 1).clamp(0, 6) as usize;
@@ -259,7 +259,7 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel)
     Ok(())
 }
 
-fn register_font() {
+pub(crate) fn register_font() {
     REGISTER.call_once(|| {
         // The bundled font is a valid TrueType file (checked by the tests); should it ever
         // fail to load, plots lose their text but are still drawn.

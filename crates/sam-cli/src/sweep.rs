@@ -1,0 +1,217 @@
+//! `sam sweep`: runs a design sweep or Monte Carlo on every core, one shard of it, or
+//! merges shard tables. The work is in [`sam::sweep`]; this parses, reports and draws.
+
+use anyhow::{bail, ensure, Context, Result};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use sam::sweep::{store, table, Shard, SweepPlan};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `sam sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// The sweep file (TOML, see docs/sweep.md); with --merge, the shard tables to join.
+    #[arg(required = true, value_name = "SWEEP.toml | PART.csv")]
+    inputs: Vec<PathBuf>,
+    /// The table to write; rerunning resumes it (default: SWEEP's stem + .csv, or
+    /// + .shard-K-of-N.csv with --shard).
+    #[arg(short, long, value_name = "OUT.csv")]
+    output: Option<PathBuf>,
+    /// Also keep every case's motion table in this folder.
+    #[arg(long, value_name = "DIR")]
+    tables: Option<PathBuf>,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Run only the K-th of N equal slices of the cases (1 <= K <= N), for job arrays.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Draw the table: metrics against a 1-D grid, a heat map over a 2-D grid, or
+    /// histograms (Monte Carlo); .png or .svg.
+    #[arg(long, value_name = "FIG.png|.svg")]
+    plot: Option<PathBuf>,
+    /// The metric of the heat map (a column of the table).
+    #[arg(long, value_name = "NAME", default_value = "alpha_final_deg")]
+    metric: String,
+    /// Join the shard tables PART... into -o OUT.csv (the same bytes as one whole run).
+    #[arg(long)]
+    merge: bool,
+    /// Print only the summary (no progress bar).
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// Runs `sam sweep`.
+pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
+    if args.merge {
+        return merge(args);
+    }
+    ensure!(
+        args.inputs.len() == 1,
+        "sam sweep takes one sweep file (several tables only with --merge)"
+    );
+    let file = &args.inputs[0];
+    let plan = SweepPlan::from_file(file)?;
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(|r| anyhow::anyhow!("--shard {r}"))?,
+        None => Shard::ALL,
+    };
+    if let Some(n) = args.threads {
+        ensure!(n >= 1, "--threads must be at least 1");
+    }
+    check_plot_args(&plan, args)?;
+    let out = args.output.clone().unwrap_or_else(|| default_output(file, shard));
+    let range = shard.range(plan.len());
+    println!("sweep            {} ({})", file.display(), describe(&plan));
+    if shard != Shard::ALL {
+        println!(
+            "shard            {shard}: cases {}..{} ({} cases)",
+            range.start,
+            range.end,
+            range.len()
+        );
+    }
+    let bar = progress_bar(range.len() as u64, args.quiet);
+    let started = std::time::Instant::now();
+    let options = sam::sweep::RunOptions {
+        out: out.clone(),
+        shard,
+        threads: args.threads,
+        tables: args.tables.clone(),
+    };
+    let report = sam::sweep::run(&plan, &options, &|done, _| {
+        if let Some(b) = &bar {
+            b.set_position(done as u64);
+        }
+    });
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let report = report?;
+    let seconds = started.elapsed().as_secs_f64();
+    let ran = report.cases - report.resumed;
+    if report.resumed > 0 {
+        println!("resumed          {} cases already in {}", report.resumed, out.display());
+    }
+    println!(
+        "ran              {ran} cases in {seconds:.2} s on {} threads ({:.1} cases/s)",
+        report.threads,
+        ran as f64 / seconds.max(1e-9)
+    );
+    let t = table::SweepTable::parse(&report.table).map_err(|e| anyhow::anyhow!(e))?;
+    print!("{}", table::summary(&plan, &t));
+    println!("table            {}", out.display());
+    if let Some(fig) = &args.plot {
+        sam::sweep::plot::write(&plan, &t, &args.metric, fig)?;
+        println!("plot             {}", fig.display());
+    }
+    if report.failed > 0 {
+        eprintln!(
+            "warning: {} cases failed; their reasons are in the `error` column",
+            report.failed
+        );
+    }
+    Ok(())
+}
+
+fn check_plot_args(plan: &SweepPlan, args: &SweepArgs) -> Result<()> {
+    if let Some(p) = &args.plot {
+        sam::plot::Format::of(p)?;
+    }
+    let metrics = sam::sweep::plot::numeric_metrics(plan);
+    ensure!(
+        metrics.contains(&args.metric),
+        "--metric {}: not a numeric column of this sweep; choose one of {}",
+        args.metric,
+        metrics.join(", ")
+    );
+    Ok(())
+}
+
+fn describe(plan: &SweepPlan) -> String {
+    let shape = plan.grid_shape();
+    let mut parts = Vec::new();
+    if !shape.is_empty() {
+        let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+        parts.push(format!("grid {}", dims.join(" x ")));
+    }
+    if plan.has_draws() {
+        parts.push(format!("{} draws", plan.cases_per_point));
+    }
+    let names: Vec<&str> = plan.vars.iter().map(|v| v.name.as_str()).collect();
+    format!(
+        "{} cases: {} of {}; model {:?}",
+        plan.len(),
+        parts.join(" x "),
+        names.join(", "),
+        plan.model
+    )
+    .replace("model Linear", "model linear")
+    .replace("model Exact", "model exact")
+    .replace("model Both", "model both")
+}
+
+fn default_output(file: &Path, shard: Shard) -> PathBuf {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "sweep".into());
+    if shard == Shard::ALL {
+        PathBuf::from(format!("{stem}.csv"))
+    } else {
+        PathBuf::from(format!("{stem}.shard-{}-of-{}.csv", shard.k, shard.n))
+    }
+}
+
+fn progress_bar(len: u64, quiet: bool) -> Option<ProgressBar> {
+    if quiet || !(std::io::stdout().is_terminal() && std::io::stderr().is_terminal()) {
+        return None;
+    }
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} cases [{bar:30}] {pos}/{len}  {per_sec}  elapsed {elapsed}  eta {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    Some(bar)
+}
+
+fn merge(args: &SweepArgs) -> Result<()> {
+    let Some(out) = &args.output else {
+        bail!("--merge needs -o OUT.csv, the table to write");
+    };
+    for (flag, given) in [
+        ("--shard", args.shard.is_some()),
+        ("--tables", args.tables.is_some()),
+        ("--threads", args.threads.is_some()),
+    ] {
+        ensure!(!given, "{flag} does not apply to --merge");
+    }
+    let plan = match &args.plot {
+        Some(_) => {
+            let side = store::read_sidecar(&store::sidecar_path(&args.inputs[0]))?;
+            let plan = SweepPlan::from_file(&side.sweep)
+                .with_context(|| format!("reading {} to draw the plot", side.sweep))?;
+            check_plot_args(&plan, args)?;
+            Some(plan)
+        }
+        None => None,
+    };
+    let cases = store::merge(&args.inputs, out)?;
+    println!(
+        "merged           {cases} cases from {} parts into {}",
+        args.inputs.len(),
+        out.display()
+    );
+    if let (Some(plan), Some(fig)) = (&plan, &args.plot) {
+        let bytes = std::fs::read(out).with_context(|| format!("reading {}", out.display()))?;
+        let t = table::SweepTable::parse(&bytes).map_err(|e| anyhow::anyhow!(e))?;
+        print!("{}", table::summary(plan, &t));
+        sam::sweep::plot::write(plan, &t, &args.metric, fig)?;
+        println!("plot             {}", fig.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,347 @@
+//! The sweep file: read, check every field once, and turn it into a [`SweepPlan`].
+//!
+//! Layout (documented field by field in `docs/sweep.md`):
+//!
+//! ```toml
+//! system = "nutation_damper.toml"   # the system file, relative to this file
+//! model = "linear"                  # linear | exact | both
+//! t_end = 2000.0                    # s, optional: overrides the system file
+//! dt = 1.0                          # s, optional
+//! alpha_threshold_deg = 20.0        # optional: adds the column t_cross_s
+//! cases = 1000                      # draws only: cases per grid point
+//! seed = 1                          # draws only
+//!
+//! [vary]
+//! mu = { from = 10.0, to = 1000.0, n = 9, log = true }   # a range grid
+//! sigma = [20.0, 52.748, 100.0]                          # a list grid
+//! omega2 = { normal = [0.1, 0.01] }                      # a draw
+//! omega3 = { uniform = [-0.01, 0.01] }                   # a draw
+//! ```
+
+use super::cases::{Dist, Var, VarKind};
+use super::{ModelChoice, SweepError, SweepPlan};
+use crate::input::RawSystem;
+use crate::overrides::Target;
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The sweep file as written.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    system: String,
+    #[serde(default)]
+    model: Option<ModelChoice>,
+    #[serde(default)]
+    t_end: Option<f64>,
+    #[serde(default)]
+    dt: Option<f64>,
+    #[serde(default)]
+    alpha_threshold_deg: Option<f64>,
+    #[serde(default)]
+    cases: Option<i64>,
+    #[serde(default)]
+    seed: Option<i64>,
+    #[serde(default)]
+    stability: Option<bool>,
+    #[serde(default)]
+    vary: BTreeMap<String, toml::Spanned<toml::Value>>,
+}
+
+const GRID_KEYS: [&str; 4] = ["from", "to", "n", "log"];
+const DRAW_KEYS: [&str; 2] = ["normal", "uniform"];
+
+/// Reads a sweep file and the system file it names, and checks both.
+pub fn from_file(path: &Path) -> Result<SweepPlan, SweepError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|io| SweepError::Read {
+        file: file.clone(),
+        io,
+    })?;
+    let system_name = peek_system(&text, &file)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let system_path = dir.join(&system_name);
+    let system_file = system_path.display().to_string();
+    let system_text = std::fs::read_to_string(&system_path).map_err(|io| SweepError::Read {
+        file: format!("{system_file} (field `system` of {file})"),
+        io,
+    })?;
+    from_parts(&text, &file, &system_text, &system_file)
+}
+
+fn parse(text: &str, file: &str) -> Result<RawSweep, SweepError> {
+    toml::from_str(text).map_err(|e| SweepError::Syntax {
+        file: file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}
+
+fn peek_system(text: &str, file: &str) -> Result<String, SweepError> {
+    Ok(parse(text, file)?.system)
+}
+
+/// Checks a sweep given as text, with the text of its system file (`file` and
+/// `system_file` name them in messages; nothing is read from disk).
+pub fn from_parts(
+    text: &str,
+    file: &str,
+    system_text: &str,
+    system_file: &str,
+) -> Result<SweepPlan, SweepError> {
+    let raw = parse(text, file)?;
+    let field = |field: &str, reason: String| SweepError::Field {
+        file: file.to_string(),
+        field: field.to_string(),
+        reason,
+    };
+    let mut base: RawSystem = toml::from_str(system_text).map_err(|e| SweepError::Syntax {
+        file: system_file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    for (name, value) in [("t_end", raw.t_end), ("dt", raw.dt)] {
+        if let Some(v) = value {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(field(name, format!("must be a positive number of seconds, found {v}")));
+            }
+        }
+    }
+    if let Some(t) = raw.t_end {
+        base.integration.t_end = t;
+    }
+    if let Some(dt) = raw.dt {
+        base.integration.dt = dt;
+    }
+    if let Some(a) = raw.alpha_threshold_deg {
+        if !(a.is_finite() && a > 0.0 && a < 180.0) {
+            return Err(field(
+                "alpha_threshold_deg",
+                format!("must be an angle between 0 and 180 degrees, found {a}"),
+            ));
+        }
+    }
+    let model = raw.model.unwrap_or(ModelChoice::Linear);
+
+    // The variables, in the order of the file.
+    let mut entries: Vec<(&String, &toml::Spanned<toml::Value>)> = raw.vary.iter().collect();
+    entries.sort_by_key(|(_, v)| v.span().start);
+    if entries.is_empty() {
+        return Err(field("vary", "names nothing to vary: add at least one `NAME = ...`".into()));
+    }
+    let mut vars = Vec::with_capacity(entries.len());
+    for (name, value) in entries {
+        let path = format!("vary.{name}");
+        let kind = var_kind(value.get_ref()).map_err(|reason| field(&path, reason))?;
+        let target = Target::resolve(&base, system_file, name).map_err(|e| SweepError::Name {
+            file: file.to_string(),
+            field: path.clone(),
+            source: e,
+        })?;
+        vars.push(Var {
+            name: name.clone(),
+            target,
+            kind,
+        });
+    }
+    let draws = vars.iter().any(|v| matches!(v.kind, VarKind::Draw(_)));
+    let cases_per_point = match (draws, raw.cases) {
+        (true, None) => {
+            return Err(field("cases", "draws need `cases = N`, the number of cases to draw".into()))
+        }
+        (true, Some(n)) if n < 1 => {
+            return Err(field("cases", format!("must be at least 1, found {n}")))
+        }
+        (true, Some(n)) => usize::try_from(n).map_err(|_| field("cases", "is too large".into()))?,
+        (false, Some(_)) => {
+            return Err(field(
+                "cases",
+                "is only for draws (normal, uniform); a grid has one case per point".into(),
+            ))
+        }
+        (false, None) => 1,
+    };
+    let seed = match (draws, raw.seed) {
+        (true, None) => {
+            return Err(field(
+                "seed",
+                "draws need a `seed` (an integer >= 0) so that every case can be reproduced".into(),
+            ))
+        }
+        (true, Some(s)) if s < 0 => {
+            return Err(field("seed", format!("must be an integer >= 0, found {s}")))
+        }
+        (true, Some(s)) => Some(s as u64),
+        (false, Some(_)) => {
+            return Err(field("seed", "is only for draws (normal, uniform)".into()))
+        }
+        (false, None) => None,
+    };
+
+    // The unchanged system must pass every check before any case runs.
+    let system = crate::model::System::from_raw(&base, system_file).map_err(SweepError::System)?;
+    if model != ModelChoice::Linear {
+        crate::exact::ExactModel::new(&system).map_err(SweepError::System)?;
+    }
+    let mut hasher = Sha256::new();
+    hasher.update(text.as_bytes());
+    hasher.update([0u8]);
+    hasher.update(system_text.as_bytes());
+    let hash = format!("sha256:{:x}", hasher.finalize());
+    let plan = SweepPlan {
+        file: file.to_string(),
+        system_file: system_file.to_string(),
+        base,
+        coordinates: system.coordinates.clone(),
+        vars,
+        cases_per_point,
+        seed,
+        model,
+        alpha_threshold_deg: raw.alpha_threshold_deg,
+        stability: raw.stability.unwrap_or(false),
+        hash,
+    };
+    let total = plan.grid_points().checked_mul(cases_per_point);
+    if total.is_none_or(|t| t > u32::MAX as usize) {
+        return Err(field("vary", "gives more cases than sam can number (2^32)".into()));
+    }
+    let header = super::table::header(&plan);
+    for v in &plan.vars {
+        if header.iter().filter(|h| **h == v.name).count() > 1 {
+            return Err(field(
+                &format!("vary.{}", v.name),
+                "has the name of an output column; rename the parameter".into(),
+            ));
+        }
+    }
+    Ok(plan)
+}
+
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::Float(x) => Some(*x),
+        _ => None,
+    }
+}
+
+fn finite_pair(v: &toml::Value, key: &str, what: &str) -> Result<(f64, f64), String> {
+    let pair: Option<Vec<f64>> = v.as_array().and_then(|a| a.iter().map(number).collect());
+    match pair.as_deref() {
+        Some([a, b]) if a.is_finite() && b.is_finite() => Ok((*a, *b)),
+        _ => Err(format!("`{key}` must be two numbers [{what}]")),
+    }
+}
+
+/// What one `[vary]` entry asks for, or why it cannot be used.
+fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
+    let table = match value {
+        toml::Value::Array(items) => {
+            if items.is_empty() {
+                return Err("empty list: give at least one value".into());
+            }
+            let values: Option<Vec<f64>> = items.iter().map(number).collect();
+            return match values {
+                Some(v) if v.iter().all(|x| x.is_finite()) => Ok(VarKind::Grid(v)),
+                _ => Err("a list must hold finite numbers only".into()),
+            };
+        }
+        toml::Value::Table(t) => t,
+        other => {
+            return Err(format!(
+                "must be a list of values, {{ from, to, n }}, {{ normal = [MEAN, SD] }} or \
+                 {{ uniform = [LO, HI] }}, found the {} {other}",
+                other.type_str()
+            ))
+        }
+    };
+    if let Some(k) = table
+        .keys()
+        .find(|k| !GRID_KEYS.contains(&k.as_str()) && !DRAW_KEYS.contains(&k.as_str()))
+    {
+        return Err(format!(
+            "unknown key `{k}`; a range has from, to, n (and log), a draw has normal or uniform"
+        ));
+    }
+    let grid = GRID_KEYS.iter().any(|k| table.contains_key(*k));
+    let draw: Vec<&str> = DRAW_KEYS
+        .iter()
+        .copied()
+        .filter(|k| table.contains_key(*k))
+        .collect();
+    if grid && !draw.is_empty() {
+        return Err(format!(
+            "gives both a grid (from, to, n) and a draw ({}); choose one",
+            draw.join(", ")
+        ));
+    }
+    if draw.len() > 1 {
+        return Err("gives both normal and uniform; choose one".into());
+    }
+    if let Some(&kind) = draw.first() {
+        let v = &table[kind];
+        return if kind == "normal" {
+            let (mean, sd) = finite_pair(v, kind, "MEAN, SD")?;
+            if sd < 0.0 {
+                return Err(format!("normal = [{mean}, {sd}]: the standard deviation SD must not be negative"));
+            }
+            Ok(VarKind::Draw(Dist::Normal { mean, sd }))
+        } else {
+            let (lo, hi) = finite_pair(v, kind, "LO, HI")?;
+            if lo >= hi {
+                return Err(format!("uniform = [{lo}, {hi}]: empty range, LO must be less than HI"));
+            }
+            Ok(VarKind::Draw(Dist::Uniform { lo, hi }))
+        };
+    }
+    range(table).map(VarKind::Grid)
+}
+
+/// The values of `{ from, to, n, log }`.
+fn range(table: &toml::Table) -> Result<Vec<f64>, String> {
+    let get = |k: &str| -> Result<f64, String> {
+        match table.get(k).map(number) {
+            Some(Some(x)) if x.is_finite() => Ok(x),
+            Some(_) => Err(format!("`{k}` must be a finite number")),
+            None => Err(format!("a range needs from, to and n; `{k}` is missing")),
+        }
+    };
+    let (from, to) = (get("from")?, get("to")?);
+    let n = match table.get("n") {
+        Some(toml::Value::Integer(n)) => *n,
+        Some(_) => return Err("`n` must be an integer (the number of points)".into()),
+        None => return Err("a range needs from, to and n; `n` is missing".into()),
+    };
+    let log = match table.get("log") {
+        None => false,
+        Some(toml::Value::Boolean(b)) => *b,
+        Some(_) => return Err("`log` must be true or false".into()),
+    };
+    if n < 2 {
+        return Err(format!(
+            "n = {n}: a range needs n >= 2 points (for one value write a list, `[{from}]`)"
+        ));
+    }
+    if from >= to {
+        return Err(format!("empty range: from ({from}) must be less than to ({to})"));
+    }
+    if log && from <= 0.0 {
+        return Err(format!("log = true needs from > 0, found {from}"));
+    }
+    let n = usize::try_from(n).map_err(|_| "`n` is too large".to_string())?;
+    let last = (n - 1) as f64;
+    let mut values: Vec<f64> = (0..n)
+        .map(|k| {
+            let f = k as f64 / last;
+            if log {
+                from * (to / from).powf(f)
+            } else {
+                from + (to - from) * f
+            }
+        })
+        .collect();
+    // The ends exactly as written.
+    values[0] = from;
+    values[n - 1] = to;
+    Ok(values)
+}

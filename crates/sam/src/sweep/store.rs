@@ -1,0 +1,329 @@
+//! The sweep table on disk: rows appended whole while cases run, resumed after an
+//! interruption, sorted into place at the end, and shards merged.
+//!
+//! Beside `OUT.csv` sam keeps two files:
+//!
+//! - `OUT.csv.sweep`, written first: the sweep's hash (of the sweep file and the system
+//!   file), the shard and the number of cases. A rerun whose files hash differently is
+//!   refused instead of mixing cases of two sweeps.
+//! - `OUT.csv.partial` while cases run: the header, then one line per finished case in the
+//!   order they finish, each written with a single `write`, so a kill (even SIGKILL) leaves
+//!   whole lines only; a torn last line (a crash of the machine) is dropped on resume.
+//!
+//! When every case of the shard is done, the lines are sorted by case index into `OUT.csv`
+//! (atomically) and the partial file is removed.
+
+use super::cases::Shard;
+use super::table::assemble;
+use super::SweepError;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What `OUT.csv.sweep` records.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sidecar {
+    /// The sweep file, as named on the command line.
+    pub sweep: String,
+    /// Hash of the sweep file and its system file.
+    pub hash: String,
+    /// `K/N`.
+    pub shard: String,
+    /// Cases in the whole sweep (all shards).
+    pub total_cases: usize,
+}
+
+fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+    let mut s = path.as_os_str().to_os_string();
+    s.push(suffix);
+    PathBuf::from(s)
+}
+
+/// `OUT.csv.sweep`.
+pub fn sidecar_path(out: &Path) -> PathBuf {
+    with_suffix(out, ".sweep")
+}
+
+/// `OUT.csv.partial`.
+pub fn partial_path(out: &Path) -> PathBuf {
+    with_suffix(out, ".partial")
+}
+
+fn write_err(path: &Path, io: std::io::Error) -> SweepError {
+    SweepError::Write {
+        path: path.to_path_buf(),
+        io,
+    }
+}
+
+fn read_err(path: &Path, io: std::io::Error) -> SweepError {
+    SweepError::Read {
+        file: path.display().to_string(),
+        io,
+    }
+}
+
+/// Reads a sidecar file.
+pub fn read_sidecar(path: &Path) -> Result<Sidecar, SweepError> {
+    let text = std::fs::read_to_string(path).map_err(|io| read_err(path, io))?;
+    toml::from_str(&text).map_err(|e| SweepError::Syntax {
+        file: path.display().to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}
+
+fn write_sidecar(path: &Path, s: &Sidecar) -> Result<(), SweepError> {
+    let body = toml::to_string(s).map_err(|e| write_err(path, std::io::Error::other(e)))?;
+    let text = format!("# Written by `sam sweep`: the sweep this table belongs to.\n{body}");
+    crate::output::write_atomic(path, text.as_bytes()).map_err(SweepError::System)
+}
+
+/// Splits table text into its header line and (index, line) pairs; a last line without
+/// its `\n` is torn and returned apart.
+fn split_lines(
+    bytes: &[u8],
+    file: &Path,
+) -> Result<(Vec<u8>, Vec<(usize, Vec<u8>)>, usize), SweepError> {
+    let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    let mut lines = bytes[..whole].split_inclusive(|&b| b == b'\n');
+    let header = lines.next().unwrap_or_default().to_vec();
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let index = line
+            .split(|&b| b == b',')
+            .next()
+            .and_then(|f| std::str::from_utf8(f).ok())
+            .and_then(|f| f.parse::<usize>().ok())
+            .ok_or_else(|| SweepError::Resume {
+                file: file.display().to_string(),
+                reason: format!("line {} is not a row of a sweep table", k + 2),
+            })?;
+        rows.push((index, line.to_vec()));
+    }
+    Ok((header, rows, whole))
+}
+
+/// The table being written for one shard of a sweep.
+pub struct Output {
+    out: PathBuf,
+    header_line: Vec<u8>,
+    done: BTreeMap<usize, Vec<u8>>,
+    partial: Option<std::fs::File>,
+}
+
+impl Output {
+    /// Opens `out` for the cases `range` of a sweep (hash and total from `sidecar`):
+    /// resumes a partial table of the same sweep, refuses one of another.
+    pub fn open(out: &Path, header_line: Vec<u8>, sidecar: &Sidecar) -> Result<Output, SweepError> {
+        let side = sidecar_path(out);
+        let partial = partial_path(out);
+        let refuse = |reason: String| SweepError::Resume {
+            file: out.display().to_string(),
+            reason,
+        };
+        if side.exists() {
+            let old = read_sidecar(&side)?;
+            if old.hash != sidecar.hash {
+                return Err(refuse(format!(
+                    "was started by a different sweep: {} or its system file changed since (hash \
+                     {} then, {} now). To start over, delete {}, {} and {}; or write to another -o",
+                    old.sweep,
+                    old.hash,
+                    sidecar.hash,
+                    out.display(),
+                    partial.display(),
+                    side.display()
+                )));
+            }
+            if old.shard != sidecar.shard || old.total_cases != sidecar.total_cases {
+                return Err(refuse(format!(
+                    "holds shard {} of this sweep, not {}; write each shard to its own -o",
+                    old.shard, sidecar.shard
+                )));
+            }
+        } else if out.exists() || partial.exists() {
+            return Err(refuse(format!(
+                "exists but {} does not, so sam cannot tell which sweep wrote it; remove it or \
+                 choose another -o",
+                side.display()
+            )));
+        }
+        let mut o = Output {
+            out: out.to_path_buf(),
+            header_line,
+            done: BTreeMap::new(),
+            partial: None,
+        };
+        if partial.exists() {
+            let bytes = std::fs::read(&partial).map_err(|io| read_err(&partial, io))?;
+            let (header, rows, whole) = split_lines(&bytes, &partial)?;
+            if header != o.header_line {
+                return Err(refuse(format!(
+                    "{}: its header differs from this sweep's columns; delete it to start over",
+                    partial.display()
+                )));
+            }
+            for (i, line) in rows {
+                o.done.entry(i).or_insert(line);
+            }
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&partial)
+                .map_err(|io| write_err(&partial, io))?;
+            // Drop a torn last line, then append after the whole ones.
+            file.set_len(whole as u64).map_err(|io| write_err(&partial, io))?;
+            o.partial = Some(file);
+        } else if out.exists() {
+            let bytes = std::fs::read(out).map_err(|io| read_err(out, io))?;
+            let (header, rows, _) = split_lines(&bytes, out)?;
+            if header != o.header_line {
+                return Err(refuse("its header differs from this sweep's columns".into()));
+            }
+            o.done.extend(rows);
+        } else {
+            write_sidecar(&side, sidecar)?;
+            let mut file = std::fs::File::create(&partial).map_err(|io| write_err(&partial, io))?;
+            file.write_all(&o.header_line)
+                .map_err(|io| write_err(&partial, io))?;
+            o.partial = Some(file);
+        }
+        Ok(o)
+    }
+
+    /// Whether case `index` is already in the table.
+    pub fn is_done(&self, index: usize) -> bool {
+        self.done.contains_key(&index)
+    }
+
+    /// Number of cases already in the table.
+    pub fn done_count(&self) -> usize {
+        self.done.len()
+    }
+
+    /// Appends one finished row (`line` ends in `\n`), in one write.
+    pub fn append(&mut self, index: usize, line: Vec<u8>) -> Result<(), SweepError> {
+        let partial = partial_path(&self.out);
+        let file = match &mut self.partial {
+            Some(f) => f,
+            None => {
+                let f = std::fs::OpenOptions::new()
+                    .append(true)
+                    .open(&partial)
+                    .or_else(|_| {
+                        std::fs::write(&partial, &self.header_line)?;
+                        std::fs::OpenOptions::new().append(true).open(&partial)
+                    })
+                    .map_err(|io| write_err(&partial, io))?;
+                self.partial.insert(f)
+            }
+        };
+        file.write_all(&line).map_err(|io| write_err(&partial, io))?;
+        self.done.insert(index, line);
+        Ok(())
+    }
+
+    /// Writes the sorted table to `OUT.csv` (atomically), removes the partial file and
+    /// returns the table's bytes.
+    pub fn finish(mut self) -> Result<Vec<u8>, SweepError> {
+        self.partial = None;
+        let lines = std::mem::take(&mut self.done).into_iter().collect();
+        let bytes = assemble(&self.header_line, lines);
+        crate::output::write_atomic(&self.out, &bytes).map_err(SweepError::System)?;
+        let partial = partial_path(&self.out);
+        if partial.exists() {
+            std::fs::remove_file(&partial).map_err(|io| write_err(&partial, io))?;
+        }
+        Ok(bytes)
+    }
+}
+
+/// Starts the sidecar of a table.
+pub fn sidecar_for(sweep: &str, hash: &str, shard: Shard, total_cases: usize) -> Sidecar {
+    Sidecar {
+        sweep: sweep.to_string(),
+        hash: hash.to_string(),
+        shard: shard.to_string(),
+        total_cases,
+    }
+}
+
+/// Joins the shard tables `parts` into `out`, byte for byte what one run of the whole
+/// sweep writes; returns the number of cases. Every shard 1..N must be given once, each
+/// complete, all of the same sweep.
+pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
+    let bad = |file: &Path, reason: String| SweepError::Merge {
+        file: file.display().to_string(),
+        reason,
+    };
+    let mut first: Option<(Sidecar, Vec<u8>)> = None;
+    let mut seen: BTreeMap<usize, PathBuf> = BTreeMap::new();
+    let mut lines = Vec::new();
+    for part in parts {
+        if part == out {
+            return Err(bad(part, "is also the output (-o); merge into a new file".into()));
+        }
+        let side = sidecar_path(part);
+        if !side.exists() {
+            return Err(bad(
+                part,
+                format!("{} is missing: is this a table of `sam sweep --shard`?", side.display()),
+            ));
+        }
+        if partial_path(part).exists() {
+            return Err(bad(
+                part,
+                "is incomplete (its .partial file exists): rerun that shard to finish it".into(),
+            ));
+        }
+        let s = read_sidecar(&side)?;
+        let shard = Shard::parse(&s.shard).map_err(|r| bad(&side, format!("shard: {r}")))?;
+        let bytes = std::fs::read(part).map_err(|io| read_err(part, io))?;
+        let (header, rows, _) = split_lines(&bytes, part)?;
+        match &first {
+            None => first = Some((s.clone(), header.clone())),
+            Some((s0, h0)) => {
+                if s.hash != s0.hash || s.total_cases != s0.total_cases {
+                    return Err(bad(
+                        part,
+                        format!("is from another sweep than {} (hash differs)", parts[0].display()),
+                    ));
+                }
+                if Shard::parse(&s0.shard).map(|x| x.n) != Ok(shard.n) {
+                    return Err(bad(
+                        part,
+                        format!("is shard {} but {} is shard {}", s.shard, parts[0].display(), s0.shard),
+                    ));
+                }
+                if &header != h0 {
+                    return Err(bad(part, "has other columns than the first part".into()));
+                }
+            }
+        }
+        if let Some(other) = seen.insert(shard.k, part.clone()) {
+            return Err(bad(part, format!("is shard {} again (so is {})", s.shard, other.display())));
+        }
+        let range = shard.range(s.total_cases);
+        if rows.len() != range.len() || rows.iter().any(|(i, _)| !range.contains(i)) {
+            return Err(bad(
+                part,
+                format!("should hold cases {}..{} of shard {}", range.start, range.end, s.shard),
+            ));
+        }
+        lines.extend(rows);
+    }
+    let Some((s0, header)) = first else {
+        return Err(bad(out, "no parts to merge".into()));
+    };
+    let n = Shard::parse(&s0.shard).map(|x| x.n).unwrap_or(0);
+    if let Some(k) = (1..=n).find(|k| !seen.contains_key(k)) {
+        return Err(bad(out, format!("shard {k}/{n} is missing from the parts")));
+    }
+    let total = lines.len();
+    let bytes = assemble(&header, lines);
+    let side = sidecar_path(out);
+    write_sidecar(&side, &sidecar_for(&s0.sweep, &s0.hash, Shard::ALL, s0.total_cases))?;
+    crate::output::write_atomic(out, &bytes).map_err(SweepError::System)?;
+    Ok(total)
+}
