@@ -61,7 +61,10 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         ensure!(n >= 1, "--threads must be at least 1");
     }
     check_plot_args(&plan, args)?;
-    let out = args.output.clone().unwrap_or_else(|| default_output(file, shard));
+    let out = args
+        .output
+        .clone()
+        .unwrap_or_else(|| default_output(file, shard));
     let range = shard.range(plan.len());
     println!("sweep            {} ({})", file.display(), describe(&plan));
     if shard != Shard::ALL {
@@ -92,7 +95,11 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     let seconds = started.elapsed().as_secs_f64();
     let ran = report.cases - report.resumed;
     if report.resumed > 0 {
-        println!("resumed          {} cases already in {}", report.resumed, out.display());
+        println!(
+            "resumed          {} cases already in {}",
+            report.resumed,
+            out.display()
+        );
     }
     println!(
         "ran              {ran} cases in {seconds:.2} s on {} threads ({:.1} cases/s)",

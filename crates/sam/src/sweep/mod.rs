@@ -137,7 +137,7 @@ pub enum SweepError {
         /// The field.
         field: String,
         /// What the system file offers instead.
-        source: crate::overrides::OverrideError,
+        source: Box<crate::overrides::OverrideError>,
     },
     /// The system file itself does not pass its checks.
     #[error(transparent)]
@@ -271,7 +271,12 @@ pub fn run(
         .ok()
         .and_then(|t| {
             let k = t.header.iter().position(|h| h == "status")?;
-            Some(t.rows.iter().filter(|r| r.get(k).map(String::as_str) == Some("failed")).count())
+            Some(
+                t.rows
+                    .iter()
+                    .filter(|r| r.get(k).map(String::as_str) == Some("failed"))
+                    .count(),
+            )
         })
         .unwrap_or(0);
     Ok(RunReport {

@@ -151,11 +151,15 @@ where
 fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.05).max(1e-12 * lo.abs().max(hi.abs())).max(1e-15);
+    let pad = ((hi - lo) * 0.05)
+        .max(1e-12 * lo.abs().max(hi.abs()))
+        .max(1e-15);
     (lo - pad, hi + pad)
 }
 
@@ -187,7 +191,11 @@ where
         .y_label_area_size(80)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
-    let x_desc = if log { format!("log10({var})") } else { var.to_string() };
+    let x_desc = if log {
+        format!("log10({var})")
+    } else {
+        var.to_string()
+    };
     let y_format = tick_format(y0, y1);
     let x_format = tick_format(x0, x1);
     chart
@@ -202,7 +210,10 @@ where
         .map_err(e)?;
     let color = RGBColor(31, 119, 180);
     chart
-        .draw_series(LineSeries::new(points.iter().copied(), color.stroke_width(2)))
+        .draw_series(LineSeries::new(
+            points.iter().copied(),
+            color.stroke_width(2),
+        ))
         .map_err(e)?;
     chart
         .draw_series(points.iter().map(|&p| Circle::new(p, 4, color.filled())))
@@ -228,7 +239,10 @@ fn viridis(f: f64) -> RGBColor {
 }
 
 fn short(v: f64) -> String {
-    format!("{v:.4}").trim_end_matches('0').trim_end_matches('.').to_string()
+    format!("{v:.4}")
+        .trim_end_matches('0')
+        .trim_end_matches('.')
+        .to_string()
 }
 
 fn heat_map<DB: DrawingBackend>(
@@ -245,16 +259,26 @@ where
     let (xcol, ycol) = (table.column(x_name), table.column(y_name));
     let zcol = table.column(metric);
     let (Some(xcol), Some(ycol), Some(zcol)) = (xcol, ycol, zcol) else {
-        return Err(format!("the table has no column `{metric}`, `{x_name}` or `{y_name}`"));
+        return Err(format!(
+            "the table has no column `{metric}`, `{x_name}` or `{y_name}`"
+        ));
     };
     let at = |values: &[f64], v: f64| values.iter().position(|&w| w == v);
     let cells: Vec<(usize, usize, f64)> = (0..zcol.len())
         .filter_map(|r| Some((at(xs, xcol[r])?, at(ys, ycol[r])?, zcol[r])))
         .collect();
-    let finite: Vec<f64> = cells.iter().map(|c| c.2).filter(|z| z.is_finite()).collect();
+    let finite: Vec<f64> = cells
+        .iter()
+        .map(|c| c.2)
+        .filter(|z| z.is_finite())
+        .collect();
     let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let (lo, hi) = if lo.is_finite() { (lo, hi.max(lo + 1e-300)) } else { (0.0, 1.0) };
+    let (lo, hi) = if lo.is_finite() {
+        (lo, hi.max(lo + 1e-300))
+    } else {
+        (0.0, 1.0)
+    };
     let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 as i32 - 160);
     let (nx, ny) = (xs.len() as i32, ys.len() as i32);
     let mut chart = ChartBuilder::on(&map_area)
@@ -265,7 +289,10 @@ where
         .build_cartesian_2d((0..nx - 1).into_segmented(), (0..ny - 1).into_segmented())
         .map_err(e)?;
     let label = |values: &[f64], v: &SegmentValue<i32>| match v {
-        SegmentValue::CenterOf(i) => values.get(*i as usize).map(|x| short(*x)).unwrap_or_default(),
+        SegmentValue::CenterOf(i) => values
+            .get(*i as usize)
+            .map(|x| short(*x))
+            .unwrap_or_default(),
         _ => String::new(),
     };
     chart
@@ -295,13 +322,23 @@ where
     if cells.len() <= 100 {
         chart
             .draw_series(cells.iter().map(|&(i, j, z)| {
-                let text = if z.is_finite() { format!("{z:.3}") } else { "failed".into() };
+                let text = if z.is_finite() {
+                    format!("{z:.3}")
+                } else {
+                    "failed".into()
+                };
                 let dark = z.is_finite() && (z - lo) / (hi - lo) > 0.6;
                 let color = if dark { BLACK } else { WHITE };
                 Text::new(
                     text,
-                    (SegmentValue::CenterOf(i as i32), SegmentValue::CenterOf(j as i32)),
-                    (FONT, 13).into_font().color(&color).pos(Pos::new(HPos::Center, VPos::Center)),
+                    (
+                        SegmentValue::CenterOf(i as i32),
+                        SegmentValue::CenterOf(j as i32),
+                    ),
+                    (FONT, 13)
+                        .into_font()
+                        .color(&color)
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
                 )
             }))
             .map_err(e)?;
@@ -332,7 +369,11 @@ where
     Ok(())
 }
 
-fn histogram<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, metric: &str, values: &[f64]) -> Draw
+fn histogram<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    metric: &str,
+    values: &[f64],
+) -> Draw
 where
     DB::ErrorType: 'static,
 {
@@ -377,13 +418,18 @@ where
             Rectangle::new([(a, 0.0), (a + width, c as f64)], blue.mix(0.8).filled())
         }))
         .map_err(e)?;
-    for (p, label, color) in [(p50, "P50", RGBColor(214, 39, 40)), (p99, "P99", RGBColor(44, 160, 44))] {
+    for (p, label, color) in [
+        (p50, "P50", RGBColor(214, 39, 40)),
+        (p99, "P99", RGBColor(44, 160, 44)),
+    ] {
         if let Some(x) = p {
             chart
                 .draw_series(LineSeries::new([(x, 0.0), (x, top)], color.stroke_width(2)))
                 .map_err(e)?
                 .label(label)
-                .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 22, b)], color.stroke_width(2)));
+                .legend(move |(a, b)| {
+                    PathElement::new(vec![(a, b), (a + 22, b)], color.stroke_width(2))
+                });
         }
     }
     chart

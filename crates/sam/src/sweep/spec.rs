@@ -103,7 +103,10 @@ pub fn from_parts(
     for (name, value) in [("t_end", raw.t_end), ("dt", raw.dt)] {
         if let Some(v) = value {
             if !(v.is_finite() && v > 0.0) {
-                return Err(field(name, format!("must be a positive number of seconds, found {v}")));
+                return Err(field(
+                    name,
+                    format!("must be a positive number of seconds, found {v}"),
+                ));
             }
         }
     }
@@ -127,7 +130,10 @@ pub fn from_parts(
     let mut entries: Vec<(&String, &toml::Spanned<toml::Value>)> = raw.vary.iter().collect();
     entries.sort_by_key(|(_, v)| v.span().start);
     if entries.is_empty() {
-        return Err(field("vary", "names nothing to vary: add at least one `NAME = ...`".into()));
+        return Err(field(
+            "vary",
+            "names nothing to vary: add at least one `NAME = ...`".into(),
+        ));
     }
     let mut vars = Vec::with_capacity(entries.len());
     for (name, value) in entries {
@@ -136,7 +142,7 @@ pub fn from_parts(
         let target = Target::resolve(&base, system_file, name).map_err(|e| SweepError::Name {
             file: file.to_string(),
             field: path.clone(),
-            source: e,
+            source: Box::new(e),
         })?;
         vars.push(Var {
             name: name.clone(),
@@ -147,7 +153,10 @@ pub fn from_parts(
     let draws = vars.iter().any(|v| matches!(v.kind, VarKind::Draw(_)));
     let cases_per_point = match (draws, raw.cases) {
         (true, None) => {
-            return Err(field("cases", "draws need `cases = N`, the number of cases to draw".into()))
+            return Err(field(
+                "cases",
+                "draws need `cases = N`, the number of cases to draw".into(),
+            ))
         }
         (true, Some(n)) if n < 1 => {
             return Err(field("cases", format!("must be at least 1, found {n}")))
@@ -203,7 +212,10 @@ pub fn from_parts(
     };
     let total = plan.grid_points().checked_mul(cases_per_point);
     if total.is_none_or(|t| t > u32::MAX as usize) {
-        return Err(field("vary", "gives more cases than sam can number (2^32)".into()));
+        return Err(field(
+            "vary",
+            "gives more cases than sam can number (2^32)".into(),
+        ));
     }
     let header = super::table::header(&plan);
     for v in &plan.vars {
@@ -283,13 +295,17 @@ fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
         return if kind == "normal" {
             let (mean, sd) = finite_pair(v, kind, "MEAN, SD")?;
             if sd < 0.0 {
-                return Err(format!("normal = [{mean}, {sd}]: the standard deviation SD must not be negative"));
+                return Err(format!(
+                    "normal = [{mean}, {sd}]: the standard deviation SD must not be negative"
+                ));
             }
             Ok(VarKind::Draw(Dist::Normal { mean, sd }))
         } else {
             let (lo, hi) = finite_pair(v, kind, "LO, HI")?;
             if lo >= hi {
-                return Err(format!("uniform = [{lo}, {hi}]: empty range, LO must be less than HI"));
+                return Err(format!(
+                    "uniform = [{lo}, {hi}]: empty range, LO must be less than HI"
+                ));
             }
             Ok(VarKind::Draw(Dist::Uniform { lo, hi }))
         };
@@ -323,7 +339,9 @@ fn range(table: &toml::Table) -> Result<Vec<f64>, String> {
         ));
     }
     if from >= to {
-        return Err(format!("empty range: from ({from}) must be less than to ({to})"));
+        return Err(format!(
+            "empty range: from ({from}) must be less than to ({to})"
+        ));
     }
     if log && from <= 0.0 {
         return Err(format!("log = true needs from > 0, found {from}"));

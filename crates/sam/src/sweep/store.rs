@@ -80,12 +80,13 @@ fn write_sidecar(path: &Path, s: &Sidecar) -> Result<(), SweepError> {
     crate::output::write_atomic(path, text.as_bytes()).map_err(SweepError::System)
 }
 
+/// A table split into lines: the header, the (index, line) rows, and the length of the
+/// whole lines (a torn last line beyond it is left out).
+type Lines = (Vec<u8>, Vec<(usize, Vec<u8>)>, usize);
+
 /// Splits table text into its header line and (index, line) pairs; a last line without
-/// its `\n` is torn and returned apart.
-fn split_lines(
-    bytes: &[u8],
-    file: &Path,
-) -> Result<(Vec<u8>, Vec<(usize, Vec<u8>)>, usize), SweepError> {
+/// its `\n` is torn and left out.
+fn split_lines(bytes: &[u8], file: &Path) -> Result<Lines, SweepError> {
     let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
     let mut lines = bytes[..whole].split_inclusive(|&b| b == b'\n');
     let header = lines.next().unwrap_or_default().to_vec();
@@ -173,13 +174,16 @@ impl Output {
                 .open(&partial)
                 .map_err(|io| write_err(&partial, io))?;
             // Drop a torn last line, then append after the whole ones.
-            file.set_len(whole as u64).map_err(|io| write_err(&partial, io))?;
+            file.set_len(whole as u64)
+                .map_err(|io| write_err(&partial, io))?;
             o.partial = Some(file);
         } else if out.exists() {
             let bytes = std::fs::read(out).map_err(|io| read_err(out, io))?;
             let (header, rows, _) = split_lines(&bytes, out)?;
             if header != o.header_line {
-                return Err(refuse("its header differs from this sweep's columns".into()));
+                return Err(refuse(
+                    "its header differs from this sweep's columns".into(),
+                ));
             }
             o.done.extend(rows);
         } else {
@@ -219,7 +223,8 @@ impl Output {
                 self.partial.insert(f)
             }
         };
-        file.write_all(&line).map_err(|io| write_err(&partial, io))?;
+        file.write_all(&line)
+            .map_err(|io| write_err(&partial, io))?;
         self.done.insert(index, line);
         Ok(())
     }
@@ -262,13 +267,19 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
     let mut lines = Vec::new();
     for part in parts {
         if part == out {
-            return Err(bad(part, "is also the output (-o); merge into a new file".into()));
+            return Err(bad(
+                part,
+                "is also the output (-o); merge into a new file".into(),
+            ));
         }
         let side = sidecar_path(part);
         if !side.exists() {
             return Err(bad(
                 part,
-                format!("{} is missing: is this a table of `sam sweep --shard`?", side.display()),
+                format!(
+                    "{} is missing: is this a table of `sam sweep --shard`?",
+                    side.display()
+                ),
             ));
         }
         if partial_path(part).exists() {
@@ -287,13 +298,21 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
                 if s.hash != s0.hash || s.total_cases != s0.total_cases {
                     return Err(bad(
                         part,
-                        format!("is from another sweep than {} (hash differs)", parts[0].display()),
+                        format!(
+                            "is from another sweep than {} (hash differs)",
+                            parts[0].display()
+                        ),
                     ));
                 }
                 if Shard::parse(&s0.shard).map(|x| x.n) != Ok(shard.n) {
                     return Err(bad(
                         part,
-                        format!("is shard {} but {} is shard {}", s.shard, parts[0].display(), s0.shard),
+                        format!(
+                            "is shard {} but {} is shard {}",
+                            s.shard,
+                            parts[0].display(),
+                            s0.shard
+                        ),
                     ));
                 }
                 if &header != h0 {
@@ -302,13 +321,19 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
             }
         }
         if let Some(other) = seen.insert(shard.k, part.clone()) {
-            return Err(bad(part, format!("is shard {} again (so is {})", s.shard, other.display())));
+            return Err(bad(
+                part,
+                format!("is shard {} again (so is {})", s.shard, other.display()),
+            ));
         }
         let range = shard.range(s.total_cases);
         if rows.len() != range.len() || rows.iter().any(|(i, _)| !range.contains(i)) {
             return Err(bad(
                 part,
-                format!("should hold cases {}..{} of shard {}", range.start, range.end, s.shard),
+                format!(
+                    "should hold cases {}..{} of shard {}",
+                    range.start, range.end, s.shard
+                ),
             ));
         }
         lines.extend(rows);
@@ -323,7 +348,10 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
     let total = lines.len();
     let bytes = assemble(&header, lines);
     let side = sidecar_path(out);
-    write_sidecar(&side, &sidecar_for(&s0.sweep, &s0.hash, Shard::ALL, s0.total_cases))?;
+    write_sidecar(
+        &side,
+        &sidecar_for(&s0.sweep, &s0.hash, Shard::ALL, s0.total_cases),
+    )?;
     crate::output::write_atomic(out, &bytes).map_err(SweepError::System)?;
     Ok(total)
 }

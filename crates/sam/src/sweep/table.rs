@@ -184,7 +184,11 @@ pub fn summary(plan: &SweepPlan, table: &SweepTable) -> String {
         .column("status")
         .map(|_| {
             let k = table.header.iter().position(|h| h == "status").unwrap_or(0);
-            table.rows.iter().filter(|r| r.get(k).is_some_and(|s| s == "failed")).count()
+            table
+                .rows
+                .iter()
+                .filter(|r| r.get(k).is_some_and(|s| s == "failed"))
+                .count()
         })
         .unwrap_or(0);
     let mut out = format!("{:<17}{} ({failed} failed)\n", "cases", table.rows.len());

@@ -1,0 +1,414 @@
+//! `sam sweep` as a user meets it: the same table whatever the threads or shards, resume
+//! after a real kill, clear errors for bad sweep files before any case runs, and plots.
+
+mod common;
+use common::{example, sam, text};
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// A folder holding the paper's example as `system.toml` and `sweep` as `sweep.toml`.
+fn setup(sweep: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        example("nutation_damper.toml"),
+        dir.path().join("system.toml"),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("sweep.toml"), sweep).unwrap();
+    dir
+}
+
+const MONTE_CARLO: &str = r#"
+system = "system.toml"
+t_end = 100.0
+dt = 1.0
+alpha_threshold_deg = 20.0
+cases = 13
+seed = 7
+[vary]
+omega2 = { normal = [0.1, 0.02] }
+mu = { uniform = [50.0, 200.0] }
+"#;
+
+const GRID: &str = r#"
+system = "system.toml"
+t_end = 100.0
+[vary]
+sigma = { from = 20.0, to = 80.0, n = 3 }
+mu = [50.0, 100.0]
+"#;
+
+fn run_ok(dir: &Path, args: &[&str]) -> String {
+    let out = sam(args, dir);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    text(&out.stdout)
+}
+
+fn read(dir: &Path, name: &str) -> Vec<u8> {
+    std::fs::read(dir.join(name)).unwrap()
+}
+
+#[test]
+fn regress_thread_count_does_not_change_the_table() {
+    let dir = setup(MONTE_CARLO);
+    let d = dir.path();
+    let one = run_ok(
+        d,
+        &["sweep", "sweep.toml", "-o", "one.csv", "--threads", "1"],
+    );
+    assert!(one.contains("on 1 threads"), "{one}");
+    run_ok(
+        d,
+        &["sweep", "sweep.toml", "-o", "two.csv", "--threads", "2"],
+    );
+    assert_eq!(read(d, "one.csv"), read(d, "two.csv"));
+    // RAYON_NUM_THREADS is honoured when --threads is not given.
+    let out = Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(["sweep", "sweep.toml", "-o", "env.csv"])
+        .env("RAYON_NUM_THREADS", "3")
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert!(
+        text(&out.stdout).contains("on 3 threads"),
+        "{}",
+        text(&out.stdout)
+    );
+    assert_eq!(read(d, "one.csv"), read(d, "env.csv"));
+    let csv = text(&read(d, "one.csv"));
+    assert_eq!(csv.lines().count(), 1 + 13);
+    assert!(csv.starts_with(
+        "case,omega2,mu,status,alpha_final_deg,alpha_max_deg,t_cross_s,max_abs_x,h_drift,\
+         eps_drift,error\n0,"
+    ));
+}
+
+#[test]
+fn regress_shards_merged_equal_one_run_byte_for_byte() {
+    let dir = setup(MONTE_CARLO);
+    let d = dir.path();
+    run_ok(d, &["sweep", "sweep.toml", "-o", "all.csv"]);
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let out = format!("part{k}.csv");
+        run_ok(d, &["sweep", "sweep.toml", "--shard", &shard, "-o", &out]);
+    }
+    // Parts in any order.
+    let merged = run_ok(
+        d,
+        &[
+            "sweep",
+            "--merge",
+            "-o",
+            "merged.csv",
+            "part3.csv",
+            "part1.csv",
+            "part2.csv",
+        ],
+    );
+    assert!(
+        merged.contains("merged           13 cases from 3 parts"),
+        "{merged}"
+    );
+    assert_eq!(read(d, "all.csv"), read(d, "merged.csv"));
+    assert_eq!(read(d, "all.csv.sweep"), read(d, "merged.csv.sweep"));
+    // A missing shard is refused.
+    let out = sam(
+        &[
+            "sweep",
+            "--merge",
+            "-o",
+            "bad.csv",
+            "part1.csv",
+            "part3.csv",
+        ],
+        d,
+    );
+    assert!(!out.status.success());
+    assert!(
+        text(&out.stderr).contains("shard 2/3 is missing"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(!d.join("bad.csv").exists());
+}
+
+#[test]
+fn regress_resume_after_sigkill_equals_an_uninterrupted_run() {
+    // Long enough cases that the kill lands midway.
+    let sweep = r#"
+system = "system.toml"
+t_end = 2000.0
+[vary]
+mu = { from = 20.0, to = 400.0, n = 40, log = true }
+"#;
+    let dir = setup(sweep);
+    let d = dir.path();
+    run_ok(d, &["sweep", "sweep.toml", "-o", "whole.csv"]);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(["sweep", "sweep.toml", "-o", "out.csv", "--threads", "1"])
+        .current_dir(d)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let partial = d.join("out.csv.partial");
+    let started = std::time::Instant::now();
+    loop {
+        let rows = std::fs::read(&partial).map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count());
+        if rows > 5 {
+            break;
+        }
+        assert!(started.elapsed().as_secs() < 300, "no rows appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    assert!(
+        !d.join("out.csv").exists(),
+        "the sweep finished before the kill"
+    );
+    let bytes = std::fs::read(&partial).unwrap();
+    assert_eq!(bytes.last(), Some(&b'\n'), "a half row was left");
+    let done = bytes.iter().filter(|&&c| c == b'\n').count() - 1;
+    assert!(done < 40, "{done}");
+    let again = run_ok(d, &["sweep", "sweep.toml", "-o", "out.csv"]);
+    assert!(
+        again.contains(&format!("resumed          {done} cases")),
+        "{again}"
+    );
+    assert!(
+        again.contains(&format!("ran              {} cases", 40 - done)),
+        "{again}"
+    );
+    assert_eq!(read(d, "whole.csv"), read(d, "out.csv"));
+    assert!(!partial.exists());
+    // Once complete, a rerun runs nothing and leaves the table as it is.
+    let third = run_ok(d, &["sweep", "sweep.toml", "-o", "out.csv"]);
+    assert!(third.contains("ran              0 cases"), "{third}");
+    assert_eq!(read(d, "whole.csv"), read(d, "out.csv"));
+    // A changed sweep file is refused instead of mixing cases.
+    std::fs::write(d.join("sweep.toml"), sweep.replace("n = 40", "n = 41")).unwrap();
+    let out = sam(&["sweep", "sweep.toml", "-o", "out.csv"], d);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("out.csv: was started by a different sweep"),
+        "{err}"
+    );
+    assert_eq!(read(d, "whole.csv"), read(d, "out.csv"));
+}
+
+#[test]
+fn err_bad_sweep_files_are_refused_before_any_case_runs() {
+    let base = "system = \"system.toml\"\nt_end = 10.0\n";
+    let cases: &[(&str, &str)] = &[
+        (
+            "[vary]\nnu = [1.0, 2.0]",
+            "sweep.toml: field `vary.nu`: system.toml: `nu` is neither a parameter nor an \
+             initial condition of this system; parameters: L1, L2, L3, a, m_P, m_W, mu, sigma; \
+             initial conditions: omega1, omega2, omega3, x, x_dot",
+        ),
+        (
+            "[vary]\nmu = { from = 5.0, to = 5.0, n = 3 }",
+            "sweep.toml: field `vary.mu`: empty range: from (5) must be less than to (5)",
+        ),
+        ("[vary]\nmu = []", "sweep.toml: field `vary.mu`: empty list: give at least one value"),
+        (
+            "[vary]\nmu = { from = 1.0, to = 5.0, n = 0 }",
+            "sweep.toml: field `vary.mu`: n = 0: a range needs n >= 2 points",
+        ),
+        (
+            "cases = 10\nseed = 1\n[vary]\nmu = { normal = [100.0, -1.0] }",
+            "sweep.toml: field `vary.mu`: normal = [100, -1]: the standard deviation SD must \
+             not be negative",
+        ),
+        (
+            "cases = 10\n[vary]\nmu = { normal = [100.0, 1.0] }",
+            "sweep.toml: field `seed`: draws need a `seed`",
+        ),
+        (
+            "seed = 1\n[vary]\nmu = { normal = [100.0, 1.0] }",
+            "sweep.toml: field `cases`: draws need `cases = N`",
+        ),
+        (
+            "cases = 10\nseed = 1\n[vary]\nmu = { from = 1.0, to = 5.0, n = 3, normal = [1.0, 0.1] }",
+            "sweep.toml: field `vary.mu`: gives both a grid (from, to, n) and a draw (normal); \
+             choose one",
+        ),
+        (
+            "cases = 10\nseed = 1\n[vary]\nmu = { normal = [1.0, 0.1], uniform = [1.0, 2.0] }",
+            "sweep.toml: field `vary.mu`: gives both normal and uniform; choose one",
+        ),
+        (
+            "[vary]\nmu = [1.0]\nmu = [2.0]",
+            "duplicate key",
+        ),
+        (
+            "model = \"exact\"\n[vary]\nmu = [1.0]",
+            "",
+        ),
+    ];
+    for (body, expected) in cases {
+        let dir = setup(&format!("{base}{body}\n"));
+        let d = dir.path();
+        let out = sam(&["sweep", "sweep.toml", "-o", "out.csv"], d);
+        if expected.is_empty() {
+            // The control: a good file runs (so the others fail for their stated reason).
+            assert!(out.status.success(), "{}", text(&out.stderr));
+            continue;
+        }
+        assert!(!out.status.success(), "accepted: {body}");
+        let err = text(&out.stderr);
+        assert!(err.contains(expected), "{body}\n---\n{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        for f in ["out.csv", "out.csv.partial", "out.csv.sweep"] {
+            assert!(!d.join(f).exists(), "{f} written for: {body}");
+        }
+    }
+}
+
+#[test]
+fn val_a_failing_case_gets_its_error_and_the_others_run() {
+    let dir =
+        setup("system = \"system.toml\"\nt_end = 10.0\n[vary]\nm_P = [52.748, -1.0, 100.0]\n");
+    let d = dir.path();
+    let out = sam(&["sweep", "sweep.toml", "-o", "out.csv"], d);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("warning: 1 cases failed"));
+    let csv = text(&read(d, "out.csv"));
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert!(lines[1].starts_with("0,52.748,ok,"), "{}", lines[1]);
+    assert!(lines[2].starts_with("1,-1.0,failed,,,,,,"), "{}", lines[2]);
+    assert!(
+        lines[2].contains("system.toml: field `bodies[1]"),
+        "{}",
+        lines[2]
+    );
+    assert!(
+        lines[2].contains("must be positive, found -1"),
+        "{}",
+        lines[2]
+    );
+    assert!(lines[3].starts_with("2,100.0,ok,"), "{}", lines[3]);
+}
+
+#[test]
+fn val_a_case_equals_sam_run_of_the_edited_file() {
+    // The independent reference: `sam run` on the system file with the values typed in.
+    let dir = setup(GRID);
+    let d = dir.path();
+    run_ok(
+        d,
+        &["sweep", "sweep.toml", "-o", "grid.csv", "--tables", "cases"],
+    );
+    let csv = text(&read(d, "grid.csv"));
+    // Case 3: sigma = 50 (second of 20, 50, 80), mu = 100 (second of 50, 100).
+    let row: Vec<&str> = csv.lines().nth(4).unwrap().split(',').collect();
+    assert_eq!(&row[..4], &["3", "50.0", "100.0", "ok"]);
+    let system = std::fs::read_to_string(d.join("system.toml")).unwrap();
+    let edited = system
+        .replace("sigma = 52.748", "sigma = 50.0")
+        .replace("mu = 105.496", "mu = 100.0");
+    std::fs::write(d.join("edited.toml"), edited).unwrap();
+    run_ok(
+        d,
+        &[
+            "run",
+            "edited.toml",
+            "--t-end",
+            "100",
+            "-o",
+            "edited.csv",
+            "-q",
+        ],
+    );
+    let run_csv = text(&read(d, "edited.csv"));
+    let last: Vec<&str> = run_csv.lines().last().unwrap().split(',').collect();
+    let alpha_run: f64 = last[1].parse().unwrap();
+    let alpha_sweep: f64 = row[4].parse().unwrap();
+    assert_eq!(alpha_run, alpha_sweep);
+    // --tables kept the same motion.
+    assert_eq!(read(d, "cases/case_3.csv"), read(d, "edited.csv"));
+}
+
+#[test]
+fn val_draws_follow_their_distributions() {
+    let sweep = r#"
+system = "system.toml"
+t_end = 1.0
+cases = 400
+seed = 11
+[vary]
+omega2 = { normal = [0.1, 0.01] }
+omega3 = { uniform = [-0.02, 0.02] }
+"#;
+    let dir = setup(sweep);
+    let d = dir.path();
+    run_ok(d, &["sweep", "sweep.toml", "-o", "mc.csv"]);
+    let csv = text(&read(d, "mc.csv"));
+    let cols: Vec<(f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[1].parse().unwrap(), f[2].parse().unwrap())
+        })
+        .collect();
+    let n = cols.len() as f64;
+    let mean = cols.iter().map(|c| c.0).sum::<f64>() / n;
+    let sd = (cols.iter().map(|c| (c.0 - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    // 400 draws: the mean within 4 standard errors, the SD within 15 %.
+    assert!((mean - 0.1).abs() < 4.0 * 0.01 / n.sqrt(), "{mean}");
+    assert!((sd / 0.01 - 1.0).abs() < 0.15, "{sd}");
+    assert!(cols.iter().all(|c| (-0.02..0.02).contains(&c.1)));
+    let below = cols.iter().filter(|c| c.1 < 0.0).count() as f64;
+    assert!((below / n - 0.5).abs() < 0.1, "{below}");
+}
+
+#[test]
+fn plots_of_grids_and_monte_carlo_are_written() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    run_ok(
+        d,
+        &[
+            "sweep",
+            "sweep.toml",
+            "-o",
+            "grid.csv",
+            "--plot",
+            "heat.png",
+            "--metric",
+            "max_abs_x",
+        ],
+    );
+    std::fs::write(
+        d.join("line.toml"),
+        "system = \"system.toml\"\nt_end = 50.0\n[vary]\nmu = { from = 10.0, to = 1000.0, n = 5, log = true }\n",
+    )
+    .unwrap();
+    run_ok(
+        d,
+        &["sweep", "line.toml", "-o", "line.csv", "--plot", "line.svg"],
+    );
+    std::fs::write(d.join("mc.toml"), MONTE_CARLO).unwrap();
+    let summary = run_ok(d, &["sweep", "mc.toml", "-o", "mc.csv", "--plot", "mc.png"]);
+    assert!(
+        summary.contains("alpha_final_deg  min") && summary.contains("P99"),
+        "{summary}"
+    );
+    for png in ["heat.png", "mc.png"] {
+        let b = read(d, png);
+        assert!(b.len() > 10_000 && b.starts_with(b"\x89PNG"), "{png}");
+    }
+    let svg = text(&read(d, "line.svg"));
+    assert!(svg.contains("log10(mu)") && svg.contains("alpha_final_deg"));
+    let out = sam(
+        &["sweep", "sweep.toml", "-o", "x.csv", "--metric", "nope"],
+        d,
+    );
+    assert!(text(&out.stderr).contains("--metric nope: not a numeric column"));
+    assert!(!d.join("x.csv").exists());
+}
