@@ -85,7 +85,7 @@ fn simulate(plan: &SweepPlan, values: &[f64]) -> Result<(Metrics, Vec<Trajectory
         return Err(format!("{} = {x} is not a finite number", v.name));
     }
     let system = case_system(plan, values).map_err(|e| e.to_string())?;
-    let settings = system.integration;
+    let settings = *system.integration();
     let run = |linear: bool| -> Result<Trajectory, String> {
         let traj = if linear {
             integrate(&LinearModel::new(&system), &settings, &mut |_| {})

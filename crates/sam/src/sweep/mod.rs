@@ -26,7 +26,7 @@
 //! let row = run_case(&plan, 1);
 //! assert_eq!(row.values, vec![100.0]);
 //! let line = table::row_line(&plan, &row);
-//! assert!(line.starts_with(b"1,100,ok,"));
+//! assert!(line.starts_with(b"1,100.0,ok,"));
 //! ```
 
 pub mod cases;

@@ -201,7 +201,7 @@ pub fn from_parts(
         file: file.to_string(),
         system_file: system_file.to_string(),
         base,
-        coordinates: system.coordinates.clone(),
+        coordinates: system.coordinates().to_vec(),
         vars,
         cases_per_point,
         seed,
