@@ -412,3 +412,46 @@ fn plots_of_grids_and_monte_carlo_are_written() {
     assert!(text(&out.stderr).contains("--metric nope: not a numeric column"));
     assert!(!d.join("x.csv").exists());
 }
+
+#[test]
+fn regress_the_documented_slurm_array_script_runs_and_merges() {
+    // docs/slurm_sweep.sh as Slurm would run it: two array tasks, then the merge.
+    let dir = setup(MONTE_CARLO);
+    let d = dir.path();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/slurm_sweep.sh");
+    let bin = Path::new(env!("CARGO_BIN_EXE_sam"))
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    for k in ["1", "2"] {
+        let out = Command::new("bash")
+            .arg(&script)
+            .env("PATH", &path)
+            .env("SWEEP", "sweep.toml")
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .env("SLURM_ARRAY_TASK_ID", k)
+            .env("SLURM_CPUS_PER_TASK", "1")
+            .current_dir(d)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", text(&out.stderr));
+    }
+    run_ok(
+        d,
+        &[
+            "sweep",
+            "--merge",
+            "-o",
+            "merged.csv",
+            "parts/part-1-of-2.csv",
+            "parts/part-2-of-2.csv",
+        ],
+    );
+    run_ok(d, &["sweep", "sweep.toml", "-o", "single.csv"]);
+    assert_eq!(read(d, "single.csv"), read(d, "merged.csv"));
+}

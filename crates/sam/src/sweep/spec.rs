@@ -45,8 +45,6 @@ struct RawSweep {
     #[serde(default)]
     seed: Option<i64>,
     #[serde(default)]
-    stability: Option<bool>,
-    #[serde(default)]
     vary: BTreeMap<String, toml::Spanned<toml::Value>>,
 }
 
@@ -207,7 +205,7 @@ pub fn from_parts(
         seed,
         model,
         alpha_threshold_deg: raw.alpha_threshold_deg,
-        stability: raw.stability.unwrap_or(false),
+        stability: false,
         hash,
     };
     let total = plan.grid_points().checked_mul(cases_per_point);
