@@ -455,3 +455,63 @@ fn regress_the_documented_slurm_array_script_runs_and_merges() {
     run_ok(d, &["sweep", "sweep.toml", "-o", "single.csv"]);
     assert_eq!(read(d, "single.csv"), read(d, "merged.csv"));
 }
+
+#[test]
+fn val_model_both_matches_sam_compare_tables() {
+    // The independent reference: `sam compare` on the unchanged file, and the differences
+    // computed here from its two tables.
+    let sweep =
+        "system = \"system.toml\"\nmodel = \"both\"\nt_end = 60.0\n[vary]\nmu = [105.496]\n";
+    let dir = setup(sweep);
+    let d = dir.path();
+    run_ok(d, &["sweep", "sweep.toml", "-o", "both.csv"]);
+    run_ok(
+        d,
+        &["compare", "system.toml", "--t-end", "60", "-o", "cmp", "-q"],
+    );
+    let table = |name: &str| -> (Vec<String>, Vec<Vec<f64>>) {
+        let t = text(&read(d, name));
+        let mut lines = t.lines();
+        let header = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows = lines
+            .map(|l| {
+                l.split(',')
+                    .map(|c| c.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        (header, rows)
+    };
+    let (h, rows) = table("both.csv");
+    let col = |name: &str| rows[0][h.iter().position(|c| c == name).unwrap()];
+    let (lh, linear) = table("cmp/linear.csv");
+    let (eh, exact) = table("cmp/exact.csv");
+    let alpha_l = lh.iter().position(|c| c == "alpha_deg").unwrap();
+    let alpha_e = eh.iter().position(|c| c == "alpha_deg").unwrap();
+    let w = eh.iter().position(|c| c == "W_dissipated").unwrap();
+    let max_dalpha = linear
+        .iter()
+        .zip(&exact)
+        .map(|(a, b)| (a[alpha_l] - b[alpha_e]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        (col("max_dalpha_deg") - max_dalpha).abs() < 1e-12,
+        "{}",
+        col("max_dalpha_deg")
+    );
+    // The figures are the exact model's: final alpha, and the work done by the dashpot.
+    let last = exact.last().unwrap();
+    assert_eq!(col("alpha_final_deg"), last[alpha_e]);
+    let dissipated = col("dissipated_j");
+    assert!(dissipated > 0.0);
+    assert!(
+        (dissipated - last[w].abs()).abs() <= 1e-9 * dissipated,
+        "{dissipated} vs {}",
+        last[w]
+    );
+}
