@@ -81,6 +81,11 @@ pub struct SweepPlan {
     pub stability: bool,
     /// `sha256:…` of the sweep file and the system file.
     pub hash: String,
+    /// The sweep file's text (to rebuild the same plan elsewhere with
+    /// [`SweepPlan::from_parts`], e.g. on a cluster worker).
+    pub text: String,
+    /// The system file's text.
+    pub system_text: String,
 }
 
 impl SweepPlan {
@@ -176,6 +181,16 @@ pub enum SweepError {
     },
 }
 
+/// Runs the cases `range` one after the other and returns their (index, line) pairs, for
+/// drivers that spread chunks of cases over workers themselves (Dask): the lines of all
+/// chunks, [`table::assemble`]d under [`table::header_line`], are the table `sam sweep`
+/// writes.
+pub fn run_chunk(plan: &SweepPlan, range: std::ops::Range<usize>) -> Vec<(usize, Vec<u8>)> {
+    range
+        .map(|i| (i, table::row_line(plan, &run_case(plan, i))))
+        .collect()
+}
+
 /// How [`run`] runs a shard.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
@@ -233,6 +248,7 @@ pub fn run(
     })?;
     let state = Mutex::new((output, resumed, None::<SweepError>));
     let width = plan.len().saturating_sub(1).to_string().len();
+    progress(resumed, range.len());
     pool.install(|| {
         todo.par_iter().for_each(|&index| {
             if state.lock().map(|s| s.2.is_some()).unwrap_or(true) {

@@ -207,6 +207,8 @@ pub fn from_parts(
         alpha_threshold_deg: raw.alpha_threshold_deg,
         stability: false,
         hash,
+        text: text.to_string(),
+        system_text: system_text.to_string(),
     };
     let total = plan.grid_points().checked_mul(cases_per_point);
     if total.is_none_or(|t| t > u32::MAX as usize) {
