@@ -42,7 +42,8 @@ fn drawable(s: &Series, log_floor: Option<f64>) -> impl Iterator<Item = (f64, f6
         .map(move |(t, v)| (t, log_floor.map_or(v, |f| v.max(f))))
 }
 
-fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+/// The finite values' range, padded by 5 % ((-1, 1) if there are none).
+pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {

@@ -9,7 +9,7 @@
 
 use super::table::{metric_columns, percentile, SweepTable};
 use super::{SweepError, SweepPlan, VarKind};
-use crate::plot::draw::{register_font, tick_format, FONT};
+use crate::plot::draw::{range, register_font, tick_format, FONT};
 use crate::plot::FIGURE_SIZE;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -148,21 +148,6 @@ where
     Ok(())
 }
 
-fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-    if !lo.is_finite() {
-        return (0.0, 1.0);
-    }
-    let pad = ((hi - lo) * 0.05)
-        .max(1e-12 * lo.abs().max(hi.abs()))
-        .max(1e-15);
-    (lo - pad, hi + pad)
-}
-
 fn line_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     var: &str,
@@ -182,8 +167,8 @@ where
         .filter(|p| p.0.is_finite() && p.1.is_finite())
         .collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (x0, x1) = span(points.iter().map(|p| p.0));
-    let (y0, y1) = span(points.iter().map(|p| p.1));
+    let (x0, x1) = range(points.iter().map(|p| p.0));
+    let (y0, y1) = range(points.iter().map(|p| p.1));
     let mut chart = ChartBuilder::on(area)
         .caption(metric, (FONT, 18))
         .margin(12)
@@ -379,7 +364,7 @@ where
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-    let (x0, x1) = span(v.iter().copied());
+    let (x0, x1) = range(v.iter().copied());
     let bins = ((v.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
     let width = (x1 - x0) / bins as f64;
     let mut counts = vec![0usize; bins];
