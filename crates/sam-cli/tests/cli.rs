@@ -545,3 +545,47 @@ fn exact_table_appends_energy_work_and_h_in_n_which_balance() {
     let (header, _) = table(&dir.path().join("linear.csv"));
     assert_eq!(header.last().unwrap(), "theta_dot");
 }
+
+#[test]
+fn readme_installs_sam_before_the_tour_calls_it() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
+            .unwrap();
+    let lines: Vec<&str> = readme.lines().collect();
+    // Lines inside ``` code blocks: the commands a reader copies.
+    let mut in_code = false;
+    let code: Vec<bool> = lines
+        .iter()
+        .map(|l| {
+            if l.starts_with("```") {
+                in_code = !in_code;
+                false
+            } else {
+                in_code
+            }
+        })
+        .collect();
+    let first_call = (0..lines.len())
+        .find(|&k| code[k] && lines[k].starts_with("sam "))
+        .expect("the README shows sam commands");
+    let install = lines
+        .iter()
+        .position(|l| l.starts_with("cargo install --path crates/sam-cli"))
+        .expect("the README says how to install sam");
+    assert!(
+        install < first_call,
+        "line {}: `{}` before sam is installed (line {})",
+        first_call + 1,
+        lines[first_call],
+        install + 1
+    );
+    // The set-up itself runs sam through cargo, so it works before any install.
+    let setup = lines
+        .iter()
+        .position(|l| l.starts_with("## Set-up"))
+        .unwrap();
+    assert!(setup < install);
+    assert!((setup..install)
+        .filter(|&k| code[k] && lines[k].contains("examples/nutation_damper.toml"))
+        .all(|k| lines[k].starts_with("cargo run --release -- ")));
+}
