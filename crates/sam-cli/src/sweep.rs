@@ -148,15 +148,12 @@ fn describe(plan: &SweepPlan) -> String {
     }
     let names: Vec<&str> = plan.vars.iter().map(|v| v.name.as_str()).collect();
     format!(
-        "{} cases: {} of {}; model {:?}",
+        "{} cases: {} of {}; model {}",
         plan.len(),
         parts.join(" x "),
         names.join(", "),
-        plan.model
+        plan.model.name()
     )
-    .replace("model Linear", "model linear")
-    .replace("model Exact", "model exact")
-    .replace("model Both", "model both")
 }
 
 fn default_output(file: &Path, shard: Shard) -> PathBuf {

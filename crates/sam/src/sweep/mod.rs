@@ -56,6 +56,17 @@ pub enum ModelChoice {
     Both,
 }
 
+impl ModelChoice {
+    /// As written in the sweep file: "linear", "exact" or "both".
+    pub fn name(&self) -> &'static str {
+        match self {
+            ModelChoice::Linear => "linear",
+            ModelChoice::Exact => "exact",
+            ModelChoice::Both => "both",
+        }
+    }
+}
+
 /// A checked sweep: the system file as written, what varies, and how each case runs.
 #[derive(Debug, Clone)]
 pub struct SweepPlan {
