@@ -52,6 +52,9 @@ enum Command {
         /// Title across the top (default: the table names).
         #[arg(long)]
         title: Option<String>,
+        /// The system file the tables came from: labels q_r with each coordinate's unit.
+        #[arg(long, value_name = "FILE.toml")]
+        system: Option<PathBuf>,
     },
     /// Run a system and write a one-page, self-contained HTML report with plots.
     Report(ReportArgs),
@@ -148,7 +151,8 @@ fn run() -> Result<()> {
             tables,
             output,
             title,
-        } => cmd_plot(&tables, &output, title.as_deref()),
+            system,
+        } => cmd_plot(&tables, &output, title.as_deref(), system.as_deref()),
         Command::Report(args) => cmd_report(&args),
         Command::Sweep(args) => sweep::cmd_sweep(&args),
     }
@@ -388,8 +392,14 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     Ok(())
 }
 
-fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()> {
+fn cmd_plot(
+    tables: &[PathBuf],
+    output: &Path,
+    title: Option<&str>,
+    system: Option<&Path>,
+) -> Result<()> {
     sam::plot::Format::of(output)?;
+    let system = system.map(System::from_file).transpose()?;
     let mut read = Vec::with_capacity(tables.len());
     for path in tables {
         let label = path.file_stem().map_or_else(
@@ -410,7 +420,11 @@ fn cmd_plot(tables: &[PathBuf], output: &Path, title: Option<&str>) -> Result<()
     if let Some(w) = sam::plot::unrelated_tables(&read) {
         eprintln!("warning: {w}");
     }
-    sam::plot::write_figure(&sam::plot::tables_figure(&title, &read), output)?;
+    let fig = match &system {
+        Some(s) => sam::plot::tables_figure_in_units(&title, &read, s.coordinates(), &units(s)),
+        None => sam::plot::tables_figure(&title, &read),
+    };
+    sam::plot::write_figure(&fig, output)?;
     println!("plot             {}", output.display());
     Ok(())
 }

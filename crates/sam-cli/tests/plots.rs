@@ -311,6 +311,16 @@ fn plot_axes_name_each_coordinates_unit() {
         let svg = std::fs::read_to_string(dir.path().join("f.svg")).unwrap();
         assert!(svg.contains(label), "{name}: no `{label}`");
         assert!(!svg.contains("m or rad"), "{name}");
+        // `sam plot` of the table: units only if told the system.
+        ok(&sam(&["plot", "t.csv", "-o", "p.svg"], dir.path()));
+        let svg = std::fs::read_to_string(dir.path().join("p.svg")).unwrap();
+        assert!(svg.contains("q_r (SI: m or rad, by coordinate)"), "{name}");
+        ok(&sam(
+            &["plot", "t.csv", "-o", "p.svg", "--system", &example(name)],
+            dir.path(),
+        ));
+        let svg = std::fs::read_to_string(dir.path().join("p.svg")).unwrap();
+        assert!(svg.contains(label) && !svg.contains("m or rad"), "{name}");
     }
 }
 

@@ -345,8 +345,32 @@ pub fn compare_figure(
 
 /// The figure of `sam plot`: tables read back from CSV, overlaid, labelled by `labels`.
 /// The first two tables' curves of one quantity pair up (solid, dashed; the usual pair is
-/// `linear.csv` and `exact.csv`); further tables take further colours.
+/// `linear.csv` and `exact.csv`); further tables take further colours. Tables do not
+/// record units, so q_r is labelled in SI terms; see [`tables_figure_in_units`].
 pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
+    tables_figure_in_units(title, tables, &[], &[])
+}
+
+/// [`tables_figure`] with the units of the system the tables came from: each table
+/// coordinate named in `names` is labelled with its unit from `units` (a table whose
+/// coordinates are not all in `names` keeps the SI label).
+pub fn tables_figure_in_units(
+    title: &str,
+    tables: &[(String, Table)],
+    names: &[String],
+    units: &[Unit],
+) -> Figure {
+    let units_of = |t: &Table| -> Option<Vec<Unit>> {
+        t.coordinates
+            .iter()
+            .map(|c| {
+                names
+                    .iter()
+                    .position(|n| n == c)
+                    .and_then(|k| units.get(k).copied())
+            })
+            .collect()
+    };
     let many = tables.len() > 1;
     let groups: Vec<Group<'_>> = tables
         .iter()
@@ -379,15 +403,25 @@ pub fn tables_figure(title: &str, tables: &[(String, Table)]) -> Figure {
     // drawing those it has.
     let mut q = Vec::new();
     let mut q_caption = String::new();
+    let mut labels: Vec<String> = Vec::new();
     for (g, (_, t)) in groups.iter().zip(tables) {
         if !t.coordinates.is_empty() {
-            let p = q_panel(std::slice::from_ref(g), &t.coordinates, None);
+            let units = units_of(t);
+            let p = q_panel(std::slice::from_ref(g), &t.coordinates, units.as_deref());
             q_caption = p.caption;
             q.extend(p.series);
+            if !labels.contains(&p.y_label) {
+                labels.push(p.y_label);
+            }
         }
     }
     if !q.is_empty() {
-        panels.push(panel(q_caption, q_label(&[], None), q));
+        // One label if the tables agree on units (the usual case), else the SI label.
+        let label = match labels.as_slice() {
+            [one] => one.clone(),
+            _ => q_label(&[], None),
+        };
+        panels.push(panel(q_caption, label, q));
     }
     panels.push(omega_panel(&groups));
     panels.push(drift_panel(&groups));
