@@ -35,12 +35,17 @@ pub struct Options {
 pub struct Report {
     /// The HTML page (self-contained).
     pub html: String,
-    /// The linear model's motion.
-    pub linear: Trajectory,
-    /// The exact model's motion and the comparison (functions form only).
-    pub comparison: Option<Comparison>,
+    /// The runs shown.
+    runs: Runs,
     /// The coordinates' names, for the tables.
     names: Vec<String>,
+}
+
+/// The linear model's run alone (constants form), or both models' and their comparison.
+#[derive(Debug, Clone)]
+enum Runs {
+    Linear(Trajectory),
+    Both(Comparison),
 }
 
 impl Report {
@@ -78,10 +83,10 @@ impl Report {
             "Figure: motion of the linear model, with the rigid-body line".into(),
             to_svg(&run)?,
         )];
-        let comparison = if system.has_functions() {
+        let runs = if system.has_functions() {
             let engine = ExactModel::new(system)?;
             let exact = integrate(&engine, system.integration(), &mut |t| progress("exact", t))?;
-            let c = Comparison::of(linear.clone(), exact, options.threshold_deg);
+            let c = Comparison::of(linear, exact, options.threshold_deg);
             sections.push(Section::Text(
                 "Summary: exact model".into(),
                 Summary::of(&c.exact).render(names, &units),
@@ -95,13 +100,13 @@ impl Report {
                 "Figure: linear and exact models overlaid, and their difference".into(),
                 to_svg(&fig)?,
             ));
-            Some(c)
+            Runs::Both(c)
         } else {
             sections.push(Section::Text(
                 "Linear versus exact: differences and verdict".into(),
                 format!("{NOT_AVAILABLE}\n"),
             ));
-            None
+            Runs::Linear(linear)
         };
         sections.extend(figures);
         sections.push(Section::Text(
@@ -110,16 +115,30 @@ impl Report {
         ));
         Ok(Report {
             html: html_page(system.title(), &sections),
-            linear,
-            comparison,
+            runs,
             names: names.to_vec(),
         })
     }
 
+    /// The linear model's motion.
+    pub fn linear(&self) -> &Trajectory {
+        match &self.runs {
+            Runs::Linear(t) => t,
+            Runs::Both(c) => &c.linear,
+        }
+    }
+
+    /// The exact model's motion and the comparison (functions form only).
+    pub fn comparison(&self) -> Option<&Comparison> {
+        match &self.runs {
+            Runs::Linear(_) => None,
+            Runs::Both(c) => Some(c),
+        }
+    }
+
     /// The verdict on the linearization, one line, or why there is none.
     pub fn verdict(&self) -> String {
-        self.comparison
-            .as_ref()
+        self.comparison()
             .map_or_else(|| format!("verdict: {NOT_AVAILABLE}"), Comparison::verdict)
     }
 
@@ -130,8 +149,8 @@ impl Report {
             path: dir.to_path_buf(),
             io,
         })?;
-        write_table(&dir.join("linear.csv"), &self.linear.rows, &self.names)?;
-        if let Some(c) = &self.comparison {
+        write_table(&dir.join("linear.csv"), &self.linear().rows, &self.names)?;
+        if let Some(c) = self.comparison() {
             write_table(&dir.join("exact.csv"), &c.exact.rows, &self.names)?;
         }
         let page = dir.join("report.html");
