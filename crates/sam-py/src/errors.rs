@@ -1,0 +1,85 @@
+//! The library's typed errors as Python exceptions.
+//!
+//! Input at fault (a file that cannot be read, bad TOML, a bad field, a request the system
+//! cannot meet, a bad argument) raises `sam.InputError`, a `ValueError` whose message is the
+//! CLI's error line (without `error: `) and whose attributes `file`, `field` (None when no
+//! single field is at fault) and `reason` carry its parts. A failed integration raises
+//! `sam.IntegrationError` (a `RuntimeError`, attributes `t_s` and `reason`); an output that
+//! cannot be written, `OSError`.
+
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use sam::SamError;
+
+pyo3::create_exception!(
+    sam,
+    InputError,
+    PyValueError,
+    "Bad input: the message names the file, the field and what is wrong, as the CLI does.\n\n\
+     Attributes: `file` (str), `field` (str, or None when no single field is at fault) and\n\
+     `reason` (str)."
+);
+
+pyo3::create_exception!(
+    sam,
+    IntegrationError,
+    PyRuntimeError,
+    "The integrator gave up. Attributes: `t_s` (time reached, s) and `reason` (str)."
+);
+
+/// An `InputError` with its attributes set.
+pub fn input_error(file: &str, field: Option<&str>, reason: &str, message: String) -> PyErr {
+    Python::attach(|py| {
+        let err = InputError::new_err(message);
+        let value = err.value(py);
+        let set = || -> PyResult<()> {
+            value.setattr("file", file)?;
+            value.setattr("field", field)?;
+            value.setattr("reason", reason)?;
+            Ok(())
+        };
+        match set() {
+            Ok(()) => err,
+            Err(e) => e,
+        }
+    })
+}
+
+/// An `InputError` for a bad keyword argument `field` of a call on the system from `file`.
+pub fn argument_error(file: &str, field: &str, reason: &str) -> PyErr {
+    input_error(
+        file,
+        Some(field),
+        reason,
+        format!("{file}: argument `{field}` {reason}"),
+    )
+}
+
+/// Maps a library error onto the Python exception described in the module doc.
+pub fn to_py(err: SamError) -> PyErr {
+    let message = err.to_string();
+    match &err {
+        SamError::Input {
+            file,
+            field,
+            reason,
+        } => input_error(file, Some(field), reason, message),
+        SamError::Syntax { file, message: m } => input_error(file, None, m, message),
+        SamError::Unsupported { file, reason } => input_error(file, None, reason, message),
+        SamError::Read { file, io } => {
+            input_error(file, None, &format!("cannot read the file: {io}"), message)
+        }
+        SamError::Integration { t_s, reason } => Python::attach(|py| {
+            let e = IntegrationError::new_err(message);
+            let value = e.value(py);
+            match value
+                .setattr("t_s", *t_s)
+                .and_then(|()| value.setattr("reason", reason))
+            {
+                Ok(()) => e,
+                Err(set) => set,
+            }
+        }),
+        SamError::Write { .. } => PyOSError::new_err(message),
+    }
+}

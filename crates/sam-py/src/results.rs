@@ -1,0 +1,379 @@
+//! `sam.Run` and `sam.Comparison`: a run's table, summary figures and plots.
+
+use crate::errors::to_py;
+use crate::table::Columns;
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sam::integrate::{integrate, Trajectory};
+use sam::linear::LinearModel;
+use sam::model::System;
+use sam::summary::Summary;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// `{name: value}` over the coordinates.
+fn by_name<'py>(py: Python<'py>, names: &[String], v: &[f64]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, x) in names.iter().zip(v) {
+        d.set_item(name, *x)?;
+    }
+    Ok(d)
+}
+
+/// The CSV text of a trajectory, exactly as `sam run` writes it.
+fn csv_of(traj: &Trajectory, names: &[String]) -> PyResult<Vec<u8>> {
+    sam::output::to_csv(&traj.rows, names).map_err(to_py)
+}
+
+/// The motion of one model: table, summary figures and plots.
+///
+/// ``table`` is a dict of NumPy arrays keyed by the CSV's column names (``t``,
+/// ``alpha_deg``, ``H_mag``, ``omega1..3``, ``eps1..4``, ``eps_sq``, then ``NAME``,
+/// ``NAME_dot`` per coordinate), holding exactly the numbers ``sam run`` writes;
+/// ``to_pandas()`` gives the same as a DataFrame. The summary figures of the CLI are
+/// attributes: ``alpha_final_deg``, ``q_max_abs``, the drifts, the step counts.
+#[pyclass(module = "sam", frozen)]
+pub struct Run {
+    system: Arc<System>,
+    traj: Trajectory,
+    summary: Summary,
+    columns: Columns,
+}
+
+impl Run {
+    /// Summarizes `traj` of `system` and reads its table.
+    pub fn new(py: Python<'_>, system: Arc<System>, traj: Trajectory) -> PyResult<Self> {
+        let (summary, csv) = py.detach(|| (Summary::of(&traj), csv_of(&traj, &system.coordinates)));
+        let columns = Columns::from_csv(&csv?).map_err(PyRuntimeError::new_err)?;
+        Ok(Run {
+            system,
+            traj,
+            summary,
+            columns,
+        })
+    }
+}
+
+#[pymethods]
+impl Run {
+    /// "linear" or "exact".
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.traj.model
+    }
+
+    /// The system's title.
+    #[getter]
+    fn title(&self) -> &str {
+        &self.system.title
+    }
+
+    /// The table's column names, in order.
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        self.columns.names.clone()
+    }
+
+    /// The table: a new dict {column name: numpy.ndarray (float64)} in the CSV's order.
+    #[getter]
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.columns.to_numpy(py)
+    }
+
+    /// The table as a pandas DataFrame (needs pandas).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.columns.to_pandas(py)
+    }
+
+    /// Writes the table to ``path`` as ``sam run -o path`` would (atomically); without a
+    /// path, returns the CSV text.
+    #[pyo3(signature = (path = None))]
+    fn to_csv(&self, path: Option<PathBuf>) -> PyResult<Option<String>> {
+        let names = &self.system.coordinates;
+        match path {
+            Some(p) => {
+                sam::output::write_table(&p, &self.traj.rows, names).map_err(to_py)?;
+                Ok(None)
+            }
+            None => Ok(Some(String::from_utf8_lossy(&csv_of(&self.traj, names)?).into_owned())),
+        }
+    }
+
+    /// Last time of the table, s.
+    #[getter]
+    fn t_end_s(&self) -> f64 {
+        self.summary.t_end_s
+    }
+
+    /// α at t = 0, deg.
+    #[getter]
+    fn alpha_initial_deg(&self) -> f64 {
+        self.summary.alpha_initial_deg
+    }
+
+    /// α at the end, deg.
+    #[getter]
+    fn alpha_final_deg(&self) -> f64 {
+        self.summary.alpha_final_deg
+    }
+
+    /// Largest α over the run, deg.
+    #[getter]
+    fn alpha_max_deg(&self) -> f64 {
+        self.summary.alpha_max_deg
+    }
+
+    /// Largest |q_r| over the run: {coordinate name: value}.
+    #[getter]
+    fn q_max_abs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        by_name(py, &self.system.coordinates, &self.summary.q_max_abs)
+    }
+
+    /// Time of the largest |q_r|, s: {coordinate name: t}.
+    #[getter]
+    fn q_max_time_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        by_name(py, &self.system.coordinates, &self.summary.q_max_time_s)
+    }
+
+    /// max |(|H(t)| − |H(0)|)| / |H(0)| (|H_lin| for the linear model).
+    #[getter]
+    fn h_mag_drift(&self) -> f64 {
+        self.summary.h_mag_drift
+    }
+
+    /// max |H(t) − H(0)| / |H(0)|, H as a vector in N.
+    #[getter]
+    fn h_vector_drift(&self) -> f64 {
+        self.summary.h_vector_drift
+    }
+
+    /// max |ε1²+ε2²+ε3²+ε4² − 1|.
+    #[getter]
+    fn eps_norm_drift(&self) -> f64 {
+        self.summary.eps_norm_drift
+    }
+
+    /// Relative drift of T + V − dissipated work (exact model; None for linear).
+    #[getter]
+    fn energy_balance_drift(&self) -> Option<f64> {
+        self.summary.energy_balance_drift
+    }
+
+    /// Energy dissipated over the run, J (exact model; None for linear).
+    #[getter]
+    fn energy_dissipated_j(&self) -> Option<f64> {
+        self.summary.energy_dissipated_j
+    }
+
+    /// Accepted integrator steps.
+    #[getter]
+    fn accepted_steps(&self) -> u64 {
+        self.traj.accepted_steps
+    }
+
+    /// Rejected integrator steps.
+    #[getter]
+    fn rejected_steps(&self) -> u64 {
+        self.traj.rejected_steps
+    }
+
+    /// Right-hand-side evaluations.
+    #[getter]
+    fn evaluations(&self) -> u64 {
+        self.traj.evaluations
+    }
+
+    /// The warnings ``sam run`` prints (empty if none).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.summary.warnings()
+    }
+
+    /// The summary as ``sam run`` prints it.
+    fn summary(&self) -> String {
+        format!(
+            "{}steps            {} accepted, {} rejected, {} evaluations\n",
+            self.summary.render(&self.system.coordinates),
+            self.traj.accepted_steps,
+            self.traj.rejected_steps,
+            self.traj.evaluations
+        )
+    }
+
+    /// Draws the motion to ``path`` (.png or .svg) as ``sam run --plot`` does: α(t) with
+    /// the rigid-body line (coordinates locked), q_r(t), ω(t) and the drifts.
+    fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        sam::plot::Format::of(&path).map_err(to_py)?;
+        let system = &self.system;
+        py.detach(|| {
+            let locked = system.locked();
+            let rigid = integrate(
+                &LinearModel::new(&locked),
+                &locked.integration,
+                &mut |_| {},
+            )?;
+            let fig = sam::plot::run_figure(
+                &system.title,
+                system.date.as_deref(),
+                &self.traj.rows,
+                &system.coordinates,
+                self.traj.model,
+                Some(&rigid.rows),
+            );
+            sam::plot::write_figure(&fig, &path)
+        })
+        .map_err(to_py)
+    }
+
+    fn __len__(&self) -> usize {
+        self.columns.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.summary;
+        let q: Vec<String> = self
+            .system
+            .coordinates
+            .iter()
+            .zip(&s.q_max_abs)
+            .map(|(n, x)| format!("max |{n}| = {x:.4e}"))
+            .collect();
+        format!(
+            "<sam.Run {} model of {:?}: {} rows over 0..{} s; alpha {:.4} -> {:.4} deg{}{}; {} steps>",
+            s.model,
+            self.system.title,
+            self.columns.len(),
+            s.t_end_s,
+            s.alpha_initial_deg,
+            s.alpha_final_deg,
+            if q.is_empty() { "" } else { "; " },
+            q.join(", "),
+            self.traj.accepted_steps
+        )
+    }
+}
+
+/// Linear versus exact (``sam compare``): both runs, their largest differences and the
+/// verdict on whether the linearization can be trusted for this motion.
+#[pyclass(module = "sam", frozen)]
+pub struct Comparison {
+    system: Arc<System>,
+    inner: sam::compare::Comparison,
+    linear: Py<Run>,
+    exact: Py<Run>,
+}
+
+impl Comparison {
+    /// Wraps a finished comparison.
+    pub fn new(py: Python<'_>, system: Arc<System>, c: sam::compare::Comparison) -> PyResult<Self> {
+        let linear = Py::new(py, Run::new(py, system.clone(), c.linear.clone())?)?;
+        let exact = Py::new(py, Run::new(py, system.clone(), c.exact.clone())?)?;
+        Ok(Comparison {
+            system,
+            inner: c,
+            linear,
+            exact,
+        })
+    }
+}
+
+#[pymethods]
+impl Comparison {
+    /// The linear model's run.
+    #[getter]
+    fn linear(&self, py: Python<'_>) -> Py<Run> {
+        self.linear.clone_ref(py)
+    }
+
+    /// The exact model's run.
+    #[getter]
+    fn exact(&self, py: Python<'_>) -> Py<Run> {
+        self.exact.clone_ref(py)
+    }
+
+    /// max |α_lin − α_exact|, deg.
+    #[getter]
+    fn max_dalpha_deg(&self) -> f64 {
+        self.inner.max_dalpha_deg
+    }
+
+    /// Time of that maximum, s.
+    #[getter]
+    fn max_dalpha_time_s(&self) -> f64 {
+        self.inner.max_dalpha_time_s
+    }
+
+    /// max |Δq_r|: {coordinate name: value}.
+    #[getter]
+    fn max_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        by_name(py, &self.system.coordinates, &self.inner.max_dq)
+    }
+
+    /// max |Δq̇_r|: {coordinate name: value}.
+    #[getter]
+    fn max_dq_dot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        by_name(py, &self.system.coordinates, &self.inner.max_dq_dot)
+    }
+
+    /// The threshold on |Δα|, deg.
+    #[getter]
+    fn threshold_deg(&self) -> f64 {
+        self.inner.threshold_deg
+    }
+
+    /// First time |Δα| exceeded the threshold, s, or None.
+    #[getter]
+    fn first_exceed_s(&self) -> Option<f64> {
+        self.inner.first_exceed_s
+    }
+
+    /// Whether |Δα| stayed within the threshold over the whole run.
+    #[getter]
+    fn trustworthy(&self) -> bool {
+        self.inner.first_exceed_s.is_none()
+    }
+
+    /// The one-sentence verdict ``sam compare`` ends with.
+    #[getter]
+    fn verdict(&self) -> String {
+        self.inner.verdict()
+    }
+
+    /// The differences and the verdict as ``sam compare`` prints them.
+    fn summary(&self) -> String {
+        format!(
+            "{}{}\n",
+            self.inner.render(&self.system.coordinates),
+            self.inner.verdict()
+        )
+    }
+
+    /// Draws both models and their difference to ``path`` (.png or .svg), as
+    /// ``sam compare --plot`` does.
+    fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        sam::plot::Format::of(&path).map_err(to_py)?;
+        let s = &self.system;
+        py.detach(|| {
+            let fig =
+                sam::plot::compare_figure(&s.title, s.date.as_deref(), &self.inner, &s.coordinates);
+            sam::plot::write_figure(&fig, &path)
+        })
+        .map_err(to_py)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<sam.Comparison of {:?}: max |delta alpha| = {:.3e} deg at t = {} s, threshold {} deg: {}>",
+            self.system.title,
+            self.inner.max_dalpha_deg,
+            self.inner.max_dalpha_time_s,
+            self.inner.threshold_deg,
+            if self.inner.first_exceed_s.is_none() {
+                "linearization trustworthy"
+            } else {
+                "linearization NOT trustworthy"
+            }
+        )
+    }
+}

@@ -1,0 +1,228 @@
+//! `sam.System`: a checked system, and the runs made of it.
+
+use crate::errors::{argument_error, to_py};
+use crate::results::{Comparison, Run};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sam::exact::ExactModel;
+use sam::integrate::integrate;
+use sam::linear::LinearModel;
+use sam::model::Integration;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A spacecraft system read from a TOML file and checked, ready to integrate.
+///
+/// Build one with ``System.from_file(path)`` or ``System.from_toml(text)``; bad input raises
+/// ``sam.InputError`` naming the file, the field and the problem. ``run()`` integrates one
+/// model, ``compare()`` both; the GIL is released while they integrate.
+#[pyclass(module = "sam", frozen)]
+pub struct System {
+    pub(crate) inner: Arc<sam::model::System>,
+}
+
+/// Integration settings with the call's overrides, checked as the CLI checks its flags.
+fn settings(
+    system: &sam::model::System,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+) -> PyResult<Integration> {
+    let mut s = system.integration;
+    s.t_end_s = t_end.unwrap_or(s.t_end_s);
+    s.dt_s = dt.unwrap_or(s.dt_s);
+    s.rtol = rtol.unwrap_or(s.rtol);
+    s.atol = atol.unwrap_or(s.atol);
+    s.validate().map_err(|(key, reason)| {
+        let given = match key {
+            "t_end" => t_end.is_some(),
+            "dt" => dt.is_some(),
+            "rtol" => rtol.is_some(),
+            "atol" => atol.is_some(),
+            _ => false,
+        };
+        if given {
+            argument_error(&system.source, key, &reason)
+        } else {
+            // The file's own value no longer fits with an overridden one.
+            let field = format!("integration.{key} (from the file)");
+            argument_error(&system.source, &field, &reason)
+        }
+    })?;
+    Ok(s)
+}
+
+/// The same system with other integration settings.
+fn with_settings(system: &sam::model::System, s: Integration) -> sam::model::System {
+    let mut copy = system.clone();
+    copy.integration = s;
+    copy
+}
+
+#[pymethods]
+impl System {
+    /// Reads and checks a system file (TOML); raises ``InputError`` on bad input.
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let inner = py
+            .detach(|| sam::model::System::from_file(&path))
+            .map_err(to_py)?;
+        Ok(System {
+            inner: Arc::new(inner),
+        })
+    }
+
+    /// Checks a system given as TOML text; ``name`` stands for the file in messages.
+    #[staticmethod]
+    #[pyo3(signature = (text, name = "<string>"))]
+    fn from_toml(py: Python<'_>, text: &str, name: &str) -> PyResult<Self> {
+        let inner = py
+            .detach(|| sam::model::System::from_toml_str(text, name))
+            .map_err(to_py)?;
+        Ok(System {
+            inner: Arc::new(inner),
+        })
+    }
+
+    /// The title from the file.
+    #[getter]
+    fn title(&self) -> &str {
+        &self.inner.title
+    }
+
+    /// The file it came from (or the name given to ``from_toml``).
+    #[getter]
+    fn source(&self) -> &str {
+        &self.inner.source
+    }
+
+    /// The date from the file, free text, or None.
+    #[getter]
+    fn date(&self) -> Option<&str> {
+        self.inner.date.as_deref()
+    }
+
+    /// Names of the internal coordinates q_1..q_n.
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        self.inner.coordinates.clone()
+    }
+
+    /// Names of the bodies, in the file's order.
+    #[getter]
+    fn bodies(&self) -> Vec<String> {
+        self.inner.bodies.iter().map(|b| b.name.clone()).collect()
+    }
+
+    /// Whether the geometry is given as functions of q (so the exact model is available).
+    #[getter]
+    fn has_functions(&self) -> bool {
+        self.inner.has_functions()
+    }
+
+    /// The file's integration settings: {"t_end": s, "dt": s, "rtol": .., "atol": ..}.
+    #[getter]
+    fn integration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.inner.integration;
+        let d = PyDict::new(py);
+        d.set_item("t_end", s.t_end_s)?;
+        d.set_item("dt", s.dt_s)?;
+        d.set_item("rtol", s.rtol)?;
+        d.set_item("atol", s.atol)?;
+        Ok(d)
+    }
+
+    /// What ``sam check`` prints: the input echo and the derived quantities at q = 0
+    /// (S*, Ĩ, M̃, h̃_r, U and the simple-spin test).
+    fn describe(&self) -> String {
+        format!(
+            "{}\n{}",
+            sam::report::echo(&self.inner),
+            sam::report::derived(&self.inner)
+        )
+    }
+
+    /// Integrates one model and returns a ``Run``.
+    ///
+    /// ``model`` is ``"linear"`` (SAM's equations, linearized in q) or ``"exact"`` (the
+    /// nonlinear equations; functions form only). ``t_end``, ``dt`` (s), ``rtol`` and
+    /// ``atol`` override the file's ``[integration]``. The GIL is released while integrating.
+    #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None))]
+    fn run(
+        &self,
+        py: Python<'_>,
+        model: &str,
+        t_end: Option<f64>,
+        dt: Option<f64>,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+    ) -> PyResult<Run> {
+        let s = settings(&self.inner, t_end, dt, rtol, atol)?;
+        let system = Arc::new(with_settings(&self.inner, s));
+        let traj = match model {
+            "linear" => py.detach(|| integrate(&LinearModel::new(&system), &s, &mut |_| {})),
+            "exact" => {
+                let engine = ExactModel::new(&system).map_err(to_py)?;
+                py.detach(|| integrate(&engine, &s, &mut |_| {}))
+            }
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "model must be \"linear\" or \"exact\", not {other:?}"
+                )))
+            }
+        }
+        .map_err(to_py)?;
+        Run::new(py, system, traj)
+    }
+
+    /// Integrates both models on the same grid and compares them (``sam compare``).
+    ///
+    /// ``threshold`` is the |Δα| in degrees beyond which the linearization is judged
+    /// untrustworthy (default 0.2°, the paper's figure). Functions form only.
+    #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None))]
+    fn compare(
+        &self,
+        py: Python<'_>,
+        threshold: f64,
+        t_end: Option<f64>,
+        dt: Option<f64>,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+    ) -> PyResult<Comparison> {
+        let s = settings(&self.inner, t_end, dt, rtol, atol)?;
+        if !(threshold.is_finite() && threshold > 0.0) {
+            return Err(argument_error(
+                &self.inner.source,
+                "threshold",
+                &format!("must be a positive number of degrees, found {threshold}"),
+            ));
+        }
+        let system = Arc::new(with_settings(&self.inner, s));
+        let c = py
+            .detach(|| sam::compare::Comparison::run(&system, threshold, &mut |_, _| {}))
+            .map_err(to_py)?;
+        Comparison::new(py, system, c)
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.inner;
+        let form = if s.has_functions() {
+            "functions"
+        } else {
+            "constants"
+        };
+        format!(
+            "<sam.System {:?} from {}: {} bodies, n = {} ({}), {} form, t_end = {} s, dt = {} s>",
+            s.title,
+            s.source,
+            s.bodies.len(),
+            s.n(),
+            s.coordinates.join(", "),
+            form,
+            s.integration.t_end_s,
+            s.integration.dt_s
+        )
+    }
+}

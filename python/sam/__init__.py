@@ -1,0 +1,38 @@
+"""sam: attitude motions of torque-free, deformable spacecraft, from Python.
+
+A revival of Roth & Kane's SAM (1976). Describe a spacecraft of rigid bodies and particles
+joined by springs and dampers once, in a TOML file, then::
+
+    import sam
+    system = sam.System.from_file("examples/nutation_damper.toml")
+    run = system.run()                      # SAM's linearized model; model="exact" too
+    run.alpha_final_deg, run.q_max_abs      # the summary figures
+    run.table["alpha_deg"]                  # NumPy arrays keyed by the CSV's columns
+    df = run.to_pandas()                    # the same as a DataFrame
+    c = system.compare()                    # linear versus exact, with a verdict
+    print(c.verdict)
+
+All the work is done by the Rust library (the ``sam`` crate); the GIL is released while
+integrating, so threads run cases in parallel. Bad input raises :class:`InputError`
+(a ``ValueError``) naming the file, the field and the problem, exactly as the CLI does.
+"""
+
+from ._sam import (
+    DEFAULT_THRESHOLD_DEG,
+    Comparison,
+    InputError,
+    IntegrationError,
+    Run,
+    System,
+    __version__,
+)
+
+__all__ = [
+    "DEFAULT_THRESHOLD_DEG",
+    "Comparison",
+    "InputError",
+    "IntegrationError",
+    "Run",
+    "System",
+    "__version__",
+]
