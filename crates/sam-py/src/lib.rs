@@ -21,11 +21,11 @@ fn _sam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
-    m.add("IntegrationError", py.get_type::<errors::IntegrationError>())?;
     m.add(
-        "DEFAULT_THRESHOLD_DEG",
-        sam::compare::DEFAULT_THRESHOLD_DEG,
+        "IntegrationError",
+        py.get_type::<errors::IntegrationError>(),
     )?;
+    m.add("DEFAULT_THRESHOLD_DEG", sam::compare::DEFAULT_THRESHOLD_DEG)?;
     m.add_class::<system::System>()?;
     m.add_class::<results::Run>()?;
     m.add_class::<results::Comparison>()?;

@@ -2,7 +2,7 @@
 
 use crate::errors::to_py;
 use crate::table::Columns;
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::integrate::{integrate, Trajectory};
@@ -19,6 +19,13 @@ fn by_name<'py>(py: Python<'py>, names: &[String], v: &[f64]) -> PyResult<Bound<
         d.set_item(name, *x)?;
     }
     Ok(d)
+}
+
+/// Checks that `path` ends in .png or .svg before anything runs: a `ValueError` otherwise.
+fn plot_format(path: &std::path::Path) -> PyResult<()> {
+    sam::plot::Format::of(path)
+        .map(|_| ())
+        .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The CSV text of a trajectory, exactly as `sam run` writes it.
@@ -96,7 +103,9 @@ impl Run {
                 sam::output::write_table(&p, &self.traj.rows, names).map_err(to_py)?;
                 Ok(None)
             }
-            None => Ok(Some(String::from_utf8_lossy(&csv_of(&self.traj, names)?).into_owned())),
+            None => Ok(Some(
+                String::from_utf8_lossy(&csv_of(&self.traj, names)?).into_owned(),
+            )),
         }
     }
 
@@ -204,15 +213,11 @@ impl Run {
     /// Draws the motion to ``path`` (.png or .svg) as ``sam run --plot`` does: α(t) with
     /// the rigid-body line (coordinates locked), q_r(t), ω(t) and the drifts.
     fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        sam::plot::Format::of(&path).map_err(to_py)?;
+        plot_format(&path)?;
         let system = &self.system;
         py.detach(|| {
             let locked = system.locked();
-            let rigid = integrate(
-                &LinearModel::new(&locked),
-                &locked.integration,
-                &mut |_| {},
-            )?;
+            let rigid = integrate(&LinearModel::new(&locked), &locked.integration, &mut |_| {})?;
             let fig = sam::plot::run_figure(
                 &system.title,
                 system.date.as_deref(),
@@ -352,7 +357,7 @@ impl Comparison {
     /// Draws both models and their difference to ``path`` (.png or .svg), as
     /// ``sam compare --plot`` does.
     fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        sam::plot::Format::of(&path).map_err(to_py)?;
+        plot_format(&path)?;
         let s = &self.system;
         py.detach(|| {
             let fig =

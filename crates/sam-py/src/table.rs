@@ -2,8 +2,8 @@
 //!
 //! The library's writer ([`sam::output::to_csv`]) fixes the columns, their order and the
 //! digits (Rust's shortest round-trip form of each f64); reading that text back gives, for
-//! each column, exactly the numbers of the CLI's file. Columns whose cells are not all
-//! numbers (a sweep's labels, say) stay strings.
+//! each column, exactly the numbers of the CLI's file. An empty cell reads as NaN (as in
+//! pandas); columns with other cells that are not numbers (labels, say) stay strings.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
@@ -48,8 +48,14 @@ impl Columns {
         let columns = cells
             .into_iter()
             .map(|col| {
-                let numbers: Option<Vec<f64>> =
-                    col.iter().map(|c| c.trim().parse::<f64>().ok()).collect();
+                // An empty cell is a figure that does not exist: NaN, as pandas reads it.
+                let numbers: Option<Vec<f64>> = col
+                    .iter()
+                    .map(|c| match c.trim() {
+                        "" => Some(f64::NAN),
+                        c => c.parse::<f64>().ok(),
+                    })
+                    .collect();
                 match numbers {
                     Some(v) => Column::Numbers(v),
                     None => Column::Text(col),

@@ -1,0 +1,149 @@
+"""Type stubs of sam's native module (crates/sam-py); import `sam`, not `sam._sam`."""
+
+from os import PathLike
+from typing import Any, Dict, List, Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+_Path = Union[str, PathLike[str]]
+
+__version__: str
+DEFAULT_THRESHOLD_DEG: float
+
+class InputError(ValueError):
+    """Bad input; the message is the CLI's error line."""
+
+    file: str
+    """The file at fault (or the name given to `System.from_toml`)."""
+    field: Optional[str]
+    """The field, as a path such as `bodies[1].mass`; None when no single field is at fault."""
+    reason: str
+    """What is wrong."""
+
+class IntegrationError(RuntimeError):
+    """The integrator gave up."""
+
+    t_s: float
+    """Time reached, s."""
+    reason: str
+
+class System:
+    """A spacecraft system read from a TOML file and checked, ready to integrate."""
+
+    @staticmethod
+    def from_file(path: _Path) -> System: ...
+    @staticmethod
+    def from_toml(text: str, name: str = "<string>") -> System: ...
+    @property
+    def title(self) -> str: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def date(self) -> Optional[str]: ...
+    @property
+    def coordinates(self) -> List[str]: ...
+    @property
+    def bodies(self) -> List[str]: ...
+    @property
+    def has_functions(self) -> bool: ...
+    @property
+    def integration(self) -> Dict[str, float]:
+        """{"t_end": s, "dt": s, "rtol": ..., "atol": ...} from the file."""
+    def describe(self) -> str:
+        """What `sam check` prints."""
+    def run(
+        self,
+        model: str = "linear",
+        t_end: Optional[float] = None,
+        dt: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+    ) -> Run:
+        """Integrates `model` ("linear" or "exact"); the GIL is released meanwhile."""
+    def compare(
+        self,
+        threshold: float = 0.2,
+        t_end: Optional[float] = None,
+        dt: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+    ) -> Comparison:
+        """Both models and their differences, as `sam compare`."""
+
+class Run:
+    """The motion of one model: table, summary figures and plots."""
+
+    @property
+    def model(self) -> str: ...
+    @property
+    def title(self) -> str: ...
+    @property
+    def columns(self) -> List[str]: ...
+    @property
+    def table(self) -> Dict[str, npt.NDArray[np.float64]]:
+        """{CSV column name: values}, in the CSV's order, exactly the CLI's numbers."""
+    def to_pandas(self) -> Any:
+        """The table as a pandas.DataFrame (needs pandas)."""
+    def to_csv(self, path: Optional[_Path] = None) -> Optional[str]: ...
+    @property
+    def t_end_s(self) -> float: ...
+    @property
+    def alpha_initial_deg(self) -> float: ...
+    @property
+    def alpha_final_deg(self) -> float: ...
+    @property
+    def alpha_max_deg(self) -> float: ...
+    @property
+    def q_max_abs(self) -> Dict[str, float]: ...
+    @property
+    def q_max_time_s(self) -> Dict[str, float]: ...
+    @property
+    def h_mag_drift(self) -> float: ...
+    @property
+    def h_vector_drift(self) -> float: ...
+    @property
+    def eps_norm_drift(self) -> float: ...
+    @property
+    def energy_balance_drift(self) -> Optional[float]: ...
+    @property
+    def energy_dissipated_j(self) -> Optional[float]: ...
+    @property
+    def accepted_steps(self) -> int: ...
+    @property
+    def rejected_steps(self) -> int: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def warnings(self) -> List[str]: ...
+    def summary(self) -> str: ...
+    def plot(self, path: _Path) -> None:
+        """Draws the figure to a .png or .svg file (ValueError for other names)."""
+    def __len__(self) -> int: ...
+
+class Comparison:
+    """Linear versus exact, as `sam compare`."""
+
+    @property
+    def linear(self) -> Run: ...
+    @property
+    def exact(self) -> Run: ...
+    @property
+    def max_dalpha_deg(self) -> float: ...
+    @property
+    def max_dalpha_time_s(self) -> float: ...
+    @property
+    def max_dq(self) -> Dict[str, float]: ...
+    @property
+    def max_dq_dot(self) -> Dict[str, float]: ...
+    @property
+    def threshold_deg(self) -> float: ...
+    @property
+    def first_exceed_s(self) -> Optional[float]: ...
+    @property
+    def trustworthy(self) -> bool: ...
+    @property
+    def verdict(self) -> str: ...
+    def summary(self) -> str: ...
+    def plot(self, path: _Path) -> None:
+        """Draws the figure to a .png or .svg file (ValueError for other names)."""

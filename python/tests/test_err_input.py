@@ -1,0 +1,111 @@
+"""Bad input raises sam.InputError (a ValueError) whose message is the CLI's error line and
+whose attributes carry the file, the field and the reason."""
+
+import pytest
+
+import sam
+from conftest import PAPER_EXAMPLE, PAPER_EXAMPLE_CONSTANTS, run_cli
+
+PAPER_TEXT = PAPER_EXAMPLE.read_text()
+
+
+def cli_error(sam_bin, *args) -> str:
+    """The CLI's error message (its stderr line without `error: `); asserts exit code 1."""
+    done = run_cli(sam_bin, *args, check=False)
+    assert done.returncode == 1, done.stdout
+    assert done.stderr.startswith("error: ")
+    return done.stderr[len("error: ") :].rstrip("\n")
+
+
+def bad_file(tmp_path, old: str, new: str):
+    assert old in PAPER_TEXT
+    path = tmp_path / "bad.toml"
+    path.write_text(PAPER_TEXT.replace(old, new, 1))
+    return path
+
+
+def test_err_bad_field_as_cli(sam_bin, tmp_path):
+    path = bad_file(tmp_path, 'mass = "m_P"', "mass = -1.0")
+    with pytest.raises(sam.InputError) as info:
+        sam.System.from_file(path)
+    e = info.value
+    assert isinstance(e, ValueError)
+    assert str(e) == cli_error(sam_bin, "check", str(path))
+    assert e.file == str(path)
+    assert e.field.startswith("bodies[1]") and e.field.endswith(".mass")  # P, the second body
+    assert e.reason and e.reason in str(e)
+
+
+def test_err_bad_expression_names_field(sam_bin, tmp_path):
+    path = bad_file(tmp_path, 'potential = "sigma*x^2/2"', 'potential = "sigma*y^2/2"')
+    with pytest.raises(sam.InputError) as info:
+        sam.System.from_file(path)
+    assert str(info.value) == cli_error(sam_bin, "run", str(path))
+    assert info.value.field == "forces.potential"
+
+
+def test_err_from_toml_uses_given_name():
+    text = PAPER_TEXT.replace("dt = ", "dt = -", 1)
+    with pytest.raises(sam.InputError) as info:
+        sam.System.from_toml(text, name="inline.toml")
+    assert info.value.file == "inline.toml"
+    assert info.value.field == "integration.dt"
+    assert str(info.value).startswith("inline.toml: field `integration.dt`: ")
+
+
+def test_err_syntax_has_no_field(sam_bin, tmp_path):
+    path = tmp_path / "syntax.toml"
+    path.write_text("title = 1\n")
+    with pytest.raises(sam.InputError) as info:
+        sam.System.from_file(path)
+    assert str(info.value) == cli_error(sam_bin, "check", str(path))
+    assert info.value.field is None
+    assert info.value.file == str(path)
+
+
+def test_err_missing_file(sam_bin, tmp_path):
+    path = tmp_path / "missing.toml"
+    with pytest.raises(sam.InputError) as info:
+        sam.System.from_file(path)
+    assert str(info.value) == cli_error(sam_bin, "check", str(path))
+    assert info.value.field is None
+
+
+def test_err_exact_model_of_constants_form(sam_bin):
+    system = sam.System.from_file(PAPER_EXAMPLE_CONSTANTS)
+    assert not system.has_functions
+    with pytest.raises(sam.InputError) as info:
+        system.run(model="exact")
+    cli = cli_error(sam_bin, "run", str(PAPER_EXAMPLE_CONSTANTS), "--model", "exact")
+    assert str(info.value) == cli
+    with pytest.raises(sam.InputError):
+        system.compare()
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        ({"dt": -1.0}, "dt"),
+        ({"t_end": float("nan")}, "t_end"),
+        ({"rtol": 0.0}, "rtol"),
+        ({"atol": -1e-9}, "atol"),
+        ({"dt": 5000.0}, "dt"),
+        ({"t_end": 0.5}, "integration.dt (from the file)"),
+    ],
+)
+def test_err_bad_run_arguments(kwargs, field):
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    with pytest.raises(sam.InputError) as info:
+        system.run(**kwargs)
+    assert info.value.field == field
+    assert info.value.file == str(PAPER_EXAMPLE)
+    assert f"`{field}`" in str(info.value)
+
+
+def test_err_bad_model_and_threshold():
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    with pytest.raises(ValueError, match="linear"):
+        system.run(model="nonlinear")
+    with pytest.raises(sam.InputError) as info:
+        system.compare(threshold=0.0)
+    assert info.value.field == "threshold"
