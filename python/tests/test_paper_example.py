@@ -49,8 +49,10 @@ def test_regress_compare_equals_cli(sam_bin, tmp_path):
     c = sam.System.from_file(PAPER_EXAMPLE).compare()
     assert_same_table(c.linear, tmp_path / "linear.csv")
     assert_same_table(c.exact, tmp_path / "exact.csv")
-    assert c.verdict in done.stdout
-    assert c.summary().splitlines()[0] in done.stdout
+    # The same words as the CLI (which folds the verdict at 80 columns).
+    assert " ".join(c.verdict.split()) in " ".join(done.stdout.split())
+    cli_lines = done.stdout.splitlines()
+    assert all(line in cli_lines for line in c.summary().splitlines())
 
 
 def test_val_paper_example_figures():

@@ -9,6 +9,7 @@ use sam::integrate::{integrate, Trajectory};
 use sam::linear::LinearModel;
 use sam::model::System;
 use sam::summary::Summary;
+use sam::units::coordinate_units;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -51,7 +52,8 @@ pub struct Run {
 impl Run {
     /// Summarizes `traj` of `system` and reads its table.
     pub fn new(py: Python<'_>, system: Arc<System>, traj: Trajectory) -> PyResult<Self> {
-        let (summary, csv) = py.detach(|| (Summary::of(&traj), csv_of(&traj, &system.coordinates)));
+        let (summary, csv) =
+            py.detach(|| (Summary::of(&traj), csv_of(&traj, system.coordinates())));
         let columns = Columns::from_csv(&csv?).map_err(PyRuntimeError::new_err)?;
         Ok(Run {
             system,
@@ -73,7 +75,7 @@ impl Run {
     /// The system's title.
     #[getter]
     fn title(&self) -> &str {
-        &self.system.title
+        self.system.title()
     }
 
     /// The table's column names, in order.
@@ -97,7 +99,7 @@ impl Run {
     /// path, returns the CSV text.
     #[pyo3(signature = (path = None))]
     fn to_csv(&self, path: Option<PathBuf>) -> PyResult<Option<String>> {
-        let names = &self.system.coordinates;
+        let names = self.system.coordinates();
         match path {
             Some(p) => {
                 sam::output::write_table(&p, &self.traj.rows, names).map_err(to_py)?;
@@ -136,13 +138,13 @@ impl Run {
     /// Largest |q_r| over the run: {coordinate name: value}.
     #[getter]
     fn q_max_abs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        by_name(py, &self.system.coordinates, &self.summary.q_max_abs)
+        by_name(py, self.system.coordinates(), &self.summary.q_max_abs)
     }
 
     /// Time of the largest |q_r|, s: {coordinate name: t}.
     #[getter]
     fn q_max_time_s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        by_name(py, &self.system.coordinates, &self.summary.q_max_time_s)
+        by_name(py, self.system.coordinates(), &self.summary.q_max_time_s)
     }
 
     /// max |(|H(t)| − |H(0)|)| / |H(0)| (|H_lin| for the linear model).
@@ -203,7 +205,8 @@ impl Run {
     fn summary(&self) -> String {
         format!(
             "{}steps            {} accepted, {} rejected, {} evaluations\n",
-            self.summary.render(&self.system.coordinates),
+            self.summary
+                .render(self.system.coordinates(), &coordinate_units(&self.system)),
             self.traj.accepted_steps,
             self.traj.rejected_steps,
             self.traj.evaluations
@@ -217,12 +220,16 @@ impl Run {
         let system = &self.system;
         py.detach(|| {
             let locked = system.locked();
-            let rigid = integrate(&LinearModel::new(&locked), &locked.integration, &mut |_| {})?;
+            let rigid = integrate(
+                &LinearModel::new(&locked),
+                locked.integration(),
+                &mut |_| {},
+            )?;
             let fig = sam::plot::run_figure(
-                &system.title,
-                system.date.as_deref(),
+                system.title(),
+                system.date(),
                 &self.traj.rows,
-                &system.coordinates,
+                system.coordinates(),
                 self.traj.model,
                 Some(&rigid.rows),
             );
@@ -239,7 +246,7 @@ impl Run {
         let s = &self.summary;
         let q: Vec<String> = self
             .system
-            .coordinates
+            .coordinates()
             .iter()
             .zip(&s.q_max_abs)
             .map(|(n, x)| format!("max |{n}| = {x:.4e}"))
@@ -247,7 +254,7 @@ impl Run {
         format!(
             "<sam.Run {} model of {:?}: {} rows over 0..{} s; alpha {:.4} -> {:.4} deg{}{}; {} steps>",
             s.model,
-            self.system.title,
+            self.system.title(),
             self.columns.len(),
             s.t_end_s,
             s.alpha_initial_deg,
@@ -312,13 +319,13 @@ impl Comparison {
     /// max |Δq_r|: {coordinate name: value}.
     #[getter]
     fn max_dq<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        by_name(py, &self.system.coordinates, &self.inner.max_dq)
+        by_name(py, self.system.coordinates(), &self.inner.max_dq)
     }
 
     /// max |Δq̇_r|: {coordinate name: value}.
     #[getter]
     fn max_dq_dot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        by_name(py, &self.system.coordinates, &self.inner.max_dq_dot)
+        by_name(py, self.system.coordinates(), &self.inner.max_dq_dot)
     }
 
     /// The threshold on |Δα|, deg.
@@ -349,8 +356,9 @@ impl Comparison {
     fn summary(&self) -> String {
         format!(
             "{}{}\n",
-            self.inner.render(&self.system.coordinates),
-            self.inner.verdict()
+            self.inner
+                .render(self.system.coordinates(), &coordinate_units(&self.system)),
+            sam::summary::wrap(&self.inner.verdict(), 80, 9)
         )
     }
 
@@ -360,8 +368,7 @@ impl Comparison {
         plot_format(&path)?;
         let s = &self.system;
         py.detach(|| {
-            let fig =
-                sam::plot::compare_figure(&s.title, s.date.as_deref(), &self.inner, &s.coordinates);
+            let fig = sam::plot::compare_figure(s.title(), s.date(), &self.inner, s.coordinates());
             sam::plot::write_figure(&fig, &path)
         })
         .map_err(to_py)
@@ -370,7 +377,7 @@ impl Comparison {
     fn __repr__(&self) -> String {
         format!(
             "<sam.Comparison of {:?}: max |delta alpha| = {:.3e} deg at t = {} s, threshold {} deg: {}>",
-            self.system.title,
+            self.system.title(),
             self.inner.max_dalpha_deg,
             self.inner.max_dalpha_time_s,
             self.inner.threshold_deg,

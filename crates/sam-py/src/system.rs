@@ -6,9 +6,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::exact::ExactModel;
-use sam::integrate::integrate;
+use sam::integrate::Integration;
+use sam::integrate::{integrate, Setting};
 use sam::linear::LinearModel;
-use sam::model::Integration;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -22,43 +22,37 @@ pub struct System {
     pub(crate) inner: Arc<sam::model::System>,
 }
 
-/// Integration settings with the call's overrides, checked as the CLI checks its flags.
-fn settings(
+/// The system with the call's overrides of its integration settings, checked as the CLI
+/// checks its flags; errors name the argument (or the file's value it no longer fits).
+fn with_settings(
     system: &sam::model::System,
     t_end: Option<f64>,
     dt: Option<f64>,
     rtol: Option<f64>,
     atol: Option<f64>,
-) -> PyResult<Integration> {
-    let mut s = system.integration;
-    s.t_end_s = t_end.unwrap_or(s.t_end_s);
-    s.dt_s = dt.unwrap_or(s.dt_s);
-    s.rtol = rtol.unwrap_or(s.rtol);
-    s.atol = atol.unwrap_or(s.atol);
-    s.validate().map_err(|(key, reason)| {
-        let given = match key {
-            "t_end" => t_end.is_some(),
-            "dt" => dt.is_some(),
-            "rtol" => rtol.is_some(),
-            "atol" => atol.is_some(),
-            _ => false,
+) -> PyResult<sam::model::System> {
+    let file = system.integration();
+    let s = Integration {
+        t_end_s: t_end.unwrap_or(file.t_end_s),
+        dt_s: dt.unwrap_or(file.dt_s),
+        rtol: rtol.unwrap_or(file.rtol),
+        atol: atol.unwrap_or(file.atol),
+    };
+    system.clone().with_integration(s).map_err(|e| {
+        let key = e.setting().key();
+        let given = match e.setting() {
+            Setting::TEnd => t_end.is_some(),
+            Setting::Dt => dt.is_some(),
+            Setting::Rtol => rtol.is_some(),
+            Setting::Atol => atol.is_some(),
         };
-        if given {
-            argument_error(&system.source, key, &reason)
+        let field = if given {
+            key.to_string()
         } else {
-            // The file's own value no longer fits with an overridden one.
-            let field = format!("integration.{key} (from the file)");
-            argument_error(&system.source, &field, &reason)
-        }
-    })?;
-    Ok(s)
-}
-
-/// The same system with other integration settings.
-fn with_settings(system: &sam::model::System, s: Integration) -> sam::model::System {
-    let mut copy = system.clone();
-    copy.integration = s;
-    copy
+            format!("integration.{key} (from the file)")
+        };
+        argument_error(system.source(), &field, &e.to_string())
+    })
 }
 
 #[pymethods]
@@ -89,31 +83,31 @@ impl System {
     /// The title from the file.
     #[getter]
     fn title(&self) -> &str {
-        &self.inner.title
+        self.inner.title()
     }
 
     /// The file it came from (or the name given to ``from_toml``).
     #[getter]
     fn source(&self) -> &str {
-        &self.inner.source
+        self.inner.source()
     }
 
     /// The date from the file, free text, or None.
     #[getter]
     fn date(&self) -> Option<&str> {
-        self.inner.date.as_deref()
+        self.inner.date()
     }
 
     /// Names of the internal coordinates q_1..q_n.
     #[getter]
     fn coordinates(&self) -> Vec<String> {
-        self.inner.coordinates.clone()
+        self.inner.coordinates().to_vec()
     }
 
     /// Names of the bodies, in the file's order.
     #[getter]
     fn bodies(&self) -> Vec<String> {
-        self.inner.bodies.iter().map(|b| b.name.clone()).collect()
+        self.inner.bodies().iter().map(|b| b.name.clone()).collect()
     }
 
     /// Whether the geometry is given as functions of q (so the exact model is available).
@@ -125,7 +119,7 @@ impl System {
     /// The file's integration settings: {"t_end": s, "dt": s, "rtol": .., "atol": ..}.
     #[getter]
     fn integration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.inner.integration;
+        let s = self.inner.integration();
         let d = PyDict::new(py);
         d.set_item("t_end", s.t_end_s)?;
         d.set_item("dt", s.dt_s)?;
@@ -159,8 +153,8 @@ impl System {
         rtol: Option<f64>,
         atol: Option<f64>,
     ) -> PyResult<Run> {
-        let s = settings(&self.inner, t_end, dt, rtol, atol)?;
-        let system = Arc::new(with_settings(&self.inner, s));
+        let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol)?);
+        let s = *system.integration();
         let traj = match model {
             "linear" => py.detach(|| integrate(&LinearModel::new(&system), &s, &mut |_| {})),
             "exact" => {
@@ -191,15 +185,14 @@ impl System {
         rtol: Option<f64>,
         atol: Option<f64>,
     ) -> PyResult<Comparison> {
-        let s = settings(&self.inner, t_end, dt, rtol, atol)?;
+        let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol)?);
         if !(threshold.is_finite() && threshold > 0.0) {
             return Err(argument_error(
-                &self.inner.source,
+                self.inner.source(),
                 "threshold",
                 &format!("must be a positive number of degrees, found {threshold}"),
             ));
         }
-        let system = Arc::new(with_settings(&self.inner, s));
         let c = py
             .detach(|| sam::compare::Comparison::run(&system, threshold, &mut |_, _| {}))
             .map_err(to_py)?;
@@ -215,14 +208,14 @@ impl System {
         };
         format!(
             "<sam.System {:?} from {}: {} bodies, n = {} ({}), {} form, t_end = {} s, dt = {} s>",
-            s.title,
-            s.source,
-            s.bodies.len(),
+            s.title(),
+            s.source(),
+            s.bodies().len(),
             s.n(),
-            s.coordinates.join(", "),
+            s.coordinates().join(", "),
             form,
-            s.integration.t_end_s,
-            s.integration.dt_s
+            s.integration().t_end_s,
+            s.integration().dt_s
         )
     }
 }
