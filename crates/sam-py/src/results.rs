@@ -5,8 +5,7 @@ use crate::table::Columns;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sam::integrate::{integrate, Trajectory};
-use sam::linear::LinearModel;
+use sam::integrate::Trajectory;
 use sam::model::System;
 use sam::summary::Summary;
 use sam::units::coordinate_units;
@@ -219,17 +218,13 @@ impl Run {
         plot_format(&path)?;
         let system = &self.system;
         py.detach(|| {
-            let locked = system.locked();
-            let rigid = integrate(
-                &LinearModel::new(&locked),
-                locked.integration(),
-                &mut |_| {},
-            )?;
+            let rigid = sam::compare::rigid_body(system)?;
             let fig = sam::plot::run_figure(
                 system.title(),
                 system.date(),
                 &self.traj.rows,
                 system.coordinates(),
+                &coordinate_units(system),
                 self.traj.model,
                 Some(&rigid.rows),
             );
@@ -368,7 +363,13 @@ impl Comparison {
         plot_format(&path)?;
         let s = &self.system;
         py.detach(|| {
-            let fig = sam::plot::compare_figure(s.title(), s.date(), &self.inner, s.coordinates());
+            let fig = sam::plot::compare_figure(
+                s.title(),
+                s.date(),
+                &self.inner,
+                s.coordinates(),
+                &coordinate_units(s),
+            );
             sam::plot::write_figure(&fig, &path)
         })
         .map_err(to_py)
