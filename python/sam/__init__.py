@@ -11,6 +11,8 @@ joined by springs and dampers once, in a TOML file, then::
     df = run.to_pandas()                    # the same as a DataFrame
     c = system.compare()                    # linear versus exact, with a verdict
     print(c.verdict)
+    df = sam.sweep("examples/sweep_damper_grid.toml")            # as `sam sweep`
+    df = sam.sweep("examples/sweep_damper_grid.toml", client)    # on a Dask cluster
 
 All the work is done by the Rust library (the ``sam`` crate); the GIL is released while
 integrating, so threads run cases in parallel. Bad input raises :class:`InputError`
@@ -23,9 +25,11 @@ from ._sam import (
     InputError,
     IntegrationError,
     Run,
+    Sweep,
     System,
     __version__,
 )
+from ._sweep import read_table, sweep, sweep_table
 
 __all__ = [
     "DEFAULT_THRESHOLD_DEG",
@@ -33,6 +37,10 @@ __all__ = [
     "InputError",
     "IntegrationError",
     "Run",
+    "Sweep",
     "System",
     "__version__",
+    "read_table",
+    "sweep",
+    "sweep_table",
 ]

@@ -10,6 +10,7 @@
 
 mod errors;
 mod results;
+mod sweep;
 mod system;
 mod table;
 
@@ -29,5 +30,6 @@ fn _sam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<system::System>()?;
     m.add_class::<results::Run>()?;
     m.add_class::<results::Comparison>()?;
+    m.add_class::<sweep::Sweep>()?;
     Ok(())
 }

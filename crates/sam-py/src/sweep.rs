@@ -1,0 +1,234 @@
+//! `sam.Sweep`: a checked sweep plan whose cases run anywhere, chunk by chunk.
+//!
+//! The library fixes the cases (deterministic by index) and formats each row
+//! ([`sam::sweep::table::row_line`]); a chunk of cases is therefore the same text wherever
+//! it runs: here on rayon's threads ([`Sweep::run_table`]) or on Dask workers
+//! ([`Sweep::run_lines`], shipped by pickling the sweep's texts). The Python function
+//! `sam.sweep` (python/sam/_sweep.py) joins the chunks in case order into the table.
+
+use crate::errors::{input_error, to_py};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use sam::sweep::{run_case, table, SweepError, SweepPlan};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Maps a sweep error onto `InputError` (file, field, reason) or another exception.
+fn sweep_error(err: SweepError) -> PyErr {
+    let message = err.to_string();
+    match err {
+        SweepError::Read { file, io } => {
+            input_error(&file, None, &format!("cannot read the file: {io}"), message)
+        }
+        SweepError::Syntax { file, message: m } => input_error(&file, None, &m, message),
+        SweepError::Field {
+            file,
+            field,
+            reason,
+        } => input_error(&file, Some(&field), &reason, message),
+        SweepError::Name {
+            file,
+            field,
+            source,
+        } => input_error(&file, Some(&field), &source.to_string(), message),
+        SweepError::System(e) => to_py(e),
+        SweepError::Resume { file, reason } | SweepError::Merge { file, reason } => {
+            input_error(&file, None, &reason, message)
+        }
+        SweepError::Write { .. } => PyOSError::new_err(message),
+        SweepError::Threads { .. } => PyRuntimeError::new_err(message),
+    }
+}
+
+/// The texts a sweep was built from: what a worker needs to rebuild it.
+#[derive(Debug, Clone)]
+struct Parts {
+    text: String,
+    file: String,
+    system_text: String,
+    system_file: String,
+}
+
+/// A design sweep or Monte Carlo over one system file (see docs/sweep.md), checked.
+///
+/// ``len(sweep)`` cases, numbered 0, 1, …; case ``i`` depends on the files and ``i`` alone.
+/// ``sam.sweep(sweep)`` runs them all (locally or on a Dask client); ``run_lines(start,
+/// stop)`` runs a chunk. A ``Sweep`` pickles (as its texts), so Dask can ship it to workers.
+#[pyclass(module = "sam", frozen)]
+pub struct Sweep {
+    plan: Arc<SweepPlan>,
+    parts: Parts,
+}
+
+impl Sweep {
+    fn from_parts(parts: Parts) -> PyResult<Self> {
+        let plan = SweepPlan::from_parts(
+            &parts.text,
+            &parts.file,
+            &parts.system_text,
+            &parts.system_file,
+        )
+        .map_err(sweep_error)?;
+        Ok(Sweep {
+            plan: Arc::new(plan),
+            parts,
+        })
+    }
+
+    fn check_range(&self, start: usize, stop: usize) -> PyResult<()> {
+        if start > stop || stop > self.plan.len() {
+            return Err(PyValueError::new_err(format!(
+                "cases {start}..{stop} are not within 0..{}",
+                self.plan.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl Sweep {
+    /// Reads and checks a sweep file and the system file it names (``sam sweep FILE``).
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        // The library's own reading, for its messages; then the texts it read, for pickling.
+        let plan = py
+            .detach(|| SweepPlan::from_file(&path))
+            .map_err(sweep_error)?;
+        let read = |p: &std::path::Path, file: &str| {
+            std::fs::read_to_string(p).map_err(|io| {
+                sweep_error(SweepError::Read {
+                    file: file.to_string(),
+                    io,
+                })
+            })
+        };
+        let parts = Parts {
+            text: read(&path, &plan.file)?,
+            file: plan.file.clone(),
+            system_text: read(std::path::Path::new(&plan.system_file), &plan.system_file)?,
+            system_file: plan.system_file.clone(),
+        };
+        // Rebuilt from those texts, so that every copy (here or on a worker) is the same.
+        Self::from_parts(parts)
+    }
+
+    /// A sweep from its text and its system file's text; ``name`` and ``system_name``
+    /// stand for the files in messages (the text's ``system`` field is not read).
+    #[staticmethod]
+    #[pyo3(signature = (text, system_text, name = "<sweep>", system_name = "<system>"))]
+    fn from_toml(text: &str, system_text: &str, name: &str, system_name: &str) -> PyResult<Self> {
+        Self::from_parts(Parts {
+            text: text.to_string(),
+            file: name.to_string(),
+            system_text: system_text.to_string(),
+            system_file: system_name.to_string(),
+        })
+    }
+
+    /// The sweep file (or the name given).
+    #[getter]
+    fn file(&self) -> &str {
+        &self.plan.file
+    }
+
+    /// The system file it varies.
+    #[getter]
+    fn system_file(&self) -> &str {
+        &self.plan.system_file
+    }
+
+    /// ``sha256:…`` of the sweep file and the system file.
+    #[getter]
+    fn hash(&self) -> &str {
+        &self.plan.hash
+    }
+
+    /// The names of the varied quantities, in the file's order.
+    #[getter]
+    fn variables(&self) -> Vec<String> {
+        self.plan.vars.iter().map(|v| v.name.clone()).collect()
+    }
+
+    /// The table's column names, in order (as ``sam sweep`` writes them).
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        table::header(&self.plan)
+    }
+
+    /// The table's header line (CSV, ending in a newline).
+    #[getter]
+    fn header_line(&self) -> String {
+        String::from_utf8_lossy(&table::header_line(&self.plan)).into_owned()
+    }
+
+    /// The table rows of cases ``start..stop`` (CSV lines, in case order), run one after
+    /// the other on this thread with the GIL released: a chunk for one worker.
+    fn run_lines(&self, py: Python<'_>, start: usize, stop: usize) -> PyResult<String> {
+        self.check_range(start, stop)?;
+        let plan = &self.plan;
+        let bytes = py.detach(|| {
+            let mut out = Vec::new();
+            for index in start..stop {
+                out.extend_from_slice(&table::row_line(plan, &run_case(plan, index)));
+            }
+            out
+        });
+        Ok(String::from_utf8_lossy(&bytes).into_owned())
+    }
+
+    /// The whole table as CSV text, cases run on rayon's threads (``threads``, default
+    /// every core) with the GIL released: the bytes ``sam sweep`` writes.
+    #[pyo3(signature = (threads = None))]
+    fn run_table(&self, py: Python<'_>, threads: Option<usize>) -> PyResult<String> {
+        use rayon::prelude::*;
+        let plan = &self.plan;
+        let mut builder = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = threads {
+            builder = builder.num_threads(n);
+        }
+        let pool = builder.build().map_err(|e| {
+            sweep_error(SweepError::Threads {
+                threads: threads.unwrap_or(0),
+                reason: e.to_string(),
+            })
+        })?;
+        let bytes = py.detach(|| {
+            let lines: Vec<(usize, Vec<u8>)> = pool.install(|| {
+                (0..plan.len())
+                    .into_par_iter()
+                    .map(|i| (i, table::row_line(plan, &run_case(plan, i))))
+                    .collect()
+            });
+            table::assemble(&table::header_line(plan), lines)
+        });
+        Ok(String::from_utf8_lossy(&bytes).into_owned())
+    }
+
+    fn __len__(&self) -> usize {
+        self.plan.len()
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let rebuild = py.get_type::<Sweep>().getattr("from_toml")?;
+        let p = &self.parts;
+        let args = (
+            p.text.clone(),
+            p.system_text.clone(),
+            p.file.clone(),
+            p.system_file.clone(),
+        );
+        (rebuild, args).into_pyobject(py)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<sam.Sweep {} of {}: {} cases over {}>",
+            self.plan.file,
+            self.plan.system_file,
+            self.plan.len(),
+            self.variables().join(", ")
+        )
+    }
+}

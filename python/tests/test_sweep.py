@@ -1,0 +1,110 @@
+"""Sweeps from Python: the local run (rayon) gives the CLI's table byte for byte, and a
+dask.distributed.LocalCluster with 2 worker processes gives the same table."""
+
+import pickle
+
+import pytest
+
+import sam
+from conftest import ROOT, run_cli
+
+pd = pytest.importorskip("pandas")
+
+# The shipped grid over the paper's damper, shortened (the same file, fewer seconds and a
+# smaller grid) so that the suite stays quick: 12 cases.
+GRID = (ROOT / "examples" / "sweep_damper_grid.toml").read_text()
+SMALL_GRID = (
+    GRID.replace("t_end = 2000.0", "t_end = 300.0")
+    .replace("n = 7, log = true }   # N/m", "n = 3, log = true }   # N/m")
+    .replace("n = 7, log = true }      # N s/m", "n = 4, log = true }      # N s/m")
+)
+MONTE_CARLO = (ROOT / "examples" / "sweep_monte_carlo.toml").read_text()
+SMALL_MC = MONTE_CARLO.replace("cases = 1000", "cases = 10").replace("t_end = 2000.0", "t_end = 200.0")
+
+
+def write_sweep(tmp_path, text, name):
+    assert text != GRID and text != MONTE_CARLO, "the shortening no longer applies"
+    system = tmp_path / "nutation_damper.toml"
+    system.write_text((ROOT / "examples" / "nutation_damper.toml").read_text())
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def grid_file(tmp_path_factory):
+    return write_sweep(tmp_path_factory.mktemp("grid"), SMALL_GRID, "grid.toml")
+
+
+@pytest.fixture(scope="module")
+def mc_file(tmp_path_factory):
+    return write_sweep(tmp_path_factory.mktemp("mc"), SMALL_MC, "mc.toml")
+
+
+def cli_table(sam_bin, sweep_file, out):
+    run_cli(sam_bin, "sweep", str(sweep_file), "-o", str(out), "--quiet")
+    return out.read_text()
+
+
+@pytest.mark.parametrize("which", ["grid_file", "mc_file"])
+def test_regress_local_sweep_equals_cli(sam_bin, tmp_path, request, which):
+    sweep_file = request.getfixturevalue(which)
+    cli = cli_table(sam_bin, sweep_file, tmp_path / "cli.csv")
+    plan = sam.Sweep.from_file(sweep_file)
+    assert sam.sweep_table(plan) == cli
+    assert sam.sweep_table(sweep_file, threads=1) == cli
+    df = sam.sweep(sweep_file)
+    expected = sam.read_table((tmp_path / "cli.csv").read_text())
+    pd.testing.assert_frame_equal(df, expected, check_exact=True)
+    assert list(df.columns) == plan.columns
+    assert list(df["case"]) == list(range(len(plan)))
+
+
+def test_val_sweep_rows_are_the_runs(grid_file):
+    """A row's figures are those of `System.run` with the case's values."""
+    df = sam.sweep(grid_file)
+    assert set(df["status"]) == {"ok"}
+    text = (grid_file.parent / "nutation_damper.toml").read_text()
+    row = df.iloc[5]
+    case = (
+        text.replace("sigma = 52.748", f"sigma = {float(row['sigma'])!r}", 1)
+        .replace("mu = 105.496", f"mu = {float(row['mu'])!r}", 1)
+    )
+    run = sam.System.from_toml(case).run(t_end=300.0, dt=1.0)
+    assert run.alpha_final_deg == row["alpha_final_deg"]
+    assert run.q_max_abs["x"] == row["max_abs_x"]
+
+
+def test_sweep_pickles_and_chunks(grid_file):
+    plan = sam.Sweep.from_file(grid_file)
+    copy = pickle.loads(pickle.dumps(plan))
+    assert copy.hash == plan.hash and len(copy) == len(plan) == 12
+    whole = plan.run_table()
+    assert plan.header_line + plan.run_lines(0, 5) + copy.run_lines(5, 12) == whole
+    with pytest.raises(ValueError):
+        plan.run_lines(3, 13)
+    assert "12 cases" in repr(plan)
+
+
+def test_err_sweep_input(tmp_path):
+    bad = write_sweep(tmp_path, SMALL_GRID.replace("[vary]", "[vary]\nnot_a_parameter = [1.0, 2.0]"), "bad.toml")
+    with pytest.raises(sam.InputError) as info:
+        sam.sweep(bad)
+    assert info.value.file == str(bad)
+    assert info.value.field is not None and "not_a_parameter" in info.value.field
+    with pytest.raises(TypeError):
+        sam.sweep(42)
+
+
+def test_regress_dask_local_cluster_equals_local(grid_file, mc_file):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        assert len(client.scheduler_info()["workers"]) == 2
+        for sweep_file in (grid_file, mc_file):
+            local = sam.sweep(sweep_file)
+            # Chunks of 5 cases: several per worker, the last one short.
+            on_dask = sam.sweep(sweep_file, client, chunk_size=5)
+            pd.testing.assert_frame_equal(on_dask, local, check_exact=True)
+            assert sam.sweep_table(sweep_file, client) == sam.sweep_table(sweep_file)
