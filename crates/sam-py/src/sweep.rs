@@ -3,14 +3,15 @@
 //! The library fixes the cases (deterministic by index) and formats each row
 //! ([`sam::sweep::table::row_line`]); a chunk of cases is therefore the same text wherever
 //! it runs: here on rayon's threads ([`Sweep::run_table`]) or on Dask workers
-//! ([`Sweep::run_lines`], shipped by pickling the sweep's texts). The Python function
+//! ([`Sweep::run_lines`] over [`sam::sweep::run_chunk`], shipped by pickling the texts
+//! the plan carries). The Python function
 //! `sam.sweep` (python/sam/_sweep.py) joins the chunks in case order into the table.
 
 use crate::errors::{input_error, to_py};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use sam::sweep::{run_case, table, SweepError, SweepPlan};
+use sam::sweep::{run_case, run_chunk, table, SweepError, SweepPlan};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -41,15 +42,6 @@ fn sweep_error(err: SweepError) -> PyErr {
     }
 }
 
-/// The texts a sweep was built from: what a worker needs to rebuild it.
-#[derive(Debug, Clone)]
-struct Parts {
-    text: String,
-    file: String,
-    system_text: String,
-    system_file: String,
-}
-
 /// A design sweep or Monte Carlo over one system file (see docs/sweep.md), checked.
 ///
 /// ``len(sweep)`` cases, numbered 0, 1, …; case ``i`` depends on the files and ``i`` alone.
@@ -58,24 +50,9 @@ struct Parts {
 #[pyclass(module = "sam", frozen)]
 pub struct Sweep {
     plan: Arc<SweepPlan>,
-    parts: Parts,
 }
 
 impl Sweep {
-    fn from_parts(parts: Parts) -> PyResult<Self> {
-        let plan = SweepPlan::from_parts(
-            &parts.text,
-            &parts.file,
-            &parts.system_text,
-            &parts.system_file,
-        )
-        .map_err(sweep_error)?;
-        Ok(Sweep {
-            plan: Arc::new(plan),
-            parts,
-        })
-    }
-
     fn check_range(&self, start: usize, stop: usize) -> PyResult<()> {
         if start > stop || stop > self.plan.len() {
             return Err(PyValueError::new_err(format!(
@@ -92,26 +69,12 @@ impl Sweep {
     /// Reads and checks a sweep file and the system file it names (``sam sweep FILE``).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        // The library's own reading, for its messages; then the texts it read, for pickling.
         let plan = py
             .detach(|| SweepPlan::from_file(&path))
             .map_err(sweep_error)?;
-        let read = |p: &std::path::Path, file: &str| {
-            std::fs::read_to_string(p).map_err(|io| {
-                sweep_error(SweepError::Read {
-                    file: file.to_string(),
-                    io,
-                })
-            })
-        };
-        let parts = Parts {
-            text: read(&path, &plan.file)?,
-            file: plan.file.clone(),
-            system_text: read(std::path::Path::new(&plan.system_file), &plan.system_file)?,
-            system_file: plan.system_file.clone(),
-        };
-        // Rebuilt from those texts, so that every copy (here or on a worker) is the same.
-        Self::from_parts(parts)
+        Ok(Sweep {
+            plan: Arc::new(plan),
+        })
     }
 
     /// A sweep from its text and its system file's text; ``name`` and ``system_name``
@@ -119,11 +82,10 @@ impl Sweep {
     #[staticmethod]
     #[pyo3(signature = (text, system_text, name = "<sweep>", system_name = "<system>"))]
     fn from_toml(text: &str, system_text: &str, name: &str, system_name: &str) -> PyResult<Self> {
-        Self::from_parts(Parts {
-            text: text.to_string(),
-            file: name.to_string(),
-            system_text: system_text.to_string(),
-            system_file: system_name.to_string(),
+        let plan =
+            SweepPlan::from_parts(text, name, system_text, system_name).map_err(sweep_error)?;
+        Ok(Sweep {
+            plan: Arc::new(plan),
         })
     }
 
@@ -169,11 +131,11 @@ impl Sweep {
         self.check_range(start, stop)?;
         let plan = &self.plan;
         let bytes = py.detach(|| {
-            let mut out = Vec::new();
-            for index in start..stop {
-                out.extend_from_slice(&table::row_line(plan, &run_case(plan, index)));
-            }
-            out
+            let lines = run_chunk(plan, start..stop);
+            lines
+                .into_iter()
+                .flat_map(|(_, line)| line)
+                .collect::<Vec<u8>>()
         });
         Ok(String::from_utf8_lossy(&bytes).into_owned())
     }
@@ -212,7 +174,8 @@ impl Sweep {
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let rebuild = py.get_type::<Sweep>().getattr("from_toml")?;
-        let p = &self.parts;
+        // The plan carries the texts it was built from: a worker rebuilds the same plan.
+        let p = &self.plan;
         let args = (
             p.text.clone(),
             p.system_text.clone(),
