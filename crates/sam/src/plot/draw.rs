@@ -4,6 +4,7 @@
 
 use super::{Figure, Panel, Series};
 use crate::error::{Result, SamError};
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -159,77 +160,67 @@ fn x_range(panel: &Panel) -> (f64, f64) {
     )
 }
 
+fn y_values(panel: &Panel) -> impl Iterator<Item = f64> + '_ {
+    panel
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+}
+
 fn draw_linear_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
 ) -> DrawResult<DB> {
-    let (x0, x1) = x_range(panel);
-    let (y0, y1) = range(
-        panel
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1)),
-    );
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.caption, (FONT, 18))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    let y_format = tick_format(y0, y1);
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc(&panel.y_label)
-        .label_style((FONT, 13))
-        .axis_desc_style((FONT, 15))
-        .y_label_formatter(&y_format)
-        .x_label_formatter(&|v| format!("{v}"))
-        .draw()?;
-    for s in &panel.series {
-        let style = colour(s).stroke_width(2);
-        if s.dashed {
-            chart.draw_series(DashedLineSeries::new(drawable(s, None), 8, 5, style))?;
-        } else {
-            chart.draw_series(LineSeries::new(drawable(s, None), style))?;
-        }
-    }
-    Ok(())
+    let (y0, y1) = range(y_values(panel));
+    draw_axes_and_curves(area, panel, y0..y1, &tick_format(y0, y1), None, 2)
 }
 
 fn draw_log_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
 ) -> DrawResult<DB> {
+    let (y0, y1) = log_range(y_values(panel));
+    // Thin lines: a drift through zero dips by decades on a log axis, often.
+    draw_axes_and_curves(area, panel, (y0..y1).log_scale(), &decade, Some(y0), 1)
+}
+
+/// The panel's axes over `y` (linear or log), ticks by `y_format`, and its curves, raised
+/// to `floor` if given (see [`drawable`]).
+fn draw_axes_and_curves<DB, Y>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    y: Y,
+    y_format: &dyn Fn(&f64) -> String,
+    floor: Option<f64>,
+    stroke_px: u32,
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    Y: AsRangedCoord<Value = f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
     let (x0, x1) = x_range(panel);
-    let (y0, y1) = log_range(
-        panel
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1)),
-    );
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.caption, (FONT, 18))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d(x0..x1, (y0..y1).log_scale())?;
+        .build_cartesian_2d(x0..x1, y)?;
     chart
         .configure_mesh()
         .x_desc("t (s)")
         .y_desc(&panel.y_label)
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 15))
-        .y_label_formatter(&decade)
+        .y_label_formatter(y_format)
         .x_label_formatter(&|v| format!("{v}"))
         .draw()?;
     for s in &panel.series {
-        // Thin lines: a drift through zero dips by decades on a log axis, often.
-        let style = colour(s).stroke_width(1);
+        let style = colour(s).stroke_width(stroke_px);
         if s.dashed {
-            chart.draw_series(DashedLineSeries::new(drawable(s, Some(y0)), 8, 5, style))?;
+            chart.draw_series(DashedLineSeries::new(drawable(s, floor), 8, 5, style))?;
         } else {
-            chart.draw_series(LineSeries::new(drawable(s, Some(y0)), style))?;
+            chart.draw_series(LineSeries::new(drawable(s, floor), style))?;
         }
     }
     Ok(())
