@@ -23,15 +23,18 @@ use crate::engine::{eps_of, Engine, Row};
 use crate::error::{Result, SamError};
 use crate::expr::Expr;
 use crate::forces::{gradient, Forces};
-use crate::jet::{Mat3, Vec3};
+use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
-use crate::model::System;
-use nalgebra::DVector;
+use crate::model::{Geometry, System};
+use crate::scalar::Real;
+use nalgebra::{DVector, Matrix3, Vector3};
 
 /// The exact engine of a functions-form system.
 #[derive(Debug, Clone)]
 pub struct ExactModel {
     system: System,
+    /// Each body's mass (kg), central inertia in its axes (kg m²) and geometry g(q), β(q).
+    geometry: Vec<(f64, Mat3, FunctionGeometry)>,
     /// V(q) over the slots (q, q̇).
     potential: Expr,
     /// D_r(q, q̇).
@@ -39,13 +42,14 @@ pub struct ExactModel {
 }
 
 /// Everything the equations need at one state.
-struct Point {
-    mp: MassProperties,
-    omega: Vec3,
-    eta: Vec3,
-    q_ddot: DVector<f64>,
-    omega_dot: Vec3,
-    power_w: f64,
+pub(crate) struct Point<T = f64> {
+    mp: MassProperties<T>,
+    pub(crate) omega: Vector3<T>,
+    /// η = I ω + h_r q̇_r, the b-components of H, (14).
+    pub(crate) eta: Vector3<T>,
+    pub(crate) q_ddot: DVector<T>,
+    pub(crate) omega_dot: Vector3<T>,
+    power_w: T,
 }
 
 impl ExactModel {
@@ -57,6 +61,14 @@ impl ExactModel {
                 dissipation,
             } if system.has_functions() => Ok(ExactModel {
                 system: system.clone(),
+                geometry: system
+                    .bodies()
+                    .iter()
+                    .filter_map(|b| match &b.geometry {
+                        Geometry::Functions(f) => Some((b.mass_kg, b.inertia_kgm2, f.clone())),
+                        Geometry::Constants(_) => None,
+                    })
+                    .collect(),
                 potential: potential.clone(),
                 dissipation: dissipation.clone(),
             }),
@@ -74,28 +86,51 @@ impl ExactModel {
         self.system.n()
     }
 
+    /// Mass properties at configuration `q`, in the (possibly rotated) B.
+    fn mass_properties<T: Real>(&self, q: &[T]) -> MassProperties<T> {
+        let rotation = self.system.b_rotation();
+        let jets: Vec<(f64, Mat3, BodyJet<T>)> = self
+            .geometry
+            .iter()
+            .map(|(m, i, f)| {
+                let jet = f.jet(q);
+                let jet = match rotation {
+                    Some(r) => jet.rotated(r),
+                    None => jet,
+                };
+                (*m, *i, jet)
+            })
+            .collect();
+        let needs = Needs {
+            inertia_rs: false,
+            m_s: true,
+        };
+        MassProperties::from_jets(self.n(), &jets, needs)
+    }
+
     fn point(&self, y: &[f64]) -> Point {
         let n = self.n();
-        let q = &y[4..4 + n];
-        let qd = &y[4 + n..4 + 2 * n];
         let w = Vec3::new(y[4 + 2 * n], y[5 + 2 * n], y[6 + 2 * n]);
-        let mp = self.system.mass_properties(
-            q,
-            Needs {
-                inertia_rs: false,
-                m_s: true,
-            },
-        );
-        let i_inv = mp.inertia.try_inverse().unwrap_or_else(Mat3::zeros);
-        let mut hq = Vec3::zeros();
-        let mut i_dot = Mat3::zeros();
+        self.point_at(&y[4..4 + n], &y[4 + n..4 + 2 * n], &w)
+    }
+
+    /// The equations at (q, q̇, ω), over `f64` or a dual number (for the variational
+    /// equations of [`crate::stability`]). ε does not enter: it does not feed back.
+    pub(crate) fn point_at<T: Real>(&self, q: &[T], qd: &[T], w: &Vector3<T>) -> Point<T> {
+        let n = self.n();
+        let w = *w;
+        let zero = T::from(0.0);
+        let mp = self.mass_properties(q);
+        let i_inv = T::inverse3(&mp.inertia).unwrap_or_else(|| Matrix3::from_element(zero));
+        let mut hq = Vector3::from_element(zero);
+        let mut i_dot = Matrix3::from_element(zero);
         for r in 0..n {
             hq += mp.h[r] * qd[r];
             i_dot += mp.inertia_r[r] * qd[r];
         }
         let eta = mp.inertia * w + hq; // (14)
                                        // ḣ_r q̇_r = h_{r,s} q̇_s q̇_r
-        let mut hdot_qd = Vec3::zeros();
+        let mut hdot_qd = Vector3::from_element(zero);
         for r in 0..n {
             for s in 0..n {
                 hdot_qd += mp.h_ur[r][s] * (qd[s] * qd[r]);
@@ -104,31 +139,33 @@ impl ExactModel {
         let free = eta.cross(&w) - i_dot * w - hdot_qd; // I ω̇ + h_r q̈_r = free
         let (v_u, d_u) = self.forces(q, qd);
         let a = mp.u_matrix(&i_inv); // (49) at q: M_ur − h_u·I⁻¹h_r
-        let mut b = DVector::zeros(n);
+        let mut b = DVector::from_element(n, zero);
         for u in 0..n {
             let ih_u = i_inv * mp.h[u];
-            let mut rhs = -ih_u.dot(&free) + 0.5 * w.dot(&(mp.inertia_r[u] * w)) - v_u[u] + d_u[u];
+            let mut rhs =
+                -ih_u.dot(&free) + w.dot(&(mp.inertia_r[u] * w)) * 0.5 - v_u[u] + d_u[u];
             for r in 0..n {
                 rhs -= w.dot(&(mp.h_ur[u][r] - mp.h_ur[r][u])) * qd[r];
                 for s in 0..n {
-                    rhs -= (mp.m_s[s][(u, r)] - 0.5 * mp.m_s[u][(r, s)]) * qd[r] * qd[s];
+                    rhs -= (mp.m_s[s][(u, r)] - mp.m_s[u][(r, s)] * 0.5) * qd[r] * qd[s];
                 }
             }
             b[u] = rhs;
         }
         let q_ddot = if n == 0 {
-            DVector::zeros(0)
+            DVector::from_element(0, zero)
         } else {
-            a.lu()
-                .solve(&b)
-                .unwrap_or_else(|| DVector::from_element(n, f64::NAN))
+            T::solve(a, b).unwrap_or_else(|| DVector::from_element(n, T::from(f64::NAN)))
         };
-        let mut hqdd = Vec3::zeros();
+        let mut hqdd = Vector3::from_element(zero);
         for r in 0..n {
             hqdd += mp.h[r] * q_ddot[r];
         }
         let omega_dot = i_inv * (free - hqdd);
-        let power_w: f64 = (0..n).map(|r| d_u[r] * qd[r]).sum();
+        let mut power_w = zero;
+        for r in 0..n {
+            power_w += d_u[r] * qd[r];
+        }
         Point {
             mp,
             omega: w,
@@ -140,7 +177,7 @@ impl ExactModel {
     }
 
     /// V_{,u}(q) and D_u(q, q̇).
-    fn forces(&self, q: &[f64], qd: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    fn forces<T: Real>(&self, q: &[T], qd: &[T]) -> (Vec<T>, Vec<T>) {
         let x = [q, qd].concat();
         let d_u = self.dissipation.iter().map(|d| d.eval(&x)).collect();
         (gradient(&self.potential, &x, self.n(), 0), d_u)

@@ -11,8 +11,9 @@
 //! to those (`deps`), so a chain of n particles costs O(n), not O(n³), to describe.
 
 use crate::expr::Expr;
+use crate::scalar::Real;
 use nalgebra::{Matrix3, Vector3};
-use num_dual::{DualNum, HyperDual64};
+use num_dual::{DualNum, HyperDual};
 
 /// Vector of b-components.
 pub type Vec3 = Vector3<f64>;
@@ -22,27 +23,29 @@ pub type Mat3 = Matrix3<f64>;
 /// Geometry of one body at one configuration, with derivatives in the coordinates `deps`.
 ///
 /// Local index `a` refers to the global coordinate `deps[a]`. Second derivatives are
-/// stored as `[a][b]`; `omega_rs[a][b]` is `∂(ω_{,deps[a]})/∂q_{deps[b]}`.
+/// stored as `[a][b]`; `omega_rs[a][b]` is `∂(ω_{,deps[a]})/∂q_{deps[b]}`. The scalar `T`
+/// is `f64`, or a dual number when the jet itself is being differentiated in q
+/// ([`crate::scalar`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct BodyJet {
+pub struct BodyJet<T = f64> {
     /// Global indices of the coordinates the body depends on.
     pub deps: Vec<usize>,
     /// g^R: mass-centre position from O, m.
-    pub g: Vec3,
+    pub g: Vector3<T>,
     /// g^R_{,r}.
-    pub g_r: Vec<Vec3>,
+    pub g_r: Vec<Vector3<T>>,
     /// g^R_{,rs}.
-    pub g_rs: Vec<Vec<Vec3>>,
+    pub g_rs: Vec<Vec<Vector3<T>>>,
     /// β^R, β_ij = b_i · r_j.
-    pub beta: Mat3,
+    pub beta: Matrix3<T>,
     /// β^R_{,r}.
-    pub beta_r: Vec<Mat3>,
+    pub beta_r: Vec<Matrix3<T>>,
     /// β^R_{,rs}.
-    pub beta_rs: Vec<Vec<Mat3>>,
+    pub beta_rs: Vec<Vec<Matrix3<T>>>,
     /// ω^R_{,r}: partial angular velocities of R in B, rad per unit of q_r.
-    pub omega_r: Vec<Vec3>,
+    pub omega_r: Vec<Vector3<T>>,
     /// ω^R_{,rs} = ∂(ω^R_{,r})/∂q_s.
-    pub omega_rs: Vec<Vec<Vec3>>,
+    pub omega_rs: Vec<Vec<Vector3<T>>>,
 }
 
 /// Orientation of a body relative to B, as the functions form gives it.
@@ -114,11 +117,11 @@ impl Orientation {
 }
 
 /// The vector ω of a skew matrix `[ω]×` (its skew part, to be robust to round-off).
-pub fn unskew(s: &Mat3) -> Vec3 {
-    Vec3::new(
-        0.5 * (s[(2, 1)] - s[(1, 2)]),
-        0.5 * (s[(0, 2)] - s[(2, 0)]),
-        0.5 * (s[(1, 0)] - s[(0, 1)]),
+pub fn unskew<T: Real>(s: &Matrix3<T>) -> Vector3<T> {
+    Vector3::new(
+        (s[(2, 1)] - s[(1, 2)]) * 0.5,
+        (s[(0, 2)] - s[(2, 0)]) * 0.5,
+        (s[(1, 0)] - s[(0, 1)]) * 0.5,
     )
 }
 
@@ -126,22 +129,23 @@ impl FunctionGeometry {
     /// The jet at configuration `q` (global coordinates), by hyper-dual differentiation.
     ///
     /// Each pair (a, b), a ≤ b, of dependent coordinates costs one evaluation carrying
-    /// ∂/∂q_a, ∂/∂q_b and ∂²/∂q_a∂q_b.
-    pub fn jet(&self, q: &[f64]) -> BodyJet {
+    /// ∂/∂q_a, ∂/∂q_b and ∂²/∂q_a∂q_b. With `T` a dual number (q itself carrying a
+    /// derivative), the hyper-dual numbers nest over it: the jet's own derivative follows.
+    pub fn jet<T: Real>(&self, q: &[T]) -> BodyJet<T> {
         let k = self.deps.len();
         let mut jet = BodyJet::zero(self.deps.clone());
-        let qf: Vec<f64> = q.to_vec();
         for (i, e) in self.position.iter().enumerate() {
-            jet.g[i] = e.eval(&qf);
+            jet.g[i] = e.eval(q);
         }
-        let beta = self.orientation.eval(&qf);
-        jet.beta = Mat3::from_fn(|i, j| beta[i][j]);
-        let mut qd: Vec<HyperDual64> = q.iter().map(|&x| HyperDual64::from(x)).collect();
+        let beta = self.orientation.eval(q);
+        jet.beta = Matrix3::from_fn(|i, j| beta[i][j]);
+        let mut qd: Vec<HyperDual<T>> = q.iter().map(|&x| HyperDual::from_re(x)).collect();
+        let (zero, one) = (T::from(0.0), T::from(1.0));
         for a in 0..k {
             for b in a..k {
                 let (ga, gb) = (self.deps[a], self.deps[b]);
-                qd[ga].eps1 = 1.0;
-                qd[gb].eps2 = 1.0;
+                qd[ga].eps1 = one;
+                qd[gb].eps2 = one;
                 for (i, e) in self.position.iter().enumerate() {
                     let v = e.eval(&qd);
                     jet.g_r[a][i] = v.eps1;
@@ -158,8 +162,8 @@ impl FunctionGeometry {
                         jet.beta_rs[b][a][(i, j)] = m[i][j].eps1eps2;
                     }
                 }
-                qd[ga].eps1 = 0.0;
-                qd[gb].eps2 = 0.0;
+                qd[ga].eps1 = zero;
+                qd[gb].eps2 = zero;
             }
         }
         jet.derive_omega();
@@ -167,20 +171,22 @@ impl FunctionGeometry {
     }
 }
 
-impl BodyJet {
+impl<T: Real> BodyJet<T> {
     /// A body at the origin, fixed in B, with derivatives over `deps` all zero.
     pub fn zero(deps: Vec<usize>) -> Self {
         let k = deps.len();
+        let v0 = Vector3::from_element(T::from(0.0));
+        let m0 = Matrix3::from_element(T::from(0.0));
         BodyJet {
             deps,
-            g: Vec3::zeros(),
-            g_r: vec![Vec3::zeros(); k],
-            g_rs: vec![vec![Vec3::zeros(); k]; k],
-            beta: Mat3::identity(),
-            beta_r: vec![Mat3::zeros(); k],
-            beta_rs: vec![vec![Mat3::zeros(); k]; k],
-            omega_r: vec![Vec3::zeros(); k],
-            omega_rs: vec![vec![Vec3::zeros(); k]; k],
+            g: v0,
+            g_r: vec![v0; k],
+            g_rs: vec![vec![v0; k]; k],
+            beta: Matrix3::identity(),
+            beta_r: vec![m0; k],
+            beta_rs: vec![vec![m0; k]; k],
+            omega_r: vec![v0; k],
+            omega_rs: vec![vec![v0; k]; k],
         }
     }
 
@@ -201,9 +207,9 @@ impl BodyJet {
     /// The same body described in a rotated frame B' whose axes are the columns of `r`
     /// (given in B): every vector v becomes rᵀv and β becomes rᵀβ.
     pub fn rotated(&self, r: &Mat3) -> Self {
-        let rt = r.transpose();
-        let v = |x: &Vec3| rt * x;
-        let m = |x: &Mat3| rt * x;
+        let rt: Matrix3<T> = r.transpose().map(T::from);
+        let v = |x: &Vector3<T>| rt * x;
+        let m = |x: &Matrix3<T>| rt * x;
         BodyJet {
             deps: self.deps.clone(),
             g: v(&self.g),

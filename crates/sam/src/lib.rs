@@ -52,6 +52,7 @@ pub mod overrides;
 pub mod plot;
 pub mod problems;
 pub mod report;
+pub mod scalar;
 pub mod summary;
 pub mod sweep;
 pub mod units;

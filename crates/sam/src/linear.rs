@@ -26,7 +26,8 @@ use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rate
 use crate::engine::{eps_of, Engine, Row};
 use crate::jet::{Mat3, Vec3};
 use crate::model::System;
-use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
+use crate::scalar::Real;
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Pairs (j, l), j ≤ l, for quadratic forms in η.
 const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
@@ -166,15 +167,64 @@ impl LinearModel {
     fn omega(&self, eps: &[f64; 4], q: &[f64], qd: &[f64]) -> (Vec3, Vec3) {
         let c = direction_cosines(eps);
         let eta = c.transpose() * self.h_n;
-        let w0 = eta.component_mul(&self.i_inv);
-        let mut aq = Mat3::zeros();
-        let mut hq = Vec3::zeros();
+        (self.omega_of_eta(&eta, q, qd), eta)
+    }
+
+    /// ω from (46) given η (over `f64` or a dual number).
+    fn omega_of_eta<T: Real>(&self, eta: &Vector3<T>, q: &[T], qd: &[T]) -> Vector3<T> {
+        let zero = T::from(0.0);
+        let w0 = eta.zip_map(&self.i_inv, |e, i| e * i);
+        let mut aq = nalgebra::Matrix3::from_element(zero);
+        let mut hq = Vector3::from_element(zero);
         for r in 0..self.n {
-            aq += self.a_r[r] * q[r];
-            hq += self.h_r[r] * qd[r];
+            aq += self.a_r[r].map(|x| q[r] * x);
+            hq += self.h_r[r].map(|x| qd[r] * x);
         }
-        let w = w0 - (aq * w0 + hq).component_mul(&self.i_inv); // (46)
-        (w, eta)
+        w0 - (aq * w0 + hq).zip_map(&self.i_inv, |e, i| e * i) // (46)
+    }
+
+    /// SAM's equations in the variables (η, q, q̇), with η = CᵀH the b-components of the
+    /// angular momentum: writes q̈ from (54) into `qdd` and returns ω from (46); then
+    /// η̇ = η × ω. The attitude enters the linear model only through η. Over `f64` this is
+    /// the integrated right-hand side; over a dual number, its derivative
+    /// ([`crate::stability`]).
+    pub(crate) fn reduced_rhs<T: Real>(
+        &self,
+        eta: &Vector3<T>,
+        q: &[T],
+        qd: &[T],
+        qdd: &mut [T],
+    ) -> Vector3<T> {
+        let n = self.n;
+        let zero = T::from(0.0);
+        let w = self.omega_of_eta(eta, q, qd);
+        let eta_dot = eta.cross(&w);
+        // Coefficient vectors of the stacked tensors (see the field docs): O(n) to form,
+        // then three matrix-vector products, O(n²) in all.
+        let mut vx = vec![zero; 4 * n];
+        let mut vy = vec![zero; 10 * n];
+        let mut cz = [zero; 10];
+        for j in 0..3 {
+            for r in 0..n {
+                vx[j * n + r] = eta[j] * qd[r];
+                vy[j * n + r] = eta_dot[j] * q[r];
+            }
+            cz[j] = eta_dot[j];
+        }
+        vx[3 * n..4 * n].copy_from_slice(qd);
+        for (k, &(j, l)) in PAIRS.iter().enumerate() {
+            let c = eta[j] * eta[l];
+            for r in 0..n {
+                vy[(3 + k) * n + r] = c * q[r];
+            }
+            cz[3 + k] = c;
+        }
+        vy[9 * n..10 * n].copy_from_slice(q);
+        cz[9] = T::from(1.0);
+        T::gemv(qdd, &self.pz, &cz, false);
+        T::gemv(qdd, &self.px, &vx, true);
+        T::gemv(qdd, &self.py, &vy, true); // (54)
+        w
     }
 
     /// H in N-components, fixed by the initial state.
@@ -201,35 +251,12 @@ impl Engine for LinearModel {
     fn rhs(&self, y: &[f64], dy: &mut [f64]) {
         let n = self.n;
         let eps = eps_of(y);
-        let q = DVectorView::from_slice(&y[4..4 + n], n);
-        let qd = DVectorView::from_slice(&y[4 + n..4 + 2 * n], n);
-        let (w, eta) = self.omega(&eps, &y[4..4 + n], &y[4 + n..4 + 2 * n]);
-        let eta_dot = eta.cross(&w);
+        let eta = direction_cosines(&eps).transpose() * self.h_n;
+        let (q, qd) = (&y[4..4 + n], &y[4 + n..4 + 2 * n]);
+        let w = self.reduced_rhs(&eta, q, qd, &mut dy[4 + n..4 + 2 * n]);
         let e = euler_parameter_rates(&eps, &w); // (48)
         dy[..4].copy_from_slice(&e);
-        dy[4..4 + n].copy_from_slice(&y[4 + n..4 + 2 * n]);
-        // Coefficient vectors of the stacked tensors (see the field docs): O(n) to form,
-        // then three matrix-vector products, O(n²) in all.
-        let mut vx = DVector::zeros(4 * n);
-        let mut vy = DVector::zeros(10 * n);
-        let mut cz = nalgebra::SVector::<f64, 10>::zeros();
-        for j in 0..3 {
-            vx.rows_mut(j * n, n).axpy(eta[j], &qd, 0.0);
-            vy.rows_mut(j * n, n).axpy(eta_dot[j], &q, 0.0);
-            cz[j] = eta_dot[j];
-        }
-        vx.rows_mut(3 * n, n).copy_from(&qd);
-        for (k, &(j, l)) in PAIRS.iter().enumerate() {
-            let c = eta[j] * eta[l];
-            vy.rows_mut((3 + k) * n, n).axpy(c, &q, 0.0);
-            cz[3 + k] = c;
-        }
-        vy.rows_mut(9 * n, n).copy_from(&q);
-        cz[9] = 1.0;
-        let mut qdd = DVectorViewMut::from_slice(&mut dy[4 + n..4 + 2 * n], n);
-        qdd.gemv(1.0, &self.pz, &cz, 0.0);
-        qdd.gemv(1.0, &self.px, &vx, 1.0);
-        qdd.gemv(1.0, &self.py, &vy, 1.0); // (54)
+        dy[4..4 + n].copy_from_slice(qd);
     }
 
     fn observe(&self, t_s: f64, y: &[f64]) -> Row {

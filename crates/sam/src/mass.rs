@@ -15,8 +15,9 @@
 //! in Σ m_R p^R vanish), and they keep each body's sum over the few coordinates it depends
 //! on. The derivatives follow by the product rule; the code below writes each one out.
 
-use crate::jet::{BodyJet, Mat3, Vec3};
-use nalgebra::DMatrix;
+use crate::jet::{BodyJet, Mat3};
+use crate::scalar::Real;
+use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// How many derivatives to form.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,56 +28,59 @@ pub struct Needs {
     pub m_s: bool,
 }
 
-/// Mass properties of S for S* at one configuration q.
+/// Mass properties of S for S* at one configuration q (over `f64`, or over a dual number
+/// when they are themselves being differentiated: [`crate::scalar`]).
 #[derive(Debug, Clone)]
-pub struct MassProperties {
+pub struct MassProperties<T = f64> {
     /// Number of internal coordinates.
     pub n: usize,
     /// Total mass, kg.
     pub mass_kg: f64,
     /// g*, position of S* from O, m.
-    pub mass_centre_m: Vec3,
+    pub mass_centre_m: Vector3<T>,
     /// I, the central inertia matrix of S, kg m².
-    pub inertia: Mat3,
+    pub inertia: Matrix3<T>,
     /// I_{,r}.
-    pub inertia_r: Vec<Mat3>,
+    pub inertia_r: Vec<Matrix3<T>>,
     /// I_{,rs} (empty unless asked for).
-    pub inertia_rs: Vec<Vec<Mat3>>,
+    pub inertia_rs: Vec<Vec<Matrix3<T>>>,
     /// h_u.
-    pub h: Vec<Vec3>,
+    pub h: Vec<Vector3<T>>,
     /// h_{u,r}, indexed `[u][r]`.
-    pub h_ur: Vec<Vec<Vec3>>,
+    pub h_ur: Vec<Vec<Vector3<T>>>,
     /// M_ur.
-    pub m: DMatrix<f64>,
+    pub m: DMatrix<T>,
     /// M_{ur,s}, indexed `[s]` then (u, r) (empty unless asked for).
-    pub m_s: Vec<DMatrix<f64>>,
+    pub m_s: Vec<DMatrix<T>>,
 }
 
 /// One contribution: a mass at a point with jet, and optionally a rotational inertia.
-struct Term<'a> {
+struct Term<'a, T> {
     mass: f64,
-    jet: &'a BodyJet,
+    jet: &'a BodyJet<T>,
     inertia_body: Option<&'a Mat3>,
 }
 
-impl MassProperties {
+impl<T: Real> MassProperties<T> {
     fn zero(n: usize, needs: Needs) -> Self {
+        let m0 = Matrix3::from_element(T::from(0.0));
+        let v0 = Vector3::from_element(T::from(0.0));
         MassProperties {
             n,
             mass_kg: 0.0,
-            mass_centre_m: Vec3::zeros(),
-            inertia: Mat3::zeros(),
-            inertia_r: vec![Mat3::zeros(); n],
+            mass_centre_m: v0,
+            inertia: m0,
+            inertia_r: vec![m0; n],
             inertia_rs: if needs.inertia_rs {
-                vec![vec![Mat3::zeros(); n]; n]
+                vec![vec![m0; n]; n]
             } else {
                 Vec::new()
             },
-            h: vec![Vec3::zeros(); n],
-            h_ur: vec![vec![Vec3::zeros(); n]; n],
-            m: DMatrix::zeros(n, n),
+            h: vec![v0; n],
+            h_ur: vec![vec![v0; n]; n],
+            m: DMatrix::from_element(n, n, T::from(0.0)),
             m_s: if needs.m_s {
-                vec![DMatrix::zeros(n, n); n]
+                vec![DMatrix::from_element(n, n, T::from(0.0)); n]
             } else {
                 Vec::new()
             },
@@ -85,7 +89,7 @@ impl MassProperties {
 
     /// Sums the bodies' contributions. `bodies` pairs each body's mass (kg) and central
     /// inertia in its own axes (kg m²) with its jet at the configuration of interest.
-    pub fn from_jets(n: usize, bodies: &[(f64, Mat3, BodyJet)], needs: Needs) -> Self {
+    pub fn from_jets(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)], needs: Needs) -> Self {
         let mut out = MassProperties::zero(n, needs);
         let mass: f64 = bodies.iter().map(|b| b.0).sum();
         out.mass_kg = mass;
@@ -109,40 +113,40 @@ impl MassProperties {
 
     /// U_ur = M_ur − h_u·I⁻¹h_r, the paper's (49) at q = 0 (with Ĩ⁻¹); at any q, the matrix
     /// of q̈ in the exact equations (19) once ω̇ is eliminated. `inertia_inv` is I⁻¹.
-    pub fn u_matrix(&self, inertia_inv: &Mat3) -> DMatrix<f64> {
+    pub fn u_matrix(&self, inertia_inv: &Matrix3<T>) -> DMatrix<T> {
         DMatrix::from_fn(self.n, self.n, |u, r| {
             self.m[(u, r)] - (inertia_inv * self.h[u]).dot(&self.h[r]) // (49)
         })
     }
 
-    fn add(&mut self, t: &Term<'_>) {
+    fn add(&mut self, t: &Term<'_, T>) {
         let j = t.jet;
         let d = &j.deps;
         let k = d.len();
-        let m = t.mass;
+        let m = T::from(t.mass);
         let g = j.g;
-        let eye = Mat3::identity();
+        let eye = Matrix3::<T>::identity();
         // Translational part, about O.
-        self.inertia += m * (g.dot(&g) * eye - g * g.transpose());
+        self.inertia += (eye * g.dot(&g) - g * g.transpose()) * m;
         for a in 0..k {
             let ga = j.g_r[a];
             let r = d[a];
             self.inertia_r[r] +=
-                m * (2.0 * g.dot(&ga) * eye - ga * g.transpose() - g * ga.transpose());
-            self.h[r] += m * g.cross(&ga);
+                (eye * (g.dot(&ga) * 2.0) - ga * g.transpose() - g * ga.transpose()) * m;
+            self.h[r] += g.cross(&ga) * m;
             for b in 0..k {
                 let (gb, gab) = (j.g_r[b], j.g_rs[a][b]);
                 let s = d[b];
                 // h_{u,r} with u = r(a), r = s(b): m (g_{,r} × g_{,u} + g × g_{,ur})
-                self.h_ur[r][s] += m * (gb.cross(&ga) + g.cross(&gab));
+                self.h_ur[r][s] += (gb.cross(&ga) + g.cross(&gab)) * m;
                 self.m[(r, s)] += m * ga.dot(&gb);
                 if !self.inertia_rs.is_empty() {
-                    self.inertia_rs[r][s] += m
-                        * (2.0 * (gb.dot(&ga) + g.dot(&gab)) * eye
-                            - gab * g.transpose()
-                            - ga * gb.transpose()
-                            - gb * ga.transpose()
-                            - g * gab.transpose());
+                    self.inertia_rs[r][s] += (eye * ((gb.dot(&ga) + g.dot(&gab)) * 2.0)
+                        - gab * g.transpose()
+                        - ga * gb.transpose()
+                        - gb * ga.transpose()
+                        - g * gab.transpose())
+                        * m;
                 }
                 if !self.m_s.is_empty() {
                     for c in 0..k {
@@ -157,10 +161,11 @@ impl MassProperties {
         let Some(ib) = t.inertia_body else {
             return;
         };
+        let ib: Matrix3<T> = ib.map(T::from);
         let beta = j.beta;
         let jm = beta * ib * beta.transpose();
         self.inertia += jm;
-        let j_r: Vec<Mat3> = (0..k)
+        let j_r: Vec<Matrix3<T>> = (0..k)
             .map(|a| {
                 let x = j.beta_r[a] * ib * beta.transpose();
                 x + x.transpose()
@@ -195,7 +200,7 @@ impl MassProperties {
 }
 
 /// The jet of the mass centre S*: g* = Σ m_R g^R / Σ m_R, over all coordinates used.
-fn centroid_jet(n: usize, bodies: &[(f64, Mat3, BodyJet)]) -> BodyJet {
+fn centroid_jet<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)]) -> BodyJet<T> {
     let mut used = vec![false; n];
     for (_, _, jet) in bodies {
         for &r in &jet.deps {
@@ -210,12 +215,12 @@ fn centroid_jet(n: usize, bodies: &[(f64, Mat3, BodyJet)]) -> BodyJet {
     let mut c = BodyJet::zero(deps);
     let total: f64 = bodies.iter().map(|b| b.0).sum();
     for (m, _, jet) in bodies {
-        let w = m / total;
-        c.g += w * jet.g;
+        let w = T::from(m / total);
+        c.g += jet.g * w;
         for (a, &r) in jet.deps.iter().enumerate() {
-            c.g_r[local[r]] += w * jet.g_r[a];
+            c.g_r[local[r]] += jet.g_r[a] * w;
             for (b, &s) in jet.deps.iter().enumerate() {
-                c.g_rs[local[r]][local[s]] += w * jet.g_rs[a][b];
+                c.g_rs[local[r]][local[s]] += jet.g_rs[a][b] * w;
             }
         }
     }

@@ -9,7 +9,8 @@ pub(crate) mod check;
 
 use crate::expr::Expr;
 use nalgebra::{DMatrix, DVector};
-use num_dual::{Dual64, HyperDual64};
+use crate::scalar::Real;
+use num_dual::{Dual, HyperDual64};
 
 /// The tilde derivatives of V and D_r, at q = q̇ = 0.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,17 +73,18 @@ impl Forces {
 }
 
 /// ∂e/∂x_{offset+s}, s = 0..n, at `x`, by forward dual numbers (skipping unused slots).
-pub fn gradient(e: &Expr, x: &[f64], n: usize, offset: usize) -> Vec<f64> {
+/// Over a dual `T`, the dual numbers nest and the gradient carries `x`'s derivative.
+pub fn gradient<T: Real>(e: &Expr, x: &[T], n: usize, offset: usize) -> Vec<T> {
     let used = e.vars_used();
-    let mut xd: Vec<Dual64> = x.iter().map(|&v| Dual64::from(v)).collect();
+    let mut xd: Vec<Dual<T>> = x.iter().map(|&v| Dual::from_re(v)).collect();
     (0..n)
         .map(|s| {
             if !used.contains(&(offset + s)) {
-                return 0.0;
+                return T::from(0.0);
             }
-            xd[offset + s].eps = 1.0;
+            xd[offset + s].eps = T::from(1.0);
             let v = e.eval(&xd).eps;
-            xd[offset + s].eps = 0.0;
+            xd[offset + s].eps = T::from(0.0);
             v
         })
         .collect()

@@ -1,0 +1,147 @@
+//! The scalar type the right-hand sides are written over: `f64` for integration, a dual
+//! number for their Jacobian by automatic differentiation ([`crate::stability`]).
+//!
+//! The linear and exact right-hand sides ([`crate::linear`], [`crate::exact`]) are generic
+//! over [`Real`]. Their `f64` instances are the engines the integrator calls; their
+//! [`Dual64`] instances carry one directional derivative through exactly the same code,
+//! so the variational equations about a steady spin are those of sam's own equations of
+//! motion, not a finite-difference or hand-derived copy of them. The few operations that
+//! need a numerical-linear-algebra kernel (a 3×3 inverse, an n×n solve, a matrix-vector
+//! product with precomputed `f64` tensors) are methods of the trait: for `f64` they call
+//! nalgebra as before, for duals a small generic routine.
+
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut, Matrix3};
+use num_dual::{Dual64, DualNum};
+
+/// A scalar the equations of motion can be evaluated in: `f64` or [`Dual64`].
+pub trait Real: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {
+    /// `out = m v`, or `out += m v` if `accumulate`; `m` is a fixed `f64` matrix.
+    fn gemv(out: &mut [Self], m: &DMatrix<f64>, v: &[Self], accumulate: bool);
+    /// The inverse of a 3×3 matrix (None if it is singular).
+    fn inverse3(m: &Matrix3<Self>) -> Option<Matrix3<Self>>;
+    /// The solution x of a x = b (None if a is singular).
+    fn solve(a: DMatrix<Self>, b: DVector<Self>) -> Option<DVector<Self>>;
+    /// The value (real part), f64.
+    fn value(&self) -> f64 {
+        self.re()
+    }
+}
+
+impl Real for f64 {
+    fn gemv(out: &mut [f64], m: &DMatrix<f64>, v: &[f64], accumulate: bool) {
+        let n = out.len();
+        let mut out = DVectorViewMut::from_slice(out, n);
+        let v = DVectorView::from_slice(v, v.len());
+        out.gemv(1.0, m, &v, if accumulate { 1.0 } else { 0.0 });
+    }
+
+    fn inverse3(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+        m.try_inverse()
+    }
+
+    fn solve(a: DMatrix<f64>, b: DVector<f64>) -> Option<DVector<f64>> {
+        a.lu().solve(&b)
+    }
+}
+
+impl Real for Dual64 {
+    fn gemv(out: &mut [Dual64], m: &DMatrix<f64>, v: &[Dual64], accumulate: bool) {
+        for (u, o) in out.iter_mut().enumerate() {
+            let mut acc = if accumulate { *o } else { Dual64::from(0.0) };
+            for (k, x) in v.iter().enumerate() {
+                acc += *x * m[(u, k)];
+            }
+            *o = acc;
+        }
+    }
+
+    fn inverse3(m: &Matrix3<Dual64>) -> Option<Matrix3<Dual64>> {
+        inverse3_generic(m)
+    }
+
+    fn solve(a: DMatrix<Dual64>, b: DVector<Dual64>) -> Option<DVector<Dual64>> {
+        solve_generic(a, b)
+    }
+}
+
+/// 3×3 inverse by the adjugate, over any dual type.
+fn inverse3_generic<T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar>(
+    m: &Matrix3<T>,
+) -> Option<Matrix3<T>> {
+    let c = |i: usize, j: usize| {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+        m[(i1, j1)] * m[(i2, j2)] - m[(i1, j2)] * m[(i2, j1)]
+    };
+    let det = m[(0, 0)] * c(0, 0) + m[(0, 1)] * c(0, 1) + m[(0, 2)] * c(0, 2);
+    if det.re() == 0.0 || !det.re().is_finite() {
+        return None;
+    }
+    // inverse_ij = cofactor_ji / det
+    Some(Matrix3::from_fn(|i, j| c(j, i) / det))
+}
+
+/// Gaussian elimination with partial pivoting (on the real parts), over any dual type.
+fn solve_generic<T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar>(
+    mut a: DMatrix<T>,
+    mut b: DVector<T>,
+) -> Option<DVector<T>> {
+    let n = b.len();
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&x, &y| a[(x, col)].re().abs().total_cmp(&a[(y, col)].re().abs()))?;
+        if a[(pivot, col)].re() == 0.0 {
+            return None;
+        }
+        a.swap_rows(col, pivot);
+        b.swap_rows(col, pivot);
+        for row in col + 1..n {
+            let f = a[(row, col)] / a[(col, col)];
+            for k in col..n {
+                let v = a[(col, k)];
+                a[(row, k)] -= f * v;
+            }
+            let v = b[col];
+            b[row] -= f * v;
+        }
+    }
+    for row in (0..n).rev() {
+        let mut s = b[row];
+        for k in row + 1..n {
+            s -= a[(row, k)] * b[k];
+        }
+        b[row] = s / a[(row, row)];
+    }
+    Some(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dual_kernels_match_f64_and_differentiate() {
+        // a(t) = a0 + t a1: d/dt of a⁻¹ b is −a⁻¹ a1 a⁻¹ b.
+        let a0 = DMatrix::from_row_slice(3, 3, &[4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0]);
+        let a1 = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+        let b = DVector::from_vec(vec![1.0, -2.0, 0.5]);
+        let ad = DMatrix::from_fn(3, 3, |i, j| Dual64::new(a0[(i, j)], a1[(i, j)]));
+        let bd = b.map(Dual64::from);
+        let x = Dual64::solve(ad.clone(), bd).unwrap();
+        let x0 = f64::solve(a0.clone(), b.clone()).unwrap();
+        let inv = a0.clone().try_inverse().unwrap();
+        let dx = -(&inv * &a1 * &x0);
+        for i in 0..3 {
+            assert!((x[i].re - x0[i]).abs() < 1e-14);
+            assert!((x[i].eps - dx[i]).abs() < 1e-14);
+        }
+        let m3 = Matrix3::from_fn(|i, j| ad[(i, j)]);
+        let i3 = Dual64::inverse3(&m3).unwrap();
+        let di = -(&inv * &a1 * &inv);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((i3[(i, j)].re - inv[(i, j)]).abs() < 1e-14);
+                assert!((i3[(i, j)].eps - di[(i, j)]).abs() < 1e-14);
+            }
+        }
+    }
+}
