@@ -60,6 +60,20 @@ enum Command {
     Report(ReportArgs),
     /// Run a design sweep or Monte Carlo of a system on every core (see docs/sweep.md).
     Sweep(sweep::SweepArgs),
+    /// Is a simple spin about each principal axis stable? Eigenvalues and a verdict.
+    Stability(StabilityArgs),
+}
+
+#[derive(Args, Debug)]
+struct StabilityArgs {
+    /// The system file (TOML).
+    file: PathBuf,
+    /// Analyse only the spin about this principal axis (1, 2 or 3).
+    #[arg(long, value_name = "1|2|3")]
+    axis: Option<usize>,
+    /// Spin rate in rad/s (default: |omega(0)| of the file).
+    #[arg(long, value_name = "RATE")]
+    spin: Option<f64>,
 }
 
 #[derive(Args, Debug)]
@@ -155,6 +169,7 @@ fn run() -> Result<()> {
         } => cmd_plot(&tables, &output, title.as_deref(), system.as_deref()),
         Command::Report(args) => cmd_report(&args),
         Command::Sweep(args) => sweep::cmd_sweep(&args),
+        Command::Stability(args) => cmd_stability(&args),
     }
 }
 
@@ -464,4 +479,25 @@ fn command_line() -> String {
         .chain(std::env::args().skip(1).map(quote))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+fn stability_options(axis: Option<usize>, spin: Option<f64>) -> Result<sam::stability::Options> {
+    let axis = match axis {
+        Some(k @ 1..=3) => Some(k - 1),
+        Some(k) => anyhow::bail!("--axis must be 1, 2 or 3, found {k}"),
+        None => None,
+    };
+    Ok(sam::stability::Options {
+        axis,
+        spin_rad_s: spin,
+    })
+}
+
+fn cmd_stability(args: &StabilityArgs) -> Result<()> {
+    let options = stability_options(args.axis, args.spin)?;
+    let system = System::from_file(&args.file)?;
+    let report = sam::stability::analyse(&system, &options)?;
+    println!("{}", system.title());
+    print!("{}", report.render());
+    Ok(())
 }

@@ -53,6 +53,7 @@ pub mod plot;
 pub mod problems;
 pub mod report;
 pub mod scalar;
+pub mod stability;
 pub mod summary;
 pub mod sweep;
 pub mod units;

@@ -88,7 +88,8 @@ fn solve_generic<T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar>(
 ) -> Option<DVector<T>> {
     let n = b.len();
     for col in 0..n {
-        let pivot = (col..n).max_by(|&x, &y| a[(x, col)].re().abs().total_cmp(&a[(y, col)].re().abs()))?;
+        let pivot =
+            (col..n).max_by(|&x, &y| a[(x, col)].re().abs().total_cmp(&a[(y, col)].re().abs()))?;
         if a[(pivot, col)].re() == 0.0 {
             return None;
         }

@@ -8,8 +8,8 @@
 pub(crate) mod check;
 
 use crate::expr::Expr;
-use nalgebra::{DMatrix, DVector};
 use crate::scalar::Real;
+use nalgebra::{DMatrix, DVector};
 use num_dual::{Dual, HyperDual64};
 
 /// The tilde derivatives of V and D_r, at q = q̇ = 0.

@@ -1,0 +1,185 @@
+//! The Jacobians of both models about a simple spin, by dual numbers through their own
+//! right-hand sides; the reduction that removes the |H| mode; mode labels.
+
+use super::Linearization;
+use crate::exact::ExactModel;
+use crate::linear::LinearModel;
+use crate::model::System;
+use nalgebra::{Complex, DMatrix, DVector, Vector3};
+use num_dual::Dual64;
+
+/// A dual vector seeded in direction `dir` (value `x`, derivative e_dir).
+fn seeded(x: &[f64], dir: usize) -> Vec<Dual64> {
+    x.iter()
+        .enumerate()
+        .map(|(i, &v)| Dual64::new(v, if i == dir { 1.0 } else { 0.0 }))
+        .collect()
+}
+
+fn residual(j: &DMatrix<f64>, c: &DVector<f64>) -> f64 {
+    let scale = j.norm() * c.norm();
+    if scale == 0.0 {
+        0.0
+    } else {
+        (j.transpose() * c).norm() / scale
+    }
+}
+
+/// SAM's model in x = (η, q, q̇) about η = Ĩ_k Ω b_k, q = q̇ = 0: f = (η × ω, q̇, q̈), with
+/// ω from (46) and q̈ from (54) ([`LinearModel::reduced_rhs`]).
+pub(super) fn linear(model: &LinearModel, system: &System, k: usize, omega: f64) -> Linearization {
+    let n = system.n();
+    let dim = 3 + 2 * n;
+    let mut x = vec![0.0; dim];
+    x[k] = system.tilde().mass.inertia[(k, k)] * omega;
+    let mut j = DMatrix::zeros(dim, dim);
+    for col in 0..dim {
+        let xd = seeded(&x, col);
+        let eta = Vector3::new(xd[0], xd[1], xd[2]);
+        let (q, qd) = (&xd[3..3 + n], &xd[3 + n..3 + 2 * n]);
+        let mut qdd = vec![Dual64::from(0.0); n];
+        let w = model.reduced_rhs(&eta, q, qd, &mut qdd);
+        let f: Vec<Dual64> = eta
+            .cross(&w)
+            .iter()
+            .copied()
+            .chain(qd.iter().copied())
+            .chain(qdd)
+            .collect();
+        for (row, v) in f.iter().enumerate() {
+            j[(row, col)] = v.eps;
+        }
+    }
+    // ½|η|²: its gradient is η itself.
+    let mut c = DVector::zeros(dim);
+    c[k] = x[k];
+    Linearization {
+        residual: residual(&j, &c),
+        j,
+        c,
+        spin_index: k,
+    }
+}
+
+/// The exact model in x = (q, q̇, ω) about q = q̇ = 0, ω = Ω b_k: f = (q̇, q̈, ω̇) from (16)
+/// and (19) ([`ExactModel`]'s own point evaluation); c from its η = I ω + h_r q̇_r, (14).
+pub(super) fn exact(model: &ExactModel, system: &System, k: usize, omega: f64) -> Linearization {
+    let n = system.n();
+    let dim = 2 * n + 3;
+    let mut x = vec![0.0; dim];
+    x[2 * n + k] = omega;
+    let eta_star = system.tilde().mass.inertia[(k, k)] * omega;
+    let mut j = DMatrix::zeros(dim, dim);
+    let mut c = DVector::zeros(dim);
+    for col in 0..dim {
+        let xd = seeded(&x, col);
+        let w = Vector3::new(xd[2 * n], xd[2 * n + 1], xd[2 * n + 2]);
+        let p = model.point_at(&xd[..n], &xd[n..2 * n], &w);
+        let f = xd[n..2 * n]
+            .iter()
+            .chain(p.q_ddot.iter())
+            .chain(p.omega_dot.iter());
+        for (row, v) in f.enumerate() {
+            j[(row, col)] = v.eps;
+        }
+        c[col] = eta_star * p.eta[k].eps; // η*·∂η/∂x_col, η* = Ĩ_k Ω b_k
+    }
+    Linearization {
+        residual: residual(&j, &c),
+        j,
+        c,
+        spin_index: 2 * n + k,
+    }
+}
+
+/// J restricted to the invariant hyperplane cᵀδx = 0, in the coordinates other than the
+/// spin component p: J_red = (J B) without row p, B's columns e_i − (c_i / c_p) e_p.
+pub(super) fn reduce(lin: &Linearization) -> DMatrix<f64> {
+    let dim = lin.j.nrows();
+    let p = lin.spin_index;
+    let cp = lin.c[p];
+    let keep: Vec<usize> = (0..dim).filter(|&i| i != p).collect();
+    let b = DMatrix::from_fn(dim, dim - 1, |row, col| {
+        let i = keep[col];
+        if row == i {
+            1.0
+        } else if row == p {
+            -lin.c[i] / cp
+        } else {
+            0.0
+        }
+    });
+    let jb = &lin.j * b;
+    DMatrix::from_fn(dim - 1, dim - 1, |r, col| jb[(keep[r], col)])
+}
+
+/// One label per eigenvalue of the reduced linear Jacobian (coordinates: the two η
+/// components across the spin, q, q̇): the part of the eigenvector with the most energy,
+/// nutation Σ|δη_i|²/Ĩ_i against U_rr|δq̇_r|² + |K_rr||δq_r|² for each coordinate r,
+/// with K = −U ∂q̈/∂q.
+pub(super) fn labels(
+    j_red: &DMatrix<f64>,
+    eigenvalues: &[Complex<f64>],
+    system: &System,
+    k: usize,
+) -> Vec<String> {
+    let n = system.n();
+    let others: Vec<usize> = (0..3).filter(|&i| i != k).collect();
+    let inertia = system.tilde().mass.inertia.diagonal();
+    let u = &system.tilde().u;
+    let stiffness: Vec<f64> = (0..n)
+        .map(|r| {
+            let s: f64 = (0..n).map(|s| u[(r, s)] * j_red[(2 + n + s, 2 + r)]).sum();
+            s.abs()
+        })
+        .collect();
+    eigenvalues
+        .iter()
+        .map(|&lambda| {
+            let Some(v) = eigenvector(j_red, lambda) else {
+                return "nutation".to_string();
+            };
+            let nutation: f64 = (0..2).map(|a| v[a].norm_sqr() / inertia[others[a]]).sum();
+            let best = (0..n)
+                .map(|r| {
+                    (
+                        r,
+                        u[(r, r)] * v[2 + n + r].norm_sqr() + stiffness[r] * v[2 + r].norm_sqr(),
+                    )
+                })
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            match best {
+                Some((r, e)) if e > nutation => system.coordinates()[r].clone(),
+                _ => "nutation".to_string(),
+            }
+        })
+        .collect()
+}
+
+/// The eigenvector of `j` for `lambda`, by two steps of inverse iteration.
+fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Option<DVector<Complex<f64>>> {
+    let dim = j.nrows();
+    let scale = j.norm().max(1e-300);
+    let shift = lambda + Complex::new(1e-9, 1e-9) * scale;
+    let a = DMatrix::from_fn(dim, dim, |r, c| {
+        Complex::new(j[(r, c)], 0.0)
+            - if r == c {
+                shift
+            } else {
+                Complex::new(0.0, 0.0)
+            }
+    });
+    let lu = a.lu();
+    let mut v = DVector::from_fn(dim, |i, _| {
+        Complex::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
+    });
+    for _ in 0..3 {
+        v = lu.solve(&v)?;
+        let norm = v.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return None;
+        }
+        v /= Complex::new(norm, 0.0);
+    }
+    Some(v)
+}

@@ -1,0 +1,447 @@
+//! Is a simple spin stable? Eigenvalues of the variational equations about a steady spin
+//! about each principal axis, from both models, and a verdict.
+//!
+//! Roth & Kane 1976, "simple spin", (20)–(23): with ω = Ω b_k constant and q = q̇ = 0, the
+//! rotational equations hold identically (b_k is a principal axis of S at q = 0) and the
+//! internal ones reduce to the paper's (23), generalised from b_1 to each axis b_k:
+//!
+//! ```text
+//! −½ Ω² b_k·Ĩ_{,u}·b_k + Ṽ_{,u} = 0,   u = 1..n                                      (23)
+//! ```
+//!
+//! If (23) holds, the spin is an equilibrium of the equations written in body variables,
+//! and its stability is that of their linearization:
+//!
+//! - **linear model** (SAM, [`crate::linear`]): variables x = (η, q, q̇), η = Cᵀ H the
+//!   b-components of H; ω from (46), q̈ from (54), η̇ = η × ω. The attitude ε enters only
+//!   through η: the rotation about H itself is cyclic and does not feed back.
+//! - **exact model** ([`crate::exact`], functions form): variables x = (q, q̇, ω); (16)
+//!   and (19) do not contain ε at all (and the dissipated work W is only an output).
+//!
+//! The Jacobian ∂f/∂x at the spin is taken by automatic differentiation (dual numbers,
+//! [`crate::scalar`]) of the models' own right-hand sides: one forward pass per column.
+//! Both systems conserve |H| = |η| exactly, so c = ∂(½|η|²)/∂x is a left null vector of
+//! the Jacobian (cᵀJ = 0): its zero eigenvalue belongs to the neighbouring spins at a
+//! slightly different |H|, not to the stability of this one. sam restricts J to the
+//! invariant hyperplane cᵀδx = 0, leaving 2n + 2 eigenvalues: the nutation pair and the
+//! internal modes. Their largest real part decides:
+//!
+//! - **unstable**: some Re λ > 0;
+//! - **asymptotically stable**: every Re λ < 0 (only possible with dissipation);
+//! - **critical**: max Re λ is zero to working precision while dissipation is present (a
+//!   mode the damper does not feel at linear order): linear theory is inconclusive;
+//! - **marginal**: no dissipation, all eigenvalues on the imaginary axis (purely
+//!   oscillatory at linear order).
+//!
+//! ```
+//! use sam::stability::{analyse, Options, Verdict};
+//! let system = sam::model::System::from_toml_str(
+//!     sam::problems::NUTATION_DAMPER, "nutation_damper.toml").unwrap();
+//! let report = analyse(&system, &Options::default()).unwrap();
+//! // The energy-sink rule: the damper makes the minor-axis (b1) spin unstable...
+//! let b1 = report.axes[0].spectrum().unwrap();
+//! assert_eq!(b1.verdict, Verdict::Unstable);
+//! assert!(b1.max_re_per_s > 0.0);
+//! // ... and linear and exact models linearize the same motion.
+//! assert!(b1.linear_exact_difference.unwrap() < 1e-8);
+//! // The damper moves along b1: the nutation of a spin about b3 does not excite it at
+//! // linear order, so at 1 rad/s (spring stiffer than the centrifugal pull) that spin is
+//! // critical, not stable.
+//! let at_1 = Options { axis: Some(2), spin_rad_s: Some(1.0) };
+//! let b3 = analyse(&system, &at_1).unwrap();
+//! assert_eq!(b3.axes[0].spectrum().unwrap().verdict, Verdict::Critical);
+//! ```
+
+mod jacobian;
+mod render;
+
+use crate::exact::ExactModel;
+use crate::linear::LinearModel;
+use crate::model::System;
+use nalgebra::{Complex, DMatrix, DVector};
+
+/// What to analyse.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Options {
+    /// Only this principal axis (0, 1 or 2 for b1, b2, b3); None: all three.
+    pub axis: Option<usize>,
+    /// Spin rate Ω, rad/s; None: |ω(0)| from the file.
+    pub spin_rad_s: Option<f64>,
+}
+
+/// Why an analysis could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StabilityError {
+    /// The spin rate is zero, negative or not finite.
+    #[error("{file}: the spin rate must be a positive number of rad/s, found {rate} ({origin})")]
+    SpinRate {
+        /// The system file.
+        file: String,
+        /// The rate, rad/s.
+        rate: f64,
+        /// Where it came from: the option, or |ω(0)| of the file.
+        origin: String,
+    },
+    /// The axis is not 0, 1 or 2.
+    #[error("the axis must be 1, 2 or 3 (b1, b2, b3), found {0}")]
+    Axis(usize),
+}
+
+/// The verdict on one spin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Some eigenvalue has a positive real part.
+    Unstable,
+    /// Every eigenvalue has a negative real part.
+    AsymptoticallyStable,
+    /// Largest real part zero to working precision with dissipation present.
+    Critical,
+    /// No dissipation and every eigenvalue on the imaginary axis.
+    Marginal,
+}
+
+impl Verdict {
+    /// The verdict's words: "unstable", "asymptotically stable", "critical", "marginal".
+    pub fn words(&self) -> &'static str {
+        match self {
+            Verdict::Unstable => "unstable",
+            Verdict::AsymptoticallyStable => "asymptotically stable",
+            Verdict::Critical => "critical",
+            Verdict::Marginal => "marginal",
+        }
+    }
+
+    /// The words with spaces as underscores (for tables).
+    pub fn token(&self) -> String {
+        self.words().replace(' ', "_")
+    }
+}
+
+/// One eigenvalue of the reduced variational equations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// λ, 1/s.
+    pub eigenvalue: Complex<f64>,
+    /// |Im λ|, rad/s.
+    pub frequency_rad_s: f64,
+    /// ζ = −Re λ / |λ| (None for λ = 0).
+    pub damping_ratio: Option<f64>,
+    /// "nutation", or the name of the internal coordinate that dominates the mode.
+    pub label: String,
+}
+
+/// The spectrum of the spin about one axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// The modes (linear model), by decreasing real part.
+    pub modes: Vec<Mode>,
+    /// The exact model's eigenvalues, same order as `modes` (functions form only).
+    pub exact: Option<Vec<Complex<f64>>>,
+    /// max |λ_linear − λ_exact| / max |λ| (functions form only).
+    pub linear_exact_difference: Option<f64>,
+    /// The largest real part, 1/s.
+    pub max_re_per_s: f64,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// |cᵀJ| / (|c| |J|) before the reduction: how exactly |H| is conserved (≈ 1e-16).
+    pub conservation_residual: f64,
+    /// Below this |Re λ| (1/s) a real part counts as zero.
+    pub zero_tolerance_per_s: f64,
+}
+
+impl Spectrum {
+    /// 1/max Re λ, s: the e-folding time of the growth if unstable, the decay time
+    /// constant if asymptotically stable; None if critical or marginal.
+    pub fn efold_s(&self) -> Option<f64> {
+        match self.verdict {
+            Verdict::Unstable | Verdict::AsymptoticallyStable => {
+                Some(1.0 / self.max_re_per_s.abs())
+            }
+            Verdict::Critical | Verdict::Marginal => None,
+        }
+    }
+}
+
+/// The outcome for one axis.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// (23) fails: there is no simple spin about this axis at this rate.
+    NoSpin {
+        /// Why, in a sentence.
+        reason: String,
+    },
+    /// The spin exists and was analysed.
+    Analysed(Box<Spectrum>),
+}
+
+/// The analysis of the spin about one principal axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisReport {
+    /// 0, 1 or 2 (b1, b2, b3).
+    pub axis: usize,
+    /// Ĩ_k, kg m².
+    pub moment_kgm2: f64,
+    /// "minor", "intermediate" or "major" (or "equal" if it ties with another).
+    pub kind: &'static str,
+    /// The result.
+    pub outcome: Outcome,
+}
+
+impl AxisReport {
+    /// The spectrum, if a spin exists.
+    pub fn spectrum(&self) -> Option<&Spectrum> {
+        match &self.outcome {
+            Outcome::Analysed(s) => Some(s),
+            Outcome::NoSpin { .. } => None,
+        }
+    }
+}
+
+/// The stability of the simple spins of one system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityReport {
+    /// The system's title.
+    pub title: String,
+    /// Ω, rad/s.
+    pub spin_rad_s: f64,
+    /// Whether D̃ has any nonzero derivative (dissipation present at linear order).
+    pub dissipation: bool,
+    /// Whether the exact model was also linearized (functions form).
+    pub exact_available: bool,
+    /// Names of q_1..q_n.
+    pub coordinates: Vec<String>,
+    /// One entry per axis analysed.
+    pub axes: Vec<AxisReport>,
+}
+
+/// The principal axis nearest ω(0): the k with the largest |ω_k(0)|.
+pub fn nearest_axis(system: &System) -> usize {
+    let w = system.omega0_rad_s();
+    (0..3)
+        .max_by(|&a, &b| w[a].abs().total_cmp(&w[b].abs()))
+        .unwrap_or(0)
+}
+
+/// Analyses the simple spins of `system` (see the module documentation).
+pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, StabilityError> {
+    let (omega, origin) = match options.spin_rad_s {
+        Some(w) => (w, "the spin rate asked for".to_string()),
+        None => (
+            system.omega0_rad_s().norm(),
+            "|omega(0)| of the file".to_string(),
+        ),
+    };
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(StabilityError::SpinRate {
+            file: system.source().to_string(),
+            rate: omega,
+            origin,
+        });
+    }
+    let axes: Vec<usize> = match options.axis {
+        Some(k) if k < 3 => vec![k],
+        Some(k) => return Err(StabilityError::Axis(k + 1)),
+        None => vec![0, 1, 2],
+    };
+    let f = &system.tilde().forces;
+    let dissipation = f.d_rs.iter().chain(f.d_rsdot.iter()).any(|x| *x != 0.0);
+    let linear = LinearModel::new(system);
+    let exact = ExactModel::new(system).ok();
+    let i = system.tilde().mass.inertia.diagonal();
+    let reports = axes
+        .into_iter()
+        .map(|k| AxisReport {
+            axis: k,
+            moment_kgm2: i[k],
+            kind: axis_kind(&[i[0], i[1], i[2]], k),
+            outcome: match spin_exists(system, k, omega) {
+                Err(reason) => Outcome::NoSpin { reason },
+                Ok(()) => Outcome::Analysed(Box::new(spectrum(
+                    system,
+                    &linear,
+                    exact.as_ref(),
+                    k,
+                    omega,
+                    dissipation,
+                ))),
+            },
+        })
+        .collect();
+    Ok(StabilityReport {
+        title: system.title().to_string(),
+        spin_rad_s: omega,
+        dissipation,
+        exact_available: exact.is_some(),
+        coordinates: system.coordinates().to_vec(),
+        axes: reports,
+    })
+}
+
+fn axis_kind(i: &[f64; 3], k: usize) -> &'static str {
+    let others: Vec<f64> = (0..3).filter(|&j| j != k).map(|j| i[j]).collect();
+    let tie = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+    if others.iter().any(|&o| tie(o, i[k])) {
+        "equal"
+    } else if others.iter().all(|&o| o > i[k]) {
+        "minor"
+    } else if others.iter().all(|&o| o < i[k]) {
+        "major"
+    } else {
+        "intermediate"
+    }
+}
+
+/// The paper's (23) about b_k at Ω: Ok if it holds for every coordinate.
+fn spin_exists(system: &System, k: usize, omega: f64) -> Result<(), String> {
+    let mp = &system.tilde().mass;
+    let v_r = &system.tilde().forces.v_r;
+    let mut failures = Vec::new();
+    let mut rates = Vec::new();
+    for u in 0..system.n() {
+        let a = &mp.inertia_r[u];
+        let centrifugal = 0.5 * omega * omega * a[(k, k)];
+        let scale = 0.5 * omega * omega * a.amax() + v_r[u].abs();
+        let residual = centrifugal - v_r[u]; // (23), with the sign of the paper times −1
+        if residual.abs() > 1e-9 * scale {
+            failures.push(format!(
+                "for `{}`, ½Ω² b{k1}·Ĩ_,u·b{k1} = {centrifugal:.6e} but Ṽ_,u = {:.6e}",
+                system.coordinates()[u],
+                v_r[u],
+                k1 = k + 1
+            ));
+        }
+        // The rate at which this coordinate would balance, if any.
+        rates.push((a[(k, k)] != 0.0).then(|| 2.0 * v_r[u] / a[(k, k)]));
+    }
+    if failures.is_empty() {
+        return Ok(());
+    }
+    let mut reason = format!(
+        "no simple spin about b{} at Ω = {omega:.7} rad/s: the paper's (23) fails ({}), so q = 0 \
+         is not an equilibrium of the internal equations while spinning",
+        k + 1,
+        failures.join("; ")
+    );
+    // A rate exists if every coordinate balances at the same positive Ω².
+    let balanced: Option<Vec<f64>> = (0..system.n())
+        .map(|u| match rates[u] {
+            Some(w2) => Some(w2),
+            None if v_r[u] == 0.0 => Some(f64::NAN),
+            None => None,
+        })
+        .collect();
+    if let Some(list) = balanced {
+        let defined: Vec<f64> = list.into_iter().filter(|x| !x.is_nan()).collect();
+        if let Some(&w2) = defined.first() {
+            if w2 > 0.0 && defined.iter().all(|x| (x - w2).abs() <= 1e-9 * w2) {
+                reason.push_str(&format!(
+                    "; (23) holds at Ω = {:.7} rad/s (give that rate)",
+                    w2.sqrt()
+                ));
+            }
+        }
+    }
+    Err(reason)
+}
+
+/// The reduced spectrum of the spin about b_k at Ω (which (23) says exists).
+fn spectrum(
+    system: &System,
+    linear: &LinearModel,
+    exact: Option<&ExactModel>,
+    k: usize,
+    omega: f64,
+    dissipation: bool,
+) -> Spectrum {
+    let lin = jacobian::linear(linear, system, k, omega);
+    let j_lin = jacobian::reduce(&lin);
+    let ev_lin = sorted(j_lin.clone().complex_eigenvalues().as_slice());
+    let scale = ev_lin.iter().map(|l| l.norm()).fold(omega, f64::max);
+    let tol = 1e-9 * scale;
+    let mut residual = lin.residual;
+    let exact_ev = exact.map(|e| {
+        let ex = jacobian::exact(e, system, k, omega);
+        residual = residual.max(ex.residual);
+        let j = jacobian::reduce(&ex);
+        matched(&ev_lin, &j.complex_eigenvalues())
+    });
+    let difference = exact_ev.as_ref().map(|ex| {
+        ev_lin
+            .iter()
+            .zip(ex)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max)
+            / scale
+    });
+    let labels = jacobian::labels(&j_lin, &ev_lin, system, k);
+    let modes = ev_lin
+        .iter()
+        .zip(labels)
+        .map(|(l, label)| Mode {
+            eigenvalue: *l,
+            frequency_rad_s: l.im.abs(),
+            damping_ratio: (l.norm() > 0.0).then(|| -l.re / l.norm() + 0.0),
+            label,
+        })
+        .collect();
+    let max_re = ev_lin
+        .iter()
+        .map(|l| l.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let max_re = if ev_lin.is_empty() { 0.0 } else { max_re };
+    let verdict = if max_re > tol {
+        Verdict::Unstable
+    } else if !dissipation {
+        Verdict::Marginal
+    } else if max_re < -tol {
+        Verdict::AsymptoticallyStable
+    } else {
+        Verdict::Critical
+    };
+    Spectrum {
+        modes,
+        exact: exact_ev,
+        linear_exact_difference: difference,
+        max_re_per_s: max_re,
+        verdict,
+        conservation_residual: residual,
+        zero_tolerance_per_s: tol,
+    }
+}
+
+/// Eigenvalues by decreasing real part, then increasing imaginary part.
+fn sorted(ev: &[Complex<f64>]) -> Vec<Complex<f64>> {
+    let mut v = ev.to_vec();
+    v.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
+    v
+}
+
+/// `other` reordered to pair each of `reference` with its nearest unused eigenvalue.
+fn matched(reference: &[Complex<f64>], other: &DVector<Complex<f64>>) -> Vec<Complex<f64>> {
+    let mut pool: Vec<Complex<f64>> = other.iter().copied().collect();
+    reference
+        .iter()
+        .map(|r| {
+            let best = (0..pool.len())
+                .min_by(|&a, &b| (pool[a] - r).norm().total_cmp(&(pool[b] - r).norm()))
+                .unwrap_or(0);
+            if pool.is_empty() {
+                Complex::new(f64::NAN, f64::NAN)
+            } else {
+                pool.swap_remove(best)
+            }
+        })
+        .collect()
+}
+
+/// A Jacobian with its conserved-quantity gradient, ready for the reduction.
+struct Linearization {
+    /// ∂f/∂x at the spin.
+    j: DMatrix<f64>,
+    /// c = ∂(½|η|²)/∂x at the spin.
+    c: DVector<f64>,
+    /// |cᵀJ| / (|c| |J|).
+    residual: f64,
+    /// Index of the η (or ω) component along the spin axis in x.
+    spin_index: usize,
+}

@@ -1,0 +1,168 @@
+//! The stability report as text: a table per axis and a one-line verdict.
+
+use super::{AxisReport, Outcome, Spectrum, StabilityReport, Verdict};
+use std::fmt::Write;
+
+impl StabilityReport {
+    /// The full report: per axis, the eigenvalue table, max Re, e-folding time, the
+    /// linear-versus-exact agreement and the verdict.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "stability of the simple spins, Ω = {:.7} rad/s ({})",
+            self.spin_rad_s,
+            if self.dissipation {
+                "dissipation present"
+            } else {
+                "no dissipation"
+            }
+        );
+        let _ = writeln!(
+            s,
+            "variational equations about q = q̇ = 0, ω = Ω b_k: linear model{}, Jacobian by \
+             automatic differentiation;",
+            if self.exact_available {
+                " and exact model"
+            } else {
+                " (the exact model needs the functions form)"
+            }
+        );
+        let _ = writeln!(
+            s,
+            "removed: the zero eigenvalue of |H| conservation (a neighbouring spin); the \
+             attitude ε does not feed back."
+        );
+        for a in &self.axes {
+            let _ = writeln!(s);
+            s.push_str(&a.render());
+        }
+        s
+    }
+
+    /// One line per axis: `b1 (minor): unstable, e-folding time 123.4567 s`.
+    pub fn verdict_lines(&self) -> String {
+        self.axes
+            .iter()
+            .map(AxisReport::verdict_line)
+            .fold(String::new(), |mut s, l| {
+                let _ = writeln!(s, "{l}");
+                s
+            })
+    }
+}
+
+impl AxisReport {
+    /// The table and verdict of one axis.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "axis b{} ({} axis, Ĩ{} = {:.7e} kg m²)",
+            self.axis + 1,
+            self.kind,
+            self.axis + 1,
+            self.moment_kgm2
+        );
+        match &self.outcome {
+            Outcome::NoSpin { reason } => {
+                let _ = writeln!(s, "  {reason}");
+            }
+            Outcome::Analysed(sp) => {
+                let _ = writeln!(
+                    s,
+                    "  {:<12} {:>16} {:>16} {:>14}{}",
+                    "mode",
+                    "Re λ (1/s)",
+                    "|Im λ| (rad/s)",
+                    "damping ratio",
+                    if sp.exact.is_some() {
+                        "   Re, Im λ exact model"
+                    } else {
+                        ""
+                    }
+                );
+                for (i, m) in sp.modes.iter().enumerate() {
+                    let zeta = m
+                        .damping_ratio
+                        .map_or_else(|| "-".to_string(), |z| format!("{z:+.6e}"));
+                    let ex = sp.exact.as_ref().map_or_else(String::new, |e| {
+                        format!("   {:+.9e}, {:+.9e}", e[i].re, e[i].im)
+                    });
+                    let _ = writeln!(
+                        s,
+                        "  {:<12} {:>+16.9e} {:>16.9e} {:>14}{ex}",
+                        m.label, m.eigenvalue.re, m.frequency_rad_s, zeta
+                    );
+                }
+                let _ = writeln!(s, "  max Re λ     {:+.9e} 1/s", sp.max_re_per_s);
+                match (sp.verdict, sp.efold_s()) {
+                    (Verdict::Unstable, Some(t)) => {
+                        let _ = writeln!(s, "  e-folding time of the growth {t:.9e} s");
+                    }
+                    (Verdict::AsymptoticallyStable, Some(t)) => {
+                        let _ = writeln!(s, "  decay time constant {t:.9e} s");
+                    }
+                    _ => {}
+                }
+                if let Some(d) = sp.linear_exact_difference {
+                    let _ = writeln!(
+                        s,
+                        "  linear vs exact: largest eigenvalue difference {d:.3e} (relative to max |λ|)"
+                    );
+                }
+                let _ = writeln!(s, "  verdict: {}", sentence(self.axis, sp));
+            }
+        }
+        s
+    }
+
+    /// `b1 (minor): unstable, ...` in one line.
+    pub fn verdict_line(&self) -> String {
+        let head = format!("b{} ({})", self.axis + 1, self.kind);
+        match &self.outcome {
+            Outcome::NoSpin { .. } => format!("{head}: no simple spin at this rate"),
+            Outcome::Analysed(sp) => format!("{head}: {}", short(sp)),
+        }
+    }
+}
+
+fn short(sp: &Spectrum) -> String {
+    match (sp.verdict, sp.efold_s()) {
+        (Verdict::Unstable, Some(t)) => format!("unstable, e-folding time {t:.7e} s"),
+        (Verdict::AsymptoticallyStable, Some(t)) => {
+            format!("asymptotically stable, decay time constant {t:.7e} s")
+        }
+        (Verdict::Critical, _) => "critical (linear theory inconclusive)".to_string(),
+        (v, _) => v.words().to_string(),
+    }
+}
+
+/// The one-sentence verdict.
+fn sentence(axis: usize, sp: &Spectrum) -> String {
+    let b = format!("b{}", axis + 1);
+    match sp.verdict {
+        Verdict::Unstable => {
+            let m = &sp.modes[0];
+            format!(
+                "unstable: the spin about {b} diverges; its {} mode grows as exp({:.7e} t/s)",
+                m.label, sp.max_re_per_s
+            )
+        }
+        Verdict::AsymptoticallyStable => format!(
+            "asymptotically stable: every mode of the spin about {b} decays, the slowest with \
+             time constant {:.7e} s",
+            1.0 / sp.max_re_per_s.abs()
+        ),
+        Verdict::Critical => format!(
+            "critical: the largest real part is zero to working precision (|Re λ| < {:.1e} 1/s) \
+             although dissipation is present; a mode of the spin about {b} does not feel the \
+             damper at linear order, so linear theory is inconclusive",
+            sp.zero_tolerance_per_s
+        ),
+        Verdict::Marginal => format!(
+            "marginal: no dissipation, and every mode of the spin about {b} is purely \
+             oscillatory at linear order"
+        ),
+    }
+}
