@@ -74,6 +74,16 @@ struct StabilityArgs {
     /// Spin rate in rad/s (default: |omega(0)| of the file).
     #[arg(long, value_name = "RATE")]
     spin: Option<f64>,
+    /// Design chart: vary a parameter, initial condition or `spin` over N values
+    /// (`:log` for geometric spacing); give once or twice. Needs -o.
+    #[arg(long, value_name = "NAME=LO..HI:N[:log]")]
+    vary: Vec<String>,
+    /// The chart's table (CSV), with --vary.
+    #[arg(short, long, value_name = "CHART.csv")]
+    output: Option<PathBuf>,
+    /// Also draw the chart (line or heat map with the stability boundary): .png or .svg.
+    #[arg(long, value_name = "FIG.png|.svg")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -495,9 +505,54 @@ fn stability_options(axis: Option<usize>, spin: Option<f64>) -> Result<sam::stab
 
 fn cmd_stability(args: &StabilityArgs) -> Result<()> {
     let options = stability_options(args.axis, args.spin)?;
+    if !args.vary.is_empty() {
+        return cmd_stability_chart(args, &options);
+    }
+    anyhow::ensure!(
+        args.output.is_none() && args.plot.is_none(),
+        "-o and --plot belong to a design chart: give --vary NAME=LO..HI:N too"
+    );
     let system = System::from_file(&args.file)?;
     let report = sam::stability::analyse(&system, &options)?;
     println!("{}", system.title());
     print!("{}", report.render());
+    Ok(())
+}
+
+fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) -> Result<()> {
+    use sam::stability::chart::{chart, read_raw, Range};
+    let ranges = args
+        .vary
+        .iter()
+        .map(|v| Range::parse(v))
+        .collect::<Result<Vec<_>, _>>()?;
+    let out = args
+        .output
+        .as_ref()
+        .context("a design chart (--vary) needs -o CHART.csv for its table")?;
+    if let Some(p) = &args.plot {
+        sam::plot::Format::of(p)?;
+    }
+    let (raw, file) = read_raw(&args.file)?;
+    let c = chart(&raw, &file, &ranges, options.axis, options.spin_rad_s)?;
+    c.write_csv(out)?;
+    let count =
+        |v: Option<sam::stability::Verdict>| c.points.iter().filter(|p| p.verdict == v).count();
+    println!("{}", c.title);
+    println!(
+        "chart            spin about b{}, {} points: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} without a simple spin",
+        c.axis + 1,
+        c.points.len(),
+        count(Some(sam::stability::Verdict::Unstable)),
+        count(Some(sam::stability::Verdict::AsymptoticallyStable)),
+        count(Some(sam::stability::Verdict::Critical)),
+        count(Some(sam::stability::Verdict::Marginal)),
+        count(None)
+    );
+    println!("table            {}", out.display());
+    if let Some(p) = &args.plot {
+        sam::stability::figure::write_chart_figure(&c, p)?;
+        println!("plot             {}", p.display());
+    }
     Ok(())
 }

@@ -142,8 +142,7 @@ impl ExactModel {
         let mut b = DVector::from_element(n, zero);
         for u in 0..n {
             let ih_u = i_inv * mp.h[u];
-            let mut rhs =
-                -ih_u.dot(&free) + w.dot(&(mp.inertia_r[u] * w)) * 0.5 - v_u[u] + d_u[u];
+            let mut rhs = -ih_u.dot(&free) + w.dot(&(mp.inertia_r[u] * w)) * 0.5 - v_u[u] + d_u[u];
             for r in 0..n {
                 rhs -= w.dot(&(mp.h_ur[u][r] - mp.h_ur[r][u])) * qd[r];
                 for s in 0..n {

@@ -112,7 +112,7 @@ fn decade(v: &f64) -> String {
     }
 }
 
-fn draw_err<E: std::error::Error + Send + Sync>(path: &Path, e: E) -> SamError {
+pub(crate) fn draw_err<E: std::error::Error + Send + Sync>(path: &Path, e: E) -> SamError {
     SamError::Write {
         path: path.to_path_buf(),
         io: std::io::Error::other(format!("drawing the plot: {e}")),

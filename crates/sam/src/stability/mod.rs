@@ -52,6 +52,8 @@
 //! assert_eq!(b3.axes[0].spectrum().unwrap().verdict, Verdict::Critical);
 //! ```
 
+pub mod chart;
+pub mod figure;
 mod jacobian;
 mod render;
 

@@ -1,0 +1,348 @@
+//! Design charts: the stability of one spin over a grid of parameter values.
+//!
+//! Each point of the grid is the system file with some parameters (or initial conditions,
+//! or the spin rate `spin`) replaced ([`crate::overrides`]), checked again like any file,
+//! and analysed about one axis ([`super::analyse`]). The points are independent and run on
+//! all cores (rayon). A range is written `NAME=LO..HI:N` (N values, evenly spaced) or
+//! `NAME=LO..HI:N:log` (geometrically spaced).
+//!
+//! ```
+//! use sam::stability::chart::{chart, Range};
+//! let raw: sam::input::RawSystem = toml::from_str(sam::problems::NUTATION_DAMPER).unwrap();
+//! let mu = Range::parse("mu=50..500:4:log").unwrap();
+//! let c = chart(&raw, "nutation_damper.toml", &[mu], None, None).unwrap();
+//! assert_eq!(c.points.len(), 4);
+//! assert!(c.to_csv().starts_with("mu,max_re,efold_s,verdict\n"));
+//! ```
+
+use super::{analyse, nearest_axis, Options, StabilityError, Verdict};
+use crate::error::SamError;
+use crate::input::RawSystem;
+use crate::model::System;
+use crate::overrides::{apply_all, OverrideError, Target};
+use rayon::prelude::*;
+use std::fmt::Write;
+
+/// The name that varies the spin rate Ω (rad/s) rather than a field of the file.
+pub const SPIN: &str = "spin";
+/// Most points along one range.
+pub const MAX_POINTS_PER_RANGE: usize = 10_000;
+/// Most points in one chart.
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// One varied quantity: N values from LO to HI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Range {
+    /// A parameter or initial condition of the file, or `spin`.
+    pub name: String,
+    /// First value (SI units of the field).
+    pub lo: f64,
+    /// Last value.
+    pub hi: f64,
+    /// Number of values N ≥ 1.
+    pub points: usize,
+    /// Geometric spacing (LO, HI > 0).
+    pub log: bool,
+}
+
+/// Why a chart cannot be drawn. All are found before any point is analysed, except a
+/// point whose changed file fails its checks.
+#[derive(Debug, thiserror::Error)]
+pub enum ChartError {
+    /// A `--vary` text is malformed.
+    #[error("--vary `{spec}`: {reason} (expected NAME=LO..HI:N or NAME=LO..HI:N:log)")]
+    Spec {
+        /// The text as given.
+        spec: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// No ranges, more than two, or one name twice.
+    #[error("{0}")]
+    Ranges(String),
+    /// A name the file does not have.
+    #[error(transparent)]
+    Override(#[from] OverrideError),
+    /// The file, or the file with a point's values, fails its checks.
+    #[error("{at}: {source}")]
+    Point {
+        /// The point, e.g. `mu = 10.5, sigma = 3`.
+        at: String,
+        /// The check that failed.
+        source: SamError,
+    },
+    /// The analysis cannot be made (spin rate, axis).
+    #[error(transparent)]
+    Stability(#[from] StabilityError),
+}
+
+impl Range {
+    /// Parses `NAME=LO..HI:N[:log]`.
+    pub fn parse(spec: &str) -> Result<Range, ChartError> {
+        let err = |reason: &str| ChartError::Spec {
+            spec: spec.to_string(),
+            reason: reason.to_string(),
+        };
+        let (name, rest) = spec.split_once('=').ok_or_else(|| err("no `=`"))?;
+        let name = name.trim();
+        if name.is_empty() {
+            return Err(err("no name before `=`"));
+        }
+        let mut parts = rest.split(':');
+        let range = parts.next().unwrap_or("");
+        let (lo, hi) = range
+            .split_once("..")
+            .ok_or_else(|| err("the range needs `LO..HI`"))?;
+        let number = |t: &str, what: &str| -> Result<f64, ChartError> {
+            let v: f64 = t
+                .trim()
+                .parse()
+                .map_err(|_| err(&format!("{what} `{}` is not a number", t.trim())))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(err(&format!("{what} must be finite")))
+            }
+        };
+        let (lo, hi) = (number(lo, "LO")?, number(hi, "HI")?);
+        let n_text = parts.next().ok_or_else(|| err("missing `:N`"))?;
+        let points: usize = n_text
+            .trim()
+            .parse()
+            .map_err(|_| err(&format!("N `{}` is not a whole number", n_text.trim())))?;
+        if points == 0 {
+            return Err(err("N must be at least 1"));
+        }
+        if points > MAX_POINTS_PER_RANGE {
+            return Err(err(&format!("N must be at most {MAX_POINTS_PER_RANGE}")));
+        }
+        let log = match parts.next().map(str::trim) {
+            None => false,
+            Some("log") => true,
+            Some(other) => return Err(err(&format!("unknown spacing `{other}` (only `log`)"))),
+        };
+        if parts.next().is_some() {
+            return Err(err("too many `:` fields"));
+        }
+        if !(lo < hi || (points == 1 && lo == hi)) {
+            return Err(err("LO must be less than HI"));
+        }
+        if log && lo <= 0.0 {
+            return Err(err("a log range needs LO > 0"));
+        }
+        Ok(Range {
+            name: name.to_string(),
+            lo,
+            hi,
+            points,
+            log,
+        })
+    }
+
+    /// The N values, LO first and HI last.
+    pub fn values(&self) -> Vec<f64> {
+        let n = self.points;
+        if n == 1 {
+            return vec![self.lo];
+        }
+        (0..n)
+            .map(|i| {
+                let f = i as f64 / (n - 1) as f64;
+                if i == n - 1 {
+                    self.hi
+                } else if self.log {
+                    self.lo * (self.hi / self.lo).powf(f)
+                } else {
+                    self.lo + (self.hi - self.lo) * f
+                }
+            })
+            .collect()
+    }
+}
+
+/// One point of a chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartPoint {
+    /// The values of the ranges, in order.
+    pub values: Vec<f64>,
+    /// The largest real part, 1/s (NaN if no simple spin exists at this point).
+    pub max_re_per_s: f64,
+    /// 1/|max Re|, s, if unstable or asymptotically stable.
+    pub efold_s: Option<f64>,
+    /// The verdict; None if no simple spin exists at this point.
+    pub verdict: Option<Verdict>,
+}
+
+/// A design chart: the spin about one axis over a grid of values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chart {
+    /// The system's title.
+    pub title: String,
+    /// The axis, 0, 1 or 2.
+    pub axis: usize,
+    /// The ranges (one or two).
+    pub ranges: Vec<Range>,
+    /// Points in row-major order: the last range varies fastest.
+    pub points: Vec<ChartPoint>,
+}
+
+/// Reads a system file as written (for [`chart`]); the name to use in messages with it.
+pub fn read_raw(path: &std::path::Path) -> crate::Result<(RawSystem, String)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|io| SamError::Read {
+        file: file.clone(),
+        io,
+    })?;
+    let raw = toml::from_str(&text).map_err(|e| SamError::Syntax {
+        file: file.clone(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    Ok((raw, file))
+}
+
+/// Analyses the spin about `axis` (default: the principal axis nearest ω(0)) at every
+/// point of the grid the ranges span; `spin_rad_s` as in [`Options`] unless `spin` varies.
+pub fn chart(
+    raw: &RawSystem,
+    file: &str,
+    ranges: &[Range],
+    axis: Option<usize>,
+    spin_rad_s: Option<f64>,
+) -> Result<Chart, ChartError> {
+    if ranges.is_empty() || ranges.len() > 2 {
+        return Err(ChartError::Ranges(format!(
+            "a chart varies one or two quantities, {} given",
+            ranges.len()
+        )));
+    }
+    if ranges.len() == 2 && ranges[0].name == ranges[1].name {
+        return Err(ChartError::Ranges(format!(
+            "`{}` is varied twice",
+            ranges[0].name
+        )));
+    }
+    let total: usize = ranges.iter().map(|r| r.points).product();
+    if total > MAX_POINTS {
+        return Err(ChartError::Ranges(format!(
+            "{total} points is more than {MAX_POINTS}"
+        )));
+    }
+    for r in ranges.iter().filter(|r| r.name != SPIN) {
+        Target::resolve(raw, file, &r.name)?;
+    }
+    if let Some(k) = axis.filter(|&k| k > 2) {
+        return Err(StabilityError::Axis(k + 1).into());
+    }
+    let base = System::from_raw(raw, file).map_err(|source| ChartError::Point {
+        at: file.to_string(),
+        source,
+    })?;
+    let axis = axis.unwrap_or_else(|| nearest_axis(&base));
+    let grid: Vec<Vec<f64>> = match ranges {
+        [a] => a.values().into_iter().map(|x| vec![x]).collect(),
+        [a, b] => {
+            let bv = b.values();
+            a.values()
+                .into_iter()
+                .flat_map(|x| bv.iter().map(move |&y| vec![x, y]))
+                .collect()
+        }
+        _ => Vec::new(),
+    };
+    let point = |values: &Vec<f64>| point(raw, file, ranges, values, axis, spin_rad_s);
+    // The corners first, one by one: a range that breaks the file fails before the work.
+    let last = grid.len() - 1;
+    let nb = ranges.last().map_or(1, |r| r.points);
+    let corners = [0, nb - 1, last + 1 - nb, last];
+    for &c in &corners {
+        point(&grid[c])?;
+    }
+    let points = grid
+        .par_iter()
+        .map(point)
+        .collect::<Result<Vec<_>, ChartError>>()?;
+    Ok(Chart {
+        title: base.title().to_string(),
+        axis,
+        ranges: ranges.to_vec(),
+        points,
+    })
+}
+
+fn describe(ranges: &[Range], values: &[f64]) -> String {
+    ranges
+        .iter()
+        .zip(values)
+        .map(|(r, v)| format!("{} = {v}", r.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn point(
+    raw: &RawSystem,
+    file: &str,
+    ranges: &[Range],
+    values: &[f64],
+    axis: usize,
+    spin_rad_s: Option<f64>,
+) -> Result<ChartPoint, ChartError> {
+    let mut spin = spin_rad_s;
+    let mut changes = Vec::new();
+    for (r, &v) in ranges.iter().zip(values) {
+        if r.name == SPIN {
+            spin = Some(v);
+        } else {
+            changes.push((r.name.clone(), v));
+        }
+    }
+    let changed = apply_all(raw, file, &changes)?;
+    let system = System::from_raw(&changed, file).map_err(|source| ChartError::Point {
+        at: format!("{file} with {}", describe(ranges, values)),
+        source,
+    })?;
+    let options = Options {
+        axis: Some(axis),
+        spin_rad_s: spin,
+    };
+    let report = analyse(&system, &options)?;
+    let sp = report.axes.first().and_then(|a| a.spectrum());
+    Ok(ChartPoint {
+        values: values.to_vec(),
+        max_re_per_s: sp.map_or(f64::NAN, |s| s.max_re_per_s),
+        efold_s: sp.and_then(|s| s.efold_s()),
+        verdict: sp.map(|s| s.verdict),
+    })
+}
+
+impl Chart {
+    /// The table: one row per point, the values, `max_re` (1/s), `efold_s` (s; `inf` if
+    /// critical or marginal) and `verdict` (`unstable`, `asymptotically_stable`,
+    /// `critical`, `marginal`, or `no_simple_spin`).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::new();
+        for r in &self.ranges {
+            let _ = write!(s, "{},", r.name);
+        }
+        s.push_str("max_re,efold_s,verdict\n");
+        for p in &self.points {
+            for v in &p.values {
+                let _ = write!(s, "{v},");
+            }
+            let efold = match (p.verdict, p.efold_s) {
+                (None, _) => "nan".to_string(),
+                (Some(_), None) => "inf".to_string(),
+                (Some(_), Some(t)) => format!("{t:.9e}"),
+            };
+            let verdict = p
+                .verdict
+                .map_or("no_simple_spin".to_string(), |v| v.token());
+            let _ = writeln!(s, "{:.9e},{efold},{verdict}", p.max_re_per_s);
+        }
+        s
+    }
+
+    /// Writes [`Chart::to_csv`] to `path`, atomically.
+    pub fn write_csv(&self, path: &std::path::Path) -> crate::Result<()> {
+        crate::output::write_atomic(path, self.to_csv().as_bytes())
+    }
+}

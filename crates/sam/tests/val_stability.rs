@@ -1,0 +1,342 @@
+//! Validation of `sam::stability` against results it does not compute itself: Euler's
+//! equations for a rigid body (n = 0), and growth and decay rates fitted to integrated
+//! motions (`sam run`'s engines) of disturbed spins.
+//!
+//! References:
+//! - Rigid body, spin Ω about b_k, the other axes i, j: Euler's equations
+//!   I_i ω̇_i = (I_j − I_k) ω_j ω_k, I_j ω̇_j = (I_k − I_i) ω_k ω_i, linearized with
+//!   ω_k = Ω, give ω̈_i = Ω² (I_j − I_k)(I_k − I_i) / (I_i I_j) ω_i. So λ² =
+//!   Ω² (I_j − I_k)(I_k − I_i) / (I_i I_j): for the intermediate axis (I_i < I_k < I_j)
+//!   a real pair ±Ω √((I_k − I_i)(I_j − I_k)/(I_i I_j)), the growth rate; for the major and
+//!   minor axes an imaginary pair at that frequency.
+//! - Energy sink (the paper's example): the spin about the minor axis b1 is unstable; a
+//!   disturbed spin's nutation angle α grows as exp(Re λ t) while it is small, fitted here
+//!   by least squares of ln α against t.
+
+mod common;
+
+use common::{run_exact, run_linear, system, with_line};
+use sam::stability::{analyse, Options, Verdict};
+
+fn options(axis: usize, spin: f64) -> Options {
+    Options {
+        axis: Some(axis),
+        spin_rad_s: Some(spin),
+    }
+}
+
+/// Least-squares slope of ln(y) against t over the points with t in [t0, t1].
+fn log_slope(points: &[(f64, f64)], t0: f64, t1: f64) -> f64 {
+    let p: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(t, _)| *t >= t0 && *t <= t1)
+        .map(|&(t, y)| (t, y.ln()))
+        .collect();
+    let n = p.len() as f64;
+    let (mt, my) = (
+        p.iter().map(|x| x.0).sum::<f64>() / n,
+        p.iter().map(|x| x.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = p.iter().map(|(t, y)| (t - mt) * (y - my)).sum();
+    let sxx: f64 = p.iter().map(|(t, _)| (t - mt) * (t - mt)).sum();
+    sxy / sxx
+}
+
+#[test]
+fn val_rigid_body_major_minor_marginal_intermediate_grows_as_euler() {
+    let inertia = [1200.0, 900.0, 500.0]; // b1 major, b2 intermediate, b3 minor
+    let omega = 0.7;
+    let s = system(&sam::problems::rigid_body(
+        inertia,
+        [0.0, 0.0, omega],
+        10.0,
+        1.0,
+    ));
+    for k in 0..3 {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let (ii, ij, ik) = (inertia[i], inertia[j], inertia[k]);
+        let lambda_sq = omega * omega * (ij - ik) * (ik - ii) / (ii * ij); // Euler, above
+        let report = analyse(&s, &options(k, omega)).unwrap();
+        let sp = report.axes[0]
+            .spectrum()
+            .expect("a rigid body spins about any axis");
+        assert_eq!(
+            sp.modes.len(),
+            2,
+            "the |H| mode is removed: two modes remain"
+        );
+        assert!(sp.modes.iter().all(|m| m.label == "nutation"));
+        if k == 1 {
+            let growth = lambda_sq.sqrt();
+            assert_eq!(sp.verdict, Verdict::Unstable);
+            assert!(((sp.max_re_per_s - growth) / growth).abs() < 1e-12);
+            assert!(((sp.efold_s().unwrap() - 1.0 / growth) * growth).abs() < 1e-12);
+            assert!((sp.modes[1].eigenvalue.re + growth).abs() < 1e-12 * growth);
+        } else {
+            let frequency = (-lambda_sq).sqrt();
+            assert_eq!(sp.verdict, Verdict::Marginal, "axis {}", k + 1);
+            assert_eq!(sp.efold_s(), None);
+            for m in &sp.modes {
+                assert!(m.eigenvalue.re.abs() < 1e-12 * frequency);
+                assert!(((m.frequency_rad_s - frequency) / frequency).abs() < 1e-12);
+            }
+        }
+        assert!(sp.linear_exact_difference.unwrap() < 1e-12);
+    }
+}
+
+/// The paper's example disturbed from the minor-axis spin by ω2(0) = `w2` rad/s.
+fn disturbed_example(w2: f64) -> (String, f64) {
+    let omega = (1.0_f64 + 0.01).sqrt(); // |ω(0)| of the file: the default spin rate
+    let text = with_line(
+        sam::problems::NUTATION_DAMPER,
+        "omega",
+        &format!("[{omega:.17}, {w2:e}, 0.0]"),
+    );
+    (text, omega)
+}
+
+#[test]
+fn val_energy_sink_minor_axis_growth_matches_a_disturbed_run() {
+    let paper = system(sam::problems::NUTATION_DAMPER);
+    let report = analyse(&paper, &Options::default()).unwrap();
+    let b1 = report.axes[0].spectrum().unwrap();
+    assert_eq!(report.axes[0].kind, "minor");
+    assert_eq!(b1.verdict, Verdict::Unstable);
+    assert_eq!(b1.modes[0].label, "nutation");
+    let predicted = b1.max_re_per_s;
+    // A spin about b1 at the same rate, disturbed by 1e-5 rad/s: α starts near 2.5e-5 rad
+    // and stays below a few degrees up to 900 s (e-folding time about 130 s).
+    let (text, omega) = disturbed_example(1e-5);
+    assert!((omega - report.spin_rad_s).abs() < 1e-15);
+    let s = system(&text);
+    for traj in [
+        run_linear(&s, 900.0, 1.0, 1e-11, 1e-14),
+        run_exact(&s, 900.0, 1.0, 1e-11, 1e-14),
+    ] {
+        let alpha: Vec<(f64, f64)> = traj.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect();
+        let last = alpha.last().unwrap().1;
+        assert!(last < 5.0, "still small at 900 s: {last} deg");
+        // After the damped modes have died out (a few times 1/0.88 s), over many periods.
+        let fitted = log_slope(&alpha, 200.0, 900.0);
+        let rel = (fitted - predicted) / predicted;
+        println!(
+            "minor axis, {}: predicted {predicted:.7e} 1/s, fitted {fitted:.7e} 1/s ({rel:+.2e})",
+            traj.model
+        );
+        assert!(
+            rel.abs() < 0.01,
+            "{}: fitted growth {fitted:.7e} 1/s vs predicted {predicted:.7e} 1/s ({rel:.2e})",
+            traj.model
+        );
+    }
+}
+
+/// A box with distinct moments whose particle damper slides parallel to b3 through a·b2:
+/// the nutation of a spin about the major axis b3 moves it (Ĩ_,x has a 2-3 product).
+const MAJOR_AXIS_DAMPER: &str = r#"
+title = "Major-axis spin, damper excited by the nutation"
+form = "functions"
+[parameters]
+m_W = 5274.824
+L1 = 2.0
+L2 = 1.5
+L3 = 0.5
+m_P = 52.748
+a = 1.0
+sigma = 36.9
+mu = 105.496
+[[coordinates]]
+name = "z"
+dissipation = "-mu*z_dot"
+[[bodies]]
+name = "W"
+mass = "m_W"
+position = [0, 0, 0]
+inertia = ["m_W*(L2^2 + L3^2)/12", "m_W*(L3^2 + L1^2)/12", "m_W*(L1^2 + L2^2)/12"]
+[[bodies]]
+name = "P"
+mass = "m_P"
+position = [0, "a", "z"]
+[forces]
+potential = "sigma*z^2/2"
+[initial]
+omega = [0.001, 0.0, 1.0]
+[integration]
+t_end = 100.0
+dt = 0.5
+"#;
+
+#[test]
+fn val_major_axis_with_excited_damper_decays_as_predicted() {
+    let s = system(MAJOR_AXIS_DAMPER);
+    let report = analyse(&s, &options(2, 1.0)).unwrap();
+    assert_eq!(report.axes[0].kind, "major");
+    let sp = report.axes[0].spectrum().unwrap();
+    assert_eq!(sp.verdict, Verdict::AsymptoticallyStable);
+    assert!(sp.linear_exact_difference.unwrap() < 1e-8);
+    let nutation = sp
+        .modes
+        .iter()
+        .find(|m| m.label == "nutation")
+        .expect("a nutation mode");
+    assert_eq!(
+        nutation.eigenvalue.re, sp.max_re_per_s,
+        "nutation decays slowest"
+    );
+    let predicted = sp.max_re_per_s;
+    // Nutation amplitude: A² = I1(I3 − I1)ω1² + I2(I3 − I2)ω2², constant in the linearized
+    // rigid motion about b3 (from Euler's equations), so ln A follows Re λ of the nutation.
+    let i = s.tilde().mass.inertia.diagonal();
+    let amplitude = |w: &sam::jet::Vec3| {
+        (i[0] * (i[2] - i[0]) * w[0] * w[0] + i[1] * (i[2] - i[1]) * w[1] * w[1]).sqrt()
+    };
+    let t_end = 6.0 / predicted.abs();
+    let traj = run_linear(&s, t_end, 0.5, 1e-11, 1e-14);
+    let a: Vec<(f64, f64)> = traj
+        .rows
+        .iter()
+        .map(|r| (r.t_s, amplitude(&r.omega)))
+        .collect();
+    let fitted = log_slope(&a, 0.5 / predicted.abs(), t_end);
+    let rel = (fitted - predicted) / predicted;
+    println!("major axis: predicted {predicted:.7e} 1/s, fitted {fitted:.7e} 1/s ({rel:+.2e})");
+    assert!(
+        rel.abs() < 0.01,
+        "fitted decay {fitted:.7e} 1/s vs predicted {predicted:.7e} 1/s ({rel:.2e})"
+    );
+}
+
+#[test]
+fn val_damper_not_excited_at_linear_order_leaves_the_spin_critical() {
+    // The paper's damper slides along b1; the nutation of a spin about b3 does not move it
+    // at linear order. At 1 rad/s the spring beats the centrifugal pull, so nothing grows
+    // either: the verdict must be critical, not "asymptotically stable".
+    let s = system(sam::problems::NUTATION_DAMPER);
+    let report = analyse(&s, &options(2, 1.0)).unwrap();
+    let sp = report.axes[0].spectrum().unwrap();
+    assert_eq!(sp.verdict, Verdict::Critical);
+    assert_eq!(sp.efold_s(), None);
+    let nutation: Vec<_> = sp.modes.iter().filter(|m| m.label == "nutation").collect();
+    assert_eq!(nutation.len(), 2);
+    assert!(nutation.iter().all(|m| m.eigenvalue.re.abs() < 1e-12));
+    assert!(sp
+        .modes
+        .iter()
+        .filter(|m| m.label == "x")
+        .all(|m| m.eigenvalue.re < 0.0));
+    assert!(report.render().contains("linear theory is inconclusive"));
+}
+
+#[test]
+fn val_linear_and_exact_eigenvalues_agree() {
+    let files = [
+        sam::problems::NUTATION_DAMPER.to_string(),
+        MAJOR_AXIS_DAMPER.to_string(),
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/two_dampers_and_panel.toml"
+        ))
+        .unwrap(),
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/hinged_panel.toml"
+        ))
+        .unwrap(),
+    ];
+    let mut analysed = 0;
+    for text in &files {
+        let s = system(text);
+        for spin in [0.5, 1.0] {
+            let report = analyse(
+                &s,
+                &Options {
+                    axis: None,
+                    spin_rad_s: Some(spin),
+                },
+            )
+            .unwrap();
+            for a in &report.axes {
+                let Some(sp) = a.spectrum() else { continue };
+                analysed += 1;
+                let d = sp.linear_exact_difference.unwrap();
+                assert!(d < 1e-8, "{}: b{} at {spin}: {d:e}", s.title(), a.axis + 1);
+                assert!(sp.conservation_residual < 1e-12);
+            }
+        }
+    }
+    assert!(analysed >= 10, "only {analysed} spins analysed");
+}
+
+#[test]
+fn val_constants_form_gives_the_same_spectrum() {
+    let f = analyse(&system(sam::problems::NUTATION_DAMPER), &Options::default()).unwrap();
+    let c = analyse(
+        &system(sam::problems::NUTATION_DAMPER_CONSTANTS),
+        &Options::default(),
+    )
+    .unwrap();
+    assert!(!c.exact_available);
+    for (a, b) in f.axes.iter().zip(&c.axes) {
+        let (sa, sb) = (a.spectrum().unwrap(), b.spectrum().unwrap());
+        assert_eq!(sa.verdict, sb.verdict);
+        for (x, y) in sa.modes.iter().zip(&sb.modes) {
+            assert!((x.eigenvalue - y.eigenvalue).norm() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn val_chart_verdict_flips_where_runs_flip() {
+    // The paper's damper slides along b1, across a spin about b3: the centrifugal pull on P
+    // grows with Ω² until it beats the spring, and the spin about b3 turns from critical
+    // (x damped, nutation not felt) to unstable (x runs away).
+    use sam::stability::chart::{chart, Range};
+    let raw: sam::input::RawSystem = toml::from_str(sam::problems::NUTATION_DAMPER).unwrap();
+    let spin = Range::parse("spin=0.9..1.1:21").unwrap();
+    let c = chart(&raw, "nutation_damper.toml", &[spin], Some(2), None).unwrap();
+    let flip = c
+        .points
+        .windows(2)
+        .position(|w| w[0].verdict != w[1].verdict)
+        .expect("the verdict flips in 0.9..1.1 rad/s");
+    let (below, above) = (&c.points[flip], &c.points[flip + 1]);
+    assert_eq!(below.verdict, Some(Verdict::Critical));
+    assert_eq!(above.verdict, Some(Verdict::Unstable));
+    assert!(c.points[flip + 1..]
+        .iter()
+        .all(|p| p.verdict == Some(Verdict::Unstable)));
+    // Runs at the two grid values either side: ω(0) = Ω b3, x(0) = 1 mm.
+    let x_late = |omega: f64| {
+        let changes = [
+            ("omega1".to_string(), 0.0),
+            ("omega2".to_string(), 0.0),
+            ("omega3".to_string(), omega),
+            ("x".to_string(), 1e-3),
+        ];
+        let changed = sam::overrides::apply_all(&raw, "f.toml", &changes).unwrap();
+        let s = sam::model::System::from_raw(&changed, "f.toml").unwrap();
+        [
+            run_linear(&s, 1000.0, 1.0, 1e-10, 1e-13),
+            run_exact(&s, 1000.0, 1.0, 1e-10, 1e-13),
+        ]
+        .map(|t| {
+            t.rows[900..]
+                .iter()
+                .map(|r| r.q[0].abs())
+                .fold(0.0, f64::max)
+                / 1e-3
+        })
+    };
+    let (w_below, w_above) = (below.values[0], above.values[0]);
+    let (decay, growth) = (x_late(w_below), x_late(w_above));
+    println!("x(900..1000 s)/x(0): {decay:?} at {w_below} rad/s, {growth:?} at {w_above} rad/s");
+    assert!(
+        decay.iter().all(|&r| r < 0.1),
+        "x decays below the flip: {decay:?}"
+    );
+    assert!(
+        growth.iter().all(|&r| r > 10.0),
+        "x grows above the flip: {growth:?}"
+    );
+}
