@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod stability;
 mod sweep;
 
 /// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM, revived).
@@ -61,29 +62,7 @@ enum Command {
     /// Run a design sweep or Monte Carlo of a system on every core (see docs/sweep.md).
     Sweep(sweep::SweepArgs),
     /// Is a simple spin about each principal axis stable? Eigenvalues and a verdict.
-    Stability(StabilityArgs),
-}
-
-#[derive(Args, Debug)]
-struct StabilityArgs {
-    /// The system file (TOML).
-    file: PathBuf,
-    /// Analyse only the spin about this principal axis (1, 2 or 3).
-    #[arg(long, value_name = "1|2|3")]
-    axis: Option<usize>,
-    /// Spin rate in rad/s (default: |omega(0)| of the file).
-    #[arg(long, value_name = "RATE")]
-    spin: Option<f64>,
-    /// Design chart: vary a parameter, initial condition or `spin` over N values
-    /// (`:log` for geometric spacing); give once or twice. Needs -o.
-    #[arg(long, value_name = "NAME=LO..HI:N[:log]")]
-    vary: Vec<String>,
-    /// The chart's table (CSV), with --vary.
-    #[arg(short, long, value_name = "CHART.csv")]
-    output: Option<PathBuf>,
-    /// Also draw the chart (line or heat map with the stability boundary): .png or .svg.
-    #[arg(long, value_name = "FIG.png|.svg")]
-    plot: Option<PathBuf>,
+    Stability(stability::StabilityArgs),
 }
 
 #[derive(Args, Debug)]
@@ -179,7 +158,7 @@ fn run() -> Result<()> {
         } => cmd_plot(&tables, &output, title.as_deref(), system.as_deref()),
         Command::Report(args) => cmd_report(&args),
         Command::Sweep(args) => sweep::cmd_sweep(&args),
-        Command::Stability(args) => cmd_stability(&args),
+        Command::Stability(args) => stability::cmd_stability(&args),
     }
 }
 
@@ -489,70 +468,4 @@ fn command_line() -> String {
         .chain(std::env::args().skip(1).map(quote))
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-fn stability_options(axis: Option<usize>, spin: Option<f64>) -> Result<sam::stability::Options> {
-    let axis = match axis {
-        Some(k @ 1..=3) => Some(k - 1),
-        Some(k) => anyhow::bail!("--axis must be 1, 2 or 3, found {k}"),
-        None => None,
-    };
-    Ok(sam::stability::Options {
-        axis,
-        spin_rad_s: spin,
-    })
-}
-
-fn cmd_stability(args: &StabilityArgs) -> Result<()> {
-    let options = stability_options(args.axis, args.spin)?;
-    if !args.vary.is_empty() {
-        return cmd_stability_chart(args, &options);
-    }
-    anyhow::ensure!(
-        args.output.is_none() && args.plot.is_none(),
-        "-o and --plot belong to a design chart: give --vary NAME=LO..HI:N too"
-    );
-    let system = System::from_file(&args.file)?;
-    let report = sam::stability::analyse(&system, &options)?;
-    println!("{}", system.title());
-    print!("{}", report.render());
-    Ok(())
-}
-
-fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) -> Result<()> {
-    use sam::stability::chart::{chart, read_raw, Range};
-    let ranges = args
-        .vary
-        .iter()
-        .map(|v| Range::parse(v))
-        .collect::<Result<Vec<_>, _>>()?;
-    let out = args
-        .output
-        .as_ref()
-        .context("a design chart (--vary) needs -o CHART.csv for its table")?;
-    if let Some(p) = &args.plot {
-        sam::plot::Format::of(p)?;
-    }
-    let (raw, file) = read_raw(&args.file)?;
-    let c = chart(&raw, &file, &ranges, options.axis, options.spin_rad_s)?;
-    c.write_csv(out)?;
-    let count =
-        |v: Option<sam::stability::Verdict>| c.points.iter().filter(|p| p.verdict == v).count();
-    println!("{}", c.title);
-    println!(
-        "chart            spin about b{}, {} points: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} without a simple spin",
-        c.axis + 1,
-        c.points.len(),
-        count(Some(sam::stability::Verdict::Unstable)),
-        count(Some(sam::stability::Verdict::AsymptoticallyStable)),
-        count(Some(sam::stability::Verdict::Critical)),
-        count(Some(sam::stability::Verdict::Marginal)),
-        count(None)
-    );
-    println!("table            {}", out.display());
-    if let Some(p) = &args.plot {
-        sam::stability::figure::write_chart_figure(&c, p)?;
-        println!("plot             {}", p.display());
-    }
-    Ok(())
 }
