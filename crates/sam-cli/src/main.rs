@@ -19,9 +19,9 @@ use std::time::Instant;
 mod stability;
 mod sweep;
 
-/// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM, revived).
+/// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM).
 ///
-/// Describe the spacecraft once, in a TOML file (docs/input.md; examples/ has some):
+/// sam revives Roth & Kane's 1976 program SAM. Describe the spacecraft once, in a TOML file (docs/input.md; examples/ has some):
 /// `sam check FILE` validates it and prints the derived quantities, `sam run FILE
 /// --plot fig.png` integrates it, `sam compare FILE` judges the linearization.
 #[derive(Parser, Debug)]

@@ -381,6 +381,11 @@ fn help_says_what_sam_does_and_fits_80_columns() {
         "{s}"
     );
     assert!(!s.contains("command-line program"), "{s}");
+    // The one-line description fits a line of its own.
+    assert!(
+        s.lines().next().unwrap().ends_with("(Roth & Kane's SAM)."),
+        "{s}"
+    );
     for args in [
         &["--help"][..],
         &["-h"],
@@ -389,6 +394,8 @@ fn help_says_what_sam_does_and_fits_80_columns() {
         &["check", "--help"],
         &["plot", "--help"],
         &["report", "--help"],
+        &["sweep", "--help"],
+        &["stability", "--help"],
     ] {
         let out = sam(args, dir.path());
         assert!(out.status.success(), "{args:?}");
