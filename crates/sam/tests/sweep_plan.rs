@@ -98,3 +98,47 @@ fn val_percentiles_match_numpy_linear_interpolation() {
     assert_eq!(p(100.0), 10.0);
     assert_eq!(table::percentile(&[f64::NAN], 50.0), None);
 }
+
+#[test]
+fn val_stability_columns_equal_the_analysis_of_the_edited_file() {
+    let sweep = r#"
+system = "nutation_damper.toml"
+t_end = 10.0
+stability = true
+[vary]
+omega1 = [1.0, 0.01]
+omega3 = [0.0, 1.0]
+"#;
+    let p = plan(sweep);
+    let h = table::header(&p);
+    assert_eq!(&h[h.len() - 3..], &["stability", "e_fold_s", "error"]);
+    for index in 0..p.len() {
+        let row = sam::sweep::run_case(&p, index);
+        let m = row.outcome.clone().unwrap();
+        // The independent reference: the file with omega(0) typed in, analysed directly.
+        let omega = format!("omega = [{:?}, 0.1, {:?}]", row.values[0], row.values[1]);
+        let text = NUTATION_DAMPER.replace("omega = [1.0, 0.1, 0.0]", &omega);
+        assert!(text.contains(&omega));
+        let system = sam::model::System::from_toml_str(&text, "edited.toml").unwrap();
+        let options = sam::stability::Options {
+            axis: Some(sam::stability::nearest_axis(&system)),
+            spin_rad_s: None,
+        };
+        let report = sam::stability::analyse(&system, &options).unwrap();
+        let spectrum = report.axes[0].spectrum().unwrap();
+        assert_eq!(
+            m.stability,
+            Some((spectrum.verdict.token(), spectrum.efold_s()))
+        );
+    }
+    // The paper's spin about the minor axis b1 with the damper: unstable (energy sink).
+    let (verdict, e_fold_s) = sam::sweep::run_case(&p, 0)
+        .outcome
+        .unwrap()
+        .stability
+        .unwrap();
+    assert_eq!(verdict, "unstable");
+    assert!(e_fold_s.unwrap() > 0.0);
+    let line = String::from_utf8(table::row_line(&p, &sam::sweep::run_case(&p, 0))).unwrap();
+    assert!(line.contains(",unstable,"), "{line}");
+}

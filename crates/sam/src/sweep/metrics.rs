@@ -128,9 +128,28 @@ fn simulate(plan: &SweepPlan, values: &[f64]) -> Result<(Metrics, Vec<Trajectory
         eps_drift: s.eps_norm_drift,
         energy_drift: s.energy_balance_drift,
         max_dalpha_deg: dalpha,
-        stability: None,
+        stability: if plan.stability {
+            Some(stability_of(&system)?)
+        } else {
+            None
+        },
     };
     Ok((metrics, trajectories))
+}
+
+/// The verdict on the simple spin about the principal axis nearest ω(0), at |ω(0)|
+/// ([`crate::stability::analyse`]), as the table writes it, and its e-folding time, s.
+pub fn stability_of(system: &System) -> Result<(String, Option<f64>), String> {
+    use crate::stability::{analyse, nearest_axis, Options, Outcome};
+    let options = Options {
+        axis: Some(nearest_axis(system)),
+        spin_rad_s: None,
+    };
+    let report = analyse(system, &options).map_err(|e| e.to_string())?;
+    Ok(match report.axes.first().map(|a| &a.outcome) {
+        Some(Outcome::Analysed(s)) => (s.verdict.token(), s.efold_s()),
+        Some(Outcome::NoSpin { .. }) | None => ("no_simple_spin".to_string(), None),
+    })
 }
 
 /// The first time α passes `threshold_deg` (upwards if it starts below, downwards if it

@@ -8,6 +8,7 @@
 //! t_end = 2000.0                    # s, optional: overrides the system file
 //! dt = 1.0                          # s, optional
 //! alpha_threshold_deg = 20.0        # optional: adds the column t_cross_s
+//! stability = true                  # optional: adds stability, e_fold_s
 //! cases = 1000                      # draws only: cases per grid point
 //! seed = 1                          # draws only
 //!
@@ -44,6 +45,8 @@ struct RawSweep {
     cases: Option<i64>,
     #[serde(default)]
     seed: Option<i64>,
+    #[serde(default)]
+    stability: Option<bool>,
     #[serde(default)]
     vary: BTreeMap<String, toml::Spanned<toml::Value>>,
 }
@@ -205,7 +208,7 @@ pub fn from_parts(
         seed,
         model,
         alpha_threshold_deg: raw.alpha_threshold_deg,
-        stability: false,
+        stability: raw.stability.unwrap_or(false),
         hash,
         text: text.to_string(),
         system_text: system_text.to_string(),
