@@ -238,7 +238,7 @@ struct Progress {
     bar: Option<ProgressBar>,
     t_end_s: f64,
     /// The model being integrated and when it started (the rate is per model).
-    current: RefCell<(String, Instant)>,
+    current: RefCell<(Option<sam::engine::Model>, Instant)>,
 }
 
 impl Progress {
@@ -257,15 +257,15 @@ impl Progress {
         Progress {
             bar,
             t_end_s: system.integration().t_end_s,
-            current: RefCell::new((String::new(), Instant::now())),
+            current: RefCell::new((None, Instant::now())),
         }
     }
 
-    fn update(&self, model: &str, t: f64) {
+    fn update(&self, model: sam::engine::Model, t: f64) {
         let Some(bar) = &self.bar else { return };
         let mut current = self.current.borrow_mut();
-        if current.0 != model {
-            *current = (model.to_string(), Instant::now());
+        if current.0 != Some(model) {
+            *current = (Some(model), Instant::now());
             bar.reset_eta();
         }
         let rate = t / current.1.elapsed().as_secs_f64().max(1e-9);
@@ -286,7 +286,7 @@ impl Drop for Progress {
 fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> Result<Trajectory> {
     let progress = Progress::new(system, quiet);
     Ok(integrate(engine, system.integration(), &mut |t| {
-        progress.update(engine.name(), t)
+        progress.update(engine.model(), t)
     })?)
 }
 

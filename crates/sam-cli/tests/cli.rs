@@ -143,7 +143,7 @@ fn bad_file_fails_cleanly_and_writes_nothing() {
     let err = text(&out.stderr);
     assert!(
         err.contains("bad.toml")
-            && err.contains("bodies[1] (P).mass")
+            && err.contains("bodies[2] (P).mass")
             && err.contains("must be positive"),
         "{err}"
     );

@@ -282,7 +282,7 @@ fn val_a_failing_case_gets_its_error_and_the_others_run() {
     assert!(lines[1].starts_with("0,52.748,ok,"), "{}", lines[1]);
     assert!(lines[2].starts_with("1,-1.0,failed,,,,,,"), "{}", lines[2]);
     assert!(
-        lines[2].contains("system.toml: field `bodies[1]"),
+        lines[2].contains("system.toml: field `bodies[2] (P)"),
         "{}",
         lines[2]
     );

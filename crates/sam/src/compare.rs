@@ -4,6 +4,7 @@
 //! reports the largest differences in α, q_r and q̇_r and the first time |Δα| exceeds a
 //! threshold (default 0.2°, the paper's figure for its example).
 
+use crate::engine::Model;
 use crate::exact::ExactModel;
 use crate::integrate::{integrate, Trajectory};
 use crate::linear::LinearModel;
@@ -52,14 +53,14 @@ impl Comparison {
     pub fn run(
         system: &System,
         threshold_deg: f64,
-        progress: &mut dyn FnMut(&str, f64),
+        progress: &mut dyn FnMut(Model, f64),
     ) -> Result<Self> {
         let exact_engine = ExactModel::new(system)?;
         let linear = integrate(&LinearModel::new(system), system.integration(), &mut |t| {
-            progress("linear", t)
+            progress(Model::Linear, t)
         })?;
         let exact = integrate(&exact_engine, system.integration(), &mut |t| {
-            progress("exact", t)
+            progress(Model::Exact, t)
         })?;
         Ok(Self::of(linear, exact, threshold_deg))
     }

@@ -4,6 +4,32 @@
 //! append states of its own (the exact engine integrates the dissipated work).
 
 use crate::jet::Vec3;
+use std::fmt;
+
+/// Which equations of motion an engine integrates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// SAM's equations, linearized in q ([`crate::linear`]).
+    Linear,
+    /// The exact equations, nonlinear in q ([`crate::exact`]).
+    Exact,
+}
+
+impl Model {
+    /// "linear" or "exact", as in tables and messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Linear => "linear",
+            Model::Exact => "exact",
+        }
+    }
+}
+
+impl fmt::Display for Model {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// One output row: the paper's list, plus the invariants sam monitors.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,8 +73,8 @@ pub trait Engine {
     fn rhs(&self, y: &[f64], dy: &mut [f64]);
     /// The output row at (t, y).
     fn observe(&self, t_s: f64, y: &[f64]) -> Row;
-    /// Short name: "linear" or "exact".
-    fn name(&self) -> &'static str;
+    /// Which equations these are.
+    fn model(&self) -> Model;
 }
 
 /// ε from the state.

@@ -1,5 +1,14 @@
 //! Typed errors of the library. Each names the input at fault: file, field and reason.
+//!
+//! A wrong value in a system file is a [`SamError::Input`]: the file, the field's path
+//! (1-based and naming the item, like the paper's q_1…q_n: `coordinates[1] (x).dissipation`,
+//! `bodies[2] (P).position[2]`) and a [`Reason`] that carries the values at fault, so a
+//! program (or a test) can match on what is wrong rather than on the text.
 
+use crate::expr::ExprError;
+use crate::input::Form;
+use crate::integrate::SettingsError;
+use std::fmt;
 use std::path::PathBuf;
 
 /// Everything that can go wrong between a system file and a written table.
@@ -26,18 +35,18 @@ pub enum SamError {
     Input {
         /// The file.
         file: String,
-        /// The field, as a path such as `bodies[1].position[0]`.
+        /// The field, as a 1-based path such as `bodies[2] (P).position[1]`.
         field: String,
         /// What is wrong.
-        reason: String,
+        reason: Reason,
     },
-    /// The request cannot be met for this system (e.g. the exact model of a constants file).
+    /// The request cannot be met for this system.
     #[error("{file}: {reason}")]
     Unsupported {
         /// The file.
         file: String,
         /// Why.
-        reason: String,
+        reason: Unsupported,
     },
     /// The integrator gave up.
     #[error("integration stopped at t = {t_s} s: {reason}")]
@@ -45,7 +54,7 @@ pub enum SamError {
         /// Time reached, s.
         t_s: f64,
         /// The integrator's reason.
-        reason: String,
+        reason: IntegrationFailure,
     },
     /// An output could not be written.
     #[error("{}: cannot write: {io}", path.display())]
@@ -55,7 +64,394 @@ pub enum SamError {
         /// The operating system's reason.
         io: std::io::Error,
     },
+    /// A plot was asked for in a format sam cannot draw (by the file's extension).
+    #[error("{}: a plot file must end in .png or .svg", path.display())]
+    PlotFormat {
+        /// The requested output path.
+        path: PathBuf,
+    },
 }
 
 /// Result with [`SamError`].
 pub type Result<T, E = SamError> = std::result::Result<T, E>;
+
+/// A request a system cannot meet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unsupported {
+    /// The exact model of a constants-form file.
+    ExactNeedsFunctions,
+}
+
+impl fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Unsupported::ExactNeedsFunctions => write!(
+                f,
+                "the exact model needs the functions form: a constants-form file holds the \
+                 geometry only at q = 0 (values and derivatives there), not at the \
+                 configurations the exact equations visit"
+            ),
+        }
+    }
+}
+
+/// Why the integrator stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IntegrationFailure {
+    /// The step budget ran out.
+    TooManySteps {
+        /// Steps taken.
+        steps: u32,
+    },
+    /// The step size fell below round-off.
+    StepSizeUnderflow,
+    /// The stiffness test fired.
+    Stiff,
+}
+
+impl fmt::Display for IntegrationFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            IntegrationFailure::TooManySteps { steps } => {
+                write!(f, "more than {steps} steps were needed")
+            }
+            IntegrationFailure::StepSizeUnderflow => write!(
+                f,
+                "the step size fell below round-off; the motion may be singular (e.g. Ĩ + A_r q_r \
+                 no longer invertible) or the tolerances too tight"
+            ),
+            IntegrationFailure::Stiff => write!(f, "the problem became stiff"),
+        }
+    }
+}
+
+/// A configuration q at which a check failed; `None` is q = 0.
+fn at_q(q: &Option<Vec<f64>>) -> String {
+    match q {
+        None => String::new(),
+        Some(q) => format!(" at q = {q:?}"),
+    }
+}
+
+fn triple(v: &[f64; 3]) -> String {
+    format!("[{:.6}, {:.6}, {:.6}]", v[0], v[1], v[2])
+}
+
+/// What is wrong with one field of the input. Each message reads after the field's name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Reason {
+    /// An expression does not parse or names something undefined.
+    Expression {
+        /// The text as written.
+        text: String,
+        /// The parser's error.
+        error: ExprError,
+    },
+    /// A number that must be constant uses a coordinate.
+    DependsOnCoordinates,
+    /// A value is infinite or NaN.
+    NotFinite {
+        /// The value.
+        value: f64,
+    },
+    /// A value that must be positive is not.
+    NotPositive {
+        /// The value.
+        value: f64,
+    },
+    /// A list has the wrong number of entries.
+    WrongLength {
+        /// Entries needed.
+        expected: usize,
+        /// Entries found.
+        found: usize,
+    },
+    /// A 3×3 matrix does not have 3 rows.
+    NotThreeRows {
+        /// Rows found.
+        found: usize,
+    },
+    /// A 3×3 matrix is not 3 rows of 3.
+    NotThreeByThree,
+    /// A list needs one entry per internal coordinate.
+    NotOnePerCoordinate {
+        /// What each entry is, e.g. "row [g1, g2, g3]".
+        what: &'static str,
+        /// n.
+        n: usize,
+        /// Entries found.
+        found: usize,
+    },
+    /// A parameter's name is not an identifier or is reserved.
+    UnusableParameterName,
+    /// A coordinate's name is not an identifier or is reserved.
+    UnusableName {
+        /// The name.
+        name: String,
+    },
+    /// A coordinate's name (or its `_dot` rate) is used twice.
+    UsedTwice {
+        /// The name.
+        name: String,
+    },
+    /// A coordinate's name (or its `_dot` rate) is also a parameter.
+    AlsoParameter {
+        /// The name.
+        name: String,
+    },
+    /// The file has no bodies.
+    NoBodies,
+    /// A required field is absent.
+    Missing {
+        /// What the field holds.
+        what: &'static str,
+    },
+    /// Two fields that exclude each other are both given.
+    BothGiven {
+        /// The one.
+        first: &'static str,
+        /// The other.
+        second: &'static str,
+    },
+    /// A field of the other input form.
+    OtherForm {
+        /// The form the field belongs to.
+        belongs_to: Form,
+        /// What to give instead.
+        instead: &'static str,
+    },
+    /// A matrix that must be symmetric is not.
+    NotSymmetric,
+    /// Ṽ_{,rs} is not symmetric.
+    HessianNotSymmetric,
+    /// A body's principal moments violate the triangle inequalities or are negative.
+    NotPhysicalInertia {
+        /// Principal moments, kg m².
+        moments_kgm2: [f64; 3],
+    },
+    /// A rotation axis is not 1, 2 or 3.
+    NotAnAxis {
+        /// The axis given.
+        axis: i64,
+    },
+    /// β is not a proper rotation.
+    NotRotation {
+        /// max |β βᵀ − 1|.
+        deviation: f64,
+        /// det β.
+        determinant: f64,
+        /// Where (None: q = 0).
+        at: Option<Vec<f64>>,
+    },
+    /// g or β evaluates to a non-finite number.
+    NotFiniteAt {
+        /// Where (None: q = 0).
+        at: Option<Vec<f64>>,
+    },
+    /// β̃_{,r} β̃ᵀ is not skew-symmetric.
+    BetaRateNotSkew,
+    /// ω̃_{,r} does not follow from β̃ and β̃_{,r}.
+    OmegaRInconsistent {
+        /// The ω̃_{,r} that β̃ gives.
+        derived: [f64; 3],
+    },
+    /// ω̃_{,rs} does not follow from β̃.
+    OmegaRsInconsistent {
+        /// The ω̃_{,rs} that β̃ gives.
+        derived: [f64; 3],
+    },
+    /// V uses a rate.
+    PotentialDependsOnRates,
+    /// D_r(q, 0) ≠ 0, against the paper's (3).
+    DissipationAtRest {
+        /// D_r with all rates zero.
+        value: f64,
+        /// Where (None: q = 0).
+        at: Option<Vec<f64>>,
+    },
+    /// b1, b2, b3 are not principal axes of S at q = 0.
+    NotPrincipal {
+        /// The nonzero products of inertia (i, j, I_ij in kg m², 1-based indices).
+        products: Vec<(usize, usize, f64)>,
+        /// The principal axes (columns) in b-components.
+        axes: Box<[[f64; 3]; 3]>,
+        /// Their moments, kg m².
+        moments_kgm2: [f64; 3],
+    },
+    /// A central principal moment of S is not positive.
+    MomentsNotPositive {
+        /// The moments, kg m².
+        moments_kgm2: [f64; 3],
+    },
+    /// U of (49) is not positive definite.
+    UNotPositiveDefinite {
+        /// Its eigenvalues.
+        eigenvalues: Vec<f64>,
+    },
+    /// Integration settings.
+    Settings(SettingsError),
+    /// A table is not one sam wrote.
+    NotASamTable {
+        /// The columns it must start with.
+        expected: String,
+    },
+    /// After eps_sq the columns are not pairs NAME, NAME_dot.
+    ColumnsNotPaired,
+    /// The CSV reader's complaint.
+    Csv {
+        /// Its message.
+        message: String,
+    },
+    /// A cell is not a number.
+    NotANumber {
+        /// The cell.
+        cell: String,
+    },
+    /// A row has the wrong number of cells.
+    WrongColumnCount,
+    /// A table has no rows.
+    NoRows,
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use Reason::*;
+        match self {
+            Expression { text, error } => write!(f, "`{text}`: {error}"),
+            DependsOnCoordinates => write!(f, "must not depend on the coordinates"),
+            NotFinite { value } => write!(f, "value {value} is not finite"),
+            NotPositive { value } => write!(f, "must be positive, found {value}"),
+            WrongLength { expected, found } => {
+                write!(f, "needs {expected} components, found {found}")
+            }
+            NotThreeRows { found } => write!(f, "needs 3 rows of 3, found {found} rows"),
+            NotThreeByThree => write!(f, "needs 3 rows of 3"),
+            NotOnePerCoordinate { what, n, found } => write!(
+                f,
+                "needs one {what} per internal coordinate ({n}), found {found}"
+            ),
+            UnusableParameterName => write!(
+                f,
+                "is not a usable name (letters, digits and _; not a function name or pi)"
+            ),
+            UnusableName { name } => write!(f, "`{name}` is not a usable name"),
+            UsedTwice { name } => write!(f, "`{name}` is used twice"),
+            AlsoParameter { name } => write!(f, "`{name}` is also a parameter"),
+            NoBodies => write!(f, "the system needs at least one body"),
+            Missing { what } => write!(f, "is missing ({what})"),
+            BothGiven { first, second } => write!(f, "give either {first} or {second}, not both"),
+            OtherForm {
+                belongs_to,
+                instead,
+            } => {
+                let form = match belongs_to {
+                    Form::Functions => "functions",
+                    Form::Constants => "constants",
+                };
+                write!(f, "belongs to the {form} form; {instead}")
+            }
+            NotSymmetric => write!(f, "must be symmetric"),
+            HessianNotSymmetric => write!(f, "Ṽ_{{,rs}} must be symmetric (it is a Hessian)"),
+            NotPhysicalInertia { moments_kgm2: m } => write!(
+                f,
+                "principal moments {:.6e}, {:.6e}, {:.6e} kg m² are not those of a physical body \
+                 (each must be ≥ 0 and no larger than the sum of the other two)",
+                m[0], m[1], m[2]
+            ),
+            NotAnAxis { axis } => write!(f, "must be 1, 2 or 3, found {axis}"),
+            NotRotation {
+                deviation,
+                determinant,
+                at,
+            } => write!(
+                f,
+                "β must be a proper rotation (orthonormal, determinant +1){}; β βᵀ differs from \
+                 the identity by {deviation:.3e} and det β = {determinant:.6}",
+                at_q(at)
+            ),
+            NotFiniteAt { at } => write!(f, "is not finite{}", at_q(at)),
+            BetaRateNotSkew => write!(
+                f,
+                "β̃_{{,r}} β̃ᵀ must be skew-symmetric (β stays a rotation as q_r changes)"
+            ),
+            OmegaRInconsistent { derived } => write!(
+                f,
+                "ω̃_{{,r}} is inconsistent with β̃ and β̃_{{,r}}: [ω̃_{{,r}}]× = β̃_{{,r}} β̃ᵀ gives {}",
+                triple(derived)
+            ),
+            OmegaRsInconsistent { derived } => write!(
+                f,
+                "ω̃_{{,rs}} is inconsistent with β̃: β̃_{{,rs}} β̃ᵀ + β̃_{{,r}} β̃_{{,s}}ᵀ gives {}",
+                triple(derived)
+            ),
+            PotentialDependsOnRates => write!(f, "V must depend on q only, not on the rates"),
+            DissipationAtRest { value, at } => write!(
+                f,
+                "D_r(q, 0) must vanish (the paper's (3)): with all rates zero it is {value:.6e}{}",
+                if at.is_none() {
+                    " at q = 0".to_string()
+                } else {
+                    at_q(at)
+                }
+            ),
+            NotPrincipal {
+                products,
+                axes,
+                moments_kgm2,
+            } => {
+                let products: Vec<String> = products
+                    .iter()
+                    .map(|(i, j, v)| format!("I{i}{j} = {v:.6e} kg m²"))
+                    .collect();
+                let axes: Vec<String> = (0..3)
+                    .map(|k| {
+                        format!(
+                            "b{}' = [{:.6}, {:.6}, {:.6}] (moment {:.6e} kg m²)",
+                            k + 1,
+                            axes[0][k],
+                            axes[1][k],
+                            axes[2][k],
+                            moments_kgm2[k]
+                        )
+                    })
+                    .collect();
+                write!(
+                    f,
+                    "b1, b2, b3 are not principal axes of inertia of S for S* at q = 0: \
+                     the products of inertia {} are nonzero. The principal axes, in b-components, \
+                     are {}. Describe the bodies in those axes, or set \
+                     `align_b_to_principal_axes = true` to let sam rotate B onto them",
+                    products.join(", "),
+                    axes.join("; ")
+                )
+            }
+            MomentsNotPositive { moments_kgm2: d } => write!(
+                f,
+                "the central principal moments of inertia of S at q = 0 ({:.6e}, {:.6e}, {:.6e} kg m²) \
+                 must all be positive",
+                d[0], d[1], d[2]
+            ),
+            UNotPositiveDefinite { eigenvalues } => {
+                let list: Vec<String> = eigenvalues.iter().map(|x| format!("{x:.6e}")).collect();
+                write!(
+                    f,
+                    "U = M̃ − h̃·Ĩ⁻¹h̃ (the paper's (49)) is not positive definite (eigenvalues {}): \
+                     some coordinate moves no mass, or the coordinates are not independent",
+                    list.join(", ")
+                )
+            }
+            Settings(e) => write!(f, "{e}"),
+            NotASamTable { expected } => {
+                write!(f, "not a sam table: the columns must start with {expected}")
+            }
+            ColumnsNotPaired => write!(
+                f,
+                "after eps_sq the columns must come in pairs NAME, NAME_dot"
+            ),
+            Csv { message } => write!(f, "{message}"),
+            NotANumber { cell } => write!(f, "`{cell}` is not a number"),
+            WrongColumnCount => write!(f, "wrong number of columns"),
+            NoRows => write!(f, "the table has no rows"),
+        }
+    }
+}

@@ -19,8 +19,8 @@
 //! energy balance T + V − W = const measures the internal equations.
 
 use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
-use crate::engine::{eps_of, Engine, Row};
-use crate::error::{Result, SamError};
+use crate::engine::{eps_of, Engine, Model, Row};
+use crate::error::{Result, SamError, Unsupported};
 use crate::expr::Expr;
 use crate::forces::{gradient, Forces};
 use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
@@ -74,10 +74,7 @@ impl ExactModel {
             }),
             _ => Err(SamError::Unsupported {
                 file: system.source().to_string(),
-                reason: "the exact model needs the functions form: a constants-form file holds \
-                         the geometry only at q = 0 (values and derivatives there), not at the \
-                         configurations the exact equations visit"
-                    .to_string(),
+                reason: Unsupported::ExactNeedsFunctions,
             }),
         }
     }
@@ -254,7 +251,7 @@ impl Engine for ExactModel {
         }
     }
 
-    fn name(&self) -> &'static str {
-        "exact"
+    fn model(&self) -> Model {
+        Model::Exact
     }
 }

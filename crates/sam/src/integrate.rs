@@ -6,8 +6,8 @@
 //! grid t_k = k·dt. The test `val_dense_output_meets_tolerance` shows that the values on the
 //! grid meet the requested tolerance.
 
-use crate::engine::{Engine, Row};
-use crate::error::{Result, SamError};
+use crate::engine::{Engine, Model, Row};
+use crate::error::{IntegrationFailure, Result, SamError};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DVector, DefaultAllocator, Dim, OVector, SVector};
 use ode_solvers::dop853::Dop853;
@@ -129,8 +129,8 @@ impl Integration {
 /// The motion on the output grid, and what the integrator did.
 #[derive(Debug, Clone)]
 pub struct Trajectory {
-    /// Engine name ("linear" or "exact").
-    pub model: &'static str,
+    /// Which equations produced it.
+    pub model: Model,
     /// Rows on the grid t = 0, dt, 2dt, …, t_end.
     pub rows: Vec<Row>,
     /// Right-hand-side evaluations.
@@ -220,15 +220,10 @@ where
     let stats = solver.integrate().map_err(|e| {
         let (t_s, reason) = match e {
             IntegrationError::MaxNumStepReached { x, n_step } => {
-                (x, format!("more than {n_step} steps were needed"))
+                (x, IntegrationFailure::TooManySteps { steps: n_step })
             }
-            IntegrationError::StepSizeUnderflow { x } => (
-                x,
-                "the step size fell below round-off; the motion may be singular (e.g. Ĩ + A_r q_r no \
-                 longer invertible) or the tolerances too tight"
-                    .to_string(),
-            ),
-            IntegrationError::StiffnessDetected { x } => (x, "the problem became stiff".to_string()),
+            IntegrationError::StepSizeUnderflow { x } => (x, IntegrationFailure::StepSizeUnderflow),
+            IntegrationError::StiffnessDetected { x } => (x, IntegrationFailure::Stiff),
         };
         SamError::Integration { t_s, reason }
     })?;
@@ -244,7 +239,7 @@ where
         rows.push(engine.observe(t_grid, y.as_slice()));
     }
     Ok(Trajectory {
-        model: engine.name(),
+        model: engine.model(),
         rows,
         evaluations: u64::from(stats.num_eval),
         accepted_steps: u64::from(stats.accepted_steps),

@@ -23,7 +23,7 @@
 //! equations directly. Attitude may be arbitrarily large: ε is integrated exactly.
 
 use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
-use crate::engine::{eps_of, Engine, Row};
+use crate::engine::{eps_of, Engine, Model, Row};
 use crate::jet::{Mat3, Vec3};
 use crate::model::System;
 use crate::scalar::Real;
@@ -281,8 +281,8 @@ impl Engine for LinearModel {
         }
     }
 
-    fn name(&self) -> &'static str {
-        "linear"
+    fn model(&self) -> Model {
+        Model::Linear
     }
 }
 

@@ -7,7 +7,7 @@
 //! into place, so a failed run never leaves a half-written table.
 
 use crate::engine::Row;
-use crate::error::{Result, SamError};
+use crate::error::{Reason, Result, SamError};
 use crate::jet::Vec3;
 use std::io::Write;
 use std::path::Path;
@@ -50,15 +50,11 @@ pub fn header(names: &[String], exact: bool) -> Vec<String> {
     h
 }
 
-/// The table as CSV text.
-pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
+/// The table as CSV text. Writing to memory fails only if the CSV writer does.
+pub fn to_csv(rows: &[Row], names: &[String]) -> std::result::Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let io = |e: csv::Error| SamError::Write {
-        path: "table".into(),
-        io: std::io::Error::other(e.to_string()),
-    };
     let exact = has_energy(rows);
-    w.write_record(header(names, exact)).map_err(io)?;
+    w.write_record(header(names, exact))?;
     let mut rec: Vec<String> = Vec::new();
     for r in rows {
         rec.clear();
@@ -82,12 +78,9 @@ pub fn to_csv(rows: &[Row], names: &[String]) -> Result<Vec<u8>> {
             rec.push((b - e).to_string());
             rec.extend(r.h_n.iter().map(|x| x.to_string()));
         }
-        w.write_record(&rec).map_err(io)?;
+        w.write_record(&rec)?;
     }
-    w.into_inner().map_err(|e| SamError::Write {
-        path: "table".into(),
-        io: std::io::Error::other(e.to_string()),
-    })
+    w.into_inner().map_err(|e| e.into_error().into())
 }
 
 /// A temporary file in the folder of `path`, ending in `suffix`: write it, then
@@ -133,7 +126,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// Writes the table of `rows` to `path` atomically.
 pub fn write_table(path: &Path, rows: &[Row], names: &[String]) -> Result<()> {
-    write_atomic(path, &to_csv(rows, names)?)
+    let csv = to_csv(rows, names).map_err(|e| write_error(path, std::io::Error::other(e)))?;
+    write_atomic(path, &csv)
 }
 
 /// A table read back from a CSV file that sam wrote.
@@ -153,7 +147,7 @@ pub struct Table {
 /// the column.
 pub fn read_table(path: &Path) -> Result<Table> {
     let file = path.display().to_string();
-    let bad = |field: String, reason: String| SamError::Input {
+    let bad = |field: String, reason: Reason| SamError::Input {
         file: file.clone(),
         field,
         reason,
@@ -163,11 +157,23 @@ pub fn read_table(path: &Path) -> Result<Table> {
             file: file.clone(),
             io,
         },
-        other => bad("header".into(), format!("{other:?}")),
+        other => bad(
+            "header".into(),
+            Reason::Csv {
+                message: format!("{other:?}"),
+            },
+        ),
     })?;
     let header: Vec<String> = reader
         .headers()
-        .map_err(|e| bad("header".into(), e.to_string()))?
+        .map_err(|e| {
+            bad(
+                "header".into(),
+                Reason::Csv {
+                    message: e.to_string(),
+                },
+            )
+        })?
         .iter()
         .map(str::to_string)
         .collect();
@@ -175,26 +181,29 @@ pub fn read_table(path: &Path) -> Result<Table> {
     if header.len() < fixed.len() || header[..fixed.len()] != fixed[..] {
         return Err(bad(
             "header".into(),
-            format!(
-                "not a sam table: the columns must start with {}",
-                fixed.join(",")
-            ),
+            Reason::NotASamTable {
+                expected: fixed.join(","),
+            },
         ));
     }
     let exact = header.len() >= fixed.len() + EXACT_COLUMNS.len()
         && header[header.len() - EXACT_COLUMNS.len()..] == EXACT_COLUMNS[..];
     let extra = &header[fixed.len()..header.len() - if exact { EXACT_COLUMNS.len() } else { 0 }];
     if !extra.len().is_multiple_of(2) || extra.chunks(2).any(|p| p[1] != format!("{}_dot", p[0])) {
-        return Err(bad(
-            "header".into(),
-            "after eps_sq the columns must come in pairs NAME, NAME_dot".into(),
-        ));
+        return Err(bad("header".into(), Reason::ColumnsNotPaired));
     }
     let coordinates: Vec<String> = extra.chunks(2).map(|p| p[0].clone()).collect();
     let n = coordinates.len();
     let mut rows = Vec::new();
     for (line, rec) in reader.records().enumerate() {
-        let rec = rec.map_err(|e| bad(format!("line {}", line + 2), e.to_string()))?;
+        let rec = rec.map_err(|e| {
+            bad(
+                format!("line {}", line + 2),
+                Reason::Csv {
+                    message: e.to_string(),
+                },
+            )
+        })?;
         let mut v = Vec::with_capacity(rec.len());
         for (k, cell) in rec.iter().enumerate() {
             let x: f64 = cell.trim().parse().map_err(|_| {
@@ -204,16 +213,15 @@ pub fn read_table(path: &Path) -> Result<Table> {
                         line + 2,
                         header.get(k).map_or("?", |s| s)
                     ),
-                    format!("`{cell}` is not a number"),
+                    Reason::NotANumber {
+                        cell: cell.to_string(),
+                    },
                 )
             })?;
             v.push(x);
         }
         if v.len() != header.len() {
-            return Err(bad(
-                format!("line {}", line + 2),
-                "wrong number of columns".into(),
-            ));
+            return Err(bad(format!("line {}", line + 2), Reason::WrongColumnCount));
         }
         let e = 11 + 2 * n; // first of the exact columns, if any
         rows.push(Row {
@@ -234,7 +242,7 @@ pub fn read_table(path: &Path) -> Result<Table> {
         });
     }
     if rows.is_empty() {
-        return Err(bad("rows".into(), "the table has no rows".into()));
+        return Err(bad("rows".into(), Reason::NoRows));
     }
     Ok(Table {
         coordinates,

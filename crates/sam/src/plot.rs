@@ -6,7 +6,7 @@
 //! are written atomically like tables.
 
 use crate::compare::Comparison;
-use crate::engine::Row;
+use crate::engine::{Model, Row};
 use crate::error::{Result, SamError};
 use crate::output::{persist, temp_beside, write_atomic};
 use crate::units::{num, Unit};
@@ -76,9 +76,8 @@ impl Format {
         {
             Some("png") => Ok(Format::Png),
             Some("svg") => Ok(Format::Svg),
-            _ => Err(SamError::Write {
+            _ => Err(SamError::PlotFormat {
                 path: path.to_path_buf(),
-                io: std::io::Error::other("a plot file must end in .png or .svg"),
             }),
         }
     }
@@ -239,7 +238,7 @@ pub fn run_figure(
     rows: &[Row],
     names: &[String],
     units: &[Unit],
-    model: &str,
+    model: Model,
     rigid: Option<&[Row]>,
 ) -> Figure {
     let mut alpha = vec![series(
@@ -261,7 +260,7 @@ pub fn run_figure(
         rows,
         dashed: false,
         colour_offset: 0,
-        linear: model == "linear",
+        linear: model == Model::Linear,
     }];
     let mut panels = vec![panel(ALPHA_CAPTION, "alpha (deg)", alpha)];
     if !names.is_empty() {

@@ -1,6 +1,7 @@
 //! Figures of a run that an analyst reads first: final α, largest |q_r|, and the drift of
 //! the quantities that exact motion conserves (H in N, ε1²+ε2²+ε3²+ε4², the energy balance).
 
+use crate::engine::Model;
 use crate::integrate::Trajectory;
 use crate::units::{num, small, with_unit, Unit};
 
@@ -10,8 +11,8 @@ pub const H_LIN_DRIFT_WARNING: f64 = 1e-2;
 /// Summary of one trajectory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
-    /// "linear" or "exact".
-    pub model: &'static str,
+    /// Which equations.
+    pub model: Model,
     /// Last time, s.
     pub t_end_s: f64,
     /// α at t = 0, deg.
@@ -99,7 +100,7 @@ impl Summary {
     /// Warnings an analyst should see (empty if none).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
-        if self.model == "linear" && self.h_mag_drift > H_LIN_DRIFT_WARNING {
+        if self.model == Model::Linear && self.h_mag_drift > H_LIN_DRIFT_WARNING {
             w.push(format!(
                 "|H_lin| drifted by {:.2} % (more than {:.0} %): the internal motion is no longer \
                  small and the linearized model may be inaccurate; check with `sam compare`",
@@ -122,7 +123,11 @@ impl Summary {
     pub fn render(&self, names: &[String], units: &[Unit]) -> String {
         let mut out = String::new();
         let mut line = |label: &str, value: String| out.push_str(&format!("{label:<17}{value}\n"));
-        let h = if self.model == "linear" { "H_lin" } else { "H" };
+        let h = if self.model == Model::Linear {
+            "H_lin"
+        } else {
+            "H"
+        };
         let deg = |x: f64| with_unit(x, "deg");
         let t = |x: f64| with_unit(x, "s");
         line("model", self.model.to_string());

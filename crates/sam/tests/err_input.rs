@@ -1,39 +1,81 @@
-//! Every check the model makes before integrating, each with a bad file: the error names
-//! the file, the field and the problem.
+//! Every check the model makes before integrating, each with a bad file: the error is an
+//! input error of the file, at the field (1-based, naming the item), of the expected kind.
 
 mod common;
 use common::with_line;
+use sam::error::{Reason, SamError};
+use sam::input::Form;
 use sam::model::System;
 use sam::problems::{NUTATION_DAMPER as F, NUTATION_DAMPER_CONSTANTS as C};
 
-fn error_of(text: &str) -> String {
+/// The field and reason of the input error `text` must raise.
+fn input_error(text: &str) -> (String, Reason) {
+    match System::from_toml_str(text, "bad.toml") {
+        Ok(_) => panic!("the bad file was accepted"),
+        Err(SamError::Input {
+            file,
+            field,
+            reason,
+        }) => {
+            assert_eq!(file, "bad.toml");
+            (field, reason)
+        }
+        Err(other) => panic!("not an input error: {other}"),
+    }
+}
+
+/// The parser's message for a file that is not valid TOML or not the documented layout.
+fn syntax_error(text: &str) -> String {
+    match System::from_toml_str(text, "bad.toml") {
+        Err(SamError::Syntax { file, message }) => {
+            assert_eq!(file, "bad.toml");
+            message
+        }
+        Ok(_) => panic!("the bad file was accepted"),
+        Err(other) => panic!("not a syntax error: {other}"),
+    }
+}
+
+/// The full message, as the user reads it.
+fn message(text: &str) -> String {
     match System::from_toml_str(text, "bad.toml") {
         Ok(_) => panic!("the bad file was accepted"),
         Err(e) => e.to_string(),
     }
 }
 
-fn assert_mentions(msg: &str, parts: &[&str]) {
-    assert!(msg.starts_with("bad.toml: "), "no file name in: {msg}");
-    for p in parts {
-        assert!(msg.contains(p), "`{p}` missing from: {msg}");
+/// Asserts the expression error at `field` for an undefined `name`.
+fn assert_undefined(text: &str, field: &str, name: &str) {
+    let (f, reason) = input_error(text);
+    assert_eq!(f, field);
+    match reason {
+        Reason::Expression { error, .. } => {
+            assert_eq!(error.message, format!("undefined name `{name}`"))
+        }
+        other => panic!("not an expression error: {other:?}"),
     }
 }
 
 #[test]
 fn err_unknown_field() {
     let text = F.replace("name = \"P\"", "name = \"P\"\ncolour = \"red\"");
-    assert_mentions(&error_of(&text), &["unknown field `colour`", "line"]);
+    let msg = syntax_error(&text);
+    assert!(
+        msg.contains("unknown field `colour`") && msg.contains("line"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn err_missing_field() {
     let text = F.replace("mass = \"m_P\"\n", "");
-    assert_mentions(&error_of(&text), &["missing field `mass`"]);
+    assert!(syntax_error(&text).contains("missing field `mass`"));
     let text = F.replace("t_end = 2000.0", "");
-    assert_mentions(&error_of(&text), &["missing field `t_end`"]);
+    assert!(syntax_error(&text).contains("missing field `t_end`"));
     let text = F.replace("position = [\"x\", \"a\", 0]", "");
-    assert_mentions(&error_of(&text), &["bodies[1] (P).position", "missing"]);
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[2] (P).position");
+    assert!(matches!(reason, Reason::Missing { .. }), "{reason:?}");
 }
 
 #[test]
@@ -42,55 +84,85 @@ fn err_undefined_name() {
         "position = [\"x\", \"a\", 0]",
         "position = [\"x\", \"b\", 0]",
     );
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[1] (P).position[1]", "undefined name `b`"],
-    );
+    assert_undefined(&text, "bodies[2] (P).position[2]", "b");
     let text = F.replace("\"-mu*x_dot\"", "\"-nu*x_dot\"");
-    assert_mentions(
-        &error_of(&text),
-        &["coordinates[0].dissipation", "undefined name `nu`"],
-    );
+    assert_undefined(&text, "coordinates[1] (x).dissipation", "nu");
     let text = F.replace("\"sigma*x^2/2\"", "\"sigma*x^2/2 + y\"");
-    assert_mentions(
-        &error_of(&text),
-        &["forces.potential", "undefined name `y`"],
+    assert_undefined(&text, "forces.potential", "y");
+    // The message names file, field and expression.
+    let msg = message(&text);
+    assert!(
+        msg.starts_with(
+            "bad.toml: field `forces.potential`: `sigma*x^2/2 + y`: undefined name `y`"
+        ),
+        "{msg}"
     );
 }
 
 #[test]
 fn err_wrong_dimensions() {
     let text = F.replace("position = [\"x\", \"a\", 0]", "position = [\"x\", \"a\"]");
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[1] (P).position", "needs 3 components, found 2"],
+    assert_eq!(
+        input_error(&text),
+        (
+            "bodies[2] (P).position".to_string(),
+            Reason::WrongLength {
+                expected: 3,
+                found: 2
+            }
+        )
     );
     let text = C.replace("g_r = [[1, 0, 0]]", "g_r = [[1, 0, 0], [0, 0, 0]]");
-    assert_mentions(
-        &error_of(&text),
-        &[
-            "bodies[1] (P).g_r",
-            "one row [g1, g2, g3] per internal coordinate (1), found 2",
-        ],
+    assert_eq!(
+        input_error(&text),
+        (
+            "bodies[2] (P).g_r".to_string(),
+            Reason::NotOnePerCoordinate {
+                what: "row [g1, g2, g3]",
+                n: 1,
+                found: 2
+            }
+        )
     );
     let text = with_line(F, "omega", "[1.0, 0.1]");
-    assert_mentions(&error_of(&text), &["initial.omega", "needs 3 components"]);
+    assert_eq!(
+        input_error(&text),
+        (
+            "initial.omega".to_string(),
+            Reason::WrongLength {
+                expected: 3,
+                found: 2
+            }
+        )
+    );
     let text = C.replace("v_rs = [[\"sigma\"]]", "v_rs = [[\"sigma\", 0]]");
-    assert_mentions(&error_of(&text), &["forces.v_rs[0]", "found 2"]);
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "forces.v_rs[1]");
+    assert!(
+        matches!(reason, Reason::NotOnePerCoordinate { found: 2, .. }),
+        "{reason:?}"
+    );
 }
 
 #[test]
 fn err_non_positive_mass() {
     let text = F.replace("mass = \"m_P\"", "mass = \"-m_P\"");
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[1] (P).mass", "must be positive"],
+    assert_eq!(
+        input_error(&text),
+        (
+            "bodies[2] (P).mass".to_string(),
+            Reason::NotPositive { value: -52.748 }
+        )
     );
     let text = F.replace("mass = \"m_P\"", "mass = 0");
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[1] (P).mass", "must be positive, found 0"],
+    assert_eq!(
+        input_error(&text),
+        (
+            "bodies[2] (P).mass".to_string(),
+            Reason::NotPositive { value: 0.0 }
+        )
     );
+    assert!(message(&text).ends_with("field `bodies[2] (P).mass`: must be positive, found 0"));
 }
 
 #[test]
@@ -99,54 +171,77 @@ fn err_beta_not_orthonormal() {
         "beta = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]",
         "beta = [[1, 0, 0], [0, 1.1, 0], [0, 0, 1]]",
     );
-    assert_mentions(&error_of(&text), &["bodies[0] (W).beta", "proper rotation"]);
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[1] (W).beta");
+    assert!(
+        matches!(reason, Reason::NotRotation { deviation, at: None, .. } if (deviation - 0.21).abs() < 1e-9),
+        "{reason:?}"
+    );
     // A reflection is orthonormal but not a rotation.
     let text = C.replace(
         "beta = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]",
         "beta = [[1, 0, 0], [0, 1, 0], [0, 0, -1]]",
     );
-    assert_mentions(&error_of(&text), &["bodies[0] (W).beta", "determinant"]);
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[1] (W).beta");
+    assert!(
+        matches!(reason, Reason::NotRotation { determinant, .. } if determinant == -1.0),
+        "{reason:?}"
+    );
     // Functions form: a matrix of expressions that stops being a rotation away from q = 0.
     let text = F.replace(
         "# no rotations: W is fixed in B (beta = identity)",
         "orientation_matrix = [[1, 0, 0], [0, \"cos(x)\", \"-sin(x)\"], [0, \"sin(x)\", \"2*cos(x)-1\"]]",
     );
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[0] (W).orientation_matrix", "at q = "],
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[1] (W).orientation_matrix");
+    assert!(
+        matches!(reason, Reason::NotRotation { at: Some(_), .. }),
+        "{reason:?}"
     );
 }
 
 #[test]
 fn err_omega_inconsistent_with_beta() {
     let text = C.replace("omega_r = [[0, 0, 0]]", "omega_r = [[0, 0, 1]]");
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[0] (W).omega_r[0]", "inconsistent with β̃"],
+    assert_eq!(
+        input_error(&text),
+        (
+            "bodies[1] (W).omega_r[1]".to_string(),
+            Reason::OmegaRInconsistent {
+                derived: [0.0, 0.0, 0.0]
+            }
+        )
     );
     let text = C.replace("omega_rs = [[[0, 0, 0]]]", "omega_rs = [[[0, 0.5, 0]]]");
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[0] (W).omega_rs[0][0]", "inconsistent"],
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[1] (W).omega_rs[1][1]");
+    assert!(
+        matches!(reason, Reason::OmegaRsInconsistent { .. }),
+        "{reason:?}"
     );
 }
 
 #[test]
 fn err_dissipation_not_zero_at_rest() {
     let text = F.replace("\"-mu*x_dot\"", "\"-mu*x_dot - 0.1*x\"");
-    assert_mentions(
-        &error_of(&text),
-        &[
-            "coordinates[0].dissipation",
-            "D_r(q, 0) must vanish",
-            "at q = ",
-        ],
-    );
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[1] (x).dissipation");
+    match reason {
+        Reason::DissipationAtRest { value, at: Some(q) } => {
+            assert!((value + 0.1 * q[0]).abs() < 1e-15, "{value} at {q:?}")
+        }
+        other => panic!("{other:?}"),
+    }
     let text = F.replace("\"-mu*x_dot\"", "\"-mu*(x_dot + 0.01)\"");
-    assert_mentions(
-        &error_of(&text),
-        &["coordinates[0].dissipation", "at q = 0"],
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[1] (x).dissipation");
+    assert!(
+        matches!(reason, Reason::DissipationAtRest { at: None, .. }),
+        "{reason:?}"
     );
+    assert!(message(&text).contains("D_r(q, 0) must vanish (the paper's (3))"));
+    assert!(message(&text).ends_with(" at q = 0"));
 }
 
 #[test]
@@ -156,10 +251,19 @@ fn err_u_not_positive_definite() {
         "[[bodies]]\nname = \"W\"",
         "[[coordinates]]\nname = \"y\"\n\n[[bodies]]\nname = \"W\"",
     );
-    assert_mentions(
-        &error_of(&text),
-        &["coordinates", "(49)", "not positive definite"],
-    );
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates");
+    match reason {
+        Reason::UNotPositiveDefinite { eigenvalues } => {
+            assert_eq!(eigenvalues.len(), 2);
+            assert!(
+                eigenvalues.iter().any(|e| e.abs() < 1e-12),
+                "{eigenvalues:?}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(message(&text).contains("(49)"));
 }
 
 #[test]
@@ -168,17 +272,26 @@ fn err_b_axes_not_principal_and_the_option_that_aligns_them() {
         "position = [\"x\", \"a\", 0]",
         "position = [\"x\", \"a\", 0.5]",
     );
-    let msg = error_of(&text);
-    assert_mentions(
-        &msg,
-        &[
-            "bodies",
-            "not principal axes",
-            "I23",
-            "b1' = [",
-            "align_b_to_principal_axes",
-        ],
-    );
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies");
+    match &reason {
+        Reason::NotPrincipal { products, .. } => {
+            assert!(
+                products.iter().any(|&(i, j, _)| (i, j) == (2, 3)),
+                "{products:?}"
+            )
+        }
+        other => panic!("{other:?}"),
+    }
+    let msg = message(&text);
+    for part in [
+        "not principal axes",
+        "I23",
+        "b1' = [",
+        "align_b_to_principal_axes",
+    ] {
+        assert!(msg.contains(part), "`{part}` missing from {msg}");
+    }
     let aligned = text.replace(
         "form = \"functions\"",
         "form = \"functions\"\nalign_b_to_principal_axes = true",
@@ -194,33 +307,96 @@ fn err_b_axes_not_principal_and_the_option_that_aligns_them() {
 
 #[test]
 fn err_bad_values_elsewhere() {
-    assert_mentions(
-        &error_of(&with_line(F, "dt", "-1")),
-        &["integration.dt", "positive"],
+    use sam::integrate::{Setting, SettingsError};
+    assert_eq!(
+        input_error(&with_line(F, "dt", "-1")),
+        (
+            "integration.dt".to_string(),
+            Reason::Settings(SettingsError::NotPositive {
+                setting: Setting::Dt,
+                value: -1.0
+            })
+        )
     );
-    assert_mentions(
-        &error_of(&with_line(F, "dt", "5000")),
-        &["integration.dt", "longer than t_end"],
+    assert_eq!(
+        input_error(&with_line(F, "dt", "5000")),
+        (
+            "integration.dt".to_string(),
+            Reason::Settings(SettingsError::DtLongerThanEnd {
+                dt_s: 5000.0,
+                t_end_s: 2000.0
+            })
+        )
     );
-    assert_mentions(
-        &error_of(&F.replace("form = \"functions\"", "form = \"tabular\"")),
-        &["unknown variant `tabular`"],
+    assert!(
+        syntax_error(&F.replace("form = \"functions\"", "form = \"tabular\""))
+            .contains("unknown variant `tabular`")
     );
     let text = F.replace(
         "position = [\"x\", \"a\", 0]",
         "position = [\"x\", \"a\", 0]\ng_r = [[1, 0, 0]]",
     );
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[1] (P).g_r", "belongs to the constants form"],
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[2] (P).g_r");
+    assert!(
+        matches!(
+            reason,
+            Reason::OtherForm {
+                belongs_to: Form::Constants,
+                ..
+            }
+        ),
+        "{reason:?}"
     );
     let text = F.replace("\"m_W*(L1^2 + L2^2)/12\"]", "\"m_W*(L1^2 + L2^2)/12*5\"]");
-    assert_mentions(
-        &error_of(&text),
-        &["bodies[0] (W).inertia", "not those of a physical body"],
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[1] (W).inertia");
+    assert!(
+        matches!(reason, Reason::NotPhysicalInertia { .. }),
+        "{reason:?}"
     );
+    // Parameters that refer to each other in a circle: one of them is undefined.
     let text = F.replace("a = 1.0 ", "a = \"2*b\"\nb = \"a\" ");
-    assert_mentions(&error_of(&text), &["parameters."]);
+    let (field, reason) = input_error(&text);
+    assert!(
+        field == "parameters.a" || field == "parameters.b",
+        "{field}"
+    );
+    assert!(matches!(reason, Reason::Expression { .. }), "{reason:?}");
     let text = F.replace("\"sigma*x^2/2\"", "\"sigma*x^2/2 + x_dot\"");
-    assert_mentions(&error_of(&text), &["forces.potential", "q only"]);
+    assert_eq!(
+        input_error(&text),
+        (
+            "forces.potential".to_string(),
+            Reason::PotentialDependsOnRates
+        )
+    );
+}
+
+#[test]
+fn err_names() {
+    let text = F.replace("name = \"x\"", "name = \"sin\"");
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[1] (sin).name");
+    assert_eq!(
+        reason,
+        Reason::UnusableName {
+            name: "sin".to_string()
+        }
+    );
+    let text = F.replace("a = 1.0 ", "a = 1.0\nx = 2.0 ");
+    assert_eq!(
+        input_error(&text),
+        (
+            "coordinates[1] (x).name".to_string(),
+            Reason::AlsoParameter {
+                name: "x".to_string()
+            }
+        )
+    );
+    let text = F.replace("a = 1.0 ", "a = 1.0\npi = 3.0 ");
+    assert_eq!(
+        input_error(&text),
+        ("parameters.pi".to_string(), Reason::UnusableParameterName)
+    );
 }

@@ -2,10 +2,10 @@
 //! with D_r(q, 0) = 0 (the paper's (3)), or their tilde derivatives (constants form).
 
 use super::{gradient, ForceTildes, Forces};
-use crate::error::Result;
+use crate::error::{Reason, Result};
 use crate::expr::Expr;
 use crate::input::{Form, RawExpr, RawSystem};
-use crate::model::fields::{sample_configurations, Ctx};
+use crate::model::fields::{item, sample_configurations, Ctx};
 use nalgebra::{DMatrix, DVector};
 
 /// Reads and checks the forces of `raw`; `names` are the coordinates, `rate_vars` the
@@ -33,7 +33,10 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
         if present {
             return Err(ctx.err(
                 format!("forces.{field}"),
-                "belongs to the constants form; give `potential` and each coordinate's `dissipation`",
+                Reason::OtherForm {
+                    belongs_to: Form::Constants,
+                    instead: "give `potential` and each coordinate's `dissipation`",
+                },
             ));
         }
     }
@@ -41,10 +44,7 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
         Some(p) => {
             let e = ctx.expr(p, rate_vars, "forces.potential")?;
             if e.vars_used().iter().any(|&i| i >= n) {
-                return Err(ctx.err(
-                    "forces.potential",
-                    "V must depend on q only, not on the rates",
-                ));
+                return Err(ctx.err("forces.potential", Reason::PotentialDependsOnRates));
             }
             e
         }
@@ -52,7 +52,7 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
     };
     let mut dissipation = Vec::with_capacity(n);
     for (r, c) in raw.coordinates.iter().enumerate() {
-        let field = format!("coordinates[{r}].dissipation");
+        let field = format!("{}.dissipation", item("coordinates", r, &c.name));
         let e = match &c.dissipation {
             Some(d) => ctx.expr(d, rate_vars, &field)?,
             None => Expr::constant(0.0),
@@ -66,16 +66,12 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
             x.extend(std::iter::repeat_n(0.0, n));
             let v: f64 = e.eval(&x);
             if !v.is_finite() || v.abs() > 1e-12 * scale {
-                let at = if label.is_empty() {
-                    " at q = 0".to_string()
-                } else {
-                    label
-                };
                 return Err(ctx.err(
                     field,
-                    format!(
-                        "D_r(q, 0) must vanish (the paper's (3)): with all rates zero it is {v:.6e}{at}"
-                    ),
+                    Reason::DissipationAtRest {
+                        value: v,
+                        at: label,
+                    },
                 ));
             }
         }
@@ -92,18 +88,24 @@ fn constants(ctx: &Ctx<'_>, raw: &RawSystem, n: usize) -> Result<Forces> {
     if fr.potential.is_some() {
         return Err(ctx.err(
             "forces.potential",
-            "belongs to the functions form; give v_r and v_rs",
+            Reason::OtherForm {
+                belongs_to: Form::Functions,
+                instead: "give v_r and v_rs",
+            },
         ));
     }
-    if let Some((r, _)) = raw
+    if let Some((r, c)) = raw
         .coordinates
         .iter()
         .enumerate()
         .find(|(_, c)| c.dissipation.is_some())
     {
         return Err(ctx.err(
-            format!("coordinates[{r}].dissipation"),
-            "belongs to the functions form; give forces.d_rs and forces.d_rsdot",
+            format!("{}.dissipation", item("coordinates", r, &c.name)),
+            Reason::OtherForm {
+                belongs_to: Form::Functions,
+                instead: "give forces.d_rs and forces.d_rsdot",
+            },
         ));
     }
     let vec = |raw: &Option<Vec<RawExpr>>, field: &str| -> Result<DVector<f64>> {
@@ -111,7 +113,7 @@ fn constants(ctx: &Ctx<'_>, raw: &RawSystem, n: usize) -> Result<Forces> {
         if let Some(rows) = raw {
             ctx.rows(rows, n, field, "value")?;
             for r in 0..n {
-                v[r] = ctx.number(&rows[r], &format!("{field}[{r}]"))?;
+                v[r] = ctx.number(&rows[r], &format!("{field}[{}]", r + 1))?;
             }
         }
         Ok(v)
@@ -121,9 +123,10 @@ fn constants(ctx: &Ctx<'_>, raw: &RawSystem, n: usize) -> Result<Forces> {
         if let Some(rows) = raw {
             ctx.rows(rows, n, field, "row")?;
             for r in 0..n {
-                ctx.rows(&rows[r], n, &format!("{field}[{r}]"), "value")?;
+                ctx.rows(&rows[r], n, &format!("{field}[{}]", r + 1), "value")?;
                 for s in 0..n {
-                    m[(r, s)] = ctx.number(&rows[r][s], &format!("{field}[{r}][{s}]"))?;
+                    m[(r, s)] =
+                        ctx.number(&rows[r][s], &format!("{field}[{}][{}]", r + 1, s + 1))?;
                 }
             }
         }

@@ -2,7 +2,7 @@
 //! principal axes; sam checks that, and on request finds the rotation of B onto them.
 
 use super::fields::Ctx;
-use crate::error::Result;
+use crate::error::{Reason, Result};
 use crate::jet::Mat3;
 use nalgebra::SymmetricEigen;
 
@@ -12,10 +12,10 @@ use nalgebra::SymmetricEigen;
 pub(super) fn alignment(ctx: &Ctx<'_>, i: &Mat3, align: bool) -> Result<Option<Mat3>> {
     let scale = i.diagonal().abs().max().max(f64::MIN_POSITIVE);
     let off = [(0, 1), (0, 2), (1, 2)];
-    let nonzero: Vec<String> = off
+    let nonzero: Vec<(usize, usize, f64)> = off
         .iter()
         .filter(|&&(a, b)| i[(a, b)].abs() > 1e-9 * scale)
-        .map(|&(a, b)| format!("I{}{} = {:.6e} kg m²", a + 1, b + 1, i[(a, b)]))
+        .map(|&(a, b)| (a + 1, b + 1, i[(a, b)]))
         .collect();
     if nonzero.is_empty() {
         return Ok(None);
@@ -24,28 +24,16 @@ pub(super) fn alignment(ctx: &Ctx<'_>, i: &Mat3, align: bool) -> Result<Option<M
     if align {
         return Ok(Some(r));
     }
-    let axes: Vec<String> = (0..3)
-        .map(|k| {
-            format!(
-                "b{}' = [{:.6}, {:.6}, {:.6}] (moment {:.6e} kg m²)",
-                k + 1,
-                r[(0, k)],
-                r[(1, k)],
-                r[(2, k)],
-                (r.transpose() * i * r)[(k, k)]
-            )
-        })
-        .collect();
+    let moments = r.transpose() * i * r;
     Err(ctx.err(
         "bodies",
-        format!(
-            "b1, b2, b3 are not principal axes of inertia of S for S* at q = 0: \
-             the products of inertia {} are nonzero. The principal axes, in b-components, \
-             are {}. Describe the bodies in those axes, or set \
-             `align_b_to_principal_axes = true` to let sam rotate B onto them",
-            nonzero.join(", "),
-            axes.join("; ")
-        ),
+        Reason::NotPrincipal {
+            products: nonzero,
+            axes: Box::new(std::array::from_fn(|row| {
+                std::array::from_fn(|k| r[(row, k)])
+            })),
+            moments_kgm2: std::array::from_fn(|k| moments[(k, k)]),
+        },
     ))
 }
 

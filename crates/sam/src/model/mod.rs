@@ -21,7 +21,7 @@ pub mod tilde;
 
 pub use tilde::{SimpleSpin, Tilde};
 
-use crate::error::{Result, SamError};
+use crate::error::{Reason, Result, SamError};
 use crate::forces::check::check_forces;
 use crate::forces::{ForceTildes, Forces};
 use crate::input::RawSystem;
@@ -103,7 +103,7 @@ impl System {
         rate_vars.extend(names.iter().map(|x| format!("{x}_dot")));
 
         if raw.bodies.is_empty() {
-            return Err(ctx.err("bodies", "the system needs at least one body"));
+            return Err(ctx.err("bodies", Reason::NoBodies));
         }
         let mut bodies = Vec::with_capacity(raw.bodies.len());
         for (k, b) in raw.bodies.iter().enumerate() {
@@ -120,9 +120,12 @@ impl System {
             rtol: it.rtol.unwrap_or(DEFAULT_RTOL),
             atol: it.atol.unwrap_or(DEFAULT_ATOL),
         };
-        integration
-            .validate()
-            .map_err(|e| ctx.err(format!("integration.{}", e.setting().key()), e.to_string()))?;
+        integration.validate().map_err(|e| {
+            ctx.err(
+                format!("integration.{}", e.setting().key()),
+                Reason::Settings(e),
+            )
+        })?;
 
         let (b_rotation, tilde) =
             tilde::derive(&ctx, n, &bodies, &forces, raw.align_b_to_principal_axes)?;

@@ -1,8 +1,8 @@
 //! Names and numbers the rest of the file refers to: the parameters (resolved in any
 //! order) and the internal coordinates q_1..q_n with their initial values.
 
-use super::fields::Ctx;
-use crate::error::Result;
+use super::fields::{item, Ctx};
+use crate::error::{Reason, Result};
 use crate::expr::is_reserved;
 use crate::input::{RawExpr, RawSystem};
 use std::collections::HashMap;
@@ -24,10 +24,7 @@ pub(crate) fn resolve_parameters(raw: &RawSystem, file: &str) -> Result<HashMap<
     };
     for name in raw.parameters.keys() {
         if !is_usable_name(name) {
-            return Err(ctx.err(
-                format!("parameters.{name}"),
-                "is not a usable name (letters, digits and _; not a function name or pi)",
-            ));
+            return Err(ctx.err(format!("parameters.{name}"), Reason::UnusableParameterName));
         }
     }
     let mut pending: Vec<(&String, &RawExpr)> = raw.parameters.iter().collect();
@@ -73,15 +70,16 @@ pub(crate) fn check_coordinates(ctx: &Ctx<'_>, raw: &RawSystem) -> Result<Coordi
     let n = raw.coordinates.len();
     let mut names: Vec<String> = Vec::with_capacity(n);
     for (r, c) in raw.coordinates.iter().enumerate() {
-        let field = format!("coordinates[{r}].name");
+        let field = format!("{}.name", item("coordinates", r, &c.name));
+        let name = c.name.clone();
         if !is_usable_name(&c.name) {
-            return Err(ctx.err(field, format!("`{}` is not a usable name", c.name)));
+            return Err(ctx.err(field, Reason::UnusableName { name }));
         }
         if names.contains(&c.name) || names.iter().any(|x| format!("{x}_dot") == c.name) {
-            return Err(ctx.err(field, format!("`{}` is used twice", c.name)));
+            return Err(ctx.err(field, Reason::UsedTwice { name }));
         }
         if ctx.params.contains_key(&c.name) || ctx.params.contains_key(&format!("{}_dot", c.name)) {
-            return Err(ctx.err(field, format!("`{}` is also a parameter", c.name)));
+            return Err(ctx.err(field, Reason::AlsoParameter { name }));
         }
         names.push(c.name.clone());
     }
@@ -89,10 +87,11 @@ pub(crate) fn check_coordinates(ctx: &Ctx<'_>, raw: &RawSystem) -> Result<Coordi
     let mut q0_dot = vec![0.0; n];
     for (r, c) in raw.coordinates.iter().enumerate() {
         if let Some(v) = &c.initial {
-            q0[r] = ctx.number(v, &format!("coordinates[{r}].initial"))?;
+            q0[r] = ctx.number(v, &format!("{}.initial", item("coordinates", r, &c.name)))?;
         }
         if let Some(v) = &c.initial_rate {
-            q0_dot[r] = ctx.number(v, &format!("coordinates[{r}].initial_rate"))?;
+            let field = format!("{}.initial_rate", item("coordinates", r, &c.name));
+            q0_dot[r] = ctx.number(v, &field)?;
         }
     }
     Ok(Coordinates { names, q0, q0_dot })

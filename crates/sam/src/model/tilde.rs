@@ -4,7 +4,7 @@
 
 use super::fields::Ctx;
 use super::{axes, body_jets, Body};
-use crate::error::Result;
+use crate::error::{Reason, Result};
 use crate::forces::{ForceTildes, Forces};
 use crate::jet::Mat3;
 use crate::mass::{MassProperties, Needs};
@@ -129,26 +129,21 @@ pub(super) fn derive(
     if d.iter().any(|&x| x <= 1e-12 * scale) {
         return Err(ctx.err(
             "bodies",
-            format!(
-                "the central principal moments of inertia of S at q = 0 ({:.6e}, {:.6e}, {:.6e} kg m²) \
-                 must all be positive",
-                d[0], d[1], d[2]
-            ),
+            Reason::MomentsNotPositive {
+                moments_kgm2: [d[0], d[1], d[2]],
+            },
         ));
     }
     if !is_symmetric(&tilde.forces.v_rs) {
-        return Err(ctx.err("forces.v_rs", "Ṽ_{,rs} must be symmetric (it is a Hessian)"));
+        return Err(ctx.err("forces.v_rs", Reason::HessianNotSymmetric));
     }
     if n > 0 && tilde.u.clone().cholesky().is_none() {
         let eig = SymmetricEigen::new(tilde.u.clone()).eigenvalues;
-        let list: Vec<String> = eig.iter().map(|x| format!("{x:.6e}")).collect();
         return Err(ctx.err(
             "coordinates",
-            format!(
-                "U = M̃ − h̃·Ĩ⁻¹h̃ (the paper's (49)) is not positive definite (eigenvalues {}): \
-                 some coordinate moves no mass, or the coordinates are not independent",
-                list.join(", ")
-            ),
+            Reason::UNotPositiveDefinite {
+                eigenvalues: eig.iter().copied().collect(),
+            },
         ));
     }
     Ok((rotation, tilde))

@@ -6,6 +6,7 @@
 use super::html::{html_page, Section};
 use super::{derived, echo};
 use crate::compare::{rigid_body, Comparison};
+use crate::engine::Model;
 use crate::exact::ExactModel;
 use crate::integrate::{integrate, Trajectory};
 use crate::linear::LinearModel;
@@ -53,12 +54,12 @@ impl Report {
     pub fn build(
         system: &System,
         options: &Options,
-        progress: &mut dyn FnMut(&str, f64),
+        progress: &mut dyn FnMut(Model, f64),
     ) -> Result<Report> {
         let names = system.coordinates();
         let units = coordinate_units(system);
         let linear = integrate(&LinearModel::new(system), system.integration(), &mut |t| {
-            progress("linear", t)
+            progress(Model::Linear, t)
         })?;
         let rigid = rigid_body(system)?;
         let mut sections = vec![
@@ -76,7 +77,7 @@ impl Report {
             &linear.rows,
             names,
             &units,
-            "linear",
+            Model::Linear,
             Some(&rigid.rows),
         );
         let mut figures = vec![Section::Figure(
@@ -85,7 +86,9 @@ impl Report {
         )];
         let runs = if system.has_functions() {
             let engine = ExactModel::new(system)?;
-            let exact = integrate(&engine, system.integration(), &mut |t| progress("exact", t))?;
+            let exact = integrate(&engine, system.integration(), &mut |t| {
+                progress(Model::Exact, t)
+            })?;
             let c = Comparison::of(linear, exact, options.threshold_deg);
             sections.push(Section::Text(
                 "Summary: exact model".into(),

@@ -3,7 +3,7 @@
 //! for ω̃ agreeing with β̃.
 
 use super::check_orthonormal;
-use crate::error::Result;
+use crate::error::{Reason, Result};
 use crate::input::RawBody;
 use crate::jet::{BodyJet, Mat3};
 use crate::model::fields::Ctx;
@@ -17,8 +17,14 @@ pub(super) fn jet(
     inertia: &Mat3,
 ) -> Result<BodyJet> {
     let g = ctx.vec3(
-        b.g.as_ref()
-            .ok_or_else(|| ctx.err(format!("{f}.g"), "is missing (g̃^R, 3 components)"))?,
+        b.g.as_ref().ok_or_else(|| {
+            ctx.err(
+                format!("{f}.g"),
+                Reason::Missing {
+                    what: "g̃^R, 3 components",
+                },
+            )
+        })?,
         &format!("{f}.g"),
     )?;
     let mut jet = BodyJet::zero((0..n).collect());
@@ -26,15 +32,20 @@ pub(super) fn jet(
     if let Some(rows) = &b.g_r {
         ctx.rows(rows, n, &format!("{f}.g_r"), "row [g1, g2, g3]")?;
         for r in 0..n {
-            jet.g_r[r] = ctx.vec3(&rows[r], &format!("{f}.g_r[{r}]"))?;
+            jet.g_r[r] = ctx.vec3(&rows[r], &format!("{f}.g_r[{}]", r + 1))?;
         }
     }
     if let Some(t) = &b.g_rs {
         ctx.rows(t, n, &format!("{f}.g_rs"), "n×3 block")?;
         for r in 0..n {
-            ctx.rows(&t[r], n, &format!("{f}.g_rs[{r}]"), "row [g1, g2, g3]")?;
+            ctx.rows(
+                &t[r],
+                n,
+                &format!("{f}.g_rs[{}]", r + 1),
+                "row [g1, g2, g3]",
+            )?;
             for s in 0..n {
-                jet.g_rs[r][s] = ctx.vec3(&t[r][s], &format!("{f}.g_rs[{r}][{s}]"))?;
+                jet.g_rs[r][s] = ctx.vec3(&t[r][s], &format!("{f}.g_rs[{}][{}]", r + 1, s + 1))?;
             }
         }
     }
@@ -45,7 +56,9 @@ pub(super) fn jet(
         None => {
             return Err(ctx.err(
                 format!("{f}.beta"),
-                "is missing (β̃, 3×3), needed for a body with inertia",
+                Reason::Missing {
+                    what: "β̃, 3×3; needed for a body with inertia",
+                },
             ))
         }
     };
@@ -53,35 +66,42 @@ pub(super) fn jet(
         // Table 1 sets every rotational quantity of a particle to zero.
         jet.beta = Mat3::identity();
     } else {
-        check_orthonormal(ctx, &jet.beta, &format!("{f}.beta"), "")?;
+        check_orthonormal(ctx, &jet.beta, &format!("{f}.beta"), None)?;
     }
     if let Some(t) = &b.beta_r {
         ctx.rows(t, n, &format!("{f}.beta_r"), "3×3 matrix")?;
         for r in 0..n {
-            jet.beta_r[r] = ctx.mat3(&t[r], &format!("{f}.beta_r[{r}]"))?;
+            jet.beta_r[r] = ctx.mat3(&t[r], &format!("{f}.beta_r[{}]", r + 1))?;
         }
     }
     if let Some(t) = &b.beta_rs {
         ctx.rows(t, n, &format!("{f}.beta_rs"), "list of n 3×3 matrices")?;
         for r in 0..n {
-            ctx.rows(&t[r], n, &format!("{f}.beta_rs[{r}]"), "3×3 matrix")?;
+            ctx.rows(&t[r], n, &format!("{f}.beta_rs[{}]", r + 1), "3×3 matrix")?;
             for s in 0..n {
-                jet.beta_rs[r][s] = ctx.mat3(&t[r][s], &format!("{f}.beta_rs[{r}][{s}]"))?;
+                jet.beta_rs[r][s] =
+                    ctx.mat3(&t[r][s], &format!("{f}.beta_rs[{}][{}]", r + 1, s + 1))?;
             }
         }
     }
     if let Some(rows) = &b.omega_r {
         ctx.rows(rows, n, &format!("{f}.omega_r"), "row [ω1, ω2, ω3]")?;
         for r in 0..n {
-            jet.omega_r[r] = ctx.vec3(&rows[r], &format!("{f}.omega_r[{r}]"))?;
+            jet.omega_r[r] = ctx.vec3(&rows[r], &format!("{f}.omega_r[{}]", r + 1))?;
         }
     }
     if let Some(t) = &b.omega_rs {
         ctx.rows(t, n, &format!("{f}.omega_rs"), "n×3 block")?;
         for r in 0..n {
-            ctx.rows(&t[r], n, &format!("{f}.omega_rs[{r}]"), "row [ω1, ω2, ω3]")?;
+            ctx.rows(
+                &t[r],
+                n,
+                &format!("{f}.omega_rs[{}]", r + 1),
+                "row [ω1, ω2, ω3]",
+            )?;
             for s in 0..n {
-                jet.omega_rs[r][s] = ctx.vec3(&t[r][s], &format!("{f}.omega_rs[{r}][{s}]"))?;
+                jet.omega_rs[r][s] =
+                    ctx.vec3(&t[r][s], &format!("{f}.omega_rs[{}][{}]", r + 1, s + 1))?;
             }
         }
     }
@@ -100,30 +120,25 @@ fn check_omega_consistency(ctx: &Ctx<'_>, jet: &BodyJet, f: &str) -> Result<()> 
     for r in 0..n {
         let s = jet.beta_r[r] * bt;
         if (s + s.transpose()).amax() > 1e-9 {
-            return Err(ctx.err(
-                format!("{f}.beta_r[{r}]"),
-                "β̃_{,r} β̃ᵀ must be skew-symmetric (β stays a rotation as q_r changes)",
-            ));
+            return Err(ctx.err(format!("{f}.beta_r[{}]", r + 1), Reason::BetaRateNotSkew));
         }
         if (derived.omega_r[r] - jet.omega_r[r]).amax() > 1e-9 {
             let d = derived.omega_r[r];
             return Err(ctx.err(
-                format!("{f}.omega_r[{r}]"),
-                format!(
-                    "ω̃_{{,r}} is inconsistent with β̃ and β̃_{{,r}}: [ω̃_{{,r}}]× = β̃_{{,r}} β̃ᵀ gives [{:.6}, {:.6}, {:.6}]",
-                    d[0], d[1], d[2]
-                ),
+                format!("{f}.omega_r[{}]", r + 1),
+                Reason::OmegaRInconsistent {
+                    derived: [d[0], d[1], d[2]],
+                },
             ));
         }
         for s2 in 0..n {
             if (derived.omega_rs[r][s2] - jet.omega_rs[r][s2]).amax() > 1e-9 {
                 let d = derived.omega_rs[r][s2];
                 return Err(ctx.err(
-                    format!("{f}.omega_rs[{r}][{s2}]"),
-                    format!(
-                        "ω̃_{{,rs}} is inconsistent with β̃: β̃_{{,rs}} β̃ᵀ + β̃_{{,r}} β̃_{{,s}}ᵀ gives [{:.6}, {:.6}, {:.6}]",
-                        d[0], d[1], d[2]
-                    ),
+                    format!("{f}.omega_rs[{}][{}]", r + 1, s2 + 1),
+                    Reason::OmegaRsInconsistent {
+                        derived: [d[0], d[1], d[2]],
+                    },
                 ));
             }
         }

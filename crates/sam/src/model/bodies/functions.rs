@@ -2,11 +2,11 @@
 //! checked to be finite and (for a matrix) a rotation at q = 0 and nearby.
 
 use super::check_orthonormal;
-use crate::error::Result;
+use crate::error::{Reason, Result};
 use crate::expr::Expr;
 use crate::input::RawBody;
 use crate::jet::{FunctionGeometry, Mat3, Orientation};
-use crate::model::fields::{sample_configurations, Ctx};
+use crate::model::fields::{index, sample_configurations, Ctx};
 use std::collections::BTreeSet;
 
 /// The geometry of body `b` (field path `f`) over the coordinates `names`.
@@ -17,19 +17,27 @@ pub(super) fn geometry(
     names: &[String],
 ) -> Result<FunctionGeometry> {
     let n = names.len();
-    let pos = b
-        .position
-        .as_ref()
-        .ok_or_else(|| ctx.err(format!("{f}.position"), "is missing (g^R(q), 3 components)"))?;
+    let field = format!("{f}.position");
+    let pos = b.position.as_ref().ok_or_else(|| {
+        ctx.err(
+            &field,
+            Reason::Missing {
+                what: "g^R(q), 3 components",
+            },
+        )
+    })?;
     if pos.len() != 3 {
         return Err(ctx.err(
-            format!("{f}.position"),
-            format!("needs 3 components, found {}", pos.len()),
+            field,
+            Reason::WrongLength {
+                expected: 3,
+                found: pos.len(),
+            },
         ));
     }
     let mut position = Vec::with_capacity(3);
     for (i, p) in pos.iter().enumerate() {
-        position.push(ctx.expr(p, names, &format!("{f}.position[{i}]"))?);
+        position.push(ctx.expr(p, names, &index(&field, i))?);
     }
     let orientation = orientation(ctx, b, f, names)?;
     let mut deps = BTreeSet::new();
@@ -56,14 +64,14 @@ pub(super) fn geometry(
         for (label, q) in sample_configurations(n) {
             let m = geom.orientation.eval(&q);
             let m = Mat3::from_fn(|i, j| m[i][j]);
-            check_orthonormal(ctx, &m, &format!("{f}.orientation_matrix"), &label)?;
+            check_orthonormal(ctx, &m, &format!("{f}.orientation_matrix"), label)?;
         }
     }
     for (label, q) in sample_configurations(n) {
         let jet = geom.jet(&q);
         let bad = jet.g.iter().chain(jet.beta.iter()).any(|x| !x.is_finite());
         if bad {
-            return Err(ctx.err(format!("{f}.position"), format!("is not finite{label}")));
+            return Err(ctx.err(field, Reason::NotFiniteAt { at: label }));
         }
     }
     Ok(geom)
@@ -75,32 +83,32 @@ fn orientation(ctx: &Ctx<'_>, b: &RawBody, f: &str, names: &[String]) -> Result<
         (Some(_), Some(_)) => {
             return Err(ctx.err(
                 format!("{f}.rotations"),
-                "give either `rotations` or `orientation_matrix`, not both",
+                Reason::BothGiven {
+                    first: "`rotations`",
+                    second: "`orientation_matrix`",
+                },
             ))
         }
         (Some(seq), None) => {
             let mut out = Vec::with_capacity(seq.len());
             for (j, rot) in seq.iter().enumerate() {
+                let at = index(&format!("{f}.rotations"), j);
                 if !(1..=3).contains(&rot.axis) {
-                    return Err(ctx.err(
-                        format!("{f}.rotations[{j}].axis"),
-                        format!("must be 1, 2 or 3, found {}", rot.axis),
-                    ));
+                    return Err(ctx.err(format!("{at}.axis"), Reason::NotAnAxis { axis: rot.axis }));
                 }
-                let angle = ctx.expr(&rot.angle, names, &format!("{f}.rotations[{j}].angle"))?;
+                let angle = ctx.expr(&rot.angle, names, &format!("{at}.angle"))?;
                 out.push((rot.axis as usize - 1, angle));
             }
             Orientation::Rotations(out)
         }
         (None, Some(m)) => {
             if m.len() != 3 || m.iter().any(|row| row.len() != 3) {
-                return Err(ctx.err(format!("{f}.orientation_matrix"), "needs 3 rows of 3"));
+                return Err(ctx.err(format!("{f}.orientation_matrix"), Reason::NotThreeByThree));
             }
             let mut rows: Vec<[Expr; 3]> = Vec::with_capacity(3);
             for (i, row) in m.iter().enumerate() {
-                let e = |j: usize| {
-                    ctx.expr(&row[j], names, &format!("{f}.orientation_matrix[{i}][{j}]"))
-                };
+                let at = index(&format!("{f}.orientation_matrix"), i);
+                let e = |j: usize| ctx.expr(&row[j], names, &index(&at, j));
                 rows.push([e(0)?, e(1)?, e(2)?]);
             }
             let arr: [[Expr; 3]; 3] = [rows[0].clone(), rows[1].clone(), rows[2].clone()];

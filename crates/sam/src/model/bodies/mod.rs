@@ -5,9 +5,9 @@
 mod constants;
 mod functions;
 
-use super::fields::Ctx;
+use super::fields::{item, Ctx};
 use super::{Body, Geometry};
-use crate::error::Result;
+use crate::error::{Reason, Result};
 use crate::input::{Form, RawBody};
 use crate::jet::Mat3;
 use nalgebra::SymmetricEigen;
@@ -20,13 +20,10 @@ pub(crate) fn check_body(
     k: usize,
     names: &[String],
 ) -> Result<Body> {
-    let f = format!("bodies[{k}] ({})", b.name);
+    let f = item("bodies", k, &b.name);
     let mass = ctx.number(&b.mass, &format!("{f}.mass"))?;
     if mass <= 0.0 {
-        return Err(ctx.err(
-            format!("{f}.mass"),
-            format!("must be positive, found {mass}"),
-        ));
+        return Err(ctx.err(format!("{f}.mass"), Reason::NotPositive { value: mass }));
     }
     let inertia = inertia_of(ctx, b, &f)?;
     let constants_fields = [
@@ -44,19 +41,25 @@ pub(crate) fn check_body(
         ("rotations", b.rotations.is_some()),
         ("orientation_matrix", b.orientation_matrix.is_some()),
     ];
-    let (other_form, this_form) = match form {
-        Form::Functions => (&constants_fields[..], "functions"),
-        Form::Constants => (&function_fields[..], "constants"),
+    let (other_form, belongs_to, instead) = match form {
+        Form::Functions => (
+            &constants_fields[..],
+            Form::Constants,
+            "this file says form = \"functions\"",
+        ),
+        Form::Constants => (
+            &function_fields[..],
+            Form::Functions,
+            "this file says form = \"constants\"",
+        ),
     };
     if let Some((name, _)) = other_form.iter().find(|x| x.1) {
-        let other = if this_form == "functions" {
-            "constants"
-        } else {
-            "functions"
-        };
         return Err(ctx.err(
             format!("{f}.{name}"),
-            format!("belongs to the {other} form; this file says form = \"{this_form}\""),
+            Reason::OtherForm {
+                belongs_to,
+                instead,
+            },
         ));
     }
     let geometry = match form {
@@ -78,14 +81,17 @@ fn inertia_of(ctx: &Ctx<'_>, b: &RawBody, f: &str) -> Result<Mat3> {
         (Some(_), Some(_)) => {
             return Err(ctx.err(
                 format!("{f}.inertia"),
-                "give either `inertia` (principal moments) or `inertia_matrix`, not both",
+                Reason::BothGiven {
+                    first: "`inertia` (principal moments)",
+                    second: "`inertia_matrix`",
+                },
             ))
         }
         (Some(d), None) => Mat3::from_diagonal(&ctx.vec3(d, &format!("{f}.inertia"))?),
         (None, Some(m)) => {
             let m = ctx.mat3(m, &format!("{f}.inertia_matrix"))?;
             if (m - m.transpose()).amax() > 1e-12 * m.amax() {
-                return Err(ctx.err(format!("{f}.inertia_matrix"), "must be symmetric"));
+                return Err(ctx.err(format!("{f}.inertia_matrix"), Reason::NotSymmetric));
             }
             m
         }
@@ -97,26 +103,25 @@ fn inertia_of(ctx: &Ctx<'_>, b: &RawBody, f: &str) -> Result<Mat3> {
     if eig.iter().any(|&x| x < -tol) || a + b2 < c - tol || b2 + c < a - tol || a + c < b2 - tol {
         return Err(ctx.err(
             format!("{f}.inertia"),
-            format!(
-                "principal moments {a:.6e}, {b2:.6e}, {c:.6e} kg m² are not those of a physical body \
-                 (each must be ≥ 0 and no larger than the sum of the other two)"
-            ),
+            Reason::NotPhysicalInertia {
+                moments_kgm2: [a, b2, c],
+            },
         ));
     }
     Ok(i)
 }
 
-/// β must be a proper rotation; `at` says where it was evaluated (empty at q = 0).
-fn check_orthonormal(ctx: &Ctx<'_>, m: &Mat3, field: &str, at: &str) -> Result<()> {
+/// β must be a proper rotation; `at` says where it was evaluated (`None`: q = 0).
+fn check_orthonormal(ctx: &Ctx<'_>, m: &Mat3, field: &str, at: Option<Vec<f64>>) -> Result<()> {
     let dev = (m * m.transpose() - Mat3::identity()).amax();
     if dev > 1e-9 || m.determinant() < 0.0 {
         return Err(ctx.err(
             field,
-            format!(
-                "β must be a proper rotation (orthonormal, determinant +1){at}; β βᵀ differs from \
-                 the identity by {dev:.3e} and det β = {:.6}",
-                m.determinant()
-            ),
+            Reason::NotRotation {
+                deviation: dev,
+                determinant: m.determinant(),
+                at,
+            },
         ));
     }
     Ok(())
