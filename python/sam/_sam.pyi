@@ -17,7 +17,7 @@ class InputError(ValueError):
     file: str
     """The file at fault (or the name given to `System.from_toml`)."""
     field: Optional[str]
-    """The field, as a path such as `bodies[1].mass`; None when no single field is at fault."""
+    """The field, as a 1-based path naming the item, such as `bodies[2] (P).mass`; None when no single field is at fault."""
     reason: str
     """What is wrong."""
 

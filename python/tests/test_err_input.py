@@ -32,7 +32,7 @@ def test_err_bad_field_as_cli(sam_bin, tmp_path):
     assert isinstance(e, ValueError)
     assert str(e) == cli_error(sam_bin, "check", str(path))
     assert e.file == str(path)
-    assert e.field.startswith("bodies[1]") and e.field.endswith(".mass")  # P, the second body
+    assert e.field == "bodies[2] (P).mass"  # P, the second body, numbered from 1
     assert e.reason and e.reason in str(e)
 
 

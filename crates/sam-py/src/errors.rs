@@ -5,7 +5,7 @@
 //! CLI's error line (without `error: `) and whose attributes `file`, `field` (None when no
 //! single field is at fault) and `reason` carry its parts. A failed integration raises
 //! `sam.IntegrationError` (a `RuntimeError`, attributes `t_s` and `reason`); an output that
-//! cannot be written, `OSError`.
+//! cannot be written, `OSError`; a plot file name sam cannot draw to, `ValueError`.
 
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -63,9 +63,11 @@ pub fn to_py(err: SamError) -> PyErr {
             file,
             field,
             reason,
-        } => input_error(file, Some(field), reason, message),
+        } => input_error(file, Some(field), &reason.to_string(), message),
         SamError::Syntax { file, message: m } => input_error(file, None, m, message),
-        SamError::Unsupported { file, reason } => input_error(file, None, reason, message),
+        SamError::Unsupported { file, reason } => {
+            input_error(file, None, &reason.to_string(), message)
+        }
         SamError::Read { file, io } => {
             input_error(file, None, &format!("cannot read the file: {io}"), message)
         }
@@ -74,12 +76,13 @@ pub fn to_py(err: SamError) -> PyErr {
             let value = e.value(py);
             match value
                 .setattr("t_s", *t_s)
-                .and_then(|()| value.setattr("reason", reason))
+                .and_then(|()| value.setattr("reason", reason.to_string()))
             {
                 Ok(()) => e,
                 Err(set) => set,
             }
         }),
         SamError::Write { .. } => PyOSError::new_err(message),
+        SamError::PlotFormat { .. } => PyValueError::new_err(message),
     }
 }

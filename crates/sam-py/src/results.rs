@@ -30,7 +30,7 @@ fn plot_format(path: &std::path::Path) -> PyResult<()> {
 
 /// The CSV text of a trajectory, exactly as `sam run` writes it.
 fn csv_of(traj: &Trajectory, names: &[String]) -> PyResult<Vec<u8>> {
-    sam::output::to_csv(&traj.rows, names).map_err(to_py)
+    sam::output::to_csv(&traj.rows, names).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
 /// The motion of one model: table, summary figures and plots.
@@ -68,7 +68,7 @@ impl Run {
     /// "linear" or "exact".
     #[getter]
     fn model(&self) -> &'static str {
-        self.traj.model
+        self.traj.model.name()
     }
 
     /// The system's title.
