@@ -145,7 +145,7 @@ pub enum Reason {
         /// The text as written.
         text: String,
         /// The parser's error.
-        error: ExprError,
+        error: Box<ExprError>,
     },
     /// A number that must be constant uses a coordinate.
     DependsOnCoordinates,
@@ -276,7 +276,7 @@ pub enum Reason {
         /// The principal axes (columns) in b-components.
         axes: Box<[[f64; 3]; 3]>,
         /// Their moments, kg m².
-        moments_kgm2: [f64; 3],
+        moments_kgm2: Box<[f64; 3]>,
     },
     /// A central principal moment of S is not positive.
     MomentsNotPositive {

@@ -32,7 +32,7 @@ pub(super) fn alignment(ctx: &Ctx<'_>, i: &Mat3, align: bool) -> Result<Option<M
             axes: Box::new(std::array::from_fn(|row| {
                 std::array::from_fn(|k| r[(row, k)])
             })),
-            moments_kgm2: std::array::from_fn(|k| moments[(k, k)]),
+            moments_kgm2: Box::new(std::array::from_fn(|k| moments[(k, k)])),
         },
     ))
 }

@@ -30,7 +30,7 @@ impl Ctx<'_> {
             field,
             Reason::Expression {
                 text: text.to_string(),
-                error,
+                error: Box::new(error),
             },
         )
     }
