@@ -17,7 +17,9 @@ cargo test --workspace --release
 venv=target/python-venv
 python=${PYTHON:-python3}
 "$python" -m venv --clear "$venv"
+started=$SECONDS
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check ./python
+echo "scripts/test.sh: pip install ./python (build and install) took $((SECONDS - started)) s"
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
     pytest numpy pandas "dask[distributed]"
 
