@@ -70,6 +70,14 @@ class System:
         atol: Optional[float] = None,
     ) -> Comparison:
         """Both models and their differences, as `sam compare`."""
+    def report(
+        self,
+        output: _Path = "report",
+        threshold: float = 0.2,
+        t_end: Optional[float] = None,
+        dt: Optional[float] = None,
+    ) -> "PathLike[str]":
+        """Writes `sam report`'s page and tables into `output`; returns the page's path."""
 
 class Run:
     """The motion of one model: table, summary figures and plots."""

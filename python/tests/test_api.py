@@ -108,3 +108,13 @@ def test_stubs_match_the_module():
         have = {m for m in dir(cls) if not m.startswith("_")}
         assert public == have, name
     assert (Path(sam.__file__).parent / "py.typed").is_file()
+
+
+def test_report_as_cli(sam_bin, tmp_path):
+    run_cli(sam_bin, "report", str(PAPER_EXAMPLE), "-o", str(tmp_path / "cli"), "--quiet")
+    page = sam.System.from_file(PAPER_EXAMPLE).report(tmp_path / "py")
+    assert page == tmp_path / "py" / "report.html"
+    html = page.read_text()
+    assert "Spacecraft with passive nutation damper" in html and "<svg" in html
+    for table in ("linear.csv", "exact.csv"):
+        assert (tmp_path / "py" / table).read_bytes() == (tmp_path / "cli" / table).read_bytes()

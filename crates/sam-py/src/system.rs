@@ -9,6 +9,7 @@ use sam::exact::ExactModel;
 use sam::integrate::Integration;
 use sam::integrate::{integrate, Setting};
 use sam::linear::LinearModel;
+use sam::SamError;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -20,6 +21,8 @@ use std::sync::Arc;
 #[pyclass(module = "sam", frozen)]
 pub struct System {
     pub(crate) inner: Arc<sam::model::System>,
+    /// The input's text, for the report's record.
+    text: Arc<String>,
 }
 
 /// The system with the call's overrides of its integration settings, checked as the CLI
@@ -60,11 +63,19 @@ impl System {
     /// Reads and checks a system file (TOML); raises ``InputError`` on bad input.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let inner = py
-            .detach(|| sam::model::System::from_file(&path))
+        let (inner, text) = py
+            .detach(|| {
+                let system = sam::model::System::from_file(&path)?;
+                let text = std::fs::read_to_string(&path).map_err(|io| SamError::Read {
+                    file: path.display().to_string(),
+                    io,
+                })?;
+                Ok((system, text))
+            })
             .map_err(to_py)?;
         Ok(System {
             inner: Arc::new(inner),
+            text: Arc::new(text),
         })
     }
 
@@ -77,6 +88,7 @@ impl System {
             .map_err(to_py)?;
         Ok(System {
             inner: Arc::new(inner),
+            text: Arc::new(text.to_string()),
         })
     }
 
@@ -197,6 +209,44 @@ impl System {
             .detach(|| sam::compare::Comparison::run(&system, threshold, &mut |_, _| {}))
             .map_err(to_py)?;
         Comparison::new(py, system, c)
+    }
+
+    /// Writes the one-page HTML report of ``sam report`` into ``output`` (created if
+    /// needed): ``report.html`` with the input, the derived quantities, the summaries, the
+    /// plots and (functions form) the linear-versus-exact verdict, beside ``linear.csv``
+    /// and ``exact.csv``. Returns the page's path.
+    #[pyo3(signature = (output = PathBuf::from("report"), threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None))]
+    fn report(
+        &self,
+        py: Python<'_>,
+        output: PathBuf,
+        threshold: f64,
+        t_end: Option<f64>,
+        dt: Option<f64>,
+    ) -> PyResult<PathBuf> {
+        let system = with_settings(&self.inner, t_end, dt, None, None)?;
+        if !(threshold.is_finite() && threshold > 0.0) {
+            return Err(argument_error(
+                self.inner.source(),
+                "threshold",
+                &format!("must be a positive number of degrees, found {threshold}"),
+            ));
+        }
+        let options = sam::report::Options {
+            threshold_deg: threshold,
+            command_line: format!(
+                "python: sam.System({:?}).report({:?}, threshold={threshold})",
+                self.inner.source(),
+                output.display().to_string()
+            ),
+            input_name: self.inner.source().to_string(),
+            input_text: self.text.as_ref().clone(),
+        };
+        py.detach(|| {
+            let report = sam::report::Report::build(&system, &options, &mut |_, _| {})?;
+            report.write(&output)
+        })
+        .map_err(to_py)
     }
 
     fn __repr__(&self) -> String {
