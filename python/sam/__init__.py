@@ -11,6 +11,7 @@ joined by springs and dampers once, in a TOML file, then::
     df = run.to_pandas()                    # the same as a DataFrame
     c = system.compare()                    # linear versus exact, with a verdict
     print(c.verdict)
+    system.stability().verdicts             # as `sam stability`: {"b1": "unstable", ...}
     df = sam.sweep("examples/sweep_damper_grid.toml")            # as `sam sweep`
     df = sam.sweep("examples/sweep_damper_grid.toml", client)    # on a Dask cluster
 
@@ -25,6 +26,7 @@ from ._sam import (
     InputError,
     IntegrationError,
     Run,
+    Stability,
     Sweep,
     System,
     __version__,
@@ -37,6 +39,7 @@ __all__ = [
     "InputError",
     "IntegrationError",
     "Run",
+    "Stability",
     "Sweep",
     "System",
     "__version__",

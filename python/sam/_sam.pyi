@@ -70,6 +70,8 @@ class System:
         atol: Optional[float] = None,
     ) -> Comparison:
         """Both models and their differences, as `sam compare`."""
+    def stability(self, axis: Optional[int] = None, spin: Optional[float] = None) -> Stability:
+        """Eigenvalues and a verdict per principal axis, as `sam stability`."""
     def report(
         self,
         output: _Path = "report",
@@ -182,3 +184,23 @@ class Sweep:
     def run_table(self, threads: Optional[int] = None) -> str:
         """The whole table (CSV text, the bytes `sam sweep` writes), on rayon's threads."""
     def __len__(self) -> int: ...
+
+class Stability:
+    """The stability of the simple spins about the principal axes, as `sam stability`."""
+
+    @property
+    def spin_rad_s(self) -> float: ...
+    @property
+    def dissipation(self) -> bool: ...
+    @property
+    def exact_available(self) -> bool: ...
+    @property
+    def axes(self) -> List[Dict[str, Any]]:
+        """Per axis: axis (1..3), moment_kgm2, kind, verdict (None: no simple spin, see
+        reason), max_re_per_s, e_fold_s, modes (eigenvalue, frequency_rad_s, damping_ratio,
+        label), exact_eigenvalues, linear_exact_difference."""
+    @property
+    def verdicts(self) -> Dict[str, Optional[str]]:
+        """{"b1": "unstable", ...}."""
+    def summary(self) -> str:
+        """The report `sam stability` prints after the title."""

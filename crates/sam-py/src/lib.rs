@@ -10,6 +10,7 @@
 
 mod errors;
 mod results;
+mod stability;
 mod sweep;
 mod system;
 mod table;
@@ -31,5 +32,6 @@ fn _sam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::Run>()?;
     m.add_class::<results::Comparison>()?;
     m.add_class::<sweep::Sweep>()?;
+    m.add_class::<stability::Stability>()?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 use crate::errors::{argument_error, to_py};
 use crate::results::{Comparison, Run};
+use crate::stability::{axis_index, stability_error, Stability};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -209,6 +210,28 @@ impl System {
             .detach(|| sam::compare::Comparison::run(&system, threshold, &mut |_, _| {}))
             .map_err(to_py)?;
         Comparison::new(py, system, c)
+    }
+
+    /// The stability of the simple spins about the principal axes (``sam stability``):
+    /// eigenvalues of both models' variational equations about ω = Ω b_k, q = q̇ = 0, and a
+    /// verdict per axis. ``axis`` (1, 2 or 3) analyses one axis only; ``spin`` is Ω in
+    /// rad/s (default |ω(0)| of the file).
+    #[pyo3(signature = (axis = None, spin = None))]
+    fn stability(
+        &self,
+        py: Python<'_>,
+        axis: Option<usize>,
+        spin: Option<f64>,
+    ) -> PyResult<Stability> {
+        let file = self.inner.source();
+        let options = sam::stability::Options {
+            axis: axis_index(file, axis)?,
+            spin_rad_s: spin,
+        };
+        let report = py
+            .detach(|| sam::stability::analyse(&self.inner, &options))
+            .map_err(|e| stability_error(file, e))?;
+        Ok(Stability::new(report))
     }
 
     /// Writes the one-page HTML report of ``sam report`` into ``output`` (created if
