@@ -354,6 +354,10 @@ fn cmd_check(file: &Path) -> Result<()> {
     print!("{}", sam::report::echo(&system));
     println!();
     print!("{}", sam::report::derived(&system));
+    for (i, line) in sam::stability::summary(&system).1.lines().enumerate() {
+        let head = if i == 0 { "stability" } else { "" };
+        println!("{head:<17}{line}");
+    }
     println!("check            OK: ready to integrate");
     Ok(())
 }

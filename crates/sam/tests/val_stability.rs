@@ -340,3 +340,63 @@ fn val_chart_verdict_flips_where_runs_flip() {
         "x grows above the flip: {growth:?}"
     );
 }
+
+/// A particle on the b2 axis at c = 0.5 m from W*, sliding along b2 (radially), with a
+/// spring preloaded by F: a spin about b1 or b3 pulls it out with m_r Ω² c (m_r the reduced
+/// mass), which (23) requires the preload F to balance: only at Ω² = F / (m_r c).
+fn radial_damper(preload_n: f64) -> String {
+    format!(
+        r#"
+title = "Radial damper"
+form = "functions"
+[parameters]
+m_W = 1000.0
+m_P = 10.0
+F = {preload_n}
+[[coordinates]]
+name = "y"
+dissipation = "-20*y_dot"
+[[bodies]]
+name = "W"
+mass = "m_W"
+position = [0, 0, 0]
+inertia = [400, 300, 200]
+[[bodies]]
+name = "P"
+mass = "m_P"
+position = [0, "0.5 + y", 0]
+[forces]
+potential = "40*y^2/2 + F*y"
+[initial]
+omega = [1.0, 0.0, 0.0]
+[integration]
+t_end = 10.0
+dt = 1.0
+"#
+    )
+}
+
+#[test]
+fn val_no_simple_spin_where_23_fails_and_the_rate_where_it_holds() {
+    let m_r: f64 = 1000.0 * 10.0 / 1010.0;
+    let omega_23 = (5.0 / (m_r * 0.5)).sqrt(); // (23): ½Ω²·2 m_r c = F
+    let s = system(&radial_damper(5.0));
+    let report = analyse(&s, &options(0, 1.0)).unwrap();
+    match &report.axes[0].outcome {
+        sam::stability::Outcome::NoSpin { reason } => {
+            assert!(reason.contains("no simple spin about b1"), "{reason}");
+            assert!(reason.contains("for `y`"), "{reason}");
+            assert!(
+                reason.contains(&format!("holds at Ω = {omega_23:.7}")),
+                "{reason}"
+            );
+        }
+        other => panic!("expected no spin, found {other:?}"),
+    }
+    let at = analyse(&s, &options(0, omega_23)).unwrap();
+    assert!(at.axes[0].spectrum().is_some(), "(23) holds at {omega_23}");
+    // About b2 the particle moves along the spin axis: no centrifugal pull, but the preload
+    // is unbalanced at every rate.
+    let b2 = analyse(&system(&radial_damper(0.0)), &options(1, 1.0)).unwrap();
+    assert!(b2.axes[0].spectrum().is_some());
+}

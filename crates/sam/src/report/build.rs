@@ -67,6 +67,10 @@ impl Report {
             Section::Text("Input as sam read it".into(), echo(system)),
             Section::Text("Derived quantities at q = 0".into(), derived(system)),
             Section::Text(
+                "Stability of the simple spins (sam stability)".into(),
+                crate::stability::summary(system).0,
+            ),
+            Section::Text(
                 "Summary: linear model (SAM)".into(),
                 Summary::of(&linear).render(names, &units),
             ),

@@ -216,6 +216,18 @@ pub struct StabilityReport {
     pub axes: Vec<AxisReport>,
 }
 
+/// The report at the file's spin rate, for `sam report` and `sam check`: the full text
+/// and the one-line verdicts, or why there is none.
+pub fn summary(system: &System) -> (String, String) {
+    match analyse(system, &Options::default()) {
+        Ok(r) => (r.render(), r.verdict_lines()),
+        Err(e) => (
+            format!("not available: {e}\n"),
+            format!("not available: {e}\n"),
+        ),
+    }
+}
+
 /// The principal axis nearest ω(0): the k with the largest |ω_k(0)|.
 pub fn nearest_axis(system: &System) -> usize {
     let w = system.omega0_rad_s();

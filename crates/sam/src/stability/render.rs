@@ -1,7 +1,11 @@
 //! The stability report as text: a table per axis and a one-line verdict.
 
 use super::{AxisReport, Outcome, Spectrum, StabilityReport, Verdict};
+use crate::summary::wrap;
 use std::fmt::Write;
+
+/// Width the text is folded at.
+const WIDTH: usize = 80;
 
 impl StabilityReport {
     /// The full report: per axis, the eigenvalue table, max Re, e-folding time, the
@@ -18,21 +22,17 @@ impl StabilityReport {
                 "no dissipation"
             }
         );
-        let _ = writeln!(
-            s,
+        let models = format!(
             "variational equations about q = q̇ = 0, ω = Ω b_k: linear model{}, Jacobian by \
-             automatic differentiation;",
+             automatic differentiation; removed: the zero eigenvalue of |H| conservation (a \
+             neighbouring spin); the attitude ε does not feed back.",
             if self.exact_available {
                 " and exact model"
             } else {
                 " (the exact model needs the functions form)"
             }
         );
-        let _ = writeln!(
-            s,
-            "removed: the zero eigenvalue of |H| conservation (a neighbouring spin); the \
-             attitude ε does not feed back."
-        );
+        let _ = writeln!(s, "{}", wrap(&models, WIDTH, 0));
         for a in &self.axes {
             let _ = writeln!(s);
             s.push_str(&a.render());
@@ -66,52 +66,48 @@ impl AxisReport {
         );
         match &self.outcome {
             Outcome::NoSpin { reason } => {
-                let _ = writeln!(s, "  {reason}");
+                let _ = writeln!(s, "  {}", wrap(reason, WIDTH - 2, 2));
             }
             Outcome::Analysed(sp) => {
                 let _ = writeln!(
                     s,
-                    "  {:<12} {:>16} {:>16} {:>14}{}",
-                    "mode",
-                    "Re λ (1/s)",
-                    "|Im λ| (rad/s)",
-                    "damping ratio",
-                    if sp.exact.is_some() {
-                        "   Re, Im λ exact model"
-                    } else {
-                        ""
-                    }
+                    "  {:<12} {:>16} {:>16} {:>14}",
+                    "mode", "Re λ (1/s)", "|Im λ| (rad/s)", "damping ratio"
                 );
-                for (i, m) in sp.modes.iter().enumerate() {
+                for m in &sp.modes {
                     let zeta = m
                         .damping_ratio
                         .map_or_else(|| "-".to_string(), |z| format!("{z:+.6e}"));
-                    let ex = sp.exact.as_ref().map_or_else(String::new, |e| {
-                        format!("   {:+.9e}, {:+.9e}", e[i].re, e[i].im)
-                    });
                     let _ = writeln!(
                         s,
-                        "  {:<12} {:>+16.9e} {:>16.9e} {:>14}{ex}",
+                        "  {:<12} {:>+16.9e} {:>16.9e} {:>14}",
                         m.label, m.eigenvalue.re, m.frequency_rad_s, zeta
                     );
+                }
+                if let Some(e) = &sp.exact {
+                    let _ = writeln!(s, "  exact model, same modes: Re λ (1/s), Im λ (rad/s)");
+                    for (m, l) in sp.modes.iter().zip(e) {
+                        let _ = writeln!(s, "  {:<12} {:>+16.9e} {:>+16.9e}", m.label, l.re, l.im);
+                    }
                 }
                 let _ = writeln!(s, "  max Re λ     {:+.9e} 1/s", sp.max_re_per_s);
                 match (sp.verdict, sp.efold_s()) {
                     (Verdict::Unstable, Some(t)) => {
-                        let _ = writeln!(s, "  e-folding time of the growth {t:.9e} s");
+                        let _ = writeln!(s, "  e-folding time of the growth {} s", sig7(t));
                     }
                     (Verdict::AsymptoticallyStable, Some(t)) => {
-                        let _ = writeln!(s, "  decay time constant {t:.9e} s");
+                        let _ = writeln!(s, "  decay time constant {} s", sig7(t));
                     }
                     _ => {}
                 }
                 if let Some(d) = sp.linear_exact_difference {
                     let _ = writeln!(
                         s,
-                        "  linear vs exact: largest eigenvalue difference {d:.3e} (relative to max |λ|)"
+                        "  linear vs exact: largest eigenvalue difference {d:.3e} (of max |λ|)"
                     );
                 }
-                let _ = writeln!(s, "  verdict: {}", sentence(self.axis, sp));
+                let verdict = format!("verdict: {}", sentence(self.axis, sp));
+                let _ = writeln!(s, "  {}", wrap(&verdict, WIDTH - 2, 4));
             }
         }
         s
@@ -127,11 +123,22 @@ impl AxisReport {
     }
 }
 
+/// `x` with 7 significant digits: plain decimals from 1e-3 to 1e7, else exponent form.
+fn sig7(x: f64) -> String {
+    let a = x.abs();
+    if (1e-3..1e7).contains(&a) {
+        let decimals = (6 - a.log10().floor() as i64).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.6e}")
+    }
+}
+
 fn short(sp: &Spectrum) -> String {
     match (sp.verdict, sp.efold_s()) {
-        (Verdict::Unstable, Some(t)) => format!("unstable, e-folding time {t:.7e} s"),
+        (Verdict::Unstable, Some(t)) => format!("unstable, e-folding time {} s", sig7(t)),
         (Verdict::AsymptoticallyStable, Some(t)) => {
-            format!("asymptotically stable, decay time constant {t:.7e} s")
+            format!("asymptotically stable, decay time constant {} s", sig7(t))
         }
         (Verdict::Critical, _) => "critical (linear theory inconclusive)".to_string(),
         (v, _) => v.words().to_string(),
@@ -145,14 +152,15 @@ fn sentence(axis: usize, sp: &Spectrum) -> String {
         Verdict::Unstable => {
             let m = &sp.modes[0];
             format!(
-                "unstable: the spin about {b} diverges; its {} mode grows as exp({:.7e} t/s)",
-                m.label, sp.max_re_per_s
+                "unstable: the spin about {b} diverges; its {} mode grows as exp({} t/s)",
+                m.label,
+                sig7(sp.max_re_per_s)
             )
         }
         Verdict::AsymptoticallyStable => format!(
             "asymptotically stable: every mode of the spin about {b} decays, the slowest with \
-             time constant {:.7e} s",
-            1.0 / sp.max_re_per_s.abs()
+             time constant {} s",
+            sig7(1.0 / sp.max_re_per_s.abs())
         ),
         Verdict::Critical => format!(
             "critical: the largest real part is zero to working precision (|Re λ| < {:.1e} 1/s) \

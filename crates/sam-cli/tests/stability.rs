@@ -1,0 +1,141 @@
+//! `sam stability`: the per-axis table and verdicts, design charts (CSV and plots), and the
+//! errors found before any work.
+
+mod common;
+
+use common::{example, sam, text};
+
+#[test]
+fn stability_prints_each_axis_with_its_verdict() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let out = sam(&["stability", f.to_str().unwrap()], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    for needle in [
+        "axis b1 (minor axis",
+        "axis b2 (intermediate axis",
+        "axis b3 (major axis",
+        "verdict: unstable: the spin about b1 diverges",
+        "e-folding time of the growth 129.4241",
+        "linear vs exact: largest eigenvalue difference",
+        "nutation",
+    ] {
+        assert!(s.contains(needle), "missing `{needle}` in:\n{s}");
+    }
+    let one = sam(
+        &[
+            "stability",
+            f.to_str().unwrap(),
+            "--axis",
+            "3",
+            "--spin",
+            "1.0",
+        ],
+        dir.path(),
+    );
+    let s = text(&one.stdout);
+    assert!(s.contains("verdict: critical"), "{s}");
+    assert!(s.contains("linear theory is inconclusive"), "{s}");
+    assert!(!s.contains("axis b1"), "{s}");
+}
+
+#[test]
+fn stability_chart_writes_a_table_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let out = sam(
+        &[
+            "stability",
+            f.to_str().unwrap(),
+            "--axis",
+            "3",
+            "--vary",
+            "sigma=16.68..166.8:20:log",
+            "--vary",
+            "mu=33.36..333.6:20:log",
+            "-o",
+            "chart.csv",
+            "--plot",
+            "chart.png",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("chart.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "sigma,mu,max_re,efold_s,verdict");
+    assert_eq!(lines.len(), 401);
+    assert!(lines[1].ends_with(",unstable"));
+    assert!(lines[400].ends_with(",inf,critical"));
+    let png = std::fs::read(dir.path().join("chart.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let line = sam(
+        &[
+            "stability",
+            f.to_str().unwrap(),
+            "--vary",
+            "spin=0.5..1.5:11",
+            "-o",
+            "spin.csv",
+            "--plot",
+            "spin.svg",
+        ],
+        dir.path(),
+    );
+    assert!(line.status.success(), "{}", text(&line.stderr));
+    let svg = std::fs::read_to_string(dir.path().join("spin.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    let csv = std::fs::read_to_string(dir.path().join("spin.csv")).unwrap();
+    assert!(csv.starts_with("spin,max_re,efold_s,verdict\n"));
+    assert!(
+        csv.lines().skip(1).all(|l| l.ends_with(",unstable")),
+        "minor axis: {csv}"
+    );
+}
+
+#[test]
+fn err_stability_bad_requests_fail_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    let cases: [(&[&str], &str); 10] = [
+        (
+            &["--vary", "mu=1..10:0", "-o", "c.csv"],
+            "N must be at least 1",
+        ),
+        (
+            &["--vary", "mu=10..1:5", "-o", "c.csv"],
+            "LO must be less than HI",
+        ),
+        (
+            &["--vary", "mu=-1..10:5:log", "-o", "c.csv"],
+            "a log range needs LO > 0",
+        ),
+        (
+            &["--vary", "mu=1..x:5", "-o", "c.csv"],
+            "HI `x` is not a number",
+        ),
+        (&["--vary", "mu1..10:5", "-o", "c.csv"], "no `=`"),
+        (
+            &["--vary", "nu=1..10:5", "-o", "c.csv"],
+            "`nu` is neither a parameter",
+        ),
+        (&["--vary", "mu=1..10:5"], "needs -o CHART.csv"),
+        (
+            &["--vary", "mu=1..10:5", "-o", "c.csv", "--plot", "c.gif"],
+            "c.gif",
+        ),
+        (&["--axis", "4"], "--axis must be 1, 2 or 3"),
+        (&["--spin", "0"], "the spin rate must be a positive number"),
+    ];
+    for (args, needle) in cases {
+        let mut all = vec!["stability", f];
+        all.extend_from_slice(args);
+        let out = sam(&all, dir.path());
+        let err = text(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+        assert!(!dir.path().join("c.csv").exists(), "{args:?} wrote a table");
+    }
+}
