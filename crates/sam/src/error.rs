@@ -283,13 +283,43 @@ pub enum Reason {
         /// The moments, kg m².
         moments_kgm2: [f64; 3],
     },
-    /// U of (49) is not positive definite.
-    UNotPositiveDefinite {
-        /// Its eigenvalues.
-        eigenvalues: Vec<f64>,
-    },
     /// Integration settings.
     Settings(SettingsError),
+    /// A function or one of its first two derivatives is not finite at q = 0.
+    SingularAtZero {
+        /// Which quantity, e.g. "∂V/∂x".
+        what: String,
+        /// Its value there (infinite or NaN).
+        value: f64,
+    },
+    /// A parameter is defined through itself.
+    DefinedThroughItself {
+        /// The cycle, as `a -> b -> a` (a long one shortened in the middle).
+        cycle: String,
+    },
+    /// Two bodies have the same name.
+    DuplicateBody {
+        /// The name.
+        name: String,
+        /// The 1-based index of the first body with that name.
+        first: usize,
+    },
+    /// A coordinate moves no mass: M̃_rr = 0.
+    MovesNoMass {
+        /// The coordinate.
+        name: String,
+        /// M̃_rr.
+        m_rr: f64,
+    },
+    /// U of (49) is singular: some coordinates move no independent mass.
+    NoIndependentMass {
+        /// The coordinates involved.
+        names: Vec<String>,
+        /// The combination that moves nothing, e.g. "-1.000·y +1.000·x".
+        combination: String,
+        /// Smallest eigenvalue of U scaled by the coordinates' own masses.
+        relative_eigenvalue: f64,
+    },
     /// A table is not one sam wrote.
     NotASamTable {
         /// The columns it must start with.
@@ -317,8 +347,46 @@ impl fmt::Display for Reason {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use Reason::*;
         match self {
-            Expression { text, error } => write!(f, "`{text}`: {error}"),
+            Expression { text, error } => {
+                write!(f, "`{}`: {error}", crate::expr::excerpt(text, error.position))
+            }
             DependsOnCoordinates => write!(f, "must not depend on the coordinates"),
+            SingularAtZero { what, value } => write!(
+                f,
+                "is singular or not differentiable at q = 0: {what} {} there; sam needs the \
+                 value and the first and second derivatives at q = 0 to be finite (shift the \
+                 coordinate so that q = 0 is a regular point)",
+                if value.is_nan() {
+                    "is not defined (NaN)"
+                } else {
+                    "is infinite"
+                }
+            ),
+            DefinedThroughItself { cycle } => write!(f, "is defined through itself: {cycle}"),
+            DuplicateBody { name, first } => write!(
+                f,
+                "`{}` is already the name of bodies[{first}]; each body needs its own name",
+                crate::expr::one_line(name, 60)
+            ),
+            MovesNoMass { name, m_rr } => write!(
+                f,
+                "U (the paper's (49)) is not positive definite: `{name}` moves no mass \
+                 (M̃_rr = {m_rr:.3e}): no body's position or orientation depends on it"
+            ),
+            NoIndependentMass {
+                names,
+                combination,
+                relative_eigenvalue,
+            } => write!(
+                f,
+                "U = M̃ − h̃·Ĩ⁻¹h̃ (the paper's (49)) is not positive definite: {} {} no \
+                 independent mass (the combination {combination} changes nothing the motion \
+                 depends on; smallest eigenvalue {relative_eigenvalue:.3e} of U relative to the \
+                 coordinates' masses, below {:.0e}). Remove or redefine one of them",
+                names.join(", "),
+                if names.len() == 1 { "moves" } else { "move" },
+                crate::model::tilde::U_RELATIVE_TOLERANCE
+            ),
             NotFinite { value } => write!(f, "value {value} is not finite"),
             NotPositive { value } => write!(f, "must be positive, found {value}"),
             WrongLength { expected, found } => {
@@ -431,15 +499,6 @@ impl fmt::Display for Reason {
                  must all be positive",
                 d[0], d[1], d[2]
             ),
-            UNotPositiveDefinite { eigenvalues } => {
-                let list: Vec<String> = eigenvalues.iter().map(|x| format!("{x:.6e}")).collect();
-                write!(
-                    f,
-                    "U = M̃ − h̃·Ĩ⁻¹h̃ (the paper's (49)) is not positive definite (eigenvalues {}): \
-                     some coordinate moves no mass, or the coordinates are not independent",
-                    list.join(", ")
-                )
-            }
             Settings(e) => write!(f, "{e}"),
             NotASamTable { expected } => {
                 write!(f, "not a sam table: the columns must start with {expected}")

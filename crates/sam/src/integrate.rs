@@ -68,6 +68,15 @@ pub enum SettingsError {
         /// Its value.
         value: f64,
     },
+    /// The relative tolerance is outside what DOP853 in double precision can honour.
+    #[error(
+        "must lie between {RTOL_MIN:.0e} and {RTOL_MAX:.0e}, found {value:e} (below, round-off \
+         makes the steps shrink without end; above, the motion is not worth reading)"
+    )]
+    RtolOutOfRange {
+        /// The value given.
+        value: f64,
+    },
     /// The output interval is longer than the run.
     #[error("is longer than t_end ({dt_s} s > {t_end_s} s)")]
     DtLongerThanEnd {
@@ -89,12 +98,18 @@ impl SettingsError {
     pub fn setting(&self) -> Setting {
         match self {
             SettingsError::NotPositive { setting, .. } => *setting,
+            SettingsError::RtolOutOfRange { .. } => Setting::Rtol,
             SettingsError::DtLongerThanEnd { .. } | SettingsError::TooManyRows { .. } => {
                 Setting::Dt
             }
         }
     }
 }
+
+/// The smallest relative tolerance accepted (a few hundred times the unit round-off).
+pub const RTOL_MIN: f64 = 1e-14;
+/// The largest relative tolerance accepted.
+pub const RTOL_MAX: f64 = 1e-2;
 
 /// The most output rows sam will write (t_end / dt).
 pub const MAX_ROWS: f64 = 1e8;
@@ -111,6 +126,9 @@ impl Integration {
             if !(value.is_finite() && value > 0.0) {
                 return Err(SettingsError::NotPositive { setting, value });
             }
+        }
+        if !(RTOL_MIN..=RTOL_MAX).contains(&self.rtol) {
+            return Err(SettingsError::RtolOutOfRange { value: self.rtol });
         }
         if self.dt_s > self.t_end_s {
             return Err(SettingsError::DtLongerThanEnd {

@@ -273,6 +273,12 @@ fn check_message(msg: &str, case: &str) {
         msg.starts_with("fuzz.toml"),
         "{case}: message does not name the file: {msg}"
     );
+    assert!(
+        msg.len() < 2000,
+        "{case}: message of {} bytes: {}…",
+        msg.len(),
+        msg.chars().take(300).collect::<String>()
+    );
 }
 
 #[test]

@@ -252,18 +252,33 @@ fn err_u_not_positive_definite() {
         "[[coordinates]]\nname = \"y\"\n\n[[bodies]]\nname = \"W\"",
     );
     let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[2] (y)");
+    assert!(
+        matches!(&reason, Reason::MovesNoMass { name, m_rr } if name == "y" && *m_rr == 0.0),
+        "{reason:?}"
+    );
+    assert!(message(&text).contains("(49)"));
+    // Two coordinates that move the same mass the same way: U is singular, and the
+    // message names both.
+    let text = F
+        .replace(
+            "[[bodies]]\nname = \"W\"",
+            "[[coordinates]]\nname = \"y\"\n\n[[bodies]]\nname = \"W\"",
+        )
+        .replace("position = [\"x\", \"a\", 0]", "position = [\"x + y\", \"a\", 0]");
+    let (field, reason) = input_error(&text);
     assert_eq!(field, "coordinates");
     match reason {
-        Reason::UNotPositiveDefinite { eigenvalues } => {
-            assert_eq!(eigenvalues.len(), 2);
-            assert!(
-                eigenvalues.iter().any(|e| e.abs() < 1e-12),
-                "{eigenvalues:?}"
-            );
+        Reason::NoIndependentMass {
+            names,
+            relative_eigenvalue,
+            ..
+        } => {
+            assert_eq!(names, ["x", "y"]);
+            assert!(relative_eigenvalue.abs() < 1e-12);
         }
         other => panic!("{other:?}"),
     }
-    assert!(message(&text).contains("(49)"));
 }
 
 #[test]
@@ -355,14 +370,14 @@ fn err_bad_values_elsewhere() {
         matches!(reason, Reason::NotPhysicalInertia { .. }),
         "{reason:?}"
     );
-    // Parameters that refer to each other in a circle: one of them is undefined.
+    // Parameters that refer to each other in a circle: the cycle is named.
     let text = F.replace("a = 1.0 ", "a = \"2*b\"\nb = \"a\" ");
     let (field, reason) = input_error(&text);
+    assert_eq!(field, "parameters.a");
     assert!(
-        field == "parameters.a" || field == "parameters.b",
-        "{field}"
+        matches!(&reason, Reason::DefinedThroughItself { cycle } if cycle == "a -> b -> a"),
+        "{reason:?}"
     );
-    assert!(matches!(reason, Reason::Expression { .. }), "{reason:?}");
     let text = F.replace("\"sigma*x^2/2\"", "\"sigma*x^2/2 + x_dot\"");
     assert_eq!(
         input_error(&text),

@@ -284,5 +284,44 @@ pub fn one_line(text: &str, max_chars: usize) -> String {
     }
 }
 
+/// The part of `text` around byte `position`, as one short line for a message: the whole
+/// text if it is short and on one line, else about 30 characters either side of the
+/// position, marked with `…` where cut.
+pub fn excerpt(text: &str, position: usize) -> String {
+    const SIDE: usize = 30;
+    if text.len() <= 2 * SIDE && !text.contains('\n') {
+        return text.to_string();
+    }
+    let mut at = position.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before: Vec<(usize, char)> = text[..at].char_indices().rev().take(SIDE).collect();
+    let start = before.last().map_or(at, |(i, _)| *i);
+    let end = text[at..]
+        .char_indices()
+        .nth(SIDE)
+        .map_or(text.len(), |(i, _)| at + i);
+    let mut out = String::new();
+    if start > 0 {
+        out.push('…');
+    }
+    out.extend(
+        text[start..end]
+            .chars()
+            .map(|c| if c.is_control() { ' ' } else { c }),
+    );
+    if end < text.len() {
+        out.push('…');
+    }
+    out
+}
+
+/// The names an expression text refers to (parameters, variables and functions), in
+/// order of appearance; empty if the text is not made of valid tokens.
+pub fn names_in(text: &str) -> Vec<String> {
+    parse::names(text)
+}
+
 #[cfg(test)]
 mod tests;

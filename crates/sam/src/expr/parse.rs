@@ -102,6 +102,20 @@ fn tokenize(text: &str) -> Result<Vec<Tok>, ExprError> {
     Ok(out)
 }
 
+/// The names among the tokens of `text` (empty if it does not tokenize).
+pub(super) fn names(text: &str) -> Vec<String> {
+    tokenize(text)
+        .map(|toks| {
+            toks.into_iter()
+                .filter_map(|t| match t.kind {
+                    TokKind::Name(n) => Some(n),
+                    _ => None,
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 /// An operator waiting on the parser's stack.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Pending {

@@ -165,3 +165,19 @@ fn messages_quote_at_most_a_short_name() {
     assert_eq!(one_line(&"é".repeat(100), 3), "ééé…");
     assert_eq!(one_line("short", 80), "short");
 }
+
+#[test]
+fn excerpts_are_short_and_centred() {
+    assert_eq!(excerpt("a*x + b", 6), "a*x + b");
+    let long = format!("{}b{}", "x+".repeat(1000), "+x".repeat(1000));
+    let at = long.find('b').unwrap();
+    let e = excerpt(&long, at);
+    assert!(
+        e.starts_with('…') && e.ends_with('…') && e.contains('b'),
+        "{e}"
+    );
+    assert!(e.chars().count() <= 62, "{e}");
+    assert_eq!(excerpt("ab\ncd", 0), "ab cd");
+    assert_eq!(names_in("a*sin(x_dot) + 1e5"), vec!["a", "sin", "x_dot"]);
+    assert!(names_in("a $ b").is_empty());
+}

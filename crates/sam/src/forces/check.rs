@@ -6,6 +6,7 @@ use crate::error::{Reason, Result};
 use crate::expr::Expr;
 use crate::input::{Form, RawExpr, RawSystem};
 use crate::model::fields::{item, sample_configurations, Ctx};
+use crate::model::finite::check_function;
 use nalgebra::{DMatrix, DVector};
 
 /// Reads and checks the forces of `raw`; `names` are the coordinates, `rate_vars` the
@@ -46,6 +47,7 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
             if e.vars_used().iter().any(|&i| i >= n) {
                 return Err(ctx.err("forces.potential", Reason::PotentialDependsOnRates));
             }
+            check_function(ctx, "forces.potential", "V", &e, rate_vars, true)?;
             e
         }
         None => Expr::constant(0.0),
@@ -57,6 +59,7 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
             Some(d) => ctx.expr(d, rate_vars, &field)?,
             None => Expr::constant(0.0),
         };
+        check_function(ctx, &field, &format!("D_{}", r + 1), &e, rate_vars, false)?;
         // (3): D_r(q, 0) = 0.
         let scale = gradient(&e, &vec![0.0; 2 * n], n, n)
             .iter()

@@ -16,6 +16,7 @@
 mod axes;
 mod bodies;
 pub(crate) mod fields;
+pub(crate) mod finite;
 mod parameters;
 pub mod tilde;
 
@@ -30,6 +31,8 @@ use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
 use fields::Ctx;
 use nalgebra::{DMatrix, DVector};
+use crate::expr::one_line;
+use std::collections::HashMap;
 use std::path::Path;
 
 /// How a body's geometry is known.
@@ -87,7 +90,7 @@ impl System {
     pub fn from_toml_str(text: &str, file: &str) -> Result<System> {
         let raw: RawSystem = toml::from_str(text).map_err(|e| SamError::Syntax {
             file: file.to_string(),
-            message: e.to_string().trim_end().to_string(),
+            message: plain_syntax_message(&e.to_string()),
         })?;
         System::from_raw(&raw, file)
     }
@@ -106,7 +109,17 @@ impl System {
             return Err(ctx.err("bodies", Reason::NoBodies));
         }
         let mut bodies = Vec::with_capacity(raw.bodies.len());
+        let mut seen: HashMap<&str, usize> = HashMap::with_capacity(raw.bodies.len());
         for (k, b) in raw.bodies.iter().enumerate() {
+            if let Some(first) = seen.insert(b.name.as_str(), k) {
+                return Err(ctx.err(
+                    format!("{}.name", fields::item("bodies", k, &b.name)),
+                    Reason::DuplicateBody {
+                        name: b.name.clone(),
+                        first: first + 1,
+                    },
+                ));
+            }
             bodies.push(bodies::check_body(&ctx, raw.form, b, k, &names)?);
         }
 
@@ -127,8 +140,14 @@ impl System {
             )
         })?;
 
-        let (b_rotation, tilde) =
-            tilde::derive(&ctx, n, &bodies, &forces, raw.align_b_to_principal_axes)?;
+        let (b_rotation, tilde) = tilde::derive(
+            &ctx,
+            n,
+            &bodies,
+            &forces,
+            raw.align_b_to_principal_axes,
+            &names,
+        )?;
         // ω(0) was given in the file's axes.
         let omega0_rad_s = b_rotation.map_or(omega0, |r| r.transpose() * omega0);
         Ok(System {
@@ -291,6 +310,37 @@ impl System {
             tilde,
         }
     }
+}
+
+/// The TOML parser's message in the words of the input file: no Rust type names (`f64`,
+/// `struct RawIntegration`, `as i128`), and each line (the parser quotes the offending
+/// line of the file) cut to a readable length.
+fn plain_syntax_message(message: &str) -> String {
+    let mut m = message
+        .trim_end()
+        .replace(" as i128", "")
+        .replace(" as u128", "");
+    for (rust, plain) in [
+        ("expected f64", "expected a number"),
+        ("expected i64", "expected an integer"),
+        ("expected u64", "expected an integer"),
+        ("expected a sequence", "expected a list [...]"),
+        ("invalid type: sequence", "invalid type: list"),
+        ("expected a map", "expected a table"),
+        ("invalid type: map", "invalid type: table"),
+    ] {
+        m = m.replace(rust, plain);
+    }
+    while let Some(at) = m.find("struct Raw") {
+        let end = m[at + 7..]
+            .find(|c: char| !c.is_ascii_alphanumeric())
+            .map_or(m.len(), |k| at + 7 + k);
+        m.replace_range(at..end, "a table");
+    }
+    m.lines()
+        .map(|l| one_line(l, 160))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Each body's mass, inertia and jet at `q`, in B rotated by `rotation` if given.

@@ -3,7 +3,7 @@
 
 use super::fields::{item, Ctx};
 use crate::error::{Reason, Result};
-use crate::expr::is_reserved;
+use crate::expr::{is_reserved, names_in, one_line};
 use crate::input::{RawExpr, RawSystem};
 use std::collections::HashMap;
 
@@ -17,41 +17,105 @@ fn is_usable_name(name: &str) -> bool {
 }
 
 /// Resolves parameters that may refer to each other, in any order.
+///
+/// Each parameter is evaluated once, after the parameters it names (a depth-first
+/// topological order, kept on a heap stack): linear in the size of the table, however long
+/// a chain of definitions. A parameter defined through itself is refused with the cycle.
 pub(crate) fn resolve_parameters(raw: &RawSystem, file: &str) -> Result<HashMap<String, f64>> {
     let mut ctx = Ctx {
         file,
-        params: HashMap::new(),
+        params: HashMap::with_capacity(raw.parameters.len()),
     };
     for name in raw.parameters.keys() {
         if !is_usable_name(name) {
             return Err(ctx.err(format!("parameters.{name}"), Reason::UnusableParameterName));
         }
     }
-    let mut pending: Vec<(&String, &RawExpr)> = raw.parameters.iter().collect();
-    while !pending.is_empty() {
-        let mut progress = false;
-        let mut last_error = None;
-        let mut still = Vec::new();
-        for (name, value) in pending {
-            match ctx.number(value, &format!("parameters.{name}")) {
-                Ok(v) => {
-                    ctx.params.insert(name.clone(), v);
-                    progress = true;
-                }
-                Err(e) => {
-                    last_error = Some(e);
-                    still.push((name, value));
-                }
-            }
-        }
-        if !progress {
-            if let Some(e) = last_error {
-                return Err(e);
-            }
-        }
-        pending = still;
+    let entries: Vec<(&String, &RawExpr)> = raw.parameters.iter().collect();
+    let index: HashMap<&str, usize> = entries
+        .iter()
+        .enumerate()
+        .map(|(i, (name, _))| (name.as_str(), i))
+        .collect();
+    let deps: Vec<Vec<usize>> = entries
+        .iter()
+        .map(|(_, value)| match value {
+            RawExpr::Number(_) => Vec::new(),
+            RawExpr::Text(t) => names_in(t)
+                .iter()
+                .filter_map(|n| index.get(n.as_str()).copied())
+                .collect(),
+        })
+        .collect();
+    for i in evaluation_order(&deps).map_err(|cycle| {
+        let path: Vec<String> = cycle.iter().map(|&k| one_line(entries[k].0, 40)).collect();
+        // A long cycle is shown by its ends.
+        let shown = if path.len() > 10 {
+            format!(
+                "{} -> … ({} more) … -> {}",
+                path[..5].join(" -> "),
+                path.len() - 9,
+                path[path.len() - 4..].join(" -> ")
+            )
+        } else {
+            path.join(" -> ")
+        };
+        ctx.err(
+            format!("parameters.{}", path[0]),
+            Reason::DefinedThroughItself { cycle: shown },
+        )
+    })? {
+        let (name, value) = entries[i];
+        let v = ctx.number(value, &format!("parameters.{name}"))?;
+        ctx.params.insert(name.clone(), v);
     }
     Ok(ctx.params)
+}
+
+/// The nodes of the graph `deps` (node → the nodes it needs) in an order where each comes
+/// after those it needs; or a cycle, as the path `a, b, …, a`.
+fn evaluation_order(deps: &[Vec<usize>]) -> std::result::Result<Vec<usize>, Vec<usize>> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mark {
+        New,
+        Open,
+        Done,
+    }
+    let mut mark = vec![Mark::New; deps.len()];
+    let mut order = Vec::with_capacity(deps.len());
+    // Depth-first search with an explicit stack of (node, next dependency to visit).
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    for start in 0..deps.len() {
+        if mark[start] != Mark::New {
+            continue;
+        }
+        mark[start] = Mark::Open;
+        stack.push((start, 0));
+        while let Some(top) = stack.last_mut() {
+            let (node, next) = *top;
+            if let Some(&dep) = deps[node].get(next) {
+                top.1 += 1;
+                match mark[dep] {
+                    Mark::New => {
+                        mark[dep] = Mark::Open;
+                        stack.push((dep, 0));
+                    }
+                    Mark::Open => {
+                        let from = stack.iter().position(|&(k, _)| k == dep).unwrap_or(0);
+                        let mut cycle: Vec<usize> = stack[from..].iter().map(|&(k, _)| k).collect();
+                        cycle.push(dep);
+                        return Err(cycle);
+                    }
+                    Mark::Done => {}
+                }
+            } else {
+                mark[node] = Mark::Done;
+                order.push(node);
+                stack.pop();
+            }
+        }
+    }
+    Ok(order)
 }
 
 /// The coordinates' names, q(0) and q̇(0).

@@ -2,7 +2,7 @@
 //! derivatives, Ṽ and D̃, and U of (49); the checks that need them; and the simple-spin
 //! condition (23).
 
-use super::fields::Ctx;
+use super::fields::{item, Ctx};
 use super::{axes, body_jets, Body};
 use crate::error::{Reason, Result};
 use crate::forces::{ForceTildes, Forces};
@@ -112,6 +112,7 @@ pub(super) fn derive(
     bodies: &[Body],
     forces: &Forces,
     align: bool,
+    names: &[String],
 ) -> Result<(Option<Mat3>, Tilde)> {
     let mut tilde = Tilde::of(n, bodies, None, forces);
     let scale = tilde
@@ -137,16 +138,66 @@ pub(super) fn derive(
     if !is_symmetric(&tilde.forces.v_rs) {
         return Err(ctx.err("forces.v_rs", Reason::HessianNotSymmetric));
     }
-    if n > 0 && tilde.u.clone().cholesky().is_none() {
-        let eig = SymmetricEigen::new(tilde.u.clone()).eigenvalues;
+    if n > 0 {
+        check_u(ctx, &tilde.u, &tilde.mass.m, names)?;
+    }
+    Ok((rotation, tilde))
+}
+
+/// Smallest eigenvalue of U, relative to the coordinates' own masses, below which U counts
+/// as singular (a coordinate, or a combination of them, moves no independent mass).
+pub const U_RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// U of (49) must be positive definite, tested without units: with D = diag(M̃_rr), the
+/// eigenvalues of D^(-1/2) U D^(-1/2) lie in (0, 1] for a usable system, and one below
+/// [`U_RELATIVE_TOLERANCE`] means the combination of coordinates along its eigenvector
+/// moves no mass of its own (it only turns S, or moves what another coordinate moves).
+fn check_u(ctx: &Ctx<'_>, u: &DMatrix<f64>, m: &DMatrix<f64>, names: &[String]) -> Result<()> {
+    let n = names.len();
+    if let Some(r) = (0..n).find(|&r| !(m[(r, r)] > 0.0 && m[(r, r)].is_finite())) {
         return Err(ctx.err(
-            "coordinates",
-            Reason::UNotPositiveDefinite {
-                eigenvalues: eig.iter().copied().collect(),
+            item("coordinates", r, &names[r]),
+            Reason::MovesNoMass {
+                name: names[r].clone(),
+                m_rr: m[(r, r)],
             },
         ));
     }
-    Ok((rotation, tilde))
+    let d = DMatrix::from_fn(
+        n,
+        n,
+        |r, s| if r == s { 1.0 / m[(r, r)].sqrt() } else { 0.0 },
+    );
+    let scaled = &d * u * &d;
+    let eig = SymmetricEigen::new(scaled);
+    let (k, &lambda) = eig
+        .eigenvalues
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap_or((0, &1.0));
+    if lambda >= U_RELATIVE_TOLERANCE && lambda.is_finite() {
+        return Ok(());
+    }
+    // The combination along the eigenvector, in the coordinates' own units.
+    let v = eig.eigenvectors.column(k);
+    let big = v.amax();
+    let involved: Vec<String> = (0..n)
+        .filter(|&r| v[r].abs() > 1e-3 * big)
+        .map(|r| format!("{:+.3}·{}", v[r] / big, names[r]))
+        .collect();
+    let which: Vec<&str> = (0..n)
+        .filter(|&r| v[r].abs() > 1e-3 * big)
+        .map(|r| names[r].as_str())
+        .collect();
+    Err(ctx.err(
+        "coordinates",
+        Reason::NoIndependentMass {
+            names: which.iter().map(|s| s.to_string()).collect(),
+            combination: involved.join(" "),
+            relative_eigenvalue: lambda,
+        },
+    ))
 }
 
 fn is_symmetric(m: &DMatrix<f64>) -> bool {

@@ -67,6 +67,11 @@ pub(super) fn geometry(
             check_orthonormal(ctx, &m, &format!("{f}.orientation_matrix"), label)?;
         }
     }
+    let beta_field = match geom.orientation {
+        Orientation::Matrix(_) => "orientation_matrix",
+        _ => "rotations",
+    };
+    crate::model::finite::check_body_jet(ctx, f, beta_field, &geom.jet(&vec![0.0; n]), names)?;
     for (label, q) in sample_configurations(n) {
         let jet = geom.jet(&q);
         let bad = jet.g.iter().chain(jet.beta.iter()).any(|x| !x.is_finite());

@@ -1,0 +1,118 @@
+//! The corpus of malformed inputs, `tests/malformed/*.toml`: each file states, in its
+//! leading `# expect: …` lines, what its error message must contain. Every file must be
+//! refused (not accepted, not a panic) with a message that names the file, contains each
+//! expected part, stays short, and uses no Rust or serde vocabulary.
+//!
+//! Inputs too large to commit are generated here: a 20,000-parameter chain (resolution is
+//! linear), a 5 MB expression and a 5 MB line of TOML (echoes are capped to a line).
+
+use sam::model::System;
+use std::path::Path;
+
+/// Words of the implementation that no message may show a user.
+const FORBIDDEN: &[&str] = &[
+    "struct", "Raw", "i128", "u128", "i64", "u64", "f64", "usize", "sequence", "Some(", "None",
+];
+
+fn check_message<S: AsRef<str>>(name: &str, msg: &str, expects: &[S]) {
+    assert!(
+        msg.starts_with(name),
+        "{name}: message does not name the file: {msg}"
+    );
+    for e in expects {
+        let e = e.as_ref();
+        assert!(msg.contains(e), "{name}: `{e}` missing from: {msg}");
+    }
+    for w in FORBIDDEN {
+        assert!(!msg.contains(w), "{name}: `{w}` in: {msg}");
+    }
+    assert!(msg.len() < 1200, "{name}: {} bytes of message", msg.len());
+    assert!(
+        msg.lines().all(|l| l.chars().count() <= 400),
+        "{name}: long line in {msg}"
+    );
+}
+
+#[test]
+fn err_malformed_corpus() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/malformed");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("corpus folder")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 20, "corpus missing: {}", files.len());
+    for path in files {
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let expects: Vec<String> = text
+            .lines()
+            .map_while(|l| l.strip_prefix("# expect: "))
+            .map(str::to_string)
+            .collect();
+        let name = path.display().to_string();
+        assert!(!expects.is_empty(), "{name}: no `# expect:` line");
+        match System::from_file(&path) {
+            Ok(_) => panic!("{name} was accepted"),
+            Err(e) => check_message(&name, &e.to_string(), &expects),
+        }
+    }
+}
+
+const BASE: &str = sam::problems::NUTATION_DAMPER;
+
+#[test]
+fn err_long_parameter_chain_resolves_in_linear_time() {
+    // p0 = 1, p1 = p0 + 1, …, defined in reverse order of need (BTreeMap order is p0, p1,
+    // p10, …; the chain runs against it often).
+    let n = 20_000;
+    let mut params = String::from("[parameters]\np0 = 1.0\n");
+    for k in 1..n {
+        params.push_str(&format!("p{k} = \"p{} + 1\"\n", k - 1));
+    }
+    let text = BASE.replace("[parameters]\n", &params).replace(
+        "a = 1.0            # m, offset of P's line from W*",
+        &format!("a = \"p{} / {n}\"", n - 1),
+    );
+    let started = std::time::Instant::now();
+    let system = System::from_toml_str(&text, "chain.toml").expect("chain accepted");
+    // A correctness check, not a timing test: a = p_{n-1}/n = 1, the shipped value.
+    let g_p = system.jets(&[0.0])[1].2.g;
+    assert!((g_p[1] - 1.0).abs() < 1e-12);
+    // Quadratic resolution took over a minute; linear takes well under a second. Allow
+    // a slow, shared machine a wide margin.
+    assert!(started.elapsed().as_secs() < 20);
+    // A cycle at the end of a long chain is named as the cycle.
+    let text = text.replace("p0 = 1.0", &format!("p0 = \"p{}\"", n - 1));
+    let msg = System::from_toml_str(&text, "chain.toml")
+        .unwrap_err()
+        .to_string();
+    check_message(
+        "chain.toml",
+        &msg,
+        &[
+            "is defined through itself: p",
+            "p19999 -> p19998",
+            "p1 -> p0 -> p19999",
+        ],
+    );
+}
+
+#[test]
+fn err_huge_values_echo_one_short_line() {
+    let huge = "x+".repeat(2_500_000) + "?";
+    let text = BASE.replace("\"sigma*x^2/2\"", &format!("\"{huge}\""));
+    let msg = System::from_toml_str(&text, "huge.toml")
+        .unwrap_err()
+        .to_string();
+    check_message(
+        "huge.toml",
+        &msg,
+        &["forces.potential", "unexpected character `?`"],
+    );
+    let text = BASE.replace("title = \"", &format!("title = {huge}\""));
+    let msg = System::from_toml_str(&text, "huge.toml")
+        .unwrap_err()
+        .to_string();
+    check_message("huge.toml", &msg, &["line 12"]);
+}
