@@ -312,14 +312,7 @@ pub enum Reason {
         m_rr: f64,
     },
     /// U of (49) is singular: some coordinates move no independent mass.
-    NoIndependentMass {
-        /// The coordinates involved.
-        names: Vec<String>,
-        /// The combination that moves nothing, e.g. "-1.000·y +1.000·x".
-        combination: String,
-        /// Smallest eigenvalue of U scaled by the coordinates' own masses.
-        relative_eigenvalue: f64,
-    },
+    NoIndependentMass(Box<MasslessCombination>),
     /// A table is not one sam wrote.
     NotASamTable {
         /// The columns it must start with.
@@ -341,6 +334,17 @@ pub enum Reason {
     WrongColumnCount,
     /// A table has no rows.
     NoRows,
+}
+
+/// Coordinates whose combination moves no mass of its own (U of (49) singular).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MasslessCombination {
+    /// The coordinates involved.
+    pub names: Vec<String>,
+    /// The combination that moves nothing, e.g. "-1.000·y +1.000·x".
+    pub combination: String,
+    /// Smallest eigenvalue of U scaled by the coordinates' own masses.
+    pub relative_eigenvalue: f64,
 }
 
 impl fmt::Display for Reason {
@@ -373,18 +377,16 @@ impl fmt::Display for Reason {
                 "U (the paper's (49)) is not positive definite: `{name}` moves no mass \
                  (M̃_rr = {m_rr:.3e}): no body's position or orientation depends on it"
             ),
-            NoIndependentMass {
-                names,
-                combination,
-                relative_eigenvalue,
-            } => write!(
+            NoIndependentMass(c) => write!(
                 f,
                 "U = M̃ − h̃·Ĩ⁻¹h̃ (the paper's (49)) is not positive definite: {} {} no \
-                 independent mass (the combination {combination} changes nothing the motion \
-                 depends on; smallest eigenvalue {relative_eigenvalue:.3e} of U relative to the \
+                 independent mass (the combination {} changes nothing the motion \
+                 depends on; smallest eigenvalue {:.3e} of U relative to the \
                  coordinates' masses, below {:.0e}). Remove or redefine one of them",
-                names.join(", "),
-                if names.len() == 1 { "moves" } else { "move" },
+                c.names.join(", "),
+                if c.names.len() == 1 { "moves" } else { "move" },
+                c.combination,
+                c.relative_eigenvalue,
                 crate::model::tilde::U_RELATIVE_TOLERANCE
             ),
             NotFinite { value } => write!(f, "value {value} is not finite"),

@@ -265,17 +265,16 @@ fn err_u_not_positive_definite() {
             "[[bodies]]\nname = \"W\"",
             "[[coordinates]]\nname = \"y\"\n\n[[bodies]]\nname = \"W\"",
         )
-        .replace("position = [\"x\", \"a\", 0]", "position = [\"x + y\", \"a\", 0]");
+        .replace(
+            "position = [\"x\", \"a\", 0]",
+            "position = [\"x + y\", \"a\", 0]",
+        );
     let (field, reason) = input_error(&text);
     assert_eq!(field, "coordinates");
     match reason {
-        Reason::NoIndependentMass {
-            names,
-            relative_eigenvalue,
-            ..
-        } => {
-            assert_eq!(names, ["x", "y"]);
-            assert!(relative_eigenvalue.abs() < 1e-12);
+        Reason::NoIndependentMass(c) => {
+            assert_eq!(c.names, ["x", "y"]);
+            assert!(c.relative_eigenvalue.abs() < 1e-12);
         }
         other => panic!("{other:?}"),
     }

@@ -23,6 +23,7 @@ pub mod tilde;
 pub use tilde::{SimpleSpin, Tilde};
 
 use crate::error::{Reason, Result, SamError};
+use crate::expr::one_line;
 use crate::forces::check::check_forces;
 use crate::forces::{ForceTildes, Forces};
 use crate::input::RawSystem;
@@ -31,7 +32,6 @@ use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
 use fields::Ctx;
 use nalgebra::{DMatrix, DVector};
-use crate::expr::one_line;
 use std::collections::HashMap;
 use std::path::Path;
 

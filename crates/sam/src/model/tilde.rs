@@ -4,7 +4,7 @@
 
 use super::fields::{item, Ctx};
 use super::{axes, body_jets, Body};
-use crate::error::{Reason, Result};
+use crate::error::{MasslessCombination, Reason, Result};
 use crate::forces::{ForceTildes, Forces};
 use crate::jet::Mat3;
 use crate::mass::{MassProperties, Needs};
@@ -192,11 +192,11 @@ fn check_u(ctx: &Ctx<'_>, u: &DMatrix<f64>, m: &DMatrix<f64>, names: &[String]) 
         .collect();
     Err(ctx.err(
         "coordinates",
-        Reason::NoIndependentMass {
+        Reason::NoIndependentMass(Box::new(MasslessCombination {
             names: which.iter().map(|s| s.to_string()).collect(),
             combination: involved.join(" "),
             relative_eigenvalue: lambda,
-        },
+        })),
     ))
 }
 
