@@ -133,7 +133,7 @@ impl ExactModel {
                 hdot_qd += mp.h_ur[r][s] * (qd[s] * qd[r]);
             }
         }
-        let free = eta.cross(&w) - i_dot * w - hdot_qd; // I ω̇ + h_r q̈_r = free
+        let free = eta.cross(&w) - i_dot * w - hdot_qd; // (16) differentiated: I ω̇ + h_r q̈_r = free
         let (v_u, d_u) = self.forces(q, qd);
         let a = mp.u_matrix(&i_inv); // (49) at q: M_ur − h_u·I⁻¹h_r
         let mut b = DVector::from_element(n, zero);
@@ -146,7 +146,7 @@ impl ExactModel {
                     rhs -= (mp.m_s[s][(u, r)] - mp.m_s[u][(r, s)] * 0.5) * qd[r] * qd[s];
                 }
             }
-            b[u] = rhs;
+            b[u] = rhs; // (19), with ω̇ eliminated through (16)
         }
         let q_ddot = if n == 0 {
             DVector::from_element(0, zero)
@@ -179,7 +179,7 @@ impl ExactModel {
         (gradient(&self.potential, &x, self.n(), 0), d_u)
     }
 
-    /// T + V at a state, J.
+    /// T + V at a state, J; T from (12).
     fn energy(&self, p: &Point, q: &[f64], qd: &[f64]) -> f64 {
         let n = self.n();
         let w = p.omega;

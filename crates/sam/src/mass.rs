@@ -127,20 +127,22 @@ impl<T: Real> MassProperties<T> {
         let g = j.g;
         let eye = Matrix3::<T>::identity();
         // Translational part, about O.
-        self.inertia += (eye * g.dot(&g) - g * g.transpose()) * m;
+        self.inertia += (eye * g.dot(&g) - g * g.transpose()) * m; // (10), (65)
         for a in 0..k {
             let ga = j.g_r[a];
             let r = d[a];
+            // (66)
             self.inertia_r[r] +=
                 (eye * (g.dot(&ga) * 2.0) - ga * g.transpose() - g * ga.transpose()) * m;
-            self.h[r] += g.cross(&ga) * m;
+            self.h[r] += g.cross(&ga) * m; // (61)
             for b in 0..k {
                 let (gb, gab) = (j.g_r[b], j.g_rs[a][b]);
                 let s = d[b];
                 // h_{u,r} with u = r(a), r = s(b): m (g_{,r} × g_{,u} + g × g_{,ur})
-                self.h_ur[r][s] += (gb.cross(&ga) + g.cross(&gab)) * m;
-                self.m[(r, s)] += m * ga.dot(&gb);
+                self.h_ur[r][s] += (gb.cross(&ga) + g.cross(&gab)) * m; // (62)
+                self.m[(r, s)] += m * ga.dot(&gb); // (55)
                 if !self.inertia_rs.is_empty() {
+                    // (67)
                     self.inertia_rs[r][s] += (eye * ((gb.dot(&ga) + g.dot(&gab)) * 2.0)
                         - gab * g.transpose()
                         - ga * gb.transpose()
@@ -164,7 +166,7 @@ impl<T: Real> MassProperties<T> {
         let ib: Matrix3<T> = ib.map(T::from);
         let beta = j.beta;
         let jm = beta * ib * beta.transpose();
-        self.inertia += jm;
+        self.inertia += jm; // (65), rotational part
         let j_r: Vec<Matrix3<T>> = (0..k)
             .map(|a| {
                 let x = j.beta_r[a] * ib * beta.transpose();
@@ -173,14 +175,14 @@ impl<T: Real> MassProperties<T> {
             .collect();
         for a in 0..k {
             let r = d[a];
-            self.inertia_r[r] += j_r[a];
-            self.h[r] += jm * j.omega_r[a];
+            self.inertia_r[r] += j_r[a]; // (66)
+            self.h[r] += jm * j.omega_r[a]; // (61)
             for b in 0..k {
                 let s = d[b];
                 let wa = j.omega_r[a];
                 let wb = j.omega_r[b];
-                self.h_ur[r][s] += j_r[b] * wa + jm * j.omega_rs[a][b];
-                self.m[(r, s)] += wa.dot(&(jm * wb));
+                self.h_ur[r][s] += j_r[b] * wa + jm * j.omega_rs[a][b]; // (62)
+                self.m[(r, s)] += wa.dot(&(jm * wb)); // (55)
                 if !self.inertia_rs.is_empty() {
                     let x = j.beta_rs[a][b] * ib * beta.transpose()
                         + j.beta_r[a] * ib * j.beta_r[b].transpose();
