@@ -197,7 +197,7 @@ const FUNCTION_EXAMPLES: [&str; 4] = [
     "nutation_damper.toml",
     "hinged_panel.toml",
     "two_dampers_and_panel.toml",
-    "flexible_boom.toml",
+    "spinning_booms_modal.toml",
 ];
 
 #[test]
@@ -279,12 +279,10 @@ fn exact_model_of_a_constants_file_is_refused() {
 #[test]
 fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
     let dir = tempfile::tempdir().unwrap();
-    let file = example("flexible_boom.toml");
+    let file = example("spinning_booms_modal.toml");
     let f = file.to_str().unwrap();
     let out = sam(
-        &[
-            "run", f, "--model", "exact", "--t-end", "100", "-o", "a.csv",
-        ],
+        &["run", f, "--model", "exact", "--t-end", "5", "-o", "a.csv"],
         dir.path(),
     );
     assert!(out.status.success());
@@ -297,7 +295,7 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
         .lines()
         .next()
         .unwrap()
-        .starts_with("Hub with a lumped-mass flexible boom"));
+        .starts_with("Spinning hub with two flexible booms (modal"));
     assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
     // On a terminal (a pseudo-terminal made by `script`): the echo and a progress bar.
     if !Path::new("/usr/bin/script").exists() {
@@ -307,7 +305,7 @@ fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
     // (A short relative path, so that the echo's `file` line is short too.)
     std::fs::copy(&file, dir.path().join("boom.toml")).unwrap();
     let cmd = format!(
-        "stty cols 80 rows 24; {} run boom.toml --model exact --t-end 400 -o b.csv",
+        "stty cols 80 rows 24; {} run boom.toml --model exact --t-end 10 -o b.csv",
         env!("CARGO_BIN_EXE_sam")
     );
     let out = Command::new("/usr/bin/script")
@@ -595,4 +593,43 @@ fn readme_installs_sam_before_the_tour_calls_it() {
     assert!((setup..install)
         .filter(|&k| code[k] && lines[k].contains("examples/nutation_damper.toml"))
         .all(|k| lines[k].starts_with("cargo run --release -- ")));
+}
+
+/// The nodal boom example runs in both models and in `sam compare` (briefly: its exact
+/// model is costly), and `sam check` reports the booms' cantilever frequencies.
+#[test]
+fn nodal_boom_example_checks_runs_and_compares() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = example("spinning_booms.toml");
+    let f = file.to_str().unwrap();
+    let out = sam(&["check", f], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(
+        s.contains("appendage        boom_a: beam")
+            && s.contains("first five cantilever frequencies")
+            && s.contains("rad/s"),
+        "{s}"
+    );
+    let out = sam(
+        &[
+            "compare", f, "-o", "cmp", "--t-end", "1", "--dt", "0.1", "-q",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    assert!(s.contains("\nverdict: "), "{s}");
+    let modal = example("spinning_booms_modal.toml");
+    let out = sam(&["check", modal.to_str().unwrap()], dir.path());
+    let s = text(&out.stdout);
+    assert!(
+        s.contains("4 lowest cantilever modes of 80") && s.contains("first dropped mode"),
+        "{s}"
+    );
+    // The appendage sections (other sections have their own width tests).
+    let wide = |l: &&str| {
+        !l.starts_with("file ") && !l.starts_with("stability ") && l.chars().count() > 80
+    };
+    assert!(!s.lines().any(|l| wide(&l)), "{s}");
 }

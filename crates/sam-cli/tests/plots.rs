@@ -65,7 +65,7 @@ const ALL: [&str; 5] = [
     "nutation_damper_constants.toml",
     "hinged_panel.toml",
     "two_dampers_and_panel.toml",
-    "flexible_boom.toml",
+    "spinning_booms_modal.toml",
 ];
 
 #[test]

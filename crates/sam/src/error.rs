@@ -334,6 +334,11 @@ pub enum Reason {
     WrongColumnCount,
     /// A table has no rows.
     NoRows,
+    /// An `[[appendages]]` field is wrong (the reason is specific to the appendage).
+    Appendage {
+        /// What is wrong.
+        message: String,
+    },
 }
 
 /// Coordinates whose combination moves no mass of its own (U of (49) singular).
@@ -354,6 +359,7 @@ impl fmt::Display for Reason {
             Expression { text, error } => {
                 write!(f, "`{}`: {error}", crate::expr::excerpt(text, error.position))
             }
+            Appendage { message } => write!(f, "{message}"),
             DependsOnCoordinates => write!(f, "must not depend on the coordinates"),
             SingularAtZero { what, value } => write!(
                 f,

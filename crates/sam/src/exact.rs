@@ -21,9 +21,8 @@
 use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
 use crate::engine::{eps_of, Engine, Model, Row};
 use crate::error::{Result, SamError, Unsupported};
-use crate::expr::Expr;
-use crate::forces::{gradient, Forces};
-use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
+use crate::forces::Forces;
+use crate::jet::{BodyJet, Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
 use crate::model::{Geometry, System};
 use crate::scalar::Real;
@@ -33,12 +32,11 @@ use nalgebra::{DVector, Matrix3, Vector3};
 #[derive(Debug, Clone)]
 pub struct ExactModel {
     system: System,
-    /// Each body's mass (kg), central inertia in its axes (kg m²) and geometry g(q), β(q).
-    geometry: Vec<(f64, Mat3, FunctionGeometry)>,
-    /// V(q) over the slots (q, q̇).
-    potential: Expr,
-    /// D_r(q, q̇).
-    dissipation: Vec<Expr>,
+    /// Each body's mass (kg), central inertia in its axes (kg m²) and geometry (functions
+    /// of q, or an appendage's polynomial mass point).
+    geometry: Vec<(f64, Mat3, Geometry)>,
+    /// V(q) and D_r(q, q̇).
+    forces: Forces,
 }
 
 /// Everything the equations need at one state.
@@ -56,21 +54,15 @@ impl ExactModel {
     /// Builds the exact engine; the system must give its geometry as functions of q.
     pub fn new(system: &System) -> Result<Self> {
         match system.forces() {
-            Forces::Functions {
-                potential,
-                dissipation,
-            } if system.has_functions() => Ok(ExactModel {
+            forces @ Forces::Functions { .. } if system.has_functions() => Ok(ExactModel {
                 system: system.clone(),
                 geometry: system
                     .bodies()
                     .iter()
-                    .filter_map(|b| match &b.geometry {
-                        Geometry::Functions(f) => Some((b.mass_kg, b.inertia_kgm2, f.clone())),
-                        Geometry::Constants(_) => None,
-                    })
+                    .filter(|b| !matches!(b.geometry, Geometry::Constants(_)))
+                    .map(|b| (b.mass_kg, b.inertia_kgm2, b.geometry.clone()))
                     .collect(),
-                potential: potential.clone(),
-                dissipation: dissipation.clone(),
+                forces: forces.clone(),
             }),
             _ => Err(SamError::Unsupported {
                 file: system.source().to_string(),
@@ -89,13 +81,17 @@ impl ExactModel {
         let jets: Vec<(f64, Mat3, BodyJet<T>)> = self
             .geometry
             .iter()
-            .map(|(m, i, f)| {
-                let jet = f.jet(q);
+            .filter_map(|(m, i, g)| {
+                let jet = match g {
+                    Geometry::Functions(f) => f.jet(q),
+                    Geometry::Polynomial(p) => p.jet(q),
+                    Geometry::Constants(_) => return None,
+                };
                 let jet = match rotation {
                     Some(r) => jet.rotated(r),
                     None => jet,
                 };
-                (*m, *i, jet)
+                Some((*m, *i, jet))
             })
             .collect();
         let needs = Needs {
@@ -174,9 +170,7 @@ impl ExactModel {
 
     /// V_{,u}(q) and D_u(q, q̇).
     fn forces<T: Real>(&self, q: &[T], qd: &[T]) -> (Vec<T>, Vec<T>) {
-        let x = [q, qd].concat();
-        let d_u = self.dissipation.iter().map(|d| d.eval(&x)).collect();
-        (gradient(&self.potential, &x, self.n(), 0), d_u)
+        self.forces.generalized(q, qd)
     }
 
     /// T + V at a state, J; T from (12).
@@ -190,7 +184,7 @@ impl ExactModel {
                 t += 0.5 * p.mp.m[(r, s)] * qd[r] * qd[s];
             }
         }
-        t + self.potential.eval(&[q, qd].concat())
+        t + self.forces.potential_j(q, qd)
     }
 }
 

@@ -80,6 +80,9 @@ pub struct RawSystem {
     /// V and D_r (functions form) or their tilde derivatives (constants form).
     #[serde(default)]
     pub forces: RawForces,
+    /// Flexible appendages built by sam (functions form).
+    #[serde(default)]
+    pub appendages: Vec<RawAppendage>,
     /// Initial angular velocity of B in N.
     pub initial: RawInitial,
     /// End time, output interval, tolerances.
@@ -160,6 +163,51 @@ pub struct RawBody {
     /// Constants form: ω̃_{i,rs} = ∂(ω_{i,r})/∂q_s, `[r][s][i]`.
     #[serde(default)]
     pub omega_rs: Option<Vec<Vec<Vec<RawExpr>>>>,
+}
+
+/// One flexible appendage, from its engineering data (documented in `docs/input.md`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAppendage {
+    /// Name: prefix of its coordinates.
+    pub name: String,
+    /// `"beam"`.
+    pub kind: String,
+    /// The body it is clamped to (default: the first body).
+    #[serde(default)]
+    pub body: Option<String>,
+    /// Root position in b-components, m.
+    pub root: Vec<RawExpr>,
+    /// Direction of the undeformed beam, b-components.
+    pub direction: Vec<RawExpr>,
+    /// The two bending directions, b-components (default: derived from `direction`).
+    #[serde(default)]
+    pub bending: Option<Vec<Vec<RawExpr>>>,
+    /// Length, m.
+    pub length: RawExpr,
+    /// Mass per unit length, kg/m.
+    pub mass_per_length: RawExpr,
+    /// Bending stiffnesses [EI1, EI2], N m².
+    #[serde(rename = "EI")]
+    pub ei: Vec<RawExpr>,
+    /// Number of finite elements (default 20).
+    #[serde(default)]
+    pub elements: Option<RawExpr>,
+    /// Tip mass, kg (default 0).
+    #[serde(default)]
+    pub tip_mass: Option<RawExpr>,
+    /// Modal damping ratio ζ.
+    #[serde(default)]
+    pub damping_ratio: Option<RawExpr>,
+    /// Rayleigh damping [a (1/s), b (s)]: C = a M + b K.
+    #[serde(default)]
+    pub rayleigh: Option<Vec<RawExpr>>,
+    /// Keep this many lowest cantilever modes instead of the nodal coordinates.
+    #[serde(default)]
+    pub modes: Option<RawExpr>,
+    /// `"consistent"` (default) or `"lumped"`.
+    #[serde(default)]
+    pub mass: Option<String>,
 }
 
 /// The internal forces.

@@ -10,6 +10,8 @@
 //!   changes parameters and initial conditions of the file as written (sweeps);
 //! - [`expr`], [`jet`], [`forces`]: the user's functions and their derivatives in q;
 //! - [`mass`]: mass properties of S for S* (I, h_u, M_ur and derivatives);
+//! - [`beam`], [`appendage`]: flexible booms from their engineering data (finite elements,
+//!   foreshortening, cantilever modes), as mass points with positions polynomial in q;
 //! - [`linear`] (SAM's model, linearized in q) and [`exact`] (nonlinear in q), behind the
 //!   [`engine::Engine`] trait; [`compare`] runs both;
 //! - [`attitude`]: Euler parameters;
@@ -34,7 +36,9 @@
     reason = "index loops over r, s, i, j mirror the paper's index notation"
 )]
 
+pub mod appendage;
 pub mod attitude;
+pub mod beam;
 pub mod compare;
 pub mod engine;
 pub mod error;

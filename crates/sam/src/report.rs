@@ -30,6 +30,9 @@ pub fn echo(system: &System) -> String {
     let _ = writeln!(s, "form             {form}");
     let _ = writeln!(s, "bodies           {}", system.bodies().len());
     for (k, b) in system.bodies().iter().enumerate() {
+        if matches!(b.geometry, Geometry::Polynomial(_)) {
+            continue; // listed with their appendage below
+        }
         let kind = if b.inertia_kgm2.iter().all(|x| *x == 0.0) {
             "particle"
         } else {
@@ -43,6 +46,7 @@ pub fn echo(system: &System) -> String {
                 .collect::<Vec<_>>()
                 .join(", "),
             Geometry::Constants(_) => "(constants)".to_string(),
+            Geometry::Polynomial(_) => String::new(),
         };
         let _ = writeln!(
             s,
@@ -53,6 +57,9 @@ pub fn echo(system: &System) -> String {
             with_unit(b.mass_kg, "kg"),
             if deps.is_empty() { "-" } else { &deps }
         );
+    }
+    for a in system.appendages() {
+        s.push_str(&crate::appendage::report::describe(a));
     }
     let _ = writeln!(s, "coordinates      {}", system.n());
     for (r, unit) in units.iter().enumerate() {

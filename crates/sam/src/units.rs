@@ -48,6 +48,12 @@ pub fn coordinate_units(system: &System) -> Vec<Unit> {
             }
         }
     }
+    // An appendage's slope coordinates are angles though its mass points do not turn.
+    for a in system.appendages() {
+        for (k, &angle) in a.angles.iter().enumerate() {
+            turns[a.offset + k] |= angle;
+        }
+    }
     turns
         .into_iter()
         .map(|t| if t { Unit::Radian } else { Unit::Metre })

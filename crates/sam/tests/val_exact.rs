@@ -33,7 +33,7 @@ fn val_exact_conserves_momentum_and_balances_energy() {
         ("nutation_damper.toml", 400.0),
         ("hinged_panel.toml", 200.0),
         ("two_dampers_and_panel.toml", 300.0),
-        ("flexible_boom.toml", 60.0),
+        ("spinning_booms_modal.toml", 20.0),
     ] {
         let s = System::from_toml_str(&example(name), name).unwrap();
         let traj = run_exact(&s, t_end, 1.0, 1e-11, 1e-13);

@@ -83,6 +83,7 @@ fn functions(ctx: &Ctx<'_>, raw: &RawSystem, n: usize, rate_vars: &[String]) -> 
     Ok(Forces::Functions {
         potential,
         dissipation,
+        quadratic: Vec::new(),
     })
 }
 

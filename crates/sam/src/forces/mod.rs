@@ -25,6 +25,44 @@ pub struct ForceTildes {
     pub d_rsdot: DMatrix<f64>,
 }
 
+/// A potential ½ xᵀ K x and a dissipation D = −C ẋ over a block of coordinates
+/// x = q[offset..offset + K.nrows()] (an appendage's structural stiffness and damping).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quadratic {
+    /// Index of the block's first coordinate in q.
+    pub offset: usize,
+    /// K, symmetric.
+    pub stiffness: DMatrix<f64>,
+    /// C: D = −C ẋ.
+    pub damping: DMatrix<f64>,
+}
+
+impl Quadratic {
+    fn block<'a, T>(&self, x: &'a [T]) -> &'a [T] {
+        &x[self.offset..self.offset + self.stiffness.nrows()]
+    }
+
+    /// ½ xᵀ K x, J.
+    pub fn potential_j(&self, q: &[f64]) -> f64 {
+        let x = nalgebra::DVectorView::from_slice(self.block(q), self.stiffness.nrows());
+        0.5 * x.dot(&(&self.stiffness * x))
+    }
+
+    /// Adds V_{,u} = (K x)_u to `v_u` and D_u = −(C ẋ)_u to `d_u` (both indexed like q),
+    /// over `f64` or a dual number.
+    pub fn add_generalized<T: Real>(&self, q: &[T], q_dot: &[T], v_u: &mut [T], d_u: &mut [T]) {
+        let m = self.stiffness.nrows();
+        let mut kx = vec![T::from(0.0); m];
+        let mut cx = vec![T::from(0.0); m];
+        T::gemv(&mut kx, &self.stiffness, self.block(q), false);
+        T::gemv(&mut cx, &self.damping, self.block(q_dot), false);
+        for a in 0..m {
+            v_u[self.offset + a] += kx[a];
+            d_u[self.offset + a] -= cx[a];
+        }
+    }
+}
+
 /// V and D as the file gives them.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Forces {
@@ -34,6 +72,8 @@ pub enum Forces {
         potential: Expr,
         /// D_r(q, q̇), N (or N m for an angle).
         dissipation: Vec<Expr>,
+        /// Quadratic-form potentials and linear dissipations (appendages), added to both.
+        quadratic: Vec<Quadratic>,
     },
     /// Tilde derivatives given directly.
     Constants(ForceTildes),
@@ -47,6 +87,7 @@ impl Forces {
             Forces::Functions {
                 potential,
                 dissipation,
+                quadratic,
             } => {
                 let zero = vec![0.0; 2 * n];
                 let v_rs = hessian(potential, &zero, n);
@@ -61,6 +102,14 @@ impl Forces {
                         d_rsdot[(r, s)] = g_qd[s];
                     }
                 }
+                let mut v_rs = v_rs;
+                for block in quadratic {
+                    let (o, m) = (block.offset, block.stiffness.nrows());
+                    let mut v = v_rs.view_mut((o, o), (m, m));
+                    v += &block.stiffness;
+                    let mut d = d_rsdot.view_mut((o, o), (m, m));
+                    d -= &block.damping;
+                }
                 ForceTildes {
                     v_r,
                     v_rs,
@@ -68,6 +117,45 @@ impl Forces {
                     d_rsdot,
                 }
             }
+        }
+    }
+}
+
+impl Forces {
+    /// V(q), J (functions form; 0 for the constants form, which has no V).
+    pub fn potential_j(&self, q: &[f64], q_dot: &[f64]) -> f64 {
+        match self {
+            Forces::Functions {
+                potential,
+                quadratic,
+                ..
+            } => {
+                potential.eval(&[q, q_dot].concat())
+                    + quadratic.iter().map(|b| b.potential_j(q)).sum::<f64>()
+            }
+            Forces::Constants(_) => 0.0,
+        }
+    }
+
+    /// V_{,u}(q) and D_u(q, q̇) (functions form; zeros for the constants form), over `f64`
+    /// or a dual number.
+    pub fn generalized<T: Real>(&self, q: &[T], q_dot: &[T]) -> (Vec<T>, Vec<T>) {
+        let n = q.len();
+        match self {
+            Forces::Functions {
+                potential,
+                dissipation,
+                quadratic,
+            } => {
+                let x = [q, q_dot].concat();
+                let mut d_u: Vec<T> = dissipation.iter().map(|d| d.eval(&x)).collect();
+                let mut v_u = gradient(potential, &x, n, 0);
+                for b in quadratic {
+                    b.add_generalized(q, q_dot, &mut v_u, &mut d_u);
+                }
+                (v_u, d_u)
+            }
+            Forces::Constants(_) => (vec![T::from(0.0); n], vec![T::from(0.0); n]),
         }
     }
 }

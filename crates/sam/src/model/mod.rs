@@ -13,6 +13,7 @@
 //! ([`crate::forces`]), the integration settings ([`crate::integrate::Integration`]), then
 //! the quantities at q = 0 ([`tilde`]) and the principal axes (`axes`).
 
+mod appendages;
 mod axes;
 mod bodies;
 pub(crate) mod fields;
@@ -22,8 +23,10 @@ pub mod tilde;
 
 pub use tilde::{SimpleSpin, Tilde};
 
+use crate::appendage::{Appendage, PolynomialGeometry};
 use crate::error::{Reason, Result, SamError};
 use crate::expr::one_line;
+use crate::expr::Expr;
 use crate::forces::check::check_forces;
 use crate::forces::{ForceTildes, Forces};
 use crate::input::RawSystem;
@@ -42,6 +45,8 @@ pub enum Geometry {
     Functions(FunctionGeometry),
     /// As tilde values and derivatives at q = 0 only (Table 1).
     Constants(BodyJet),
+    /// A mass point of an appendage: position polynomial (degree 2) in q, exact at any q.
+    Polynomial(PolynomialGeometry),
 }
 
 /// One rigid body or particle R.
@@ -72,6 +77,7 @@ pub struct System {
     integration: Integration,
     b_rotation: Option<Mat3>,
     tilde: Tilde,
+    appendages: Vec<Appendage>,
 }
 
 impl System {
@@ -100,8 +106,16 @@ impl System {
         let params = parameters::resolve_parameters(raw, file)?;
         let ctx = Ctx { file, params };
         let coords = parameters::check_coordinates(&ctx, raw)?;
-        let names = coords.names;
+        let mut names = coords.names;
+        let (mut q0, mut q0_dot) = (coords.q0, coords.q0_dot);
+        // Appendages: their coordinates follow the file's, starting at rest.
+        let appendages = appendages::check_appendages(&ctx, raw, &names)?;
+        for a in &appendages {
+            names.extend(a.coordinates.iter().cloned());
+        }
         let n = names.len();
+        q0.resize(n, 0.0);
+        q0_dot.resize(n, 0.0);
         let mut rate_vars = names.clone();
         rate_vars.extend(names.iter().map(|x| format!("{x}_dot")));
 
@@ -123,7 +137,26 @@ impl System {
             bodies.push(bodies::check_body(&ctx, raw.form, b, k, &names)?);
         }
 
-        let forces = check_forces(&ctx, raw, &names, &rate_vars)?;
+        for a in &appendages {
+            for (p, (m, geom)) in a.points.iter().enumerate() {
+                bodies.push(Body {
+                    name: format!("{} point {}", a.spec.name, p + 1),
+                    mass_kg: *m,
+                    inertia_kgm2: Mat3::zeros(),
+                    geometry: Geometry::Polynomial(geom.clone()),
+                });
+            }
+        }
+        let mut forces = check_forces(&ctx, raw, &names, &rate_vars)?;
+        if let Forces::Functions {
+            dissipation,
+            quadratic,
+            ..
+        } = &mut forces
+        {
+            dissipation.resize(n, Expr::constant(0.0));
+            quadratic.extend(appendages.iter().map(Appendage::quadratic_forces));
+        }
 
         let omega0 = ctx.vec3(&raw.initial.omega, "initial.omega")?;
         let it = &raw.integration;
@@ -157,12 +190,13 @@ impl System {
             coordinates: names,
             bodies,
             forces,
-            q0: coords.q0,
-            q0_dot: coords.q0_dot,
+            q0,
+            q0_dot,
             omega0_rad_s,
             integration,
             b_rotation,
             tilde,
+            appendages,
         })
     }
 
@@ -231,6 +265,12 @@ impl System {
         self.b_rotation.as_ref()
     }
 
+    /// The appendages sam built from `[[appendages]]` (their mass points are among
+    /// [`System::bodies`]; their coordinates among [`System::coordinates`]).
+    pub fn appendages(&self) -> &[Appendage] {
+        &self.appendages
+    }
+
     /// Quantities at q = 0.
     pub fn tilde(&self) -> &Tilde {
         &self.tilde
@@ -250,7 +290,7 @@ impl System {
     pub fn has_functions(&self) -> bool {
         self.bodies
             .iter()
-            .all(|b| matches!(b.geometry, Geometry::Functions(_)))
+            .all(|b| !matches!(b.geometry, Geometry::Constants(_)))
             && matches!(self.forces, Forces::Functions { .. })
     }
 
@@ -308,6 +348,7 @@ impl System {
             integration: self.integration,
             b_rotation: None,
             tilde,
+            appendages: Vec::new(),
         }
     }
 }
@@ -351,6 +392,7 @@ fn body_jets(bodies: &[Body], rotation: Option<&Mat3>, q: &[f64]) -> Vec<(f64, M
             let jet = match &b.geometry {
                 Geometry::Functions(f) => f.jet(q),
                 Geometry::Constants(j) => j.clone(),
+                Geometry::Polynomial(p) => p.jet(q),
             };
             let jet = match rotation {
                 Some(r) => jet.rotated(r),

@@ -1,0 +1,117 @@
+//! Checks the `[[appendages]]` of a file and builds them ([`crate::appendage`]): names,
+//! the body each is clamped to (which must be fixed in B), and their coordinates, which
+//! follow the file's own in q.
+
+use super::fields::Ctx;
+use crate::appendage::Appendage;
+use crate::error::{Reason, Result};
+
+fn msg(message: String) -> Reason {
+    Reason::Appendage { message }
+}
+use crate::expr::is_reserved;
+use crate::input::{Form, RawExpr, RawSystem};
+
+/// Whether an expression text mentions any of `names` (or their rates) as a word.
+fn mentions(text: &str, names: &[String]) -> bool {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .any(|w| names.iter().any(|n| n == w || format!("{n}_dot") == w))
+}
+
+/// Builds the appendages; `names` are the file's coordinates.
+pub(crate) fn check_appendages(
+    ctx: &Ctx<'_>,
+    raw: &RawSystem,
+    names: &[String],
+) -> Result<Vec<Appendage>> {
+    if raw.appendages.is_empty() {
+        return Ok(Vec::new());
+    }
+    if raw.form == Form::Constants {
+        return Err(ctx.err(
+            "appendages",
+            msg("belong to the functions form (sam derives their geometry); this file says form = \"constants\"".to_string()),
+        ));
+    }
+    let number = |e: &RawExpr, field: &str| ctx.number(e, field);
+    let err = |field: &str, reason: String| ctx.err(field, msg(reason));
+    let mut taken: Vec<String> = names.to_vec();
+    let mut out = Vec::with_capacity(raw.appendages.len());
+    for (k, a) in raw.appendages.iter().enumerate() {
+        let f = format!("appendages[{k}] ({})", a.name);
+        let usable = a
+            .name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && a.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            && !is_reserved(&a.name);
+        if !usable {
+            return Err(ctx.err(
+                format!("{f}.name"),
+                msg(format!(
+                    "`{}` is not a usable name (letters, digits and _)",
+                    a.name
+                )),
+            ));
+        }
+        let body_name = a.body.clone().unwrap_or_else(|| {
+            raw.bodies
+                .first()
+                .map(|b| b.name.clone())
+                .unwrap_or_default()
+        });
+        let Some(body) = raw.bodies.iter().find(|b| b.name == body_name) else {
+            return Err(ctx.err(
+                format!("{f}.body"),
+                msg(format!("names no body of the file (`{body_name}`)")),
+            ));
+        };
+        // The body must not move in B: its position and orientation use no coordinate.
+        let text_mentions = |e: &RawExpr| matches!(e, RawExpr::Text(t) if mentions(t, names));
+        let moves = body.position.iter().flatten().any(text_mentions)
+            || body
+                .rotations
+                .iter()
+                .flatten()
+                .any(|r| text_mentions(&r.angle))
+            || body
+                .orientation_matrix
+                .iter()
+                .flatten()
+                .flatten()
+                .any(text_mentions);
+        if moves {
+            return Err(ctx.err(
+                format!("{f}.body"),
+                msg(format!(
+                    "`{body_name}` moves with the coordinates; an appendage must be clamped to a body fixed in B"
+                )),
+            ));
+        }
+        let spec = crate::appendage::check::check(a, &f, &number, &err)?;
+        let built = Appendage::build(&spec, taken.len()).map_err(|reason| {
+            let field = if spec.modes.is_some() {
+                "modes"
+            } else {
+                "elements"
+            };
+            ctx.err(format!("{f}.{field}"), msg(reason))
+        })?;
+        for c in &built.coordinates {
+            if taken.contains(c) || ctx.params.contains_key(c) {
+                return Err(ctx.err(
+                    format!("{f}.name"),
+                    msg(format!(
+                        "its coordinate `{c}` is already a coordinate or parameter name"
+                    )),
+                ));
+            }
+        }
+        taken.extend(built.coordinates.iter().cloned());
+        out.push(built);
+    }
+    Ok(out)
+}
