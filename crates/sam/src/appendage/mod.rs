@@ -76,7 +76,7 @@ pub struct PolynomialGeometry {
     pub deps: Vec<usize>,
     /// Position at q = 0, m.
     pub g0: Vec3,
-    /// ∂g/∂q_{deps[a]}, at q = 0.
+    /// ∂g/∂q_r at q = 0, one per entry of `deps`.
     pub linear: Vec<Vec3>,
     /// g_{,ab} = `quadratic_direction` × `quadratic[(a, b)]`, constant.
     pub quadratic: DMatrix<f64>,
