@@ -261,11 +261,11 @@ fn plot_warns_about_tables_of_unrelated_systems() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("start from different motions"), "{err}");
     // The two models of one system overlay without a word, paired by colour, even when the
-    // system starts deformed (the boom: the linear model's omega(0) differs at second order).
+    // system starts deformed (the panel: the linear model's omega(0) differs at second order).
     ok(&sam(
         &[
             "compare",
-            &example("flexible_boom.toml"),
+            &example("two_dampers_and_panel.toml"),
             "-q",
             "-o",
             "cmp",
