@@ -27,7 +27,7 @@ fn edit(from: &str, to: &str) -> String {
 
 #[test]
 fn err_appendage_fields() {
-    let a = "appendages[0] (boom_a)";
+    let a = "appendages[1] (boom_a)";
     for (from, to, parts) in [
         (
             "kind = \"beam\"",
@@ -124,7 +124,7 @@ fn err_appendage_name_clash_and_form() {
     let msg = error_of(&GOOD.replacen("name = \"boom_b\"", "name = \"boom_a\"", 1));
     assert_mentions(
         &msg,
-        &["appendages[1] (boom_a).name", "boom_a_m1", "already"],
+        &["appendages[2] (boom_a).name", "boom_a_m1", "already"],
     );
     let msg = error_of(&GOOD.replacen("form = \"functions\"", "form = \"constants\"", 1));
     assert_mentions(&msg, &["appendages", "functions form"]);
@@ -141,6 +141,6 @@ fn err_appendage_on_a_moving_body() {
     let msg = error_of(&text);
     assert_mentions(
         &msg,
-        &["appendages[0] (boom_a).body", "moves with the coordinates"],
+        &["appendages[1] (boom_a).body", "moves with the coordinates"],
     );
 }

@@ -53,7 +53,7 @@ fn count(x: f64, field: &str, err: &ErrFn<'_>) -> Result<usize> {
     Ok(x as usize)
 }
 
-/// Checks appendage `raw`; `f` is its field prefix, e.g. `appendages[0] (boom_a)`.
+/// Checks appendage `raw`; `f` is its field prefix, e.g. `appendages[1] (boom_a)`.
 pub fn check(
     raw: &RawAppendage,
     f: &str,

@@ -38,7 +38,7 @@ pub(crate) fn check_appendages(
     let mut taken: Vec<String> = names.to_vec();
     let mut out = Vec::with_capacity(raw.appendages.len());
     for (k, a) in raw.appendages.iter().enumerate() {
-        let f = format!("appendages[{k}] ({})", a.name);
+        let f = format!("appendages[{}] ({})", k + 1, a.name);
         let usable = a
             .name
             .chars()
