@@ -1,33 +1,10 @@
 //! `sam stability`: eigenvalues and verdicts about the simple spins, and design charts
 //! (the work is in `sam::stability`).
 
+use crate::args::StabilityArgs;
 use anyhow::{Context, Result};
-use clap::Args;
 use sam::model::System;
 use sam::stability::Verdict;
-use std::path::PathBuf;
-
-#[derive(Args, Debug)]
-pub struct StabilityArgs {
-    /// The system file (TOML).
-    file: PathBuf,
-    /// Analyse only the spin about this principal axis (1, 2 or 3).
-    #[arg(long, value_name = "1|2|3")]
-    axis: Option<usize>,
-    /// Spin rate in rad/s (default: |omega(0)| of the file).
-    #[arg(long, value_name = "RATE")]
-    spin: Option<f64>,
-    /// Design chart: vary a parameter, initial condition or `spin` over N values
-    /// (`:log` for geometric spacing); give once or twice. Needs -o.
-    #[arg(long, value_name = "NAME=LO..HI:N[:log]")]
-    vary: Vec<String>,
-    /// The chart's table (CSV), with --vary.
-    #[arg(short, long, value_name = "CHART.csv")]
-    output: Option<PathBuf>,
-    /// Also draw the chart (line or heat map with the stability boundary): .png or .svg.
-    #[arg(long, value_name = "FIG.png|.svg")]
-    plot: Option<PathBuf>,
-}
 
 fn stability_options(axis: Option<usize>, spin: Option<f64>) -> Result<sam::stability::Options> {
     let axis = match axis {
@@ -41,6 +18,7 @@ fn stability_options(axis: Option<usize>, spin: Option<f64>) -> Result<sam::stab
     })
 }
 
+/// Runs `sam stability`.
 pub fn cmd_stability(args: &StabilityArgs) -> Result<()> {
     let options = stability_options(args.axis, args.spin)?;
     if !args.vary.is_empty() {

@@ -1,46 +1,10 @@
 //! `sam sweep`: runs a design sweep or Monte Carlo on every core, one shard of it, or
 //! merges shard tables. The work is in [`sam::sweep`]; this parses, reports and draws.
 
+use crate::args::SweepArgs;
 use anyhow::{bail, ensure, Context, Result};
-use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use sam::sweep::{store, table, Shard, SweepPlan};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-
-/// Arguments of `sam sweep`.
-#[derive(Args, Debug)]
-pub struct SweepArgs {
-    /// The sweep file (TOML, see docs/sweep.md); with --merge, the shard tables to join.
-    #[arg(required = true, value_name = "SWEEP.toml | PART.csv")]
-    inputs: Vec<PathBuf>,
-    /// The table to write; rerunning resumes it (default: SWEEP's stem + .csv, or
-    /// + .shard-K-of-N.csv with --shard).
-    #[arg(short, long, value_name = "OUT.csv")]
-    output: Option<PathBuf>,
-    /// Also keep every case's motion table in this folder.
-    #[arg(long, value_name = "DIR")]
-    tables: Option<PathBuf>,
-    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long, value_name = "N")]
-    threads: Option<usize>,
-    /// Run only the K-th of N equal slices of the cases (1 <= K <= N), for job arrays.
-    #[arg(long, value_name = "K/N")]
-    shard: Option<String>,
-    /// Draw the table: metrics against a 1-D grid, a heat map over a 2-D grid, or
-    /// histograms (Monte Carlo); .png or .svg.
-    #[arg(long, value_name = "FIG.png|.svg")]
-    plot: Option<PathBuf>,
-    /// The metric of the heat map (a column of the table).
-    #[arg(long, value_name = "NAME", default_value = "alpha_final_deg")]
-    metric: String,
-    /// Join the shard tables PART... into -o OUT.csv (the same bytes as one whole run).
-    #[arg(long)]
-    merge: bool,
-    /// Print only the summary (no progress bar).
-    #[arg(long, short)]
-    quiet: bool,
-}
 
 /// Runs `sam sweep`.
 pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
@@ -75,7 +39,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
             range.len()
         );
     }
-    let bar = progress_bar(range.len() as u64, args.quiet);
+    let bar = crate::progress::cases_bar(range.len() as u64, args.quiet);
     let started = std::time::Instant::now();
     let options = sam::sweep::RunOptions {
         out: out.clone(),
@@ -166,21 +130,6 @@ fn default_output(file: &Path, shard: Shard) -> PathBuf {
     } else {
         PathBuf::from(format!("{stem}.shard-{}-of-{}.csv", shard.k, shard.n))
     }
-}
-
-fn progress_bar(len: u64, quiet: bool) -> Option<ProgressBar> {
-    if quiet || !(std::io::stdout().is_terminal() && std::io::stderr().is_terminal()) {
-        return None;
-    }
-    let bar = ProgressBar::new(len);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} cases [{bar:30}] {pos}/{len}  {per_sec}  elapsed {elapsed}  eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    Some(bar)
 }
 
 fn merge(args: &SweepArgs) -> Result<()> {

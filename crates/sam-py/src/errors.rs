@@ -84,5 +84,11 @@ pub fn to_py(err: SamError) -> PyErr {
         }),
         SamError::Write { .. } => PyOSError::new_err(message),
         SamError::PlotFormat { .. } => PyValueError::new_err(message),
+        SamError::Settings(e) => input_error(
+            &e.file,
+            Some(e.error.setting().key()),
+            &e.error.to_string(),
+            message,
+        ),
     }
 }

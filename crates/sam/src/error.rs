@@ -64,6 +64,9 @@ pub enum SamError {
         /// The operating system's reason.
         io: std::io::Error,
     },
+    /// Integration settings given on the command line do not fit (named by their option).
+    #[error(transparent)]
+    Settings(Box<crate::overrides::SettingsOverrideError>),
     /// A plot was asked for in a format sam cannot draw (by the file's extension).
     #[error("{}: a plot file must end in .png or .svg", path.display())]
     PlotFormat {

@@ -1,4 +1,5 @@
-//! Overrides of parameters and initial conditions, applied to a system file as written.
+//! Overrides of parameters and initial conditions, applied to a system file as written,
+//! and of the integration settings, applied to the checked system.
 //!
 //! A design study changes a few numbers of a system file and runs it again: a damper
 //! constant, a mass, a spin rate. An override does that on the raw file
@@ -24,8 +25,14 @@
 //! assert!(Target::resolve(&raw, "f.toml", "nu").is_err());
 //! # let _ = system;
 //! ```
+//!
+//! [`SettingsOverrides`] does the same for the integration settings given on the command
+//! line (`--t-end`, `--dt`, `--rtol`, `--atol`), on the checked system.
 
 use crate::input::{RawExpr, RawSystem};
+
+mod settings;
+pub use settings::{load, option, SettingsOverrideError, SettingsOverrides};
 
 /// What an override sets, resolved against one raw system.
 #[derive(Debug, Clone, PartialEq, Eq)]

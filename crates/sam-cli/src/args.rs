@@ -1,0 +1,247 @@
+//! The command line: every command's arguments (clap derive), and the line as typed.
+//!
+//! Numeric options accept values starting with a hyphen (`--dt -1`, `--rtol -1e-8`), so
+//! that the library's check names what is wrong ("--dt must be a positive number") rather
+//! than clap taking `-1` for a flag.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use sam::overrides::SettingsOverrides;
+use std::path::PathBuf;
+
+/// Attitude motions of torque-free, deformable spacecraft (Roth & Kane's SAM).
+///
+/// sam revives Roth & Kane's 1976 program SAM. Describe the spacecraft once, in a TOML file (docs/input.md; examples/ has some):
+/// `sam check FILE` validates it and prints the derived quantities, `sam run FILE
+/// --plot fig.png` integrates it, `sam compare FILE` judges the linearization.
+#[derive(Parser, Debug)]
+#[command(name = "sam", version, term_width = 80)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Integrate a system and write its motion table (CSV).
+    Run(RunArgs),
+    /// Run the linear and the exact model and report where the linearization holds.
+    Compare(CompareArgs),
+    /// Check a system file and print the derived quantities, without integrating.
+    Check {
+        /// The system file (TOML).
+        file: PathBuf,
+    },
+    /// Plot tables written by `run` or `compare` (overlaid): alpha, q_r, omega, drift.
+    Plot(PlotArgs),
+    /// Run a system and write a one-page, self-contained HTML report with plots.
+    Report(ReportArgs),
+    /// Run a design sweep or Monte Carlo of a system on every core (see docs/sweep.md).
+    Sweep(SweepArgs),
+    /// Is a simple spin about each principal axis stable? Eigenvalues and a verdict.
+    Stability(StabilityArgs),
+}
+
+/// Integration settings and verbosity, shared by the commands that integrate one system.
+#[derive(Args, Debug, Clone)]
+pub struct Overrides {
+    /// End time in s (overrides the file's integration.t_end).
+    #[arg(long = "t-end", value_name = "T", allow_hyphen_values = true)]
+    pub t_end: Option<f64>,
+    /// Output interval in s (overrides the file's integration.dt).
+    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+    pub dt: Option<f64>,
+    #[command(flatten)]
+    pub tolerances: Tolerances,
+    /// Print only the summary (no input echo, no progress bar).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// The integrator's tolerances (overriding the file's), for every command that integrates.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct Tolerances {
+    /// Relative tolerance of the integrator, between 1e-14 and 1e-2 (overrides the
+    /// file's integration.rtol).
+    #[arg(long, value_name = "RTOL", allow_hyphen_values = true)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the integrator, positive (overrides the file's
+    /// integration.atol).
+    #[arg(long, value_name = "ATOL", allow_hyphen_values = true)]
+    pub atol: Option<f64>,
+}
+
+impl Overrides {
+    /// The settings given, for [`sam::overrides::load`].
+    pub fn settings(&self) -> SettingsOverrides {
+        SettingsOverrides {
+            t_end_s: self.t_end,
+            dt_s: self.dt,
+            ..self.tolerances.settings()
+        }
+    }
+}
+
+impl Tolerances {
+    /// The tolerances given, as settings overrides.
+    pub fn settings(&self) -> SettingsOverrides {
+        SettingsOverrides {
+            rtol: self.rtol,
+            atol: self.atol,
+            ..SettingsOverrides::default()
+        }
+    }
+}
+
+/// Which equations `sam run` integrates.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Model {
+    /// SAM's equations, linearized in q (the paper's (46)-(54)).
+    Linear,
+    /// The exact equations, nonlinear in q (the paper's (16) and (19)); functions form only.
+    Exact,
+}
+
+/// Arguments of `sam run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The system file (TOML).
+    pub file: PathBuf,
+    /// Where to write the table (default: FILE's stem + .csv in the current folder).
+    #[arg(short, long, value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+    /// Which equations to integrate.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub model: Model,
+    /// Also draw the motion (the paper's Fig. 2 view and more) to this .png or .svg file.
+    #[arg(long, value_name = "FILE.png|.svg")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Arguments of `sam compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// The system file (TOML), functions form.
+    pub file: PathBuf,
+    /// Folder for linear.csv and exact.csv (created if needed).
+    #[arg(short, long, value_name = "DIR", default_value = "compare")]
+    pub output: PathBuf,
+    /// |Δα| in degrees beyond which the linearization is judged untrustworthy.
+    #[arg(long, value_name = "DEG", default_value_t = sam::compare::DEFAULT_THRESHOLD_DEG, allow_hyphen_values = true)]
+    pub threshold: f64,
+    /// Also draw both models and their difference to this .png or .svg file.
+    #[arg(long, value_name = "FILE.png|.svg")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Arguments of `sam plot`.
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// One or more CSV tables.
+    #[arg(required = true, value_name = "TABLE.csv")]
+    pub tables: Vec<PathBuf>,
+    /// The image to write: .png or .svg.
+    #[arg(short, long, value_name = "FILE.png|.svg", default_value = "plot.png")]
+    pub output: PathBuf,
+    /// Title across the top (default: the table names).
+    #[arg(long)]
+    pub title: Option<String>,
+    /// The system file the tables came from: labels q_r with each coordinate's unit.
+    #[arg(long, value_name = "FILE.toml")]
+    pub system: Option<PathBuf>,
+}
+
+/// Arguments of `sam report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// The system file (TOML).
+    pub file: PathBuf,
+    /// Folder for report.html and the tables (created if needed).
+    #[arg(short, long, value_name = "DIR", default_value = "report")]
+    pub output: PathBuf,
+    /// |delta alpha| in degrees for the linear-versus-exact verdict (functions form).
+    #[arg(long, value_name = "DEG", default_value_t = sam::compare::DEFAULT_THRESHOLD_DEG, allow_hyphen_values = true)]
+    pub threshold: f64,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Arguments of `sam sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// The sweep file (TOML, see docs/sweep.md); with --merge, the shard tables to join.
+    #[arg(required = true, value_name = "SWEEP.toml | PART.csv")]
+    pub inputs: Vec<PathBuf>,
+    /// The table to write; rerunning resumes it (default: SWEEP's stem + .csv, or
+    /// + .shard-K-of-N.csv with --shard).
+    #[arg(short, long, value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+    /// Also keep every case's motion table in this folder.
+    #[arg(long, value_name = "DIR")]
+    pub tables: Option<PathBuf>,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Run only the K-th of N equal slices of the cases (1 <= K <= N), for job arrays.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Draw the table: metrics against a 1-D grid, a heat map over a 2-D grid, or
+    /// histograms (Monte Carlo); .png or .svg.
+    #[arg(long, value_name = "FIG.png|.svg")]
+    pub plot: Option<PathBuf>,
+    /// The metric of the heat map (a column of the table).
+    #[arg(long, value_name = "NAME", default_value = "alpha_final_deg")]
+    pub metric: String,
+    /// Join the shard tables PART... into -o OUT.csv (the same bytes as one whole run).
+    #[arg(long)]
+    pub merge: bool,
+    /// Print only the summary (no progress bar).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Arguments of `sam stability`.
+#[derive(Args, Debug)]
+pub struct StabilityArgs {
+    /// The system file (TOML).
+    pub file: PathBuf,
+    /// Analyse only the spin about this principal axis (1, 2 or 3).
+    #[arg(long, value_name = "1|2|3")]
+    pub axis: Option<usize>,
+    /// Spin rate in rad/s (default: |omega(0)| of the file).
+    #[arg(long, value_name = "RATE", allow_hyphen_values = true)]
+    pub spin: Option<f64>,
+    /// Design chart: vary a parameter, initial condition or `spin` over N values
+    /// (`:log` for geometric spacing); give once or twice. Needs -o.
+    #[arg(long, value_name = "NAME=LO..HI:N[:log]")]
+    pub vary: Vec<String>,
+    /// The chart's table (CSV), with --vary.
+    #[arg(short, long, value_name = "CHART.csv")]
+    pub output: Option<PathBuf>,
+    /// Also draw the chart (line or heat map with the stability boundary): .png or .svg.
+    #[arg(long, value_name = "FIG.png|.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+/// The command line as typed (program name `sam`), quoted where a shell would need it.
+pub fn command_line() -> String {
+    let quote = |a: String| {
+        if !a.is_empty()
+            && a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@".contains(c))
+        {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        }
+    };
+    std::iter::once("sam".to_string())
+        .chain(std::env::args().skip(1).map(quote))
+        .collect::<Vec<_>>()
+        .join(" ")
+}

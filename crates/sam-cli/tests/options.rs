@@ -1,0 +1,150 @@
+//! Options as a user types them: negative numbers reach sam's own checks (not clap's "use
+//! '-- -1'" tip), and --rtol/--atol reach the integrator of every command that integrates.
+
+mod common;
+use common::{example, sam, text};
+use std::path::Path;
+
+/// Runs sam expecting failure; returns stderr, checking that nothing was written.
+fn refused(args: &[&str], dir: &Path) -> String {
+    let out = sam(args, dir);
+    assert_eq!(out.status.code(), Some(1), "{args:?} did not fail");
+    let err = text(&out.stderr);
+    assert!(!err.contains("tip:") && !err.contains("panicked"), "{err}");
+    assert_eq!(std::fs::read_dir(dir).unwrap().count(), 0, "{args:?} wrote");
+    err
+}
+
+#[test]
+fn err_negative_option_values_are_checked_not_taken_for_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    for (args, expected) in [
+        (
+            vec!["run", f, "--dt", "-1"],
+            "--dt must be a positive number, found -1",
+        ),
+        (
+            vec!["run", f, "--t-end", "-5"],
+            "--t-end must be a positive number, found -5",
+        ),
+        (
+            vec!["compare", f, "--dt", "-0.5"],
+            "--dt must be a positive number, found -0.5",
+        ),
+        (
+            vec!["compare", f, "--threshold", "-1"],
+            "--threshold must be a positive number of degrees, found -1",
+        ),
+        (
+            vec!["report", f, "--threshold", "-1"],
+            "--threshold must be a positive number of degrees, found -1",
+        ),
+        (
+            vec!["run", f, "--rtol", "-1e-8"],
+            "--rtol must be a positive number, found -0.00000001",
+        ),
+        (
+            vec!["stability", f, "--spin", "-1"],
+            "the spin rate must be a positive number of rad/s, found -1",
+        ),
+    ] {
+        let err = refused(&args, dir.path());
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    for (args, expected) in [
+        (
+            vec!["run", f, "--rtol", "1e-20"],
+            "nutation_damper.toml: --rtol must lie between 1e-14 and 1e-2, found 1e-20",
+        ),
+        (
+            vec!["compare", f, "--atol", "0"],
+            "nutation_damper.toml: --atol must be a positive number, found 0",
+        ),
+        (
+            vec!["report", f, "--rtol", "0.5"],
+            "nutation_damper.toml: --rtol must lie between 1e-14 and 1e-2, found 5e-1",
+        ),
+        (
+            vec!["run", f, "--atol", "nan"],
+            "--atol must be a positive number, found NaN",
+        ),
+    ] {
+        let err = refused(&args, dir.path());
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
+}
+
+/// The steps line of `sam run`: accepted steps.
+fn accepted_steps(stdout: &str) -> u64 {
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("steps"))
+        .expect("a steps line");
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn val_tolerance_flags_reach_the_integrator() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    let run = |rtol: &str, out: &str| {
+        let o = sam(
+            &[
+                "run", f, "-q", "--t-end", "50", "--rtol", rtol, "--atol", "1e-12", "-o", out,
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        accepted_steps(&text(&o.stdout))
+    };
+    // DOP853's step count grows like rtol^(-1/8): a 1e8 tighter tolerance takes more steps.
+    let (loose, tight) = (run("1e-4", "loose.csv"), run("1e-12", "tight.csv"));
+    assert!(
+        tight > 2 * loose,
+        "rtol 1e-12: {tight} steps, 1e-4: {loose}"
+    );
+    // compare and report: the tables follow the tolerance asked for.
+    let tables = |cmd: &str, rtol: &str, out: &str| {
+        let o = sam(
+            &[cmd, f, "-q", "--t-end", "20", "--rtol", rtol, "-o", out],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        ["linear.csv", "exact.csv"]
+            .map(|t| std::fs::read_to_string(dir.path().join(out).join(t)).unwrap())
+    };
+    for cmd in ["compare", "report"] {
+        let a = tables(cmd, "1e-4", &format!("{cmd}_loose"));
+        let b = tables(cmd, "1e-12", &format!("{cmd}_tight"));
+        assert_ne!(a[0], b[0], "{cmd}: --rtol did not change the linear table");
+        assert_ne!(a[1], b[1], "{cmd}: --rtol did not change the exact table");
+        assert_eq!(a[0].lines().count(), b[0].lines().count());
+    }
+}
+
+#[test]
+fn val_help_documents_the_tolerance_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    for cmd in ["run", "compare", "report"] {
+        let out = sam(&[cmd, "--help"], dir.path());
+        let help = text(&out.stdout)
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(
+            help.contains("--rtol <RTOL>") && help.contains("--atol <ATOL>"),
+            "{cmd}: {help}"
+        );
+        assert!(help.contains("between 1e-14 and 1e-2"), "{cmd}: {help}");
+    }
+}

@@ -1,0 +1,124 @@
+//! Integration settings given on the command line (`--t-end`, `--dt`, `--rtol`, `--atol`),
+//! each overriding the file's `[integration]` value, checked once more after the change.
+//!
+//! An error is blamed on what the user gave: the option when it was given, the file's key
+//! otherwise, and, for t_end and dt together, the one given with the other's source.
+//!
+//! ```
+//! use sam::overrides::SettingsOverrides;
+//! let system = sam::model::System::from_toml_str(sam::problems::NUTATION_DAMPER, "f.toml").unwrap();
+//! let o = SettingsOverrides { dt_s: Some(-1.0), ..Default::default() };
+//! let err = o.apply(system).unwrap_err();
+//! assert_eq!(err.to_string(), "f.toml: --dt must be a positive number, found -1");
+//! ```
+
+use crate::integrate::{Setting, SettingsError};
+use crate::model::System;
+use std::fmt;
+use std::path::Path;
+
+/// The settings given on the command line; `None` keeps the file's value.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SettingsOverrides {
+    /// `--t-end`, s.
+    pub t_end_s: Option<f64>,
+    /// `--dt`, s.
+    pub dt_s: Option<f64>,
+    /// `--rtol`.
+    pub rtol: Option<f64>,
+    /// `--atol`.
+    pub atol: Option<f64>,
+}
+
+impl SettingsOverrides {
+    /// The value given for `setting`, if any.
+    pub fn get(&self, setting: Setting) -> Option<f64> {
+        match setting {
+            Setting::TEnd => self.t_end_s,
+            Setting::Dt => self.dt_s,
+            Setting::Rtol => self.rtol,
+            Setting::Atol => self.atol,
+        }
+    }
+
+    /// The same system with these settings applied, checked.
+    pub fn apply(&self, system: System) -> Result<System, SettingsOverrideError> {
+        let mut settings = *system.integration();
+        for (slot, given) in [
+            (&mut settings.t_end_s, self.t_end_s),
+            (&mut settings.dt_s, self.dt_s),
+            (&mut settings.rtol, self.rtol),
+            (&mut settings.atol, self.atol),
+        ] {
+            if let Some(v) = given {
+                *slot = v;
+            }
+        }
+        let file = system.source().to_string();
+        system
+            .with_integration(settings)
+            .map_err(|error| SettingsOverrideError {
+                file,
+                error,
+                given: *self,
+            })
+    }
+}
+
+/// Reads and checks `file`, then applies `overrides`.
+pub fn load(file: &Path, overrides: &SettingsOverrides) -> crate::Result<System> {
+    overrides
+        .apply(System::from_file(file)?)
+        .map_err(|e| crate::SamError::Settings(Box::new(e)))
+}
+
+/// Integration settings that do not fit after the command line's overrides.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct SettingsOverrideError {
+    /// The system file.
+    pub file: String,
+    /// What is wrong with the settings.
+    pub error: SettingsError,
+    /// What the command line gave.
+    pub given: SettingsOverrides,
+}
+
+/// The command-line option of a setting.
+pub fn option(setting: Setting) -> &'static str {
+    match setting {
+        Setting::TEnd => "--t-end",
+        Setting::Dt => "--dt",
+        Setting::Rtol => "--rtol",
+        Setting::Atol => "--atol",
+    }
+}
+
+impl SettingsOverrideError {
+    /// Who gave `setting`: its option, or the file's key.
+    fn source_of(&self, setting: Setting) -> String {
+        if self.given.get(setting).is_some() {
+            option(setting).to_string()
+        } else {
+            format!("integration.{} (from the file)", setting.key())
+        }
+    }
+}
+
+impl fmt::Display for SettingsOverrideError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (t_end, dt) = (self.source_of(Setting::TEnd), self.source_of(Setting::Dt));
+        let end_alone = self.given.t_end_s.is_some() && self.given.dt_s.is_none();
+        write!(f, "{}: ", self.file)?;
+        match self.error {
+            SettingsError::DtLongerThanEnd { dt_s, t_end_s } if end_alone => {
+                write!(f, "{t_end} {t_end_s} s is shorter than {dt}, {dt_s} s")
+            }
+            SettingsError::TooManyRows { rows } if self.given.t_end_s.is_some() => write!(
+                f,
+                "{t_end} with {dt} gives {rows:.1e} output rows, more than 10⁸; \
+                 shorten the run or lengthen the interval"
+            ),
+            e => write!(f, "{} {e}", self.source_of(e.setting())),
+        }
+    }
+}
