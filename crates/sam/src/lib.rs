@@ -60,6 +60,7 @@ pub mod scalar;
 pub mod stability;
 pub mod summary;
 pub mod sweep;
+pub mod time_scales;
 pub mod units;
 
 pub use error::{Result, SamError};
