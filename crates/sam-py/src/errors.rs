@@ -71,7 +71,7 @@ pub fn to_py(err: SamError) -> PyErr {
         SamError::Read { file, io } => {
             input_error(file, None, &format!("cannot read the file: {io}"), message)
         }
-        SamError::Integration { t_s, reason } => Python::attach(|py| {
+        SamError::Integration { t_s, reason, .. } => Python::attach(|py| {
             let e = IntegrationError::new_err(message);
             let value = e.value(py);
             match value

@@ -49,12 +49,15 @@ pub enum SamError {
         reason: Unsupported,
     },
     /// The integrator gave up.
-    #[error("integration stopped at t = {t_s} s: {reason}")]
+    #[error("integration stopped at t = {} s: {reason}{advice}", crate::units::num(*t_s, 7))]
     Integration {
         /// Time reached, s.
         t_s: f64,
         /// The integrator's reason.
         reason: IntegrationFailure,
+        /// More on the cause, from the caller that knows the model (its time scales), as
+        /// text that follows the reason ("" or ". …"); see [`SamError::with_advice`].
+        advice: String,
     },
     /// An output could not be written.
     #[error("{}: cannot write: {io}", path.display())]
@@ -73,6 +76,25 @@ pub enum SamError {
         /// The requested output path.
         path: PathBuf,
     },
+}
+
+impl SamError {
+    /// An integration error with `advice` (a sentence) added after its reason; other errors
+    /// unchanged.
+    pub fn with_advice(self, advice: &str) -> SamError {
+        match self {
+            SamError::Integration {
+                t_s,
+                reason,
+                advice: old,
+            } => SamError::Integration {
+                t_s,
+                reason,
+                advice: format!("{old}. {advice}"),
+            },
+            other => other,
+        }
+    }
 }
 
 /// Result with [`SamError`].
@@ -98,32 +120,92 @@ impl fmt::Display for Unsupported {
     }
 }
 
-/// Why the integrator stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Why the integrator stopped. Each message says what made the steps small and what to
+/// do; [`SamError::Integration`]'s `advice` may add the model's time scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum IntegrationFailure {
     /// The step budget ran out.
-    TooManySteps {
-        /// Steps taken.
-        steps: u32,
+    StepBudgetSpent {
+        /// Steps taken (accepted and rejected).
+        steps: u64,
+        /// Their mean length, s.
+        mean_step_s: f64,
+        /// The output interval, s.
+        dt_s: f64,
+    },
+    /// At the pace so far the run would need more steps than its budget.
+    StepsTooSmall {
+        /// Mean step so far, s.
+        mean_step_s: f64,
+        /// The output interval, s.
+        dt_s: f64,
+        /// Steps the whole run would take at that pace.
+        projected_steps: f64,
+        /// The budget.
+        budget: u64,
     },
     /// The step size fell below round-off.
     StepSizeUnderflow,
-    /// The stiffness test fired.
-    Stiff,
+    /// DOP853's stiffness test fired: the steps are limited by stability, not accuracy.
+    Stiff {
+        /// Mean step so far, s.
+        mean_step_s: f64,
+        /// The output interval, s.
+        dt_s: f64,
+    },
+    /// The state is no longer finite: the motion diverged (or overflowed).
+    NotFinite,
 }
 
 impl fmt::Display for IntegrationFailure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            IntegrationFailure::TooManySteps { steps } => {
-                write!(f, "more than {steps} steps were needed")
-            }
+            IntegrationFailure::StepBudgetSpent {
+                steps,
+                mean_step_s,
+                dt_s,
+            } => write!(
+                f,
+                "the step budget of {steps} steps is spent; the steps average {mean_step_s:.3e} s \
+                 against an output interval of {dt_s} s. Something in the model is fast (a \
+                 stiff spring, a light body, a strong damper) or the tolerances are tight; a \
+                 larger dt does not help. Shorten t_end, soften the model, loosen rtol, or \
+                 insist with --force"
+            ),
+            IntegrationFailure::StepsTooSmall {
+                mean_step_s,
+                dt_s,
+                projected_steps,
+                budget,
+            } => write!(
+                f,
+                "at its mean step so far, {mean_step_s:.3e} s (output interval {dt_s} s), the \
+                 run would need about {projected_steps:.3e} steps to reach t_end, more than \
+                 the budget of {budget:.3e}. Steps much shorter than dt mean something in the \
+                 model is fast (a stiff spring, a light body, a strong damper) and a larger dt \
+                 does not help: soften the model; otherwise shorten t_end. Or insist with \
+                 --force",
+                budget = *budget as f64
+            ),
             IntegrationFailure::StepSizeUnderflow => write!(
                 f,
                 "the step size fell below round-off; the motion may be singular (e.g. Ĩ + A_r q_r \
                  no longer invertible) or the tolerances too tight"
             ),
-            IntegrationFailure::Stiff => write!(f, "the problem became stiff"),
+            IntegrationFailure::Stiff { mean_step_s, dt_s } => write!(
+                f,
+                "the equations are stiff: DOP853's steps (mean {mean_step_s:.3e} s, output \
+                 interval {dt_s} s) are limited by stability, not accuracy, so it would need far \
+                 more steps than the motion's accuracy requires; a larger dt does not help. \
+                 Soften the stiffest spring or damper, give the lightest body more mass, or \
+                 insist with --force"
+            ),
+            IntegrationFailure::NotFinite => write!(
+                f,
+                "the state is no longer finite: the motion diverged (an unstable spring, e.g. \
+                 a negative stiffness, grows without bound) or overflowed; the last row written \
+                 is the last finite one"
+            ),
         }
     }
 }

@@ -1,18 +1,26 @@
-//! Integration on a fixed output grid with an adaptive 8th-order method.
+//! Integration on a fixed output grid: the settings, and the driver interface every
+//! method implements.
 //!
-//! sam uses the Dormand–Prince 8(5,3) method (DOP853, Hairer, Nørsett & Wanner, "Solving
-//! Ordinary Differential Equations I", 2nd ed., II.10) of the `ode_solvers` crate, with
-//! error control on every component and its 7th-order dense output to place values on the
-//! grid t_k = k·dt. The test `val_dense_output_meets_tolerance` shows that the values on the
-//! grid meet the requested tolerance.
+//! A driver calls `on_grid(k, t_k_s, y)` for k = 0, 1, 2, … in order, with t_k = k·dt
+//! exactly, up to t_end, and stops early when `on_grid` says [`Flow::Stop`] or
+//! [`Control::stop`] becomes true (after a whole row). Its memory does not grow with the
+//! number of rows. The one method today is DOP853 ([`dop853`]); its grid values meet the
+//! requested tolerance (`val_dense_output_meets_tolerance`).
+//!
+//! Entry points: [`integrate`] collects every row into a [`Trajectory`] (memory grows
+//! with the rows: for summaries, comparisons and fits of short runs); [`stream`] hands
+//! each [`Row`] on as it is known; [`drive`] hands on the raw state.
+//!
+//! Every run is bounded by [`Control::max_steps`]: a run that spends it, or whose steps
+//! are so small that it would (projected from the steps so far), stops with an
+//! [`IntegrationFailure`] that says so.
+
+pub mod dop853;
 
 use crate::engine::{Engine, Model, Row};
-use crate::error::{IntegrationFailure, Result, SamError};
-use nalgebra::allocator::Allocator;
-use nalgebra::{DVector, DefaultAllocator, Dim, OVector, SVector};
-use ode_solvers::dop853::Dop853;
-use ode_solvers::dop_shared::{IntegrationError, OutputType};
-use ode_solvers::System as OdeSystem;
+#[cfg(doc)]
+use crate::error::IntegrationFailure;
+use crate::error::Result;
 
 /// Default relative tolerance of the integrator.
 pub const DEFAULT_RTOL: f64 = 1e-10;
@@ -159,108 +167,110 @@ pub struct Trajectory {
     pub rejected_steps: u64,
 }
 
-struct Adapter<'a, E: Engine + ?Sized> {
-    engine: &'a E,
-    progress: &'a mut dyn FnMut(f64),
+/// Whether the driver goes on after a grid row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on to the next row.
+    Continue,
+    /// End the run after this row.
+    Stop,
 }
 
-impl<E: Engine + ?Sized, D: Dim> OdeSystem<f64, OVector<f64, D>> for Adapter<'_, E>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    fn system(&self, _t: f64, y: &OVector<f64, D>, dy: &mut OVector<f64, D>) {
-        self.engine.rhs(y.as_slice(), dy.as_mut_slice());
-    }
+/// Steps a run may take unless its caller sets another budget: far more than any shipped
+/// example needs (the paper's example takes about 10⁴), few enough that a run which
+/// cannot finish stops within minutes instead of spinning for ever.
+pub const DEFAULT_MAX_STEPS: u64 = 100_000_000;
 
-    fn solout(&mut self, t: f64, _y: &OVector<f64, D>, _dy: &OVector<f64, D>) -> bool {
-        (self.progress)(t);
-        false
+/// Never asked to stop.
+fn never() -> bool {
+    false
+}
+
+/// Limits and controls of one run.
+pub struct Control<'a> {
+    /// Most integrator steps (accepted + rejected) before the run fails with a clear
+    /// message; `u64::MAX` is no limit (and turns DOP853's stiffness test off).
+    pub max_steps: u64,
+    /// Polled after every step; `true` stops the run after the last whole row.
+    pub stop: &'a (dyn Fn() -> bool + Sync),
+    /// Told the time reached after each step (progress bars).
+    pub progress: &'a mut dyn FnMut(f64),
+}
+
+impl<'a> Control<'a> {
+    /// The default budget ([`DEFAULT_MAX_STEPS`]), never stopped, progress to `progress`.
+    pub fn new(progress: &'a mut dyn FnMut(f64)) -> Control<'a> {
+        Control {
+            max_steps: DEFAULT_MAX_STEPS,
+            stop: &never,
+            progress,
+        }
     }
 }
 
-/// Integrates `engine` from t = 0 to `settings.t_end_s`, reporting the time reached after
-/// each step to `progress`.
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Stats {
+    /// Rows handed on.
+    pub rows: u64,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+    /// Jacobian evaluations (implicit methods; 0 for DOP853).
+    pub jacobian_evaluations: u64,
+    /// Accepted steps.
+    pub accepted_steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// Set if [`Control::stop`] ended the run: time of the last row handed on, s.
+    pub stopped_at_s: Option<f64>,
+}
+
+/// What a driver calls for every grid row: `on_grid(k, t_k_s, y)` (the row index, its time
+/// k·dt in s, the state there) returns whether to go on.
+pub type OnGrid<'a> = dyn FnMut(usize, f64, &[f64]) -> Result<Flow> + 'a;
+
+/// Integrates `engine` from t = 0 to `settings.t_end_s` with the driver of the settings'
+/// method, calling `on_grid(k, t_k_s, y)` for every grid row in order (see the module
+/// documentation for the contract).
+pub fn drive<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_grid: &mut OnGrid<'_>,
+) -> Result<Stats> {
+    dop853::drive(engine, settings, control, on_grid)
+}
+
+/// Integrates `engine` and hands each output [`Row`] to `on_row` as soon as it is known:
+/// memory stays bounded whatever the number of rows.
+pub fn stream<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_row: &mut dyn FnMut(Row) -> Result<Flow>,
+) -> Result<Stats> {
+    drive(engine, settings, control, &mut |_, t_s, y| {
+        on_row(engine.observe(t_s, y))
+    })
+}
+
+/// Integrates `engine` from t = 0 to `settings.t_end_s` within the default step budget,
+/// reporting the time reached after each step to `progress`, and returns every row.
 pub fn integrate<E: Engine + ?Sized>(
     engine: &E,
     settings: &Integration,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory> {
-    let y0 = engine.initial_state();
-    // Small states live on the stack (no allocation in the solver's stages); the method and
-    // its results are the same either way.
-    macro_rules! by_size {
-        ($($dim:literal)*) => {
-            match y0.len() {
-                $($dim => integrate_state(engine, settings, progress, SVector::<f64, $dim>::from_column_slice(&y0)),)*
-                _ => integrate_state(engine, settings, progress, DVector::from_vec(y0)),
-            }
-        };
-    }
-    by_size!(4 5 6 7 8 9 10 11 12 13 14 15 16)
-}
-
-fn integrate_state<E: Engine + ?Sized, D: Dim>(
-    engine: &E,
-    settings: &Integration,
-    progress: &mut dyn FnMut(f64),
-    y0: OVector<f64, D>,
-) -> Result<Trajectory>
-where
-    DefaultAllocator: Allocator<D>,
-    OVector<f64, D>: std::ops::Mul<f64, Output = OVector<f64, D>>,
-{
-    let t_end = settings.t_end_s;
-    let dt = settings.dt_s;
-    let adapter = Adapter { engine, progress };
-    // ode_solvers 0.6.2 returns a wrong value (error ~1e-6 relative, measured on the paper's
-    // example) for a grid point that falls exactly on x_end; integrating half an interval
-    // past t_end puts every grid point strictly inside a step, where the dense output is
-    // accurate (`val_dense_output_meets_tolerance` checks the last row too).
-    let x_end = t_end + 0.5 * dt;
-    let mut solver = Dop853::from_param(
-        adapter,
-        0.0,
-        x_end,
-        dt,
-        y0,
-        settings.rtol,
-        settings.atol,
-        0.9,
-        0.0,
-        0.333,
-        6.0,
-        x_end,
-        0.0,
-        u32::MAX,
-        u32::MAX, // stiffness test off: a stiff system is slow, not wrong
-        OutputType::Dense,
-    );
-    let stats = solver.integrate().map_err(|e| {
-        let (t_s, reason) = match e {
-            IntegrationError::MaxNumStepReached { x, n_step } => {
-                (x, IntegrationFailure::TooManySteps { steps: n_step })
-            }
-            IntegrationError::StepSizeUnderflow { x } => (x, IntegrationFailure::StepSizeUnderflow),
-            IntegrationError::StiffnessDetected { x } => (x, IntegrationFailure::Stiff),
-        };
-        SamError::Integration { t_s, reason }
+    let mut rows = Vec::with_capacity(dop853::last_row(settings).saturating_add(1).min(1 << 20));
+    let stats = stream(engine, settings, &mut Control::new(progress), &mut |row| {
+        rows.push(row);
+        Ok(Flow::Continue)
     })?;
-    let n_rows = (t_end / dt + 1e-9).floor() as usize + 1;
-    let mut rows = Vec::with_capacity(n_rows);
-    for (k, (t, y)) in solver.x_out().iter().zip(solver.y_out()).enumerate() {
-        if k >= n_rows {
-            break;
-        }
-        // The solver accumulates t by repeated addition; report the exact grid time.
-        let t_grid = k as f64 * dt;
-        debug_assert!((t - t_grid).abs() < 1e-6 * dt.max(1.0));
-        rows.push(engine.observe(t_grid, y.as_slice()));
-    }
     Ok(Trajectory {
         model: engine.model(),
         rows,
-        evaluations: u64::from(stats.num_eval),
-        accepted_steps: u64::from(stats.accepted_steps),
-        rejected_steps: u64::from(stats.rejected_steps),
+        evaluations: stats.evaluations,
+        accepted_steps: stats.accepted_steps,
+        rejected_steps: stats.rejected_steps,
     })
 }

@@ -1,0 +1,310 @@
+//! The DOP853 driver: Dormand–Prince 8(5,3) (Hairer, Nørsett & Wanner, "Solving Ordinary
+//! Differential Equations I", 2nd ed., II.10) of the `ode_solvers` crate, with error
+//! control on every component and its 7th-order dense output placing values on the grid
+//! t_k = k·dt.
+//!
+//! `ode_solvers` keeps every output row of a run in memory and shows nothing between steps
+//! but its `solout` callback. So the run is integrated in *windows* of at most
+//! [`window_rows`] rows, each a fresh solver started from the state of the previous
+//! window's last row (memory stays bounded whatever the number of rows), and each window in
+//! *chunks* of [`CHUNK_STEPS`] steps: a chunk ends with the solver's own step limit, after
+//! which the solver continues exactly where it stopped (its state, step size and
+//! controller are kept), and the rows it produced are handed on at once. Windows and chunks
+//! are fixed by the row index and the step count only, so a run is deterministic.
+//!
+//! The run is bounded: [`super::Control::max_steps`] caps the steps, a run whose steps are
+//! so small that it would need more than that is stopped early
+//! ([`IntegrationFailure::StepsTooSmall`], projected from the steps taken so far), DOP853's
+//! own stiffness test is on (unless the budget is unlimited), and a state that is no longer
+//! finite ends the run ([`IntegrationFailure::NotFinite`]).
+
+use super::{Control, Flow, Integration, OnGrid, Stats};
+use crate::engine::Engine;
+use crate::error::{IntegrationFailure, Result, SamError};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DVector, DefaultAllocator, Dim, OVector, SVector};
+use ode_solvers::dop853::Dop853;
+use ode_solvers::dop_shared::{IntegrationError, OutputType};
+use ode_solvers::System as OdeSystem;
+use std::cell::Cell;
+
+/// Steps (accepted and rejected) in one chunk, after which the rows produced so far are
+/// handed on and the budget is checked.
+pub const CHUNK_STEPS: u32 = 1000;
+
+/// Most output rows one window holds (see [`window_rows`]).
+pub const WINDOW_ROWS: usize = 65_536;
+
+/// Steps taken before a run's step size is projected to the end ([`StepsTooSmall`]).
+///
+/// [`StepsTooSmall`]: IntegrationFailure::StepsTooSmall
+pub const PROJECTION_MIN_STEPS: u64 = 20_000;
+
+/// DOP853's stiffness test runs every this many accepted steps (Hairer's default).
+const STIFFNESS_TEST_INTERVAL: u32 = 1000;
+
+/// Rows per window for a state of `dim` components: about 8 MB of solver output, between
+/// 1000 and [`WINDOW_ROWS`] rows.
+pub fn window_rows(dim: usize) -> usize {
+    (8_000_000 / (8 * (dim + 1))).clamp(1000, WINDOW_ROWS)
+}
+
+struct Adapter<'a, 'c, E: Engine + ?Sized> {
+    engine: &'a E,
+    control: &'a mut Control<'c>,
+    stopped: &'a Cell<bool>,
+    /// Right-hand-side evaluations of the whole run.
+    evaluations: &'a Cell<u64>,
+    /// Accepted steps of the whole run (one `solout` call each).
+    accepted: &'a Cell<u64>,
+}
+
+impl<E: Engine + ?Sized, D: Dim> OdeSystem<f64, OVector<f64, D>> for Adapter<'_, '_, E>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    fn system(&self, _t: f64, y: &OVector<f64, D>, dy: &mut OVector<f64, D>) {
+        self.evaluations.set(self.evaluations.get() + 1);
+        self.engine.rhs(y.as_slice(), dy.as_mut_slice());
+    }
+
+    fn solout(&mut self, t: f64, _y: &OVector<f64, D>, _dy: &OVector<f64, D>) -> bool {
+        self.accepted.set(self.accepted.get() + 1);
+        (self.control.progress)(t);
+        if (self.control.stop)() {
+            self.stopped.set(true);
+            return true;
+        }
+        false
+    }
+}
+
+/// The DOP853 driver (see [`super::drive`] for the contract).
+pub(crate) fn drive<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_grid: &mut OnGrid<'_>,
+) -> Result<Stats> {
+    let y0 = engine.initial_state();
+    // Small states live on the stack (no allocation in the solver's stages); the method and
+    // its results are the same either way.
+    macro_rules! by_size {
+        ($($dim:literal)*) => {
+            match y0.len() {
+                $($dim => drive_state(engine, settings, control, on_grid, SVector::<f64, $dim>::from_column_slice(&y0)),)*
+                _ => drive_state(engine, settings, control, on_grid, DVector::from_vec(y0)),
+            }
+        };
+    }
+    by_size!(4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// Index of the last grid row: t = last·dt ≤ t_end.
+pub(crate) fn last_row(settings: &Integration) -> usize {
+    (settings.t_end_s / settings.dt_s + 1e-9).floor() as usize
+}
+
+/// The run's counts: evaluations and accepted steps counted by the adapter, rejected
+/// steps by the windows.
+struct Counts {
+    evaluations: Cell<u64>,
+    accepted: Cell<u64>,
+    /// Rejected steps of finished windows.
+    rejected: u64,
+}
+
+impl Counts {
+    /// The statistics of a run that handed on `rows` rows, with `rejected_now` rejected
+    /// steps in the current window.
+    fn stats(&self, rows: u64, rejected_now: u64) -> Stats {
+        Stats {
+            rows,
+            evaluations: self.evaluations.get(),
+            jacobian_evaluations: 0,
+            accepted_steps: self.accepted.get(),
+            rejected_steps: self.rejected + rejected_now,
+            stopped_at_s: None,
+        }
+    }
+}
+
+fn drive_state<E: Engine + ?Sized, D: Dim>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_grid: &mut OnGrid<'_>,
+    y0: OVector<f64, D>,
+) -> Result<Stats>
+where
+    DefaultAllocator: Allocator<D>,
+    OVector<f64, D>: std::ops::Mul<f64, Output = OVector<f64, D>>,
+{
+    let dt = settings.dt_s;
+    let last = last_row(settings);
+    let window = window_rows(y0.len());
+    let budget = control.max_steps;
+    // An unlimited budget (the user insisted) also lets a stiff run go on, however slowly.
+    let n_stiff = if budget == u64::MAX {
+        u32::MAX
+    } else {
+        STIFFNESS_TEST_INTERVAL
+    };
+    let counts = Counts {
+        evaluations: Cell::new(0),
+        accepted: Cell::new(0),
+        rejected: 0,
+    };
+    let mut counts = counts;
+    let stopped = Cell::new(false);
+    let mut rows = 0_u64;
+    let mut y = y0;
+    let mut h0 = 0.0; // first step of a window; 0 lets the solver choose
+    let mut k0 = 0; // row index at the start of the window
+    loop {
+        let k1 = (k0 + window).min(last);
+        let t0 = k0 as f64 * dt;
+        // ode_solvers 0.6.2 returns a wrong value (error ~1e-6 relative, measured on the
+        // paper's example) for a grid point that falls exactly on x_end; integrating half an
+        // interval past the window's last row puts every grid point strictly inside a step,
+        // where the dense output is accurate (`val_dense_output_meets_tolerance` checks the
+        // last row too).
+        let x_end = (k1 as f64 + 0.5) * dt;
+        let accepted_before = counts.accepted.get();
+        let adapter = Adapter {
+            engine,
+            control: &mut *control,
+            stopped: &stopped,
+            evaluations: &counts.evaluations,
+            accepted: &counts.accepted,
+        };
+        let mut solver = Dop853::from_param(
+            adapter,
+            t0,
+            x_end,
+            dt,
+            y,
+            settings.rtol,
+            settings.atol,
+            0.9,
+            0.0,
+            0.333,
+            6.0,
+            x_end - t0,
+            h0,
+            CHUNK_STEPS,
+            n_stiff,
+            OutputType::Dense,
+        );
+        // Rows of this window already handed on (row k0 was, by the previous window).
+        let mut seen = usize::from(k0 > 0);
+        // Steps of this window's finished chunks.
+        let mut window_steps = 0_u64;
+        let rejected_now = |window_steps: u64, counts: &Counts| {
+            window_steps.saturating_sub(counts.accepted.get() - accepted_before)
+        };
+        loop {
+            let result = solver.integrate();
+            if let Err(IntegrationError::MaxNumStepReached { n_step, .. }) = result {
+                window_steps += u64::from(n_step);
+            }
+            // Hand on the rows produced (all whole: the solver pushes a row once it is known).
+            let produced = solver.x_out().len().min(k1 - k0 + 1);
+            for j in seen..produced {
+                let state = solver.y_out()[j].as_slice();
+                let t_s = (k0 + j) as f64 * dt;
+                if !state.iter().all(|x| x.is_finite()) {
+                    return Err(failure(t_s - dt, IntegrationFailure::NotFinite));
+                }
+                rows += 1;
+                if on_grid(k0 + j, t_s, state)? == Flow::Stop {
+                    return Ok(counts.stats(rows, rejected_now(window_steps, &counts)));
+                }
+            }
+            seen = seen.max(produced);
+            let steps =
+                counts.accepted.get() + counts.rejected + rejected_now(window_steps, &counts);
+            match result {
+                Ok(s) if stopped.get() => {
+                    let mut stats = counts.stats(rows, u64::from(s.rejected_steps));
+                    stats.stopped_at_s = Some(rows.saturating_sub(1) as f64 * dt);
+                    return Ok(stats);
+                }
+                Ok(s) => {
+                    counts.rejected += u64::from(s.rejected_steps);
+                    break;
+                }
+                Err(IntegrationError::MaxNumStepReached { x, .. }) => {
+                    if steps >= budget {
+                        return Err(failure(
+                            x,
+                            IntegrationFailure::StepBudgetSpent {
+                                steps,
+                                dt_s: dt,
+                                mean_step_s: x / steps as f64,
+                            },
+                        ));
+                    }
+                    if let Some(f) = too_small(steps, x, settings, budget) {
+                        return Err(failure(x, f));
+                    }
+                }
+                Err(IntegrationError::StepSizeUnderflow { x }) => {
+                    return Err(failure(x, IntegrationFailure::StepSizeUnderflow));
+                }
+                Err(IntegrationError::StiffnessDetected { x }) => {
+                    return Err(failure(
+                        x,
+                        IntegrationFailure::Stiff {
+                            mean_step_s: x / steps.max(1) as f64,
+                            dt_s: dt,
+                        },
+                    ));
+                }
+            }
+        }
+        if k1 == last {
+            return Ok(counts.stats(rows, 0));
+        }
+        if seen != k1 - k0 + 1 {
+            // The solver ended before its window did: only round-off can do that.
+            return Err(failure(
+                (k0 + seen) as f64 * dt,
+                IntegrationFailure::StepSizeUnderflow,
+            ));
+        }
+        // The next window starts from this one's last row, with the mean step so far.
+        let accepted_here = (counts.accepted.get() - accepted_before).max(1);
+        h0 = (k1 - k0) as f64 * dt / accepted_here as f64;
+        y = solver.y_out()[k1 - k0].clone();
+        k0 = k1;
+    }
+}
+
+/// A run that, at the pace of its `steps` so far up to `t_s`, would need more than
+/// `budget` steps to reach t_end.
+fn too_small(
+    steps: u64,
+    t_s: f64,
+    settings: &Integration,
+    budget: u64,
+) -> Option<IntegrationFailure> {
+    if steps < PROJECTION_MIN_STEPS || budget == u64::MAX {
+        return None;
+    }
+    let projected = steps as f64 * settings.t_end_s / t_s.max(f64::MIN_POSITIVE);
+    (projected > budget as f64).then(|| IntegrationFailure::StepsTooSmall {
+        mean_step_s: t_s / steps as f64,
+        dt_s: settings.dt_s,
+        projected_steps: projected,
+        budget,
+    })
+}
+
+fn failure(t_s: f64, reason: IntegrationFailure) -> SamError {
+    SamError::Integration {
+        t_s: t_s.max(0.0),
+        reason,
+        advice: String::new(),
+    }
+}
