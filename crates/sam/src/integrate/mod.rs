@@ -16,6 +16,7 @@
 //! [`IntegrationFailure`] that says so.
 
 pub mod dop853;
+pub mod failure;
 
 use crate::engine::{Engine, Model, Row};
 #[cfg(doc)]

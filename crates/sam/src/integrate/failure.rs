@@ -1,0 +1,94 @@
+//! Why an integration stopped: the typed reasons of [`crate::SamError::Integration`],
+//! each saying what made the steps small and what to do.
+
+use std::fmt;
+
+/// Why the integrator stopped. Each message says what made the steps small and what to
+/// do; [`crate::SamError::Integration`]'s `advice` may add the model's time scales.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegrationFailure {
+    /// The step budget ran out.
+    StepBudgetSpent {
+        /// Steps taken (accepted and rejected).
+        steps: u64,
+        /// Their mean length, s.
+        mean_step_s: f64,
+        /// The output interval, s.
+        dt_s: f64,
+    },
+    /// At the pace so far the run would need more steps than its budget.
+    StepsTooSmall {
+        /// Mean step so far, s.
+        mean_step_s: f64,
+        /// The output interval, s.
+        dt_s: f64,
+        /// Steps the whole run would take at that pace.
+        projected_steps: f64,
+        /// The budget.
+        budget: u64,
+    },
+    /// The step size fell below round-off.
+    StepSizeUnderflow,
+    /// DOP853's stiffness test fired: the steps are limited by stability, not accuracy.
+    Stiff {
+        /// Mean step so far, s.
+        mean_step_s: f64,
+        /// The output interval, s.
+        dt_s: f64,
+    },
+    /// The state is no longer finite: the motion diverged (or overflowed).
+    NotFinite,
+}
+
+impl fmt::Display for IntegrationFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            IntegrationFailure::StepBudgetSpent {
+                steps,
+                mean_step_s,
+                dt_s,
+            } => write!(
+                f,
+                "the step budget of {steps} steps is spent; the steps average {mean_step_s:.3e} s \
+                 against an output interval of {dt_s} s. Something in the model is fast (a \
+                 stiff spring, a light body, a strong damper) or the tolerances are tight; a \
+                 larger dt does not help. Shorten t_end, soften the model, loosen rtol, or \
+                 insist with --force"
+            ),
+            IntegrationFailure::StepsTooSmall {
+                mean_step_s,
+                dt_s,
+                projected_steps,
+                budget,
+            } => write!(
+                f,
+                "at its mean step so far, {mean_step_s:.3e} s (output interval {dt_s} s), the \
+                 run would need about {projected_steps:.3e} steps to reach t_end, more than \
+                 the budget of {budget:.3e}. Steps much shorter than dt mean something in the \
+                 model is fast (a stiff spring, a light body, a strong damper) and a larger dt \
+                 does not help: soften the model; otherwise shorten t_end. Or insist with \
+                 --force",
+                budget = *budget as f64
+            ),
+            IntegrationFailure::StepSizeUnderflow => write!(
+                f,
+                "the step size fell below round-off; the motion may be singular (e.g. Ĩ + A_r q_r \
+                 no longer invertible) or the tolerances too tight"
+            ),
+            IntegrationFailure::Stiff { mean_step_s, dt_s } => write!(
+                f,
+                "the equations are stiff: DOP853's steps (mean {mean_step_s:.3e} s, output \
+                 interval {dt_s} s) are limited by stability, not accuracy, so it would need far \
+                 more steps than the motion's accuracy requires; a larger dt does not help. \
+                 Soften the stiffest spring or damper, give the lightest body more mass, or \
+                 insist with --force"
+            ),
+            IntegrationFailure::NotFinite => write!(
+                f,
+                "the state is no longer finite: the motion diverged (an unstable spring, e.g. \
+                 a negative stiffness, grows without bound) or overflowed; the last row written \
+                 is the last finite one"
+            ),
+        }
+    }
+}
