@@ -17,7 +17,9 @@ use std::path::PathBuf;
 const ALPHA_TOL_DEG: f64 = 1e-6;
 
 fn example(name: &str) -> (System, String) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name);
     let text = std::fs::read_to_string(&path).expect("example exists");
     (System::from_file(&path).expect("example loads"), text)
 }
