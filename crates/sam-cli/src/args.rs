@@ -121,6 +121,28 @@ pub struct RunArgs {
     pub overrides: Overrides,
 }
 
+impl RunArgs {
+    /// The table to write: -o, or FILE's stem + .csv in the current folder.
+    pub fn output_path(&self) -> PathBuf {
+        self.output.clone().unwrap_or_else(|| {
+            let stem = self
+                .file
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string());
+            PathBuf::from(format!("{}.csv", stem.as_deref().unwrap_or("sam")))
+        })
+    }
+}
+
+/// Checks --threshold: a positive number of degrees.
+pub fn check_threshold(deg: f64) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        deg.is_finite() && deg > 0.0,
+        "--threshold must be a positive number of degrees, found {deg}"
+    );
+    Ok(())
+}
+
 /// Arguments of `sam compare`.
 #[derive(Args, Debug)]
 pub struct CompareArgs {
@@ -200,6 +222,8 @@ pub struct SweepArgs {
     /// Join the shard tables PART... into -o OUT.csv (the same bytes as one whole run).
     #[arg(long)]
     pub merge: bool,
+    #[command(flatten)]
+    pub tolerances: Tolerances,
     /// Print only the summary (no progress bar).
     #[arg(long, short)]
     pub quiet: bool,

@@ -5,21 +5,22 @@
 use anyhow::{Context, Result};
 use args::{Cli, Command, CompareArgs, Model, PlotArgs, ReportArgs, RunArgs};
 use clap::Parser;
-use progress::{interactive, simulate, Progress};
 use sam::engine::Engine;
 use sam::exact::ExactModel;
 use sam::linear::LinearModel;
 use sam::model::System;
 use sam::overrides::load;
 use sam::summary::Summary;
+use sam::target::{check_file, check_folder};
 use sam::units::coordinate_units as units;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use terminal::{intro, simulate, Progress};
 
 mod args;
-mod progress;
 mod stability;
 mod sweep;
+mod terminal;
 
 fn main() -> ExitCode {
     match run() {
@@ -43,38 +44,20 @@ fn run() -> Result<()> {
     }
 }
 
-fn check_threshold(deg: f64) -> Result<()> {
-    anyhow::ensure!(
-        deg.is_finite() && deg > 0.0,
-        "--threshold must be a positive number of degrees, found {deg}"
-    );
-    Ok(())
-}
-
-/// On a terminal (and without --quiet) the input echo; otherwise only the title, so that
-/// piped output is the summary alone.
-fn intro(system: &System, quiet: bool) {
-    if interactive() && !quiet {
-        print!("{}", sam::report::echo(system));
-        println!();
-    } else {
-        println!("{}", system.title());
+/// A plot's path checked before any work: its format (by extension), then as a target.
+fn check_plot(plot: Option<&Path>, inputs: &[&Path]) -> Result<()> {
+    if let Some(p) = plot {
+        sam::plot::Format::of(p)?;
+        check_file("--plot", p, inputs)?;
     }
-}
-
-fn default_output(file: &Path) -> PathBuf {
-    let stem = file
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_else(|| "sam".into());
-    PathBuf::from(format!("{stem}.csv"))
+    Ok(())
 }
 
 fn cmd_run(args: &RunArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides.settings())?;
-    if let Some(p) = &args.plot {
-        sam::plot::Format::of(p)?; // a bad extension fails before the run
-    }
+    let out = args.output_path();
+    check_file("-o", &out, &[&args.file])?;
+    check_plot(args.plot.as_deref(), &[&args.file])?;
     // Built before echoing, so that a constants file asked for the exact model fails first.
     let engine: Box<dyn Engine> = match args.model {
         Model::Linear => Box::new(LinearModel::new(&system)),
@@ -82,10 +65,6 @@ fn cmd_run(args: &RunArgs) -> Result<()> {
     };
     intro(&system, args.overrides.quiet);
     let traj = simulate(engine.as_ref(), &system, args.overrides.quiet)?;
-    let out = args
-        .output
-        .clone()
-        .unwrap_or_else(|| default_output(&args.file));
     sam::output::write_table(&out, &traj.rows, system.coordinates())
         .with_context(|| format!("writing the table for {}", args.file.display()))?;
     if let Some(p) = &args.plot {
@@ -136,10 +115,14 @@ fn cmd_check(file: &Path) -> Result<()> {
 
 fn cmd_compare(args: &CompareArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides.settings())?;
-    check_threshold(args.threshold)?;
-    if let Some(p) = &args.plot {
-        sam::plot::Format::of(p)?;
-    }
+    args::check_threshold(args.threshold)?;
+    check_folder(
+        "-o",
+        &args.output,
+        &["linear.csv", "exact.csv"],
+        &[&args.file],
+    )?;
+    check_plot(args.plot.as_deref(), &[&args.file])?;
     let quiet = args.overrides.quiet;
     // Fail before echoing or integrating if the exact model is not available.
     let exact_engine = ExactModel::new(&system)?;
@@ -175,6 +158,9 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
 fn cmd_plot(args: &PlotArgs) -> Result<()> {
     let output = &args.output;
     sam::plot::Format::of(output)?;
+    let mut inputs: Vec<&Path> = args.tables.iter().map(PathBuf::as_path).collect();
+    inputs.extend(args.system.as_deref());
+    check_file("-o", output, &inputs)?;
     let system = args.system.as_deref().map(System::from_file).transpose()?;
     let mut read = Vec::with_capacity(args.tables.len());
     for path in &args.tables {
@@ -207,7 +193,9 @@ fn cmd_plot(args: &PlotArgs) -> Result<()> {
 
 fn cmd_report(args: &ReportArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides.settings())?;
-    check_threshold(args.threshold)?;
+    args::check_threshold(args.threshold)?;
+    let written = ["report.html", "linear.csv", "exact.csv"];
+    check_folder("-o", &args.output, &written, &[&args.file])?;
     let options = sam::report::Options {
         threshold_deg: args.threshold,
         command_line: args::command_line(),

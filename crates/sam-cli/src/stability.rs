@@ -46,9 +46,8 @@ fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) 
         .output
         .as_ref()
         .context("a design chart (--vary) needs -o CHART.csv for its table")?;
-    if let Some(p) = &args.plot {
-        sam::plot::Format::of(p)?;
-    }
+    sam::target::check_file("-o", out, &[&args.file])?;
+    crate::check_plot(args.plot.as_deref(), &[&args.file])?;
     let (raw, file) = read_raw(&args.file)?;
     let c = chart(&raw, &file, &ranges, options.axis, options.spin_rad_s)?;
     c.write_csv(out)?;

@@ -4,6 +4,7 @@
 use crate::args::SweepArgs;
 use anyhow::{bail, ensure, Context, Result};
 use sam::sweep::{store, table, Shard, SweepPlan};
+use sam::target::check_file;
 use std::path::{Path, PathBuf};
 
 /// Runs `sam sweep`.
@@ -16,7 +17,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         "sam sweep takes one sweep file (several tables only with --merge)"
     );
     let file = &args.inputs[0];
-    let plan = SweepPlan::from_file(file)?;
+    let plan = SweepPlan::from_file(file)?.with_tolerances(&args.tolerances.settings())?;
     let shard = match &args.shard {
         Some(s) => Shard::parse(s).map_err(|r| anyhow::anyhow!("--shard {r}"))?,
         None => Shard::ALL,
@@ -24,11 +25,16 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     if let Some(n) = args.threads {
         ensure!(n >= 1, "--threads must be at least 1");
     }
-    check_plot_args(&plan, args)?;
     let out = args
         .output
         .clone()
         .unwrap_or_else(|| default_output(file, shard));
+    let inputs = [file.as_path(), Path::new(&plan.system_file)];
+    check_file("-o", &out, &inputs)?;
+    if let Some(dir) = &args.tables {
+        sam::target::check_folder("--tables", dir, &[], &inputs)?;
+    }
+    check_plot_args(&plan, args, &inputs)?;
     let range = shard.range(plan.len());
     println!("sweep            {} ({})", file.display(), describe(&plan));
     if shard != Shard::ALL {
@@ -39,7 +45,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
             range.len()
         );
     }
-    let bar = crate::progress::cases_bar(range.len() as u64, args.quiet);
+    let bar = crate::terminal::cases_bar(range.len() as u64, args.quiet);
     let started = std::time::Instant::now();
     let options = sam::sweep::RunOptions {
         out: out.clone(),
@@ -86,10 +92,8 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-fn check_plot_args(plan: &SweepPlan, args: &SweepArgs) -> Result<()> {
-    if let Some(p) = &args.plot {
-        sam::plot::Format::of(p)?;
-    }
+fn check_plot_args(plan: &SweepPlan, args: &SweepArgs, inputs: &[&Path]) -> Result<()> {
+    crate::check_plot(args.plot.as_deref(), inputs)?;
     let metrics = sam::sweep::plot::numeric_metrics(plan);
     ensure!(
         metrics.contains(&args.metric),
@@ -140,15 +144,19 @@ fn merge(args: &SweepArgs) -> Result<()> {
         ("--shard", args.shard.is_some()),
         ("--tables", args.tables.is_some()),
         ("--threads", args.threads.is_some()),
+        ("--rtol", args.tolerances.rtol.is_some()),
+        ("--atol", args.tolerances.atol.is_some()),
     ] {
         ensure!(!given, "{flag} does not apply to --merge");
     }
+    let inputs: Vec<&Path> = args.inputs.iter().map(PathBuf::as_path).collect();
+    check_file("-o", out, &inputs)?;
     let plan = match &args.plot {
         Some(_) => {
             let side = store::read_sidecar(&store::sidecar_path(&args.inputs[0]))?;
             let plan = SweepPlan::from_file(&side.sweep)
                 .with_context(|| format!("reading {} to draw the plot", side.sweep))?;
-            check_plot_args(&plan, args)?;
+            check_plot_args(&plan, args, &inputs)?;
             Some(plan)
         }
         None => None,

@@ -1,5 +1,6 @@
 //! Options as a user types them: negative numbers reach sam's own checks (not clap's "use
-//! '-- -1'" tip), and --rtol/--atol reach the integrator of every command that integrates.
+//! '-- -1'" tip), and --rtol/--atol reach the integrator of every command that integrates
+//! (run, compare, report, sweep; stability computes eigenvalues and integrates nothing).
 
 mod common;
 use common::{example, sam, text};
@@ -135,7 +136,7 @@ fn val_tolerance_flags_reach_the_integrator() {
 #[test]
 fn val_help_documents_the_tolerance_flags() {
     let dir = tempfile::tempdir().unwrap();
-    for cmd in ["run", "compare", "report"] {
+    for cmd in ["run", "compare", "report", "sweep"] {
         let out = sam(&[cmd, "--help"], dir.path());
         let help = text(&out.stdout)
             .split_whitespace()
@@ -147,4 +148,55 @@ fn val_help_documents_the_tolerance_flags() {
         );
         assert!(help.contains("between 1e-14 and 1e-2"), "{cmd}: {help}");
     }
+}
+
+#[test]
+fn val_sweep_tolerances_reach_every_case_and_guard_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::copy(example("nutation_damper.toml"), p.join("sys.toml")).unwrap();
+    std::fs::write(
+        p.join("sw.toml"),
+        "system = \"sys.toml\"\nt_end = 20.0\n[vary]\nmu = [50.0, 100.0]\n",
+    )
+    .unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec!["sweep", "sw.toml", "-q", "--threads", "1"];
+        args.extend(extra);
+        sam(&args, p)
+    };
+    for (rtol, out) in [("1e-4", "loose.csv"), ("1e-12", "tight.csv")] {
+        let o = sweep(&["--rtol", rtol, "-o", out]);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+    }
+    let read = |f: &str| std::fs::read_to_string(p.join(f)).unwrap();
+    let (loose, tight) = (read("loose.csv"), read("tight.csv"));
+    assert_eq!(loose.lines().count(), tight.lines().count());
+    assert_ne!(loose, tight, "--rtol did not change the cases' figures");
+    // A table started under one tolerance is not resumed under another.
+    let o = sweep(&["--rtol", "1e-12", "-o", "loose.csv"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o.stderr).contains("was started by a different sweep"));
+    // Bad values name the option and the system file.
+    let o = sweep(&["--atol", "-1", "-o", "bad.csv"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o.stderr).contains("sys.toml: --atol must be a positive number, found -1"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!p.join("bad.csv").exists());
+    let o = sam(
+        &[
+            "sweep",
+            "--merge",
+            "loose.csv",
+            "-o",
+            "m.csv",
+            "--rtol",
+            "1e-8",
+        ],
+        p,
+    );
+    assert!(text(&o.stderr).contains("--rtol does not apply to --merge"));
 }

@@ -17,6 +17,7 @@
 //! - [`attitude`]: Euler parameters;
 //! - [`integrate`]: DOP853 on a fixed output grid;
 //! - [`summary`], [`output`], [`plot`], [`report`]: figures, tables, plots, the HTML report;
+//!   [`target`]: output paths checked before any work;
 //!   [`units`]: the coordinates' units and numbers as people read them;
 //! - [`sweep`]: design sweeps and Monte Carlo over many cases, on every core;
 //! - [`problems`]: shared test problems with known answers (tests and benchmarks).
@@ -60,6 +61,7 @@ pub mod scalar;
 pub mod stability;
 pub mod summary;
 pub mod sweep;
+pub mod target;
 pub mod time_scales;
 pub mod units;
 

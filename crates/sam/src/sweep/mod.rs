@@ -114,6 +114,36 @@ impl SweepPlan {
     ) -> Result<SweepPlan, SweepError> {
         spec::from_parts(text, file, system_text, system_file)
     }
+
+    /// The same sweep with every case's integrator tolerances overridden (`sam sweep
+    /// --rtol/--atol`), checked as the system file's are. They become part of the hash,
+    /// so a table started under other tolerances is neither resumed nor merged. (They are
+    /// not in [`SweepPlan::text`]: a plan rebuilt from its texts has the file's.)
+    pub fn with_tolerances(
+        mut self,
+        tolerances: &crate::overrides::SettingsOverrides,
+    ) -> Result<SweepPlan, SweepError> {
+        if tolerances.rtol.is_none() && tolerances.atol.is_none() {
+            return Ok(self);
+        }
+        let system = crate::model::System::from_raw(&self.base, &self.system_file)
+            .map_err(SweepError::System)?;
+        let checked = tolerances
+            .apply(system)
+            .map_err(|e| SweepError::System(crate::SamError::Settings(Box::new(e))))?;
+        let settings = checked.integration();
+        self.base.integration.rtol = Some(settings.rtol);
+        self.base.integration.atol = Some(settings.atol);
+        use sha2::{Digest, Sha256};
+        let mut hasher = Sha256::new();
+        hasher.update(self.hash.as_bytes());
+        hasher.update(format!(
+            "\0rtol={:e}\0atol={:e}",
+            settings.rtol, settings.atol
+        ));
+        self.hash = format!("sha256:{:x}", hasher.finalize());
+        Ok(self)
+    }
 }
 
 /// Why a sweep cannot run. Each names the file (and field) at fault.

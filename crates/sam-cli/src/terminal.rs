@@ -1,5 +1,6 @@
-//! Progress on a terminal: a bar with the simulated time and rate of the model being
-//! integrated, or the cases of a sweep done; nothing when output is piped or with --quiet.
+//! What a terminal shows beyond the summary: the input echo, and progress bars (the
+//! simulated time and rate of the model being integrated, or the cases of a sweep done);
+//! nothing of it when output is piped or with --quiet.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use sam::engine::{Engine, Model};
@@ -12,6 +13,17 @@ use std::time::Instant;
 /// Whether both stdout and stderr are a terminal (a person is watching).
 pub fn interactive() -> bool {
     std::io::stdout().is_terminal() && std::io::stderr().is_terminal()
+}
+
+/// On a terminal (and without --quiet) the input echo; otherwise only the title, so that
+/// piped output is the summary alone.
+pub fn intro(system: &System, quiet: bool) {
+    if interactive() && !quiet {
+        print!("{}", sam::report::echo(system));
+        println!();
+    } else {
+        println!("{}", system.title());
+    }
 }
 
 fn bar(len: u64, template: &str) -> ProgressBar {

@@ -1,0 +1,324 @@
+//! Output targets checked before any work, on every command that writes: a missing folder,
+//! a path under a regular file, a read-only folder, a device, a directory and the input
+//! file itself are each refused, naming the option and the path, with nothing written.
+
+mod common;
+use common::{example, sam, text};
+use std::path::Path;
+
+/// A folder with the paper's example (`sys.toml`), a sweep over it (`sweep.toml`), a
+/// table to plot (`t.csv`), a regular file (`note.txt`) and a folder (`d`).
+fn setup() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::copy(example("nutation_damper.toml"), p.join("sys.toml")).unwrap();
+    std::fs::write(
+        p.join("sweep.toml"),
+        "system = \"sys.toml\"\nt_end = 2.0\n[vary]\nmu = [50.0, 100.0]\n",
+    )
+    .unwrap();
+    std::fs::write(p.join("note.txt"), "a note\n").unwrap();
+    std::fs::create_dir(p.join("d")).unwrap();
+    let out = sam(&["run", "sys.toml", "-q", "--t-end", "2", "-o", "t.csv"], p);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    dir
+}
+
+/// Every file below `dir` with its contents, to prove that a refused command wrote nothing.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let path = e.unwrap().path();
+            if path.is_dir() {
+                stack.push(path.clone());
+            }
+            let bytes = if path.is_file() {
+                std::fs::read(&path).unwrap()
+            } else {
+                vec![]
+            };
+            files.push((path.display().to_string(), bytes));
+        }
+    }
+    files.sort();
+    files
+}
+
+/// Runs each command in `dir`, expecting exit 1, `expected` in the message, no summary
+/// (refused before integrating) and nothing changed in `dir`.
+fn refused_everywhere(dir: &Path, cases: &[(Vec<&str>, String)]) {
+    for (args, expected) in cases {
+        let before = snapshot(dir);
+        let out = sam(args, dir);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(expected.as_str()), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        let stdout = text(&out.stdout);
+        assert!(
+            !stdout.contains("max |"),
+            "{args:?} integrated first: {stdout}"
+        );
+        assert_eq!(snapshot(dir), before, "{args:?} changed the folder");
+    }
+}
+
+/// The six commands that write, each aimed (by -o or --plot) at `file_target` (a file)
+/// or `dir_target` (an output folder).
+fn commands<'a>(file_target: &'a str, dir_target: &'a str) -> Vec<Vec<&'a str>> {
+    vec![
+        vec!["run", "sys.toml", "-q", "-o", file_target],
+        vec![
+            "run",
+            "sys.toml",
+            "-q",
+            "-o",
+            "ok.csv",
+            "--plot",
+            file_target,
+        ],
+        vec!["compare", "sys.toml", "-q", "-o", dir_target],
+        vec!["report", "sys.toml", "-q", "-o", dir_target],
+        vec!["plot", "t.csv", "-o", file_target],
+        vec!["sweep", "sweep.toml", "-q", "-o", file_target],
+        vec!["sweep", "sweep.toml", "-q", "--tables", dir_target],
+        vec![
+            "stability",
+            "sys.toml",
+            "--vary",
+            "mu=50..100:3",
+            "-o",
+            file_target,
+        ],
+    ]
+}
+
+/// The option a command line names its target with.
+fn option_of<'a>(args: &[&'a str], target: &str) -> &'a str {
+    let k = args.iter().position(|a| *a == target).unwrap();
+    args[k - 1]
+}
+
+fn expect_all(dir: &Path, file_target: &str, dir_target: &str, reason: impl Fn(&str) -> String) {
+    let cases: Vec<(Vec<&str>, String)> = commands(file_target, dir_target)
+        .into_iter()
+        .map(|args| {
+            let target = args
+                .iter()
+                .copied()
+                .find(|a| *a == file_target || *a == dir_target)
+                .unwrap();
+            let expected = format!("{} {target}: {}", option_of(&args, target), reason(target));
+            (args, expected)
+        })
+        .collect();
+    refused_everywhere(dir, &cases);
+}
+
+/// The commands of [`commands`] that name `target` as a file.
+fn file_cases<'a>(target: &'a str, reason: &str) -> Vec<(Vec<&'a str>, String)> {
+    commands(target, "unused")
+        .into_iter()
+        .filter(|a| a.contains(&target))
+        .map(|a| {
+            let o = option_of(&a, target);
+            (a, format!("{o} {target}: {reason}"))
+        })
+        .collect()
+}
+
+#[test]
+fn err_a_missing_folder_is_refused_before_work() {
+    // (A folder target of compare or report is created, missing parents too.)
+    let dir = setup();
+    let cases = file_cases("missing/out.png", "the folder missing does not exist");
+    assert_eq!(cases.len(), 5);
+    refused_everywhere(dir.path(), &cases);
+}
+
+#[test]
+fn err_a_path_under_a_regular_file_is_refused_before_work() {
+    // Whoever runs the tests (root too) cannot write below a regular file.
+    let dir = setup();
+    expect_all(dir.path(), "note.txt/out.png", "note.txt/sub", |_| {
+        "note.txt is not a folder".to_string()
+    });
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("note.txt")).unwrap(),
+        "a note\n"
+    );
+}
+
+#[test]
+fn err_a_device_is_refused_and_stays_a_device() {
+    let dir = setup();
+    for device in ["/dev/null", "/dev/full"] {
+        // (A plot is refused for its missing extension first.)
+        let cases: Vec<(Vec<&str>, String)> = commands(device, device)
+            .into_iter()
+            .filter(|a| a[0] != "plot" && !a.contains(&"--plot"))
+            .map(|a| {
+                let o = option_of(&a, device);
+                let reason = if matches!(a[0], "compare" | "report") || a.contains(&"--tables") {
+                    format!("{device} is not a folder")
+                } else {
+                    "is not a regular file (a device or a pipe)".to_string()
+                };
+                (a, format!("{o} {device}: {reason}"))
+            })
+            .collect();
+        refused_everywhere(dir.path(), &cases);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::FileTypeExt;
+            let kind = std::fs::metadata(device).unwrap().file_type();
+            assert!(kind.is_char_device(), "{device} is no longer a device");
+        }
+    }
+}
+
+#[test]
+fn err_a_directory_is_refused_as_a_file_target() {
+    let dir = setup();
+    std::fs::create_dir(dir.path().join("out.png")).unwrap();
+    let cases = file_cases("out.png", "is a directory; name a file");
+    assert_eq!(cases.len(), 5);
+    refused_everywhere(dir.path(), &cases);
+}
+
+#[test]
+fn err_the_input_file_is_never_overwritten() {
+    let dir = setup();
+    let original = std::fs::read(dir.path().join("sys.toml")).unwrap();
+    let mut cases: Vec<(Vec<&str>, String)> = vec![
+        (
+            vec!["run", "sys.toml", "-q", "-o", "sys.toml"],
+            "-o sys.toml: is the input file sys.toml".into(),
+        ),
+        (
+            // The same file by another spelling.
+            vec!["run", "sys.toml", "-q", "-o", "d/../sys.toml"],
+            "-o d/../sys.toml: is the input file sys.toml".into(),
+        ),
+        (
+            vec![
+                "run", "sys.toml", "-q", "-o", "ok.csv", "--plot", "sys.toml",
+            ],
+            "a plot file must end in .png or .svg".into(),
+        ),
+        (
+            vec!["plot", "t.csv", "-o", "t.csv"],
+            "t.csv: a plot file must end in .png or .svg".into(),
+        ),
+        (
+            vec!["sweep", "sweep.toml", "-q", "-o", "sweep.toml"],
+            "-o sweep.toml: is the input file sweep.toml".into(),
+        ),
+        (
+            vec!["sweep", "sweep.toml", "-q", "-o", "sys.toml"],
+            "-o sys.toml: is the input file".into(),
+        ),
+        (
+            vec![
+                "stability",
+                "sys.toml",
+                "--vary",
+                "mu=50..100:3",
+                "-o",
+                "sys.toml",
+            ],
+            "-o sys.toml: is the input file sys.toml".into(),
+        ),
+    ];
+    // A folder target holding a link to the input under a name the command writes.
+    std::fs::create_dir(dir.path().join("linked")).unwrap();
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink("../sys.toml", dir.path().join("linked/exact.csv")).unwrap();
+        for cmd in ["compare", "report"] {
+            cases.push((
+                vec![cmd, "sys.toml", "-q", "-o", "linked"],
+                "-o linked/exact.csv: is the input file sys.toml".into(),
+            ));
+        }
+    }
+    refused_everywhere(dir.path(), &cases);
+    assert_eq!(
+        std::fs::read(dir.path().join("sys.toml")).unwrap(),
+        original
+    );
+}
+
+#[test]
+fn val_a_read_only_folder_is_refused_exactly_when_it_cannot_be_written() {
+    let dir = setup();
+    let ro = dir.path().join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+    }
+    // Root ignores permission bits: what sam must say depends on what the system allows,
+    // which this process (the same user as sam) finds out by trying.
+    let writable = std::fs::write(ro.join("probe"), "x").is_ok();
+    let _ = std::fs::remove_file(ro.join("probe"));
+    let out = sam(
+        &["run", "sys.toml", "-q", "--t-end", "2", "-o", "ro/t.csv"],
+        dir.path(),
+    );
+    let err = text(&out.stderr);
+    if writable {
+        assert!(out.status.success(), "a writable folder refused: {err}");
+        assert!(ro.join("t.csv").is_file());
+    } else {
+        assert_eq!(out.status.code(), Some(1));
+        assert!(
+            err.contains("-o ro/t.csv: the folder ro cannot be written to"),
+            "{err}"
+        );
+        assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
+    }
+}
+
+#[test]
+fn val_good_targets_are_written_and_output_folders_created() {
+    let dir = setup();
+    let p = dir.path();
+    for args in [
+        vec![
+            "run", "sys.toml", "-q", "--t-end", "2", "-o", "d/a.csv", "--plot", "d/a.svg",
+        ],
+        vec![
+            "compare",
+            "sys.toml",
+            "-q",
+            "--t-end",
+            "2",
+            "-o",
+            "new/deeper",
+        ],
+        vec!["report", "sys.toml", "-q", "--t-end", "2", "-o", "d/rep"],
+        vec!["plot", "t.csv", "-o", "d/t.svg"],
+    ] {
+        let out = sam(&args, p);
+        assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+    }
+    for f in [
+        "d/a.csv",
+        "d/a.svg",
+        "new/deeper/exact.csv",
+        "d/rep/report.html",
+        "d/t.svg",
+    ] {
+        assert!(p.join(f).is_file(), "{f} missing");
+    }
+    // No probe file is left behind.
+    let probes = snapshot(p)
+        .into_iter()
+        .filter(|(name, _)| name.contains(".sam-probe"))
+        .count();
+    assert_eq!(probes, 0);
+}

@@ -1,0 +1,222 @@
+//! Output targets checked before any work: a run that cannot write its result, or would
+//! destroy something by writing it, is refused before integrating, naming the option and
+//! the path.
+//!
+//! A target file must have a folder that exists and can be written to, and must itself be
+//! absent or a regular file: never a directory, a device (`/dev/null`, `/dev/full`) or a
+//! pipe, and never one of the run's input files. A target folder (`sam compare -o DIR`,
+//! `sam report -o DIR`) is created if needed, so what must exist is its nearest existing
+//! ancestor, which must be a folder that can be written to; the files the command writes
+//! inside it are checked as target files.
+//!
+//! Writability is proven, not guessed from permission bits: a probe file is created in the
+//! folder and removed at once. (Run as root, a folder without write permission can still
+//! be written to, and the check says so truthfully by passing.)
+//!
+//! ```
+//! use sam::target::{check_file, Problem};
+//! let dir = tempfile::tempdir().unwrap();
+//! let input = dir.path().join("system.toml");
+//! std::fs::write(&input, "title = \"x\"").unwrap();
+//! assert!(check_file("-o", &dir.path().join("out.csv"), &[&input]).is_ok());
+//! let err = check_file("-o", &input, &[&input]).unwrap_err();
+//! assert!(matches!(err.problem, Problem::IsInput { .. }));
+//! let err = check_file("-o", &dir.path().join("missing/out.csv"), &[]).unwrap_err();
+//! assert!(matches!(err.problem, Problem::MissingFolder { .. }));
+//! ```
+
+use std::path::{Path, PathBuf};
+
+/// What is wrong with an output target.
+#[derive(Debug, thiserror::Error)]
+pub enum Problem {
+    /// The path names no file (empty, or ending in `..`).
+    #[error("names no file")]
+    NoFileName,
+    /// The folder the file would go into does not exist.
+    #[error("the folder {} does not exist", folder.display())]
+    MissingFolder {
+        /// The folder.
+        folder: PathBuf,
+    },
+    /// What should be a folder (the target's folder or one above it) is something else.
+    #[error("{} is not a folder", path.display())]
+    NotAFolder {
+        /// The path that is not a folder.
+        path: PathBuf,
+    },
+    /// The folder cannot be written to.
+    #[error("the folder {} cannot be written to: {io}", folder.display())]
+    FolderNotWritable {
+        /// The folder.
+        folder: PathBuf,
+        /// The operating system's reason.
+        io: std::io::Error,
+    },
+    /// A target file is a directory.
+    #[error("is a directory; name a file")]
+    IsDirectory,
+    /// A target file exists and is not a regular file.
+    #[error("is not a regular file (a device or a pipe); sam writes to regular files only")]
+    NotRegularFile,
+    /// A target is one of the run's inputs.
+    #[error("is the input file {}; writing there would destroy it", input.display())]
+    IsInput {
+        /// The input it names.
+        input: PathBuf,
+    },
+}
+
+/// An output target that must not be written, with the option that named it.
+#[derive(Debug, thiserror::Error)]
+#[error("{option} {}: {problem}", path.display())]
+pub struct TargetError {
+    /// The command-line option (or argument) that named the target, e.g. `-o`, `--plot`.
+    pub option: String,
+    /// The path at fault: the target, or a file the command would write in a target folder.
+    pub path: PathBuf,
+    /// What is wrong.
+    pub problem: Problem,
+}
+
+/// The folder `path` would be written into (`.` for a bare file name).
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Creates and removes a file in `folder`: the one sure test that it can be written to.
+fn probe(folder: &Path) -> Result<(), Problem> {
+    tempfile::Builder::new()
+        .prefix(".sam-probe-")
+        .tempfile_in(folder)
+        .map(drop)
+        .map_err(|io| Problem::FolderNotWritable {
+            folder: folder.to_path_buf(),
+            io,
+        })
+}
+
+/// Checks that `folder` exists, is a folder and can be written to.
+fn writable_folder(folder: &Path) -> Result<(), Problem> {
+    match std::fs::metadata(folder) {
+        Ok(m) if m.is_dir() => probe(folder),
+        Ok(_) => Err(Problem::NotAFolder {
+            path: folder.to_path_buf(),
+        }),
+        Err(_) => {
+            // A path under a regular file (`notes.txt/out.csv`) is "not a folder", not missing.
+            match folder.ancestors().skip(1).find(|a| a.exists()) {
+                Some(a) if !a.as_os_str().is_empty() && !a.is_dir() => Err(Problem::NotAFolder {
+                    path: a.to_path_buf(),
+                }),
+                _ => Err(Problem::MissingFolder {
+                    folder: folder.to_path_buf(),
+                }),
+            }
+        }
+    }
+}
+
+/// Whether `a` and `b` are the same file on disk (both must exist).
+fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (std::fs::metadata(a), std::fs::metadata(b)) {
+            (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        match (a.canonicalize(), b.canonicalize()) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => false,
+        }
+    }
+}
+
+/// The checks of a file in a folder already known to be writable (or to be created).
+fn file_itself(path: &Path, inputs: &[&Path]) -> Result<(), Problem> {
+    let Ok(meta) = std::fs::metadata(path) else {
+        return Ok(()); // absent: it will be created
+    };
+    if meta.is_dir() {
+        return Err(Problem::IsDirectory);
+    }
+    if !meta.is_file() {
+        return Err(Problem::NotRegularFile);
+    }
+    match inputs.iter().find(|input| same_file(path, input)) {
+        Some(input) => Err(Problem::IsInput {
+            input: input.to_path_buf(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Checks, before any work, that the file `path` (named by `option`) can be written and may
+/// be replaced: its folder exists and can be written to, and it is absent or a regular file
+/// that is none of `inputs`.
+pub fn check_file(option: &str, path: &Path, inputs: &[&Path]) -> Result<(), TargetError> {
+    let error = |problem| TargetError {
+        option: option.to_string(),
+        path: path.to_path_buf(),
+        problem,
+    };
+    if path.file_name().is_none() {
+        return Err(error(Problem::NoFileName));
+    }
+    writable_folder(folder_of(path)).map_err(error)?;
+    file_itself(path, inputs).map_err(error)
+}
+
+/// Checks, before any work, the folder `dir` (named by `option`) that a command creates if
+/// needed and fills with `files`: `dir` is a writable folder, or absent below a writable
+/// folder; each of `files` inside it is absent or a regular file that is none of `inputs`.
+pub fn check_folder(
+    option: &str,
+    dir: &Path,
+    files: &[&str],
+    inputs: &[&Path],
+) -> Result<(), TargetError> {
+    let error = |path: &Path, problem| TargetError {
+        option: option.to_string(),
+        path: path.to_path_buf(),
+        problem,
+    };
+    if dir.is_dir() {
+        writable_folder(dir).map_err(|p| error(dir, p))?;
+    } else if dir.exists() {
+        return Err(error(
+            dir,
+            Problem::NotAFolder {
+                path: dir.to_path_buf(),
+            },
+        ));
+    } else {
+        // Created when written: the nearest existing ancestor must be a writable folder.
+        let existing = dir
+            .ancestors()
+            .skip(1)
+            .find(|a| a.as_os_str().is_empty() || a.exists())
+            .map(|a| {
+                if a.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    a
+                }
+            })
+            .unwrap_or(Path::new("."));
+        writable_folder(existing).map_err(|p| error(dir, p))?;
+        return Ok(());
+    }
+    for name in files {
+        let path = dir.join(name);
+        file_itself(&path, inputs).map_err(|p| error(&path, p))?;
+    }
+    Ok(())
+}
