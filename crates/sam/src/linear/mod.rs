@@ -11,9 +11,8 @@
 //! Z_u  = −Ĩ⁻¹η̇·h̃_u + ½ ω⁰·A_u ω⁰ − Ṽ_,u                                          (52)
 //! ```
 //!
-//! X, Y and Z depend on the state only through η and η̇ = η × ω, linearly or
-//! quadratically, so each is a fixed tensor contracted with η: the engine precomputes
-//! U⁻¹ times every such tensor once (U is constant), and a step costs O(n²).
+//! Two engines evaluate (54) ([`EngineKind`]): [`dense`] premultiplies every coefficient
+//! tensor by U⁻¹ once (O(n²) per evaluation, any coupling).
 //!
 //! # Limits
 //! The model drops terms of second degree in q and q̇. It is trustworthy while the
@@ -27,10 +26,18 @@ use crate::engine::{eps_of, Engine, Model, Row};
 use crate::jet::{Mat3, Vec3};
 use crate::model::System;
 use crate::scalar::Real;
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::Vector3;
 
-/// Pairs (j, l), j ≤ l, for quadratic forms in η.
-const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+mod dense;
+
+use dense::Dense;
+
+/// Which engine evaluates (54), and why.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineKind {
+    /// Every coefficient tensor premultiplied by U⁻¹ ([`dense`]).
+    Dense,
+}
 
 /// The linearized engine of one system, with every coefficient tensor precomputed.
 #[derive(Debug, Clone)]
@@ -44,13 +51,8 @@ pub struct LinearModel {
     h_n: Vec3,
     q0: Vec<f64>,
     q0_dot: Vec<f64>,
-    /// [U⁻¹X1_1 | U⁻¹X1_2 | U⁻¹X1_3 | U⁻¹D̃_{u,ṙ}]: U⁻¹X q̇ = this × [η_1 q̇; η_2 q̇; η_3 q̇; q̇].
-    px: DMatrix<f64>,
-    /// [U⁻¹Y1_j (3) | U⁻¹Y2_(jl) (6, j ≤ l) | U⁻¹(−Ṽ_{,ur} + D̃_{u,r})]: U⁻¹Y q = this ×
-    /// [η̇_j q; η_j η_l q; q].
-    py: DMatrix<f64>,
-    /// Columns U⁻¹Z1_j (3), U⁻¹Z2_(jl) (6), U⁻¹Z0: U⁻¹Z = this × [η̇_j, η_j η_l, 1].
-    pz: DMatrix<f64>,
+    /// The engine of (54).
+    engine: Dense,
 }
 
 impl LinearModel {
@@ -61,91 +63,18 @@ impl LinearModel {
         let n = system.n();
         let i_diag = mp.inertia.diagonal();
         let i_inv = i_diag.map(|x| 1.0 / x);
-        let inv = Mat3::from_diagonal(&i_inv);
-        let a = &mp.inertia_r;
-        let h = &mp.h;
-        let h_ur = &mp.h_ur;
-        let zeros = || DMatrix::<f64>::zeros(n, n);
-        let mut x1 = [zeros(), zeros(), zeros()];
-        let mut y1 = [zeros(), zeros(), zeros()];
-        let mut y2 = [zeros(), zeros(), zeros(), zeros(), zeros(), zeros()];
-        let mut z1 = [DVector::zeros(n), DVector::zeros(n), DVector::zeros(n)];
-        let mut z2: [DVector<f64>; 6] = std::array::from_fn(|_| DVector::zeros(n));
-        for u in 0..n {
-            for r in 0..n {
-                // (50): vector whose j-th component, over I_j, multiplies η_j.
-                let xv = (h_ur[r][u] - h_ur[u][r]) + a[r] * inv * h[u] - a[u] * inv * h[r];
-                // (51), η̇ part.
-                let yv = a[r] * inv * h[u] - h_ur[u][r];
-                // (51), quadratic part.
-                let ym = 0.5 * mp.inertia_rs[u][r] - a[u] * inv * a[r];
-                for j in 0..3 {
-                    x1[j][(u, r)] = xv[j] * i_inv[j];
-                    y1[j][(u, r)] = yv[j] * i_inv[j];
-                }
-                for (k, &(j, l)) in PAIRS.iter().enumerate() {
-                    let s = if j == l {
-                        ym[(j, j)]
-                    } else {
-                        ym[(j, l)] + ym[(l, j)]
-                    };
-                    y2[k][(u, r)] = s * i_inv[j] * i_inv[l];
-                }
-            }
-            for j in 0..3 {
-                z1[j][u] = -h[u][j] * i_inv[j]; // (52), η̇ part
-            }
-            for (k, &(j, l)) in PAIRS.iter().enumerate() {
-                let s = if j == l {
-                    a[u][(j, j)]
-                } else {
-                    2.0 * a[u][(j, l)]
-                };
-                z2[k][u] = 0.5 * s * i_inv[j] * i_inv[l]; // (52), quadratic part
-            }
-        }
-        let f = &t.forces;
-        let y0 = -&f.v_rs + &f.d_rs;
-        let z0 = -&f.v_r;
-        // U is symmetric positive definite (checked at load): factor it once.
-        let chol = t.u.clone().cholesky();
-        let solve_m = |m: &DMatrix<f64>| match &chol {
-            Some(c) => c.solve(m),
-            None => m.clone(),
-        };
-        let solve_v = |v: &DVector<f64>| match &chol {
-            Some(c) => c.solve(v),
-            None => v.clone(),
-        };
         let q0 = system.q0().to_vec();
         let q0_dot = system.q0_dot().to_vec();
         let mut model = LinearModel {
             n,
             i_diag,
             i_inv,
-            a_r: a.clone(),
-            h_r: h.clone(),
+            a_r: mp.inertia_r.clone(),
+            h_r: mp.h.clone(),
             h_n: Vec3::zeros(),
             q0,
             q0_dot,
-            px: hstack(&[
-                solve_m(&x1[0]),
-                solve_m(&x1[1]),
-                solve_m(&x1[2]),
-                solve_m(&f.d_rsdot),
-            ]),
-            py: {
-                let mut blocks: Vec<DMatrix<f64>> = y1.iter().map(solve_m).collect();
-                blocks.extend(y2.iter().map(solve_m));
-                blocks.push(solve_m(&y0));
-                hstack(&blocks)
-            },
-            pz: {
-                let mut cols: Vec<DVector<f64>> = z1.iter().map(solve_v).collect();
-                cols.extend(z2.iter().map(solve_v));
-                cols.push(solve_v(&z0));
-                DMatrix::from_columns(&cols)
-            },
+            engine: Dense::new(t),
         };
         // (39) at t = 0, with C = identity: H = (Ĩ + A_r q_r) ω + h̃_r q̇_r.
         model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s());
@@ -195,36 +124,15 @@ impl LinearModel {
         qd: &[T],
         qdd: &mut [T],
     ) -> Vector3<T> {
-        let n = self.n;
-        let zero = T::from(0.0);
         let w = self.omega_of_eta(eta, q, qd);
         let eta_dot = eta.cross(&w);
-        // Coefficient vectors of the stacked tensors (see the field docs): O(n) to form,
-        // then three matrix-vector products, O(n²) in all.
-        let mut vx = vec![zero; 4 * n];
-        let mut vy = vec![zero; 10 * n];
-        let mut cz = [zero; 10];
-        for j in 0..3 {
-            for r in 0..n {
-                vx[j * n + r] = eta[j] * qd[r];
-                vy[j * n + r] = eta_dot[j] * q[r];
-            }
-            cz[j] = eta_dot[j];
-        }
-        vx[3 * n..4 * n].copy_from_slice(qd);
-        for (k, &(j, l)) in PAIRS.iter().enumerate() {
-            let c = eta[j] * eta[l];
-            for r in 0..n {
-                vy[(3 + k) * n + r] = c * q[r];
-            }
-            cz[3 + k] = c;
-        }
-        vy[9 * n..10 * n].copy_from_slice(q);
-        cz[9] = T::from(1.0);
-        T::gemv(qdd, &self.pz, &cz, false);
-        T::gemv(qdd, &self.px, &vx, true);
-        T::gemv(qdd, &self.py, &vy, true); // (54)
+        self.engine.qdd(eta, &eta_dot, q, qd, qdd); // (54)
         w
+    }
+
+    /// Which engine evaluates (54).
+    pub fn engine_kind(&self) -> EngineKind {
+        EngineKind::Dense
     }
 
     /// H in N-components, fixed by the initial state.
@@ -284,17 +192,4 @@ impl Engine for LinearModel {
     fn model(&self) -> Model {
         Model::Linear
     }
-}
-
-/// Blocks side by side (all with the same number of rows).
-fn hstack(blocks: &[DMatrix<f64>]) -> DMatrix<f64> {
-    let rows = blocks.first().map_or(0, |b| b.nrows());
-    let cols: usize = blocks.iter().map(|b| b.ncols()).sum();
-    let mut out = DMatrix::zeros(rows, cols);
-    let mut c0 = 0;
-    for b in blocks {
-        out.columns_mut(c0, b.ncols()).copy_from(b);
-        c0 += b.ncols();
-    }
-    out
 }
