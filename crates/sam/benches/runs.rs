@@ -94,8 +94,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("per_simulated_second", |b| {
         b.iter(|| black_box(whole_run(NUTATION_DAMPER)))
     });
+    let s = *System::from_toml_str(NUTATION_DAMPER, "bench.toml")
+        .expect("valid")
+        .integration();
     g.bench_function("hand_written_whole_run", |b| {
-        b.iter(|| black_box(common::hand_written::whole_run(2000.0, 1.0, 1e-7, 1e-9).len()))
+        b.iter(|| {
+            black_box(common::hand_written::whole_run(s.t_end_s, s.dt_s, s.rtol, s.atol).len())
+        })
     });
     g.finish();
 
