@@ -12,6 +12,9 @@ joined by springs and dampers once, in a TOML file, then::
     c = system.compare()                    # linear versus exact, with a verdict
     print(c.verdict)
     system.stability().verdicts             # as `sam stability`: {"b1": "unstable", ...}
+    chart = system.stability_chart(["sigma=16.68..166.8:20:log", "mu=33.36..333.6:20:log"])
+    chart.to_pandas(); chart.plot("chart.png")                   # as `sam stability --vary`
+    sam.plot_tables(["linear.csv", "exact.csv"], "both.png")     # as `sam plot`
     df = sam.sweep("examples/sweep_damper_grid.toml")            # as `sam sweep`
     df = sam.sweep("examples/sweep_damper_grid.toml", client)    # on a Dask cluster
 
@@ -22,6 +25,7 @@ integrating, so threads run cases in parallel. Bad input raises :class:`InputErr
 
 from ._sam import (
     DEFAULT_THRESHOLD_DEG,
+    Chart,
     Comparison,
     InputError,
     IntegrationError,
@@ -30,11 +34,13 @@ from ._sam import (
     Sweep,
     System,
     __version__,
+    plot_tables,
 )
 from ._sweep import read_table, sweep, sweep_table
 
 __all__ = [
     "DEFAULT_THRESHOLD_DEG",
+    "Chart",
     "Comparison",
     "InputError",
     "IntegrationError",
@@ -43,6 +49,7 @@ __all__ = [
     "Sweep",
     "System",
     "__version__",
+    "plot_tables",
     "read_table",
     "sweep",
     "sweep_table",

@@ -1,7 +1,7 @@
 """Type stubs of sam's native module (crates/sam-py); import `sam`, not `sam._sam`."""
 
 from os import PathLike
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -72,12 +72,22 @@ class System:
         """Both models and their differences, as `sam compare`."""
     def stability(self, axis: Optional[int] = None, spin: Optional[float] = None) -> Stability:
         """Eigenvalues and a verdict per principal axis, as `sam stability`."""
+    def stability_chart(
+        self,
+        vary: Union[str, Sequence[str]],
+        axis: Optional[int] = None,
+        spin: Optional[float] = None,
+    ) -> "Chart":
+        """A design chart, as `sam stability --vary`: each `vary` is "NAME=LO..HI:N[:log]"
+        (a parameter of the file, or `spin`); one or two of them."""
     def report(
         self,
         output: _Path = "report",
         threshold: float = 0.2,
         t_end: Optional[float] = None,
         dt: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
     ) -> "PathLike[str]":
         """Writes `sam report`'s page and tables into `output`; returns the page's path."""
 
@@ -204,3 +214,31 @@ class Stability:
         """{"b1": "unstable", ...}."""
     def summary(self) -> str:
         """The report `sam stability` prints after the title."""
+
+class Chart:
+    """A stability design chart, as `sam stability --vary ... -o CHART.csv`."""
+
+    @property
+    def axis(self) -> int:
+        """The axis analysed, 1..3 (b1, b2, b3)."""
+    @property
+    def varied(self) -> List[str]:
+        """The names varied, in order (the last varies fastest)."""
+    @property
+    def table(self) -> Dict[str, npt.NDArray[Any]]:
+        """The CSV's columns: the varied names, max_re (1/s), efold_s (s), verdict (str)."""
+    def to_pandas(self) -> Any: ...
+    def to_csv(self, path: Optional[_Path] = None) -> Optional[str]:
+        """Writes the CLI's CSV to `path`, or returns its text."""
+    def plot(self, path: _Path) -> None:
+        """The chart's figure (line or heat map with the boundary), PNG or SVG."""
+    def __len__(self) -> int: ...
+
+def plot_tables(
+    tables: Sequence[_Path],
+    output: _Path,
+    system: Optional[_Path] = None,
+    title: Optional[str] = None,
+) -> Optional[str]:
+    """As `sam plot`: the tables overlaid in one figure (PNG or SVG); `system` gives the
+    coordinates' units. Returns the unrelated-tables warning, or None."""

@@ -8,6 +8,7 @@
 
 #![warn(missing_docs)]
 
+mod chart;
 mod errors;
 mod results;
 mod stability;
@@ -33,5 +34,7 @@ fn _sam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<results::Comparison>()?;
     m.add_class::<sweep::Sweep>()?;
     m.add_class::<stability::Stability>()?;
+    m.add_class::<chart::Chart>()?;
+    m.add_function(wrap_pyfunction!(chart::plot_tables, m)?)?;
     Ok(())
 }

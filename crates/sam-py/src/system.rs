@@ -1,5 +1,6 @@
 //! `sam.System`: a checked system, and the runs made of it.
 
+use crate::chart::{chart_error, Chart};
 use crate::errors::{argument_error, to_py};
 use crate::results::{Comparison, Run};
 use crate::stability::{axis_index, stability_error, Stability};
@@ -13,6 +14,13 @@ use sam::linear::LinearModel;
 use sam::SamError;
 use std::path::PathBuf;
 use std::sync::Arc;
+
+/// `vary`: one range or a list of them.
+#[derive(FromPyObject)]
+enum Vary {
+    One(String),
+    Many(Vec<String>),
+}
 
 /// A spacecraft system read from a TOML file and checked, ready to integrate.
 ///
@@ -234,11 +242,46 @@ impl System {
         Ok(Stability::new(report))
     }
 
+    /// A stability design chart (``sam stability --vary``): the simple spin about ``axis``
+    /// (1, 2 or 3; default the principal axis nearest ω(0)) analysed at every point of a
+    /// grid of one or two parameters. ``vary`` is one text or a list of two, each
+    /// ``"NAME=LO..HI:N"`` or ``"NAME=LO..HI:N:log"``; NAME is a parameter of the file or
+    /// ``spin`` (Ω, rad/s). ``spin`` fixes Ω when it is not varied. Returns a ``Chart``.
+    #[pyo3(signature = (vary, axis = None, spin = None))]
+    fn stability_chart(
+        &self,
+        py: Python<'_>,
+        vary: Vary,
+        axis: Option<usize>,
+        spin: Option<f64>,
+    ) -> PyResult<Chart> {
+        let file = self.inner.source();
+        let specs = match vary {
+            Vary::One(s) => vec![s],
+            Vary::Many(v) => v,
+        };
+        let ranges = specs
+            .iter()
+            .map(|s| sam::stability::chart::Range::parse(s))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| chart_error(file, e))?;
+        let raw = sam::stability::chart::parse_raw(&self.text, file).map_err(to_py)?;
+        let axis = axis_index(file, axis)?;
+        let chart = py
+            .detach(|| sam::stability::chart::chart(&raw, file, &ranges, axis, spin))
+            .map_err(|e| chart_error(file, e))?;
+        Chart::new(chart)
+    }
+
     /// Writes the one-page HTML report of ``sam report`` into ``output`` (created if
     /// needed): ``report.html`` with the input, the derived quantities, the summaries, the
     /// plots and (functions form) the linear-versus-exact verdict, beside ``linear.csv``
     /// and ``exact.csv``. Returns the page's path.
-    #[pyo3(signature = (output = PathBuf::from("report"), threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None))]
+    #[pyo3(signature = (output = PathBuf::from("report"), threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None))]
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the keyword arguments of sam report's options"
+    )]
     fn report(
         &self,
         py: Python<'_>,
@@ -246,8 +289,10 @@ impl System {
         threshold: f64,
         t_end: Option<f64>,
         dt: Option<f64>,
+        rtol: Option<f64>,
+        atol: Option<f64>,
     ) -> PyResult<PathBuf> {
-        let system = with_settings(&self.inner, t_end, dt, None, None)?;
+        let system = with_settings(&self.inner, t_end, dt, rtol, atol)?;
         if !(threshold.is_finite() && threshold > 0.0) {
             return Err(argument_error(
                 self.inner.source(),

@@ -15,7 +15,7 @@ use std::path::Path;
 pub(crate) mod draw;
 mod tables;
 
-pub use tables::{tables_figure, tables_figure_in_units, unrelated_tables};
+pub use tables::{plot_tables, tables_figure, tables_figure_in_units, unrelated_tables};
 
 /// Size of a figure in pixels (PNG) or user units (SVG).
 pub const FIGURE_SIZE: (u32, u32) = (1400, 1000);

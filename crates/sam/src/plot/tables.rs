@@ -134,3 +134,45 @@ fn names_or_none(names: &[String]) -> String {
         names.join(", ")
     }
 }
+
+/// `sam plot`: reads the tables at `paths` (labelled by their file names), draws them into
+/// one figure at `output` (PNG or SVG by its extension), with the coordinates' units of
+/// the system file `system` if given, and the title `title` (default: the labels joined
+/// by "vs"). Returns the [`unrelated_tables`] warning, if any, for the caller to show.
+pub fn plot_tables(
+    paths: &[std::path::PathBuf],
+    output: &std::path::Path,
+    system: Option<&std::path::Path>,
+    title: Option<&str>,
+) -> crate::Result<Option<String>> {
+    super::Format::of(output)?;
+    let system = system.map(crate::model::System::from_file).transpose()?;
+    let mut read = Vec::with_capacity(paths.len());
+    for path in paths {
+        let label = path.file_stem().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().to_string(),
+        );
+        read.push((label, crate::output::read_table(path)?));
+    }
+    let title = title.map_or_else(
+        || {
+            read.iter()
+                .map(|(l, _)| l.as_str())
+                .collect::<Vec<_>>()
+                .join(" vs ")
+        },
+        str::to_string,
+    );
+    let fig = match &system {
+        Some(s) => tables_figure_in_units(
+            &title,
+            &read,
+            s.coordinates(),
+            &crate::units::coordinate_units(s),
+        ),
+        None => tables_figure(&title, &read),
+    };
+    super::write_figure(&fig, output)?;
+    Ok(unrelated_tables(&read))
+}
