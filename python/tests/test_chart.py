@@ -80,3 +80,13 @@ def test_val_plot_tables_warns_on_unrelated(tmp_path):
     with pytest.raises(ValueError, match="must end in .png or .svg"):
         sam.plot_tables([a], tmp_path / "ab.bmp")
     assert not (tmp_path / "ab.bmp").exists()
+
+
+def test_err_plot_tables_never_overwrites_an_input(tmp_path):
+    a = tmp_path / "table.svg"  # a table under a plot's name
+    sam.System.from_file(PAPER_EXAMPLE).run(t_end=10.0).to_csv(a)
+    before = a.read_bytes()
+    with pytest.raises(sam.InputError) as info:
+        sam.plot_tables([a], a)
+    assert info.value.field == "output" and "input" in str(info.value)
+    assert a.read_bytes() == before

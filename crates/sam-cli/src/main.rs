@@ -161,32 +161,15 @@ fn cmd_plot(args: &PlotArgs) -> Result<()> {
     let mut inputs: Vec<&Path> = args.tables.iter().map(PathBuf::as_path).collect();
     inputs.extend(args.system.as_deref());
     check_file("-o", output, &inputs)?;
-    let system = args.system.as_deref().map(System::from_file).transpose()?;
-    let mut read = Vec::with_capacity(args.tables.len());
-    for path in &args.tables {
-        let label = path.file_stem().map_or_else(
-            || path.display().to_string(),
-            |s| s.to_string_lossy().to_string(),
-        );
-        read.push((label, sam::output::read_table(path)?));
-    }
-    let title = args.title.as_deref().map_or_else(
-        || {
-            read.iter()
-                .map(|(l, _)| l.as_str())
-                .collect::<Vec<_>>()
-                .join(" vs ")
-        },
-        str::to_string,
-    );
-    if let Some(w) = sam::plot::unrelated_tables(&read) {
+    let warning = sam::plot::plot_tables(
+        &args.tables,
+        output,
+        args.system.as_deref(),
+        args.title.as_deref(),
+    )?;
+    if let Some(w) = warning {
         eprintln!("warning: {w}");
     }
-    let fig = match &system {
-        Some(s) => sam::plot::tables_figure_in_units(&title, &read, s.coordinates(), &units(s)),
-        None => sam::plot::tables_figure(&title, &read),
-    };
-    sam::plot::write_figure(&fig, output)?;
     println!("plot             {}", output.display());
     Ok(())
 }

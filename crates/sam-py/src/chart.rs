@@ -114,6 +114,12 @@ pub fn plot_tables(
     system: Option<PathBuf>,
     title: Option<String>,
 ) -> PyResult<Option<String>> {
+    let mut inputs: Vec<&std::path::Path> = tables.iter().map(PathBuf::as_path).collect();
+    inputs.extend(system.as_deref());
+    sam::target::check_file("output", &output, &inputs).map_err(|e| {
+        let reason = format!("{}: {}", e.path.display(), e.problem);
+        argument_error(&output.display().to_string(), "output", &reason)
+    })?;
     py.detach(|| sam::plot::plot_tables(&tables, &output, system.as_deref(), title.as_deref()))
         .map_err(to_py)
 }
