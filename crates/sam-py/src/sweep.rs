@@ -8,7 +8,7 @@
 //! `sam.sweep` (python/sam/_sweep.py) joins the chunks in case order into the table.
 
 use crate::errors::{input_error, to_py};
-use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use sam::sweep::{run_case, run_chunk, table, SweepError, SweepPlan};
@@ -19,10 +19,6 @@ use std::sync::Arc;
 fn sweep_error(err: SweepError) -> PyErr {
     let message = err.to_string();
     match err {
-        SweepError::Read { file, io } => {
-            input_error(&file, None, &format!("cannot read the file: {io}"), message)
-        }
-        SweepError::Syntax { file, message: m } => input_error(&file, None, &m, message),
         SweepError::Field {
             file,
             field,
@@ -33,11 +29,10 @@ fn sweep_error(err: SweepError) -> PyErr {
             field,
             source,
         } => input_error(&file, Some(&field), &source.to_string(), message),
-        SweepError::System(e) => to_py(e),
+        SweepError::Sam(e) => to_py(e),
         SweepError::Resume { file, reason } | SweepError::Merge { file, reason } => {
             input_error(&file, None, &reason, message)
         }
-        SweepError::Write { .. } => PyOSError::new_err(message),
         SweepError::Threads { .. } => PyRuntimeError::new_err(message),
     }
 }

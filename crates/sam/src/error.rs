@@ -97,6 +97,56 @@ impl SamError {
     }
 }
 
+impl SamError {
+    /// A file that could not be read.
+    pub fn read(file: &str, io: std::io::Error) -> SamError {
+        SamError::Read {
+            file: file.to_string(),
+            io,
+        }
+    }
+
+    /// A TOML file (system, sweep, sidecar) that does not parse or does not have the
+    /// documented layout, in the words of the input file.
+    pub fn syntax(file: &str, e: &toml::de::Error) -> SamError {
+        SamError::Syntax {
+            file: file.to_string(),
+            message: plain_syntax_message(&e.to_string()),
+        }
+    }
+}
+
+/// The TOML parser's message in the words of the input file: no Rust type names (`f64`,
+/// `struct RawIntegration`, `as i128`), and each line (the parser quotes the offending
+/// line of the file) cut to a readable length.
+fn plain_syntax_message(message: &str) -> String {
+    let mut m = message
+        .trim_end()
+        .replace(" as i128", "")
+        .replace(" as u128", "");
+    for (rust, plain) in [
+        ("expected f64", "expected a number"),
+        ("expected i64", "expected an integer"),
+        ("expected u64", "expected an integer"),
+        ("expected a sequence", "expected a list [...]"),
+        ("invalid type: sequence", "invalid type: list"),
+        ("expected a map", "expected a table"),
+        ("invalid type: map", "invalid type: table"),
+    ] {
+        m = m.replace(rust, plain);
+    }
+    while let Some(at) = m.find("struct Raw") {
+        let end = m[at + 7..]
+            .find(|c: char| !c.is_ascii_alphanumeric())
+            .map_or(m.len(), |k| at + 7 + k);
+        m.replace_range(at..end, "a table");
+    }
+    m.lines()
+        .map(|l| crate::expr::one_line(l, 160))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// Result with [`SamError`].
 pub type Result<T, E = SamError> = std::result::Result<T, E>;
 

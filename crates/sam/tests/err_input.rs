@@ -135,6 +135,50 @@ fn err_wrong_dimensions() {
             }
         )
     );
+    // The n×n blocks of the constants form: each level's length, and paths to the item.
+    let p_block = "g_rs = [[[0, 0, 0]]]                           # lines 11-13\n#";
+    assert!(C.contains(p_block));
+    for (block, field, expected) in [
+        (
+            "g_rs = [[[0, 0, 0], [0, 0, 0]]]",
+            "bodies[2] (P).g_rs[1]",
+            "row [g1, g2, g3]",
+        ),
+        (
+            "g_rs = [[[0, 0, 0]], [[0, 0, 0]]]",
+            "bodies[2] (P).g_rs",
+            "n×3 block",
+        ),
+    ] {
+        let (f, reason) = input_error(&C.replace(p_block, &format!("{block}\n#")));
+        assert_eq!(f, field);
+        assert!(
+            matches!(reason, Reason::NotOnePerCoordinate { what, n: 1, found: 2 } if what == expected),
+            "{reason:?}"
+        );
+    }
+    let (f, reason) = input_error(&C.replace(p_block, "g_rs = [[[0, 0]]]\n#"));
+    assert_eq!(f, "bodies[2] (P).g_rs[1][1]");
+    assert!(
+        matches!(
+            reason,
+            Reason::WrongLength {
+                expected: 3,
+                found: 2
+            }
+        ),
+        "{reason:?}"
+    );
+    let beta_rs = "omega_r = [[0, 0, 0]]                          # omega~_i,1 = 0";
+    let (f, reason) = input_error(&C.replace(
+        beta_rs,
+        &format!("{beta_rs}\nbeta_rs = [[[[0, 0, 0], [0, 0, 0]]]]"),
+    ));
+    assert_eq!(f, "bodies[1] (W).beta_rs[1][1]");
+    assert!(
+        matches!(reason, Reason::NotThreeRows { found: 2 }),
+        "{reason:?}"
+    );
     let text = C.replace("v_rs = [[\"sigma\"]]", "v_rs = [[\"sigma\", 0]]");
     let (field, reason) = input_error(&text);
     assert_eq!(field, "forces.v_rs[1]");

@@ -21,11 +21,10 @@ pub(crate) mod finite;
 mod parameters;
 pub mod tilde;
 
-pub use tilde::{SimpleSpin, Tilde};
+pub use tilde::{SimpleSpin, SpinImbalance, Tilde};
 
 use crate::appendage::{Appendage, PolynomialGeometry};
 use crate::error::{Reason, Result, SamError};
-use crate::expr::one_line;
 use crate::expr::Expr;
 use crate::forces::check::check_forces;
 use crate::forces::{ForceTildes, Forces};
@@ -85,19 +84,13 @@ impl System {
     pub fn from_file(path: impl AsRef<Path>) -> Result<System> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|io| SamError::Read {
-            file: file.clone(),
-            io,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|io| SamError::read(&file, io))?;
         System::from_toml_str(&text, &file)
     }
 
     /// Checks a system given as TOML text; `file` names it in messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<System> {
-        let raw: RawSystem = toml::from_str(text).map_err(|e| SamError::Syntax {
-            file: file.to_string(),
-            message: plain_syntax_message(&e.to_string()),
-        })?;
+        let raw: RawSystem = toml::from_str(text).map_err(|e| SamError::syntax(file, &e))?;
         System::from_raw(&raw, file)
     }
 
@@ -351,37 +344,6 @@ impl System {
             appendages: Vec::new(),
         }
     }
-}
-
-/// The TOML parser's message in the words of the input file: no Rust type names (`f64`,
-/// `struct RawIntegration`, `as i128`), and each line (the parser quotes the offending
-/// line of the file) cut to a readable length.
-fn plain_syntax_message(message: &str) -> String {
-    let mut m = message
-        .trim_end()
-        .replace(" as i128", "")
-        .replace(" as u128", "");
-    for (rust, plain) in [
-        ("expected f64", "expected a number"),
-        ("expected i64", "expected an integer"),
-        ("expected u64", "expected an integer"),
-        ("expected a sequence", "expected a list [...]"),
-        ("invalid type: sequence", "invalid type: list"),
-        ("expected a map", "expected a table"),
-        ("invalid type: map", "invalid type: table"),
-    ] {
-        m = m.replace(rust, plain);
-    }
-    while let Some(at) = m.find("struct Raw") {
-        let end = m[at + 7..]
-            .find(|c: char| !c.is_ascii_alphanumeric())
-            .map_or(m.len(), |k| at + 7 + k);
-        m.replace_range(at..end, "a table");
-    }
-    m.lines()
-        .map(|l| one_line(l, 160))
-        .collect::<Vec<_>>()
-        .join("\n")
 }
 
 /// Each body's mass, inertia and jet at `q`, in B rotated by `rotation` if given.

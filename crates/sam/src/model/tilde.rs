@@ -43,24 +43,30 @@ impl Tilde {
     /// Whether S can spin steadily about b1 with q ≡ 0, (23): −½ Ω² b1·Ĩ_{,u}·b1 + Ṽ_{,u} = 0
     /// for every u.
     pub fn simple_spin(&self) -> SimpleSpin {
+        self.simple_spin_about(0)
+    }
+
+    /// The paper's (23) generalised from b1 to the axis b_k (k = 0, 1, 2):
+    /// −½ Ω² b_k·Ĩ_{,u}·b_k + Ṽ_{,u} = 0 for every u. The rates Ω at which it holds.
+    pub fn simple_spin_about(&self, k: usize) -> SimpleSpin {
         let m = &self.mass;
         let n = m.n;
-        let a11: Vec<f64> = (0..n).map(|u| m.inertia_r[u][(0, 0)]).collect();
+        let akk: Vec<f64> = (0..n).map(|u| m.inertia_r[u][(k, k)]).collect();
         let v = &self.forces.v_r;
         let scale = m.inertia.diagonal().max();
         let tiny = |x: f64, sc: f64| x.abs() <= 1e-12 * sc.max(1.0);
-        if (0..n).all(|u| tiny(a11[u], scale) && tiny(v[u], 1.0)) {
+        if (0..n).all(|u| tiny(akk[u], scale) && tiny(v[u], 1.0)) {
             return SimpleSpin::AnyRate;
         }
-        // Ω² = 2 Ṽ_{,u} / (b1·Ĩ_{,u}·b1) must be the same positive number for all u.
+        // Ω² = 2 Ṽ_{,u} / (b_k·Ĩ_{,u}·b_k) must be the same positive number for all u.
         let mut omega_sq: Option<f64> = None;
         let mut ok = true;
         for u in 0..n {
-            if tiny(a11[u], scale) {
+            if tiny(akk[u], scale) {
                 ok &= tiny(v[u], 1.0);
                 continue;
             }
-            let w2 = 2.0 * v[u] / a11[u]; // (23)
+            let w2 = 2.0 * v[u] / akk[u]; // (23)
             match omega_sq {
                 None => omega_sq = Some(w2),
                 Some(x) => ok &= (x - w2).abs() <= 1e-9 * x.abs().max(1e-300),
@@ -73,9 +79,40 @@ impl Tilde {
             _ => SimpleSpin::Never,
         }
     }
+
+    /// The coordinates for which (23) about b_k fails at the rate `omega_rad_s`, each with
+    /// its two sides; empty if the spin exists at that rate.
+    pub fn spin_imbalances(&self, k: usize, omega_rad_s: f64) -> Vec<SpinImbalance> {
+        let w2 = omega_rad_s * omega_rad_s;
+        (0..self.mass.n)
+            .filter_map(|u| {
+                let a = &self.mass.inertia_r[u];
+                let v_u = self.forces.v_r[u];
+                let centrifugal = 0.5 * w2 * a[(k, k)];
+                let scale = 0.5 * w2 * a.amax() + v_u.abs();
+                // (23), with the sign of the paper times −1
+                ((centrifugal - v_u).abs() > 1e-9 * scale).then_some(SpinImbalance {
+                    coordinate: u,
+                    centrifugal,
+                    v_u,
+                })
+            })
+            .collect()
+    }
 }
 
-/// The answer of the simple-spin condition (23) about b1.
+/// A coordinate whose equation (23) fails at a spin rate: its two sides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpinImbalance {
+    /// The coordinate u (0-based).
+    pub coordinate: usize,
+    /// ½ Ω² b_k·Ĩ_{,u}·b_k.
+    pub centrifugal: f64,
+    /// Ṽ_{,u}.
+    pub v_u: f64,
+}
+
+/// The answer of the simple-spin condition (23) about an axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SimpleSpin {
     /// b1·Ĩ_{,u}·b1 = 0 and Ṽ_{,u} = 0 for every u: a simple spin at any rate.

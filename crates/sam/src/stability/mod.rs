@@ -59,7 +59,7 @@ mod render;
 
 use crate::exact::ExactModel;
 use crate::linear::LinearModel;
-use crate::model::System;
+use crate::model::{SimpleSpin, System};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// What to analyse.
@@ -305,28 +305,23 @@ fn axis_kind(i: &[f64; 3], k: usize) -> &'static str {
     }
 }
 
-/// The paper's (23) about b_k at Ω: Ok if it holds for every coordinate.
+/// The paper's (23) about b_k at Ω (the model's [`crate::model::Tilde::spin_imbalances`]):
+/// Ok if it holds for every coordinate, else the reason, with the rate at which it would hold.
 fn spin_exists(system: &System, k: usize, omega: f64) -> Result<(), String> {
-    let mp = &system.tilde().mass;
-    let v_r = &system.tilde().forces.v_r;
-    let mut failures = Vec::new();
-    let mut rates = Vec::new();
-    for u in 0..system.n() {
-        let a = &mp.inertia_r[u];
-        let centrifugal = 0.5 * omega * omega * a[(k, k)];
-        let scale = 0.5 * omega * omega * a.amax() + v_r[u].abs();
-        let residual = centrifugal - v_r[u]; // (23), with the sign of the paper times −1
-        if residual.abs() > 1e-9 * scale {
-            failures.push(format!(
-                "for `{}`, ½Ω² b{k1}·Ĩ_,u·b{k1} = {centrifugal:.6e} but Ṽ_,u = {:.6e}",
-                system.coordinates()[u],
-                v_r[u],
+    let failures: Vec<String> = system
+        .tilde()
+        .spin_imbalances(k, omega)
+        .iter()
+        .map(|f| {
+            format!(
+                "for `{}`, ½Ω² b{k1}·Ĩ_,u·b{k1} = {:.6e} but Ṽ_,u = {:.6e}",
+                system.coordinates()[f.coordinate],
+                f.centrifugal,
+                f.v_u,
                 k1 = k + 1
-            ));
-        }
-        // The rate at which this coordinate would balance, if any.
-        rates.push((a[(k, k)] != 0.0).then(|| 2.0 * v_r[u] / a[(k, k)]));
-    }
+            )
+        })
+        .collect();
     if failures.is_empty() {
         return Ok(());
     }
@@ -336,24 +331,10 @@ fn spin_exists(system: &System, k: usize, omega: f64) -> Result<(), String> {
         k + 1,
         failures.join("; ")
     );
-    // A rate exists if every coordinate balances at the same positive Ω².
-    let balanced: Option<Vec<f64>> = (0..system.n())
-        .map(|u| match rates[u] {
-            Some(w2) => Some(w2),
-            None if v_r[u] == 0.0 => Some(f64::NAN),
-            None => None,
-        })
-        .collect();
-    if let Some(list) = balanced {
-        let defined: Vec<f64> = list.into_iter().filter(|x| !x.is_nan()).collect();
-        if let Some(&w2) = defined.first() {
-            if w2 > 0.0 && defined.iter().all(|x| (x - w2).abs() <= 1e-9 * w2) {
-                reason.push_str(&format!(
-                    "; (23) holds at Ω = {:.7} rad/s (give that rate)",
-                    w2.sqrt()
-                ));
-            }
-        }
+    if let SimpleSpin::OnlyAt { omega_rad_s } = system.tilde().simple_spin_about(k) {
+        reason.push_str(&format!(
+            "; (23) holds at Ω = {omega_rad_s:.7} rad/s (give that rate)"
+        ));
     }
     Err(reason)
 }

@@ -100,21 +100,6 @@ pub struct SweepPlan {
 }
 
 impl SweepPlan {
-    /// Reads and checks a sweep file and the system file it names.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<SweepPlan, SweepError> {
-        spec::from_file(path.as_ref())
-    }
-
-    /// Checks a sweep given as text with the text of its system file.
-    pub fn from_parts(
-        text: &str,
-        file: &str,
-        system_text: &str,
-        system_file: &str,
-    ) -> Result<SweepPlan, SweepError> {
-        spec::from_parts(text, file, system_text, system_file)
-    }
-
     /// The same sweep with every case's integrator tolerances overridden (`sam sweep
     /// --rtol/--atol`), checked as the system file's are. They become part of the hash,
     /// so a table started under other tolerances is neither resumed nor merged. (They are
@@ -126,11 +111,10 @@ impl SweepPlan {
         if tolerances.rtol.is_none() && tolerances.atol.is_none() {
             return Ok(self);
         }
-        let system = crate::model::System::from_raw(&self.base, &self.system_file)
-            .map_err(SweepError::System)?;
+        let system = crate::model::System::from_raw(&self.base, &self.system_file)?;
         let checked = tolerances
             .apply(system)
-            .map_err(|e| SweepError::System(crate::SamError::Settings(Box::new(e))))?;
+            .map_err(|e| SweepError::Sam(crate::SamError::Settings(Box::new(e))))?;
         let settings = checked.integration();
         self.base.integration.rtol = Some(settings.rtol);
         self.base.integration.atol = Some(settings.atol);
@@ -149,22 +133,6 @@ impl SweepPlan {
 /// Why a sweep cannot run. Each names the file (and field) at fault.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    /// A file could not be read.
-    #[error("{file}: cannot read the file: {io}")]
-    Read {
-        /// The file.
-        file: String,
-        /// The operating system's reason.
-        io: std::io::Error,
-    },
-    /// Not valid TOML, or not the documented layout.
-    #[error("{file}: {message}")]
-    Syntax {
-        /// The file.
-        file: String,
-        /// The parser's message.
-        message: String,
-    },
     /// A field of the sweep file has a wrong value.
     #[error("{file}: field `{field}`: {reason}")]
     Field {
@@ -185,9 +153,10 @@ pub enum SweepError {
         /// What the system file offers instead.
         source: Box<crate::overrides::OverrideError>,
     },
-    /// The system file itself does not pass its checks.
+    /// A file (the sweep file, its system file, a sidecar) cannot be read or parsed, the
+    /// system file does not pass its checks, or an output cannot be written.
     #[error(transparent)]
-    System(crate::SamError),
+    Sam(#[from] crate::SamError),
     /// An existing table cannot be resumed.
     #[error("{file}: {reason}")]
     Resume {
@@ -203,14 +172,6 @@ pub enum SweepError {
         file: String,
         /// Why.
         reason: String,
-    },
-    /// An output could not be written.
-    #[error("{}: cannot write: {io}", path.display())]
-    Write {
-        /// The path.
-        path: PathBuf,
-        /// The operating system's reason.
-        io: std::io::Error,
     },
     /// The thread pool could not be built.
     #[error("cannot start {threads} threads: {reason}")]
@@ -274,7 +235,7 @@ pub fn run(
     let todo: Vec<usize> = range.clone().filter(|&i| !output.is_done(i)).collect();
     let resumed = range.len() - todo.len();
     if let Some(dir) = &options.tables {
-        std::fs::create_dir_all(dir).map_err(|io| SweepError::Write {
+        std::fs::create_dir_all(dir).map_err(|io| crate::SamError::Write {
             path: dir.clone(),
             io,
         })?;
@@ -358,8 +319,7 @@ fn write_tables(
         } else {
             format!("case_{index:0width$}.csv")
         };
-        crate::output::write_table(&dir.join(name), &traj.rows, &plan.coordinates)
-            .map_err(SweepError::System)?;
+        crate::output::write_table(&dir.join(name), &traj.rows, &plan.coordinates)?;
     }
     Ok(())
 }

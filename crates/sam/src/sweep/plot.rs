@@ -85,28 +85,30 @@ pub fn write(
     metric: &str,
     path: &Path,
 ) -> Result<(), SweepError> {
-    let fail = |reason: String| SweepError::Write {
-        path: path.to_path_buf(),
-        io: std::io::Error::other(format!("drawing the plot: {reason}")),
+    let fail = |reason: String| {
+        SweepError::Sam(crate::SamError::Write {
+            path: path.to_path_buf(),
+            io: std::io::Error::other(format!("drawing the plot: {reason}")),
+        })
     };
     let title = format!("{}: {} cases", plan.file, table.rows.len());
     register_font();
-    match crate::plot::Format::of(path).map_err(SweepError::System)? {
+    match crate::plot::Format::of(path)? {
         crate::plot::Format::Svg => {
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, FIGURE_SIZE).into_drawing_area();
                 draw(root, plan, table, metric, &title).map_err(fail)?;
             }
-            crate::output::write_atomic(path, svg.as_bytes()).map_err(SweepError::System)
+            crate::output::write_atomic(path, svg.as_bytes()).map_err(SweepError::Sam)
         }
         crate::plot::Format::Png => {
-            let tmp = crate::output::temp_beside(path, ".png").map_err(SweepError::System)?;
+            let tmp = crate::output::temp_beside(path, ".png")?;
             {
                 let root = BitMapBackend::new(tmp.path(), FIGURE_SIZE).into_drawing_area();
                 draw(root, plan, table, metric, &title).map_err(fail)?;
             }
-            crate::output::persist(tmp, path).map_err(SweepError::System)
+            crate::output::persist(tmp, path).map_err(SweepError::Sam)
         }
     }
 }

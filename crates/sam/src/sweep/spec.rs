@@ -23,6 +23,7 @@ use super::cases::{Dist, Var, VarKind};
 use super::{ModelChoice, SweepError, SweepPlan};
 use crate::input::RawSystem;
 use crate::overrides::Target;
+use crate::SamError;
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
@@ -54,182 +55,180 @@ struct RawSweep {
 const GRID_KEYS: [&str; 4] = ["from", "to", "n", "log"];
 const DRAW_KEYS: [&str; 2] = ["normal", "uniform"];
 
-/// Reads a sweep file and the system file it names, and checks both.
-pub fn from_file(path: &Path) -> Result<SweepPlan, SweepError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|io| SweepError::Read {
-        file: file.clone(),
-        io,
-    })?;
-    let system_name = peek_system(&text, &file)?;
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let system_path = dir.join(&system_name);
-    let system_file = system_path.display().to_string();
-    let system_text = std::fs::read_to_string(&system_path).map_err(|io| SweepError::Read {
-        file: format!("{system_file} (field `system` of {file})"),
-        io,
-    })?;
-    from_parts(&text, &file, &system_text, &system_file)
-}
-
 fn parse(text: &str, file: &str) -> Result<RawSweep, SweepError> {
-    toml::from_str(text).map_err(|e| SweepError::Syntax {
-        file: file.to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })
+    toml::from_str(text).map_err(|e| SamError::syntax(file, &e).into())
 }
 
 fn peek_system(text: &str, file: &str) -> Result<String, SweepError> {
     Ok(parse(text, file)?.system)
 }
 
-/// Checks a sweep given as text, with the text of its system file (`file` and
-/// `system_file` name them in messages; nothing is read from disk).
-pub fn from_parts(
-    text: &str,
-    file: &str,
-    system_text: &str,
-    system_file: &str,
-) -> Result<SweepPlan, SweepError> {
-    let raw = parse(text, file)?;
-    let field = |field: &str, reason: String| SweepError::Field {
-        file: file.to_string(),
-        field: field.to_string(),
-        reason,
-    };
-    let mut base: RawSystem = toml::from_str(system_text).map_err(|e| SweepError::Syntax {
-        file: system_file.to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    for (name, value) in [("t_end", raw.t_end), ("dt", raw.dt)] {
-        if let Some(v) = value {
-            if !(v.is_finite() && v > 0.0) {
+impl SweepPlan {
+    /// Reads and checks a sweep file and the system file it names.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<SweepPlan, SweepError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|io| SamError::read(&file, io))?;
+        let system_name = peek_system(&text, &file)?;
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let system_path = dir.join(&system_name);
+        let system_file = system_path.display().to_string();
+        let system_text = std::fs::read_to_string(&system_path).map_err(|io| {
+            SamError::read(&format!("{system_file} (field `system` of {file})"), io)
+        })?;
+        SweepPlan::from_parts(&text, &file, &system_text, &system_file)
+    }
+
+    /// Checks a sweep given as text, with the text of its system file (`file` and
+    /// `system_file` name them in messages; nothing is read from disk), e.g. on a
+    /// cluster worker.
+    pub fn from_parts(
+        text: &str,
+        file: &str,
+        system_text: &str,
+        system_file: &str,
+    ) -> Result<SweepPlan, SweepError> {
+        let raw = parse(text, file)?;
+        let field = |field: &str, reason: String| SweepError::Field {
+            file: file.to_string(),
+            field: field.to_string(),
+            reason,
+        };
+        let mut base: RawSystem =
+            toml::from_str(system_text).map_err(|e| SamError::syntax(system_file, &e))?;
+        for (name, value) in [("t_end", raw.t_end), ("dt", raw.dt)] {
+            if let Some(v) = value {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(field(
+                        name,
+                        format!("must be a positive number of seconds, found {v}"),
+                    ));
+                }
+            }
+        }
+        if let Some(t) = raw.t_end {
+            base.integration.t_end = t;
+        }
+        if let Some(dt) = raw.dt {
+            base.integration.dt = dt;
+        }
+        if let Some(a) = raw.alpha_threshold_deg {
+            if !(a.is_finite() && a > 0.0 && a < 180.0) {
                 return Err(field(
-                    name,
-                    format!("must be a positive number of seconds, found {v}"),
+                    "alpha_threshold_deg",
+                    format!("must be an angle between 0 and 180 degrees, found {a}"),
                 ));
             }
         }
-    }
-    if let Some(t) = raw.t_end {
-        base.integration.t_end = t;
-    }
-    if let Some(dt) = raw.dt {
-        base.integration.dt = dt;
-    }
-    if let Some(a) = raw.alpha_threshold_deg {
-        if !(a.is_finite() && a > 0.0 && a < 180.0) {
+        let model = raw.model.unwrap_or(ModelChoice::Linear);
+
+        // The variables, in the order of the file.
+        let mut entries: Vec<(&String, &toml::Spanned<toml::Value>)> = raw.vary.iter().collect();
+        entries.sort_by_key(|(_, v)| v.span().start);
+        if entries.is_empty() {
             return Err(field(
-                "alpha_threshold_deg",
-                format!("must be an angle between 0 and 180 degrees, found {a}"),
+                "vary",
+                "names nothing to vary: add at least one `NAME = ...`".into(),
             ));
         }
-    }
-    let model = raw.model.unwrap_or(ModelChoice::Linear);
+        let mut vars = Vec::with_capacity(entries.len());
+        for (name, value) in entries {
+            let path = format!("vary.{name}");
+            let kind = var_kind(value.get_ref()).map_err(|reason| field(&path, reason))?;
+            let target =
+                Target::resolve(&base, system_file, name).map_err(|e| SweepError::Name {
+                    file: file.to_string(),
+                    field: path.clone(),
+                    source: Box::new(e),
+                })?;
+            vars.push(Var {
+                name: name.clone(),
+                target,
+                kind,
+            });
+        }
+        let draws = vars.iter().any(|v| matches!(v.kind, VarKind::Draw(_)));
+        let cases_per_point = match (draws, raw.cases) {
+            (true, None) => {
+                return Err(field(
+                    "cases",
+                    "draws need `cases = N`, the number of cases to draw".into(),
+                ))
+            }
+            (true, Some(n)) if n < 1 => {
+                return Err(field("cases", format!("must be at least 1, found {n}")))
+            }
+            (true, Some(n)) => {
+                usize::try_from(n).map_err(|_| field("cases", "is too large".into()))?
+            }
+            (false, Some(_)) => {
+                return Err(field(
+                    "cases",
+                    "is only for draws (normal, uniform); a grid has one case per point".into(),
+                ))
+            }
+            (false, None) => 1,
+        };
+        let seed =
+            match (draws, raw.seed) {
+                (true, None) => return Err(field(
+                    "seed",
+                    "draws need a `seed` (an integer >= 0) so that every case can be reproduced"
+                        .into(),
+                )),
+                (true, Some(s)) if s < 0 => {
+                    return Err(field("seed", format!("must be an integer >= 0, found {s}")))
+                }
+                (true, Some(s)) => Some(s as u64),
+                (false, Some(_)) => {
+                    return Err(field("seed", "is only for draws (normal, uniform)".into()))
+                }
+                (false, None) => None,
+            };
 
-    // The variables, in the order of the file.
-    let mut entries: Vec<(&String, &toml::Spanned<toml::Value>)> = raw.vary.iter().collect();
-    entries.sort_by_key(|(_, v)| v.span().start);
-    if entries.is_empty() {
-        return Err(field(
-            "vary",
-            "names nothing to vary: add at least one `NAME = ...`".into(),
-        ));
-    }
-    let mut vars = Vec::with_capacity(entries.len());
-    for (name, value) in entries {
-        let path = format!("vary.{name}");
-        let kind = var_kind(value.get_ref()).map_err(|reason| field(&path, reason))?;
-        let target = Target::resolve(&base, system_file, name).map_err(|e| SweepError::Name {
+        // The unchanged system must pass every check before any case runs.
+        let system = crate::model::System::from_raw(&base, system_file)?;
+        if model != ModelChoice::Linear {
+            crate::exact::ExactModel::new(&system)?;
+        }
+        let mut hasher = Sha256::new();
+        hasher.update(text.as_bytes());
+        hasher.update([0u8]);
+        hasher.update(system_text.as_bytes());
+        let hash = format!("sha256:{:x}", hasher.finalize());
+        let plan = SweepPlan {
             file: file.to_string(),
-            field: path.clone(),
-            source: Box::new(e),
-        })?;
-        vars.push(Var {
-            name: name.clone(),
-            target,
-            kind,
-        });
-    }
-    let draws = vars.iter().any(|v| matches!(v.kind, VarKind::Draw(_)));
-    let cases_per_point = match (draws, raw.cases) {
-        (true, None) => {
+            system_file: system_file.to_string(),
+            base,
+            coordinates: system.coordinates().to_vec(),
+            vars,
+            cases_per_point,
+            seed,
+            model,
+            alpha_threshold_deg: raw.alpha_threshold_deg,
+            stability: raw.stability.unwrap_or(false),
+            hash,
+            text: text.to_string(),
+            system_text: system_text.to_string(),
+        };
+        let total = plan.grid_points().checked_mul(cases_per_point);
+        if total.is_none_or(|t| t > u32::MAX as usize) {
             return Err(field(
-                "cases",
-                "draws need `cases = N`, the number of cases to draw".into(),
-            ))
-        }
-        (true, Some(n)) if n < 1 => {
-            return Err(field("cases", format!("must be at least 1, found {n}")))
-        }
-        (true, Some(n)) => usize::try_from(n).map_err(|_| field("cases", "is too large".into()))?,
-        (false, Some(_)) => {
-            return Err(field(
-                "cases",
-                "is only for draws (normal, uniform); a grid has one case per point".into(),
-            ))
-        }
-        (false, None) => 1,
-    };
-    let seed = match (draws, raw.seed) {
-        (true, None) => {
-            return Err(field(
-                "seed",
-                "draws need a `seed` (an integer >= 0) so that every case can be reproduced".into(),
-            ))
-        }
-        (true, Some(s)) if s < 0 => {
-            return Err(field("seed", format!("must be an integer >= 0, found {s}")))
-        }
-        (true, Some(s)) => Some(s as u64),
-        (false, Some(_)) => {
-            return Err(field("seed", "is only for draws (normal, uniform)".into()))
-        }
-        (false, None) => None,
-    };
-
-    // The unchanged system must pass every check before any case runs.
-    let system = crate::model::System::from_raw(&base, system_file).map_err(SweepError::System)?;
-    if model != ModelChoice::Linear {
-        crate::exact::ExactModel::new(&system).map_err(SweepError::System)?;
-    }
-    let mut hasher = Sha256::new();
-    hasher.update(text.as_bytes());
-    hasher.update([0u8]);
-    hasher.update(system_text.as_bytes());
-    let hash = format!("sha256:{:x}", hasher.finalize());
-    let plan = SweepPlan {
-        file: file.to_string(),
-        system_file: system_file.to_string(),
-        base,
-        coordinates: system.coordinates().to_vec(),
-        vars,
-        cases_per_point,
-        seed,
-        model,
-        alpha_threshold_deg: raw.alpha_threshold_deg,
-        stability: raw.stability.unwrap_or(false),
-        hash,
-        text: text.to_string(),
-        system_text: system_text.to_string(),
-    };
-    let total = plan.grid_points().checked_mul(cases_per_point);
-    if total.is_none_or(|t| t > u32::MAX as usize) {
-        return Err(field(
-            "vary",
-            "gives more cases than sam can number (2^32)".into(),
-        ));
-    }
-    let header = super::table::header(&plan);
-    for v in &plan.vars {
-        if header.iter().filter(|h| **h == v.name).count() > 1 {
-            return Err(field(
-                &format!("vary.{}", v.name),
-                "has the name of an output column; rename the parameter".into(),
+                "vary",
+                "gives more cases than sam can number (2^32)".into(),
             ));
         }
+        let header = super::table::header(&plan);
+        for v in &plan.vars {
+            if header.iter().filter(|h| **h == v.name).count() > 1 {
+                return Err(field(
+                    &format!("vary.{}", v.name),
+                    "has the name of an output column; rename the parameter".into(),
+                ));
+            }
+        }
+        Ok(plan)
     }
-    Ok(plan)
 }
 
 fn number(v: &toml::Value) -> Option<f64> {

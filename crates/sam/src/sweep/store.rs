@@ -16,6 +16,7 @@
 use super::cases::Shard;
 use super::table::assemble;
 use super::SweepError;
+use crate::SamError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -52,32 +53,26 @@ pub fn partial_path(out: &Path) -> PathBuf {
 }
 
 fn write_err(path: &Path, io: std::io::Error) -> SweepError {
-    SweepError::Write {
+    SweepError::Sam(SamError::Write {
         path: path.to_path_buf(),
         io,
-    }
+    })
 }
 
 fn read_err(path: &Path, io: std::io::Error) -> SweepError {
-    SweepError::Read {
-        file: path.display().to_string(),
-        io,
-    }
+    SweepError::Sam(SamError::read(&path.display().to_string(), io))
 }
 
 /// Reads a sidecar file.
 pub fn read_sidecar(path: &Path) -> Result<Sidecar, SweepError> {
     let text = std::fs::read_to_string(path).map_err(|io| read_err(path, io))?;
-    toml::from_str(&text).map_err(|e| SweepError::Syntax {
-        file: path.display().to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })
+    toml::from_str(&text).map_err(|e| SamError::syntax(&path.display().to_string(), &e).into())
 }
 
 fn write_sidecar(path: &Path, s: &Sidecar) -> Result<(), SweepError> {
     let body = toml::to_string(s).map_err(|e| write_err(path, std::io::Error::other(e)))?;
     let text = format!("# Written by `sam sweep`: the sweep this table belongs to.\n{body}");
-    crate::output::write_atomic(path, text.as_bytes()).map_err(SweepError::System)
+    crate::output::write_atomic(path, text.as_bytes()).map_err(SweepError::Sam)
 }
 
 /// A table split into lines: the header, the (index, line) rows, and the length of the
@@ -235,7 +230,7 @@ impl Output {
         self.partial = None;
         let lines = std::mem::take(&mut self.done).into_iter().collect();
         let bytes = assemble(&self.header_line, lines);
-        crate::output::write_atomic(&self.out, &bytes).map_err(SweepError::System)?;
+        crate::output::write_atomic(&self.out, &bytes)?;
         let partial = partial_path(&self.out);
         if partial.exists() {
             std::fs::remove_file(&partial).map_err(|io| write_err(&partial, io))?;
@@ -352,6 +347,6 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
         &side,
         &sidecar_for(&s0.sweep, &s0.hash, Shard::ALL, s0.total_cases),
     )?;
-    crate::output::write_atomic(out, &bytes).map_err(SweepError::System)?;
+    crate::output::write_atomic(out, &bytes)?;
     Ok(total)
 }

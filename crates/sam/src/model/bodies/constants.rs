@@ -29,25 +29,14 @@ pub(super) fn jet(
     )?;
     let mut jet = BodyJet::zero((0..n).collect());
     jet.g = g;
+    let vec3 = |raw: &Vec<_>, path: &str| ctx.vec3(raw, path);
+    let mat3 = |raw: &Vec<_>, path: &str| ctx.mat3(raw, path);
+    let row = "row [g1, g2, g3]";
     if let Some(rows) = &b.g_r {
-        ctx.rows(rows, n, &format!("{f}.g_r"), "row [g1, g2, g3]")?;
-        for r in 0..n {
-            jet.g_r[r] = ctx.vec3(&rows[r], &format!("{f}.g_r[{}]", r + 1))?;
-        }
+        jet.g_r = per_coordinate(ctx, rows, n, &format!("{f}.g_r"), row, vec3)?;
     }
     if let Some(t) = &b.g_rs {
-        ctx.rows(t, n, &format!("{f}.g_rs"), "n×3 block")?;
-        for r in 0..n {
-            ctx.rows(
-                &t[r],
-                n,
-                &format!("{f}.g_rs[{}]", r + 1),
-                "row [g1, g2, g3]",
-            )?;
-            for s in 0..n {
-                jet.g_rs[r][s] = ctx.vec3(&t[r][s], &format!("{f}.g_rs[{}][{}]", r + 1, s + 1))?;
-            }
-        }
+        jet.g_rs = block(ctx, t, n, &format!("{f}.g_rs"), ["n×3 block", row], vec3)?;
     }
     let is_particle = inertia.iter().all(|x| *x == 0.0);
     jet.beta = match &b.beta {
@@ -68,47 +57,64 @@ pub(super) fn jet(
     } else {
         check_orthonormal(ctx, &jet.beta, &format!("{f}.beta"), None)?;
     }
+    let matrix = "3×3 matrix";
     if let Some(t) = &b.beta_r {
-        ctx.rows(t, n, &format!("{f}.beta_r"), "3×3 matrix")?;
-        for r in 0..n {
-            jet.beta_r[r] = ctx.mat3(&t[r], &format!("{f}.beta_r[{}]", r + 1))?;
-        }
+        jet.beta_r = per_coordinate(ctx, t, n, &format!("{f}.beta_r"), matrix, mat3)?;
     }
     if let Some(t) = &b.beta_rs {
-        ctx.rows(t, n, &format!("{f}.beta_rs"), "list of n 3×3 matrices")?;
-        for r in 0..n {
-            ctx.rows(&t[r], n, &format!("{f}.beta_rs[{}]", r + 1), "3×3 matrix")?;
-            for s in 0..n {
-                jet.beta_rs[r][s] =
-                    ctx.mat3(&t[r][s], &format!("{f}.beta_rs[{}][{}]", r + 1, s + 1))?;
-            }
-        }
+        let what = ["list of n 3×3 matrices", matrix];
+        jet.beta_rs = block(ctx, t, n, &format!("{f}.beta_rs"), what, mat3)?;
     }
+    let row = "row [ω1, ω2, ω3]";
     if let Some(rows) = &b.omega_r {
-        ctx.rows(rows, n, &format!("{f}.omega_r"), "row [ω1, ω2, ω3]")?;
-        for r in 0..n {
-            jet.omega_r[r] = ctx.vec3(&rows[r], &format!("{f}.omega_r[{}]", r + 1))?;
-        }
+        jet.omega_r = per_coordinate(ctx, rows, n, &format!("{f}.omega_r"), row, vec3)?;
     }
     if let Some(t) = &b.omega_rs {
-        ctx.rows(t, n, &format!("{f}.omega_rs"), "n×3 block")?;
-        for r in 0..n {
-            ctx.rows(
-                &t[r],
-                n,
-                &format!("{f}.omega_rs[{}]", r + 1),
-                "row [ω1, ω2, ω3]",
-            )?;
-            for s in 0..n {
-                jet.omega_rs[r][s] =
-                    ctx.vec3(&t[r][s], &format!("{f}.omega_rs[{}][{}]", r + 1, s + 1))?;
-            }
-        }
+        jet.omega_rs = block(
+            ctx,
+            t,
+            n,
+            &format!("{f}.omega_rs"),
+            ["n×3 block", row],
+            vec3,
+        )?;
     }
     if !is_particle {
         check_omega_consistency(ctx, &jet, f)?;
     }
     Ok(jet)
+}
+
+/// One item per coordinate at `path` (`what` each is, for the message), each read by
+/// `read` with its 1-based path `path[r]`.
+fn per_coordinate<R, T>(
+    ctx: &Ctx<'_>,
+    raw: &[R],
+    n: usize,
+    path: &str,
+    what: &'static str,
+    read: impl Fn(&R, &str) -> Result<T>,
+) -> Result<Vec<T>> {
+    ctx.rows(raw, n, path, what)?;
+    raw.iter()
+        .enumerate()
+        .map(|(r, item)| read(item, &format!("{path}[{}]", r + 1)))
+        .collect()
+}
+
+/// An n×n block of items at `path` (`what`: the block's and each row's description),
+/// each read by `read` with its 1-based path `path[r][s]`.
+fn block<R, T>(
+    ctx: &Ctx<'_>,
+    raw: &[Vec<R>],
+    n: usize,
+    path: &str,
+    what: [&'static str; 2],
+    read: impl Fn(&R, &str) -> Result<T> + Copy,
+) -> Result<Vec<Vec<T>>> {
+    per_coordinate(ctx, raw, n, path, what[0], |row, row_path| {
+        per_coordinate(ctx, row, n, row_path, what[1], read)
+    })
 }
 
 /// ω̃_{,r} and ω̃_{,rs} must follow from β̃: [ω_{,r}]× = β_{,r}βᵀ, [ω_{,rs}]× = β_{,rs}βᵀ + β_{,r}β_{,s}ᵀ.
