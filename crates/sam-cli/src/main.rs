@@ -105,6 +105,11 @@ fn cmd_check(file: &Path) -> Result<()> {
     print!("{}", sam::report::echo(&system));
     println!();
     print!("{}", sam::report::derived(&system));
+    println!(
+        "{:<17}{}",
+        "linear engine",
+        LinearModel::new(&system).engine_choice()
+    );
     for (i, line) in sam::stability::summary(&system).1.lines().enumerate() {
         let head = if i == 0 { "stability" } else { "" };
         println!("{head:<17}{line}");

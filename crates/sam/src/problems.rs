@@ -82,3 +82,41 @@ pub fn spring_chain(n: usize, t_end_s: f64, dt_s: f64) -> String {
     ));
     s
 }
+
+/// A nodal boom on a spinning hub, with the fixed length and mass of
+/// `examples/large_boom.toml` (hub 1000 kg, inertia diag(3000, 1500, 2000) kg m², a beam
+/// along +b2 from (0, 0.8, 0) m, 10 m, 2 kg/m, EI = 2000 N m² in both planes): `elements`
+/// elements of length 10 m / N, so refining the mesh refines the same boom. `mass` is
+/// `"lumped"` (two deflections per node: n = 2N) or `"consistent"` (deflections and slopes:
+/// n = 4N); `damping` is the appendage's damping line, e.g. `damping_ratio = 0.01` or
+/// `rayleigh = [0.0, 1e-4]`.
+pub fn boom(elements: usize, mass: &str, damping: &str, t_end_s: f64, dt_s: f64) -> String {
+    format!(
+        r#"title = "Hub with a nodal boom of {elements} elements"
+form = "functions"
+[[bodies]]
+name = "hub"
+mass = 1000.0
+inertia = [3000.0, 1500.0, 2000.0]
+position = [0, 0, 0]
+[[appendages]]
+name = "boom"
+kind = "beam"
+body = "hub"
+root = [0, 0.8, 0]
+direction = [0, 1, 0]
+bending = [[1, 0, 0], [0, 0, 1]]
+length = 10.0
+mass_per_length = 2.0
+EI = [2000.0, 2000.0]
+elements = {elements}
+mass = "{mass}"
+{damping}
+[initial]
+omega = [0.5, 0.0, 0.02]
+[integration]
+t_end = {t_end_s}
+dt = {dt_s}
+"#
+    )
+}

@@ -12,7 +12,11 @@
 //! ```
 //!
 //! Two engines evaluate (54) ([`EngineKind`]): [`dense`] premultiplies every coefficient
-//! tensor by U⁻¹ once (O(n²) per evaluation, any coupling).
+//! tensor by U⁻¹ once (O(n²) per evaluation, any coupling); [`structured`] contracts the
+//! tensors through their rank-3 and sparse parts and solves U by Woodbury over a band
+//! factor (O(n + nnz) per evaluation). [`LinearModel::new`] picks the cheaper
+//! ([`EngineChoice`], which `sam check` prints); both give the same derivatives to
+//! round-off, over `f64` and over dual numbers alike.
 //!
 //! # Limits
 //! The model drops terms of second degree in q and q̇. It is trustworthy while the
@@ -28,15 +32,69 @@ use crate::model::System;
 use crate::scalar::Real;
 use nalgebra::Vector3;
 
+mod banded;
 mod dense;
+mod structured;
 
 use dense::Dense;
+use std::fmt;
+use structured::Structured;
+pub use structured::{dense_cost, Sparsity};
 
-/// Which engine evaluates (54), and why.
+/// Which engine evaluates (54).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EngineKind {
     /// Every coefficient tensor premultiplied by U⁻¹ ([`dense`]).
     Dense,
+    /// Rank-3 and sparse parts, U by Woodbury ([`structured`]).
+    Structured,
+}
+
+/// Below this n the dense engine is always used (its unrolled loops win).
+pub const STRUCTURED_MIN_N: usize = 17;
+
+/// The engine [`LinearModel::new`] chose, and the figures it chose by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EngineChoice {
+    /// The engine used.
+    pub kind: EngineKind,
+    /// n.
+    pub n: usize,
+    /// The sparsity found (None if n is too small to look, or U's band form is singular).
+    pub sparsity: Option<Sparsity>,
+}
+
+impl fmt::Display for EngineChoice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.n;
+        // One line of at most 63 characters (after `sam check`'s 17-column head).
+        match (self.kind, self.sparsity) {
+            (EngineKind::Structured, Some(s)) => write!(
+                f,
+                "structured, O(n + nnz): {} couplings of {} dense",
+                s.nnz,
+                14 * n * n
+            ),
+            (_, Some(s)) => write!(
+                f,
+                "dense, O(n²): too many couplings ({} of {} dense)",
+                s.nnz,
+                14 * n * n
+            ),
+            _ if n < STRUCTURED_MIN_N => write!(
+                f,
+                "dense, O(n²): n = {n} is small (structured from n = {STRUCTURED_MIN_N})"
+            ),
+            _ => write!(f, "dense, O(n²): M~ has no usable band factor"),
+        }
+    }
+}
+
+/// The engine of (54).
+#[derive(Debug, Clone)]
+enum Core {
+    Dense(Dense),
+    Structured(Box<Structured>),
 }
 
 /// The linearized engine of one system, with every coefficient tensor precomputed.
@@ -52,12 +110,55 @@ pub struct LinearModel {
     q0: Vec<f64>,
     q0_dot: Vec<f64>,
     /// The engine of (54).
-    engine: Dense,
+    core: Core,
+    choice: EngineChoice,
 }
 
 impl LinearModel {
-    /// Builds the engine from a checked system (its tilde quantities).
+    /// Builds the engine from a checked system (its tilde quantities), choosing the dense
+    /// or the structured engine by their cost ([`EngineChoice`]).
     pub fn new(system: &System) -> Self {
+        let n = system.n();
+        let structured = (n >= STRUCTURED_MIN_N)
+            .then(|| Structured::new(system))
+            .flatten();
+        let (core, choice) = match structured {
+            Some((e, s)) if s.structured_cost(n) * 2 < dense_cost(n) => (
+                Core::Structured(Box::new(e)),
+                EngineChoice {
+                    kind: EngineKind::Structured,
+                    n,
+                    sparsity: Some(s),
+                },
+            ),
+            other => (
+                Core::Dense(Dense::new(system.tilde())),
+                EngineChoice {
+                    kind: EngineKind::Dense,
+                    n,
+                    sparsity: other.map(|x| x.1),
+                },
+            ),
+        };
+        Self::with_core(system, core, choice)
+    }
+
+    /// The engine of the given kind, whatever its cost; None if the structured engine cannot
+    /// be built for this system (U's band form singular). For comparisons and benchmarks.
+    pub fn with_engine(system: &System, kind: EngineKind) -> Option<Self> {
+        let n = system.n();
+        let (core, sparsity) = match kind {
+            EngineKind::Dense => (Core::Dense(Dense::new(system.tilde())), None),
+            EngineKind::Structured => {
+                let (e, s) = Structured::new(system)?;
+                (Core::Structured(Box::new(e)), Some(s))
+            }
+        };
+        let choice = EngineChoice { kind, n, sparsity };
+        Some(Self::with_core(system, core, choice))
+    }
+
+    fn with_core(system: &System, core: Core, choice: EngineChoice) -> Self {
         let t = system.tilde();
         let mp = &t.mass;
         let n = system.n();
@@ -74,7 +175,8 @@ impl LinearModel {
             h_n: Vec3::zeros(),
             q0,
             q0_dot,
-            engine: Dense::new(t),
+            core,
+            choice,
         };
         // (39) at t = 0, with C = identity: H = (Ĩ + A_r q_r) ω + h̃_r q̇_r.
         model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s());
@@ -126,13 +228,16 @@ impl LinearModel {
     ) -> Vector3<T> {
         let w = self.omega_of_eta(eta, q, qd);
         let eta_dot = eta.cross(&w);
-        self.engine.qdd(eta, &eta_dot, q, qd, qdd); // (54)
+        match &self.core {
+            Core::Dense(d) => d.qdd(eta, &eta_dot, q, qd, qdd), // (54)
+            Core::Structured(s) => s.qdd(eta, &eta_dot, q, qd, qdd), // (54)
+        }
         w
     }
 
-    /// Which engine evaluates (54).
-    pub fn engine_kind(&self) -> EngineKind {
-        EngineKind::Dense
+    /// Which engine evaluates (54), and why.
+    pub fn engine_choice(&self) -> EngineChoice {
+        self.choice
     }
 
     /// H in N-components, fixed by the initial state.

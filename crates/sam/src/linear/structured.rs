@@ -1,0 +1,237 @@
+//! The structured linear engine: (50)–(54) contracted through their structure, O(n + nnz)
+//! per evaluation, for systems whose couplings are sparse (chains, booms, many bodies
+//! each moving with few coordinates).
+//!
+//! With every position measured from S* ([`MassProperties::about_centre`]), the
+//! coefficient tensors of (50)–(52) split into parts each cheap to contract:
+//!
+//! - rank-3 parts, through n-vectors: h̃_u, A_u = Ĩ_{,u}, c_u = g̃*_{,u}, e.g.
+//!   Σ_r h̃_u·Ĩ⁻¹A_r ω⁰ q̇_r = h̃_u·Ĩ⁻¹(Σ_r q̇_r A_r) ω⁰ and the particle-at-S* terms
+//!   m c_r × c_u, m c_u·c_r (module doc of [`MassProperties::about_centre`]);
+//! - sparse parts, as lists of non-zero entries: h̄_{u,r}, Ī_{,ur}, D̃_{u,ṙ},
+//!   −Ṽ_{,ur} + D̃_{u,r};
+//! - U = M̄ − W D Wᵀ of (49), solved by Woodbury over M̄'s band Cholesky factor
+//!   ([`super::banded`]), factored once.
+//!
+//! The sums are the same as the dense engine's ([`super::dense`]); only their order
+//! differs, so the two agree to round-off (tested on every shipped example and a
+//! generated boom, `val_engines`).
+
+use super::banded::{half_bandwidth, Woodbury};
+use super::dense::PAIRS;
+use crate::jet::{Mat3, Vec3};
+use crate::mass::{MassProperties, Needs};
+use crate::model::System;
+use crate::scalar::Real;
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+/// A non-zero entry (u, r) of a sparse coefficient tensor.
+#[derive(Debug, Clone, Copy)]
+struct Entry<V> {
+    u: u32,
+    r: u32,
+    v: V,
+}
+
+/// What the structured engine found in the system, for the choice of engine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Sparsity {
+    /// Non-zero entries in h̄_{u,r}, Ī_{,ur}, D̃_{u,ṙ} and −Ṽ_{,ur} + D̃_{u,r} together.
+    pub nnz: usize,
+    /// Half-bandwidth of M̄ (the bodies' own M̃, without S*'s rank-3 part).
+    pub band: usize,
+}
+
+impl Sparsity {
+    /// Operations per evaluation, roughly, of the structured engine.
+    pub fn structured_cost(&self, n: usize) -> usize {
+        3 * self.nnz + n * (4 * self.band + 130)
+    }
+}
+
+/// Operations per evaluation, roughly, of the dense engine.
+pub fn dense_cost(n: usize) -> usize {
+    14 * n * n + 10 * n
+}
+
+/// The structured engine's data.
+#[derive(Debug, Clone)]
+pub(super) struct Structured {
+    n: usize,
+    mass_kg: f64,
+    i_inv: Vec3,
+    a_r: Vec<Mat3>,
+    h: Vec<Vec3>,
+    c: Vec<Vec3>,
+    v_r: Vec<f64>,
+    /// h̄_{u,r}.
+    h_ur: Vec<Entry<Vec3>>,
+    /// ½ Ī_{,ur} as coefficients of ω⁰_j ω⁰_l, (j, l) in [`PAIRS`].
+    i_ur: Vec<Entry<[f64; 6]>>,
+    /// D̃_{u,ṙ}.
+    d_dot: Vec<Entry<f64>>,
+    /// −Ṽ_{,ur} + D̃_{u,r}.
+    y0: Vec<Entry<f64>>,
+    u_solve: Woodbury,
+}
+
+/// The non-zero entries of a dense matrix.
+fn entries(m: &DMatrix<f64>) -> Vec<Entry<f64>> {
+    let mut out = Vec::new();
+    for r in 0..m.ncols() {
+        for u in 0..m.nrows() {
+            let v = m[(u, r)];
+            if v != 0.0 {
+                out.push(Entry {
+                    u: u as u32,
+                    r: r as u32,
+                    v,
+                });
+            }
+        }
+    }
+    out
+}
+
+impl Structured {
+    /// Builds the engine, or says why not (None: M̄ or U's Woodbury form is singular).
+    pub(super) fn new(system: &System) -> Option<(Self, Sparsity)> {
+        let n = system.n();
+        let t = system.tilde();
+        let needs = Needs {
+            inertia_rs: true,
+            m_s: false,
+        };
+        let (bar, c) = MassProperties::about_centre(n, &system.jets(&vec![0.0; n]), needs);
+        let mut h_ur = Vec::new();
+        let mut i_ur = Vec::new();
+        for u in 0..n {
+            for r in 0..n {
+                let v = bar.h_ur[u][r];
+                if v != Vec3::zeros() {
+                    h_ur.push(Entry {
+                        u: u as u32,
+                        r: r as u32,
+                        v,
+                    });
+                }
+                let a = bar.inertia_rs[u][r];
+                if a != Mat3::zeros() {
+                    let s = PAIRS.map(|(j, l)| {
+                        if j == l {
+                            0.5 * a[(j, j)]
+                        } else {
+                            0.5 * (a[(j, l)] + a[(l, j)])
+                        }
+                    });
+                    i_ur.push(Entry {
+                        u: u as u32,
+                        r: r as u32,
+                        v: s,
+                    });
+                }
+            }
+        }
+        let f = &t.forces;
+        let d_dot = entries(&f.d_rsdot);
+        let y0 = entries(&(-&f.v_rs + &f.d_rs));
+        let band = half_bandwidth(&bar.m);
+        let mp = &t.mass;
+        let i_diag = mp.inertia.diagonal();
+        let w = DMatrix::from_fn(n, 6, |u, k| if k < 3 { c[u][k] } else { mp.h[u][k - 3] });
+        let m = bar.mass_kg;
+        let d = [m, m, m, 1.0 / i_diag[0], 1.0 / i_diag[1], 1.0 / i_diag[2]];
+        let u_solve = Woodbury::new(&bar.m, band, w, d)?; // (49)
+        let sparsity = Sparsity {
+            nnz: h_ur.len() + i_ur.len() + d_dot.len() + y0.len(),
+            band,
+        };
+        Some((
+            Structured {
+                n,
+                mass_kg: m,
+                i_inv: i_diag.map(|x| 1.0 / x),
+                a_r: mp.inertia_r.clone(),
+                h: mp.h.clone(),
+                c,
+                v_r: f.v_r.iter().copied().collect(),
+                h_ur,
+                i_ur,
+                d_dot,
+                y0,
+                u_solve,
+            },
+            sparsity,
+        ))
+    }
+
+    /// q̈ from (54) given η, η̇, q and q̇, into `qdd` (which also holds U q̈ on the way).
+    pub(super) fn qdd<T: Real>(
+        &self,
+        eta: &Vector3<T>,
+        eta_dot: &Vector3<T>,
+        q: &[T],
+        qd: &[T],
+        qdd: &mut [T],
+    ) {
+        let zero = T::from(0.0);
+        let v0 = Vector3::from_element(zero);
+        let inv = |v: Vector3<T>| v.zip_map(&self.i_inv, |x, i| x * i);
+        let lift = |v: &Vec3| v.map(T::from);
+        let w0 = inv(*eta); // ω⁰ = Ĩ⁻¹η
+        let e = inv(*eta_dot); // Ĩ⁻¹η̇
+        let mut aq = Matrix3::from_element(zero);
+        let mut aqd = Matrix3::from_element(zero);
+        let (mut hqd, mut cq, mut cqd) = (v0, v0, v0);
+        for r in 0..self.n {
+            let a = self.a_r[r].map(T::from);
+            aq += a * q[r];
+            aqd += a * qd[r];
+            hqd += lift(&self.h[r]) * qd[r];
+            cq += lift(&self.c[r]) * q[r];
+            cqd += lift(&self.c[r]) * qd[r];
+        }
+        let m = self.mass_kg;
+        let p1 = inv(aqd * w0); // Ĩ⁻¹ Σ q̇_r A_r ω⁰, (50)
+        let p2 = inv(hqd); // Ĩ⁻¹ Σ q̇_r h̃_r, (50)
+        let aqe = aq * e; // Σ q_r A_r Ĩ⁻¹η̇, (51)
+        let p3 = inv(aq * w0); // Ĩ⁻¹ Σ q_r A_r ω⁰, (51)
+        let k1 = cqd.cross(&w0) * T::from(-2.0 * m); // (50), S*'s part of h_{r,u} − h_{u,r}
+        let k2 = e.cross(&cq) * T::from(m); // (51), S*'s part of h_{u,r}
+        let w2 = w0.dot(&w0);
+        let w0_cq = w0.dot(&cq);
+        for u in 0..self.n {
+            let au = self.a_r[u].map(T::from) * w0;
+            let hu = lift(&self.h[u]);
+            let cu = lift(&self.c[u]);
+            let x = hu.dot(&p1) - au.dot(&p2) + cu.dot(&k1); // (50), rank-3 parts
+            let y = inv(hu).dot(&aqe) + cu.dot(&k2)
+                - au.dot(&p3)
+                - (w2 * cu.dot(&cq) - w0.dot(&cu) * w0_cq) * m; // (51), rank-3 parts
+            let z = -e.dot(&hu) + w0.dot(&au) * 0.5 - T::from(self.v_r[u]); // (52)
+            qdd[u] = x + y + z;
+        }
+        for Entry { u, r, v } in &self.h_ur {
+            let (u, r) = (*u as usize, *r as usize);
+            let v = lift(v);
+            let wv = w0.dot(&v);
+            qdd[r] += wv * qd[u]; // (50), ω⁰·h̄_{r,u} q̇_r with the roles swapped
+            qdd[u] -= wv * qd[r] + e.dot(&v) * q[r]; // (50) and (51)
+        }
+        let ww = PAIRS.map(|(j, l)| w0[j] * w0[l]);
+        for Entry { u, r, v } in &self.i_ur {
+            let mut s = zero;
+            for k in 0..6 {
+                s += ww[k] * v[k];
+            }
+            qdd[*u as usize] += s * q[*r as usize]; // (51), ½ ω⁰·Ī_{,ur} ω⁰ q_r
+        }
+        for Entry { u, r, v } in &self.d_dot {
+            qdd[*u as usize] += qd[*r as usize] * *v; // (50), D̃_{u,ṙ}
+        }
+        for Entry { u, r, v } in &self.y0 {
+            qdd[*u as usize] += q[*r as usize] * *v; // (51), −Ṽ_{,ur} + D̃_{u,r}
+        }
+        self.u_solve.solve_in_place(qdd); // (54)
+    }
+}
