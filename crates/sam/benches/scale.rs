@@ -1,0 +1,142 @@
+//! Cost of one linear-model right-hand-side evaluation against n, for generated nodal
+//! booms of fixed length and mass (`sam::problems::boom`: the boom of
+//! `examples/large_boom.toml`, cut into more and more elements), with the engine
+//! `LinearModel::new` chooses and with the dense engine side by side.
+//!
+//! Two families: lumped-mass booms (two deflections per node, elements = n/2, modal damping
+//! ratio 0.01) and consistent-mass booms (deflections and slopes, elements = n/4, Rayleigh
+//! damping). For each family the log-log slope of the cost per evaluation against n is
+//! printed as `slope: X` (least squares over the sizes run). Set-up times (reading and
+//! checking the file; building the engine) are printed beside.
+//!
+//! Run: `cargo bench -p sam --bench scale` (or `scripts/bench_scale.sh`); with `--test`,
+//! each size is evaluated a few times only (a smoke test).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use sam::engine::Engine;
+use sam::linear::{EngineKind, LinearModel};
+use sam::model::System;
+use sam::problems::boom;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// A state near rest with every coordinate moving (so no term is skipped).
+fn state(n: usize) -> Vec<f64> {
+    let mut y = vec![0.0; 4 + 2 * n];
+    y[3] = 1.0;
+    for r in 0..n {
+        y[4 + r] = 1e-3 * (r as f64).sin();
+        y[4 + n + r] = 1e-3 * (r as f64).cos();
+    }
+    y
+}
+
+/// Seconds per evaluation: the median over `batches` batches of evaluations.
+fn per_rhs_s(engine: &LinearModel, n: usize, batches: usize) -> f64 {
+    let y = state(n);
+    let mut dy = vec![0.0; y.len()];
+    // Enough evaluations per batch to last about a millisecond.
+    let t0 = Instant::now();
+    engine.rhs(&y, &mut dy);
+    let once = t0.elapsed().as_secs_f64().max(1e-8);
+    let reps = ((1e-3 / once) as usize).clamp(1, 100_000);
+    let mut times: Vec<f64> = (0..batches)
+        .map(|_| {
+            let t0 = Instant::now();
+            for _ in 0..reps {
+                engine.rhs(black_box(&y), &mut dy);
+            }
+            t0.elapsed().as_secs_f64() / reps as f64
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
+/// Least-squares slope of log(cost) against log(n).
+fn slope(points: &[(usize, f64)]) -> f64 {
+    let k = points.len() as f64;
+    let xs: Vec<f64> = points.iter().map(|p| (p.0 as f64).ln()).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p.1.ln()).collect();
+    let (mx, my) = (xs.iter().sum::<f64>() / k, ys.iter().sum::<f64>() / k);
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+/// One family of booms: prints a line per n and the slope; returns the systems built.
+fn family(label: &str, sizes: &[(usize, String)], batches: usize) -> Vec<(usize, System)> {
+    println!("{label}");
+    let mut points = Vec::new();
+    let mut systems = Vec::new();
+    for (n, text) in sizes {
+        let t0 = Instant::now();
+        let system = System::from_toml_str(text, "boom.toml").expect("valid boom");
+        let t_load = t0.elapsed().as_secs_f64();
+        assert_eq!(system.n(), *n);
+        let t0 = Instant::now();
+        let engine = LinearModel::new(&system);
+        let t_build = t0.elapsed().as_secs_f64();
+        let dense = LinearModel::with_engine(&system, EngineKind::Dense).expect("dense");
+        let cost = per_rhs_s(&engine, *n, batches);
+        let cost_dense = per_rhs_s(&dense, *n, batches);
+        println!(
+            "  n = {n:>4}: {:>10.2} µs per RHS ({}), dense {:>10.2} µs; load {:.3} s, \
+             engine {:.3} s",
+            cost * 1e6,
+            engine.engine_choice(),
+            cost_dense * 1e6,
+            t_load,
+            t_build
+        );
+        points.push((*n, cost));
+        systems.push((*n, system));
+    }
+    println!(
+        "slope: {:.2}  ({label}, per-RHS cost against n, log-log)",
+        slope(&points)
+    );
+    systems
+}
+
+fn bench(c: &mut Criterion) {
+    let quick = std::env::args().any(|a| a == "--test");
+    let batches = if quick { 1 } else { 15 };
+    // Lumped: n = 2N; the element count is capped (sam::appendage::check::MAX_ELEMENTS).
+    let lumped: Vec<(usize, String)> = [5usize, 15, 50, 100]
+        .iter()
+        .map(|&e| (2 * e, boom(e, "lumped", "damping_ratio = 0.01", 1.0, 0.1)))
+        .collect();
+    // Consistent: n = 4N.
+    let consistent: Vec<(usize, String)> = [3usize, 8, 25, 75, 100]
+        .iter()
+        .map(|&e| {
+            (
+                4 * e,
+                boom(e, "consistent", "rayleigh = [0.0, 1e-4]", 1.0, 0.1),
+            )
+        })
+        .collect();
+    let lumped = family("lumped booms, modal damping (n = 2 N)", &lumped, batches);
+    let consistent = family(
+        "consistent booms, Rayleigh damping (n = 4 N)",
+        &consistent,
+        batches,
+    );
+    let mut g = c.benchmark_group("linear_rhs_boom");
+    g.sample_size(10);
+    for (label, systems) in [("lumped", &lumped), ("consistent", &consistent)] {
+        for (n, system) in systems {
+            let engine = LinearModel::new(system);
+            let y = state(*n);
+            let mut dy = vec![0.0; y.len()];
+            g.bench_function(BenchmarkId::new(label, n), |b| {
+                b.iter(|| engine.rhs(black_box(&y), &mut dy))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
