@@ -187,7 +187,7 @@ fn overrides_are_checked() {
     let out = sam(&["run", file.to_str().unwrap(), "--dt", "1e-6"], dir.path());
     let err = text(&out.stderr);
     assert!(
-        err.contains("--dt gives more than 10⁸ output rows"),
+        err.contains("the run would write 2000000001 rows") && err.contains("--force"),
         "{err}"
     );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);

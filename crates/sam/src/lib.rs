@@ -57,12 +57,15 @@ pub mod overrides;
 pub mod plot;
 pub mod problems;
 pub mod report;
+pub mod run;
 pub mod scalar;
 pub mod stability;
 pub mod summary;
 pub mod sweep;
+pub mod table_file;
 pub mod target;
 pub mod time_scales;
 pub mod units;
+pub mod work;
 
 pub use error::{Result, SamError};

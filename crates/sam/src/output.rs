@@ -3,14 +3,16 @@
 //! Columns, in order: `t, alpha_deg, H_mag, omega1, omega2, omega3, eps1, eps2, eps3, eps4,
 //! eps_sq`, then `NAME, NAME_dot` for each internal coordinate; the exact model's table
 //! appends [`EXACT_COLUMNS`] (T + V, the dissipated work, H in N). Units are in
-//! `docs/output.md`. Files are written to a temporary file beside the target and renamed
-//! into place, so a failed run never leaves a half-written table.
+//! `docs/output.md`. Numbers are written in their shortest round-trip form (`ryu`). Every
+//! output goes first to a visible `NAME.partial` beside its target and is renamed into
+//! place when complete ([`write_atomic`], [`crate::table_file`]), so a failed run never
+//! leaves a half-written file under the final name, and nothing hidden.
 
 use crate::engine::Row;
 use crate::error::{Reason, Result, SamError};
 use crate::jet::Vec3;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Columns the exact model's table appends after the coordinates: T + V (J), the work
 /// dissipated by the D_r since t = 0 (J, positive), and the N-components of H (N m s).
@@ -50,63 +52,72 @@ pub fn header(names: &[String], exact: bool) -> Vec<String> {
     h
 }
 
-/// The table as CSV text. Writing to memory fails only if the CSV writer does.
-pub fn to_csv(rows: &[Row], names: &[String]) -> std::result::Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let exact = has_energy(rows);
-    w.write_record(header(names, exact))?;
-    let mut rec: Vec<String> = Vec::new();
-    for r in rows {
-        rec.clear();
-        rec.push(r.t_s.to_string());
-        rec.push(r.alpha_deg.to_string());
-        rec.push(r.h_mag.to_string());
-        rec.extend(r.omega.iter().map(|x| x.to_string()));
-        rec.extend(r.eps.iter().map(|x| x.to_string()));
-        rec.push(r.eps_sq().to_string());
-        for k in 0..r.q.len() {
-            rec.push(r.q[k].to_string());
-            rec.push(r.q_dot[k].to_string());
+/// Appends `x` in its shortest round-trip form (`ryu`: `0.1`, `1e-7`, `-2.5e21`), which
+/// `str::parse::<f64>`, pandas and Excel read back exactly.
+fn push_number(x: f64, line: &mut Vec<u8>, buffer: &mut ryu::Buffer) {
+    line.extend_from_slice(buffer.format(x).as_bytes());
+}
+
+/// Appends one row of the table, in the columns of [`header`] (with [`EXACT_COLUMNS`] if
+/// `exact`), and a newline: numbers only, so no field needs quoting.
+pub fn format_row(row: &Row, exact: bool, line: &mut Vec<u8>) {
+    let mut buffer = ryu::Buffer::new();
+    let mut fields: [f64; 11] = [0.0; 11];
+    fields[0] = row.t_s;
+    fields[1] = row.alpha_deg;
+    fields[2] = row.h_mag;
+    fields[3..6].copy_from_slice(row.omega.as_slice());
+    fields[6..10].copy_from_slice(&row.eps);
+    fields[10] = row.eps_sq();
+    for (k, x) in fields.iter().enumerate() {
+        if k > 0 {
+            line.push(b',');
         }
-        if exact {
-            let (e, b) = (
-                r.energy_j.unwrap_or(f64::NAN),
-                r.energy_balance_j.unwrap_or(f64::NAN),
-            );
-            rec.push(e.to_string());
-            // E_bal = T + V − W_D with W_D ≤ 0 the work of the D_r: dissipated = −W_D = E_bal − E.
-            rec.push((b - e).to_string());
-            rec.extend(r.h_n.iter().map(|x| x.to_string()));
-        }
-        w.write_record(&rec)?;
+        push_number(*x, line, &mut buffer);
     }
+    for (q, q_dot) in row.q.iter().zip(&row.q_dot) {
+        for x in [q, q_dot] {
+            line.push(b',');
+            push_number(*x, line, &mut buffer);
+        }
+    }
+    if exact {
+        let (e, b) = (
+            row.energy_j.unwrap_or(f64::NAN),
+            row.energy_balance_j.unwrap_or(f64::NAN),
+        );
+        // E_bal = T + V − W_D with W_D ≤ 0 the work of the D_r: dissipated = −W_D = E_bal − E.
+        for x in [e, b - e, row.h_n[0], row.h_n[1], row.h_n[2]] {
+            line.push(b',');
+            push_number(x, line, &mut buffer);
+        }
+    }
+    line.push(b'\n');
+}
+
+/// The header line of the table (CSV-quoted where a name needs it), with a newline.
+pub fn header_line(names: &[String], exact: bool) -> std::result::Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header(names, exact))?;
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
-/// A temporary file in the folder of `path`, ending in `suffix`: write it, then
-/// [`persist`] it onto `path`, so that `path` is never seen half-written.
-pub fn temp_beside(path: &Path, suffix: &str) -> Result<tempfile::NamedTempFile> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    tempfile::Builder::new()
-        .suffix(suffix)
-        .tempfile_in(dir)
-        .map_err(|io| write_error(path, io))
+/// The table as CSV text. Writing to memory fails only if the CSV writer does.
+pub fn to_csv(rows: &[Row], names: &[String]) -> std::result::Result<Vec<u8>, csv::Error> {
+    let exact = has_energy(rows);
+    let mut out = header_line(names, exact)?;
+    for r in rows {
+        format_row(r, exact, &mut out);
+    }
+    Ok(out)
 }
 
-/// Renames a finished temporary file onto `path`, readable by all like any output
-/// (a temporary file is created private).
-pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> Result<()> {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
-            .map_err(|io| write_error(path, io))?;
-    }
-    tmp.persist(path).map_err(|e| write_error(path, e.error))?;
-    Ok(())
+/// `NAME.partial` beside `path` (`OUT.csv` → `OUT.csv.partial`): where an output lives
+/// until it is complete. A visible name, so that nothing hidden is ever left behind.
+pub fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_os_string();
+    name.push(".partial");
+    PathBuf::from(name)
 }
 
 fn write_error(path: &Path, io: std::io::Error) -> SamError {
@@ -116,12 +127,61 @@ fn write_error(path: &Path, io: std::io::Error) -> SamError {
     }
 }
 
-/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
+/// Writes `bytes` to `path` atomically: to `path.partial` first, renamed onto `path` when
+/// complete (the partial file is removed if writing fails).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let mut tmp = temp_beside(path, ".tmp")?;
-    tmp.write_all(bytes).map_err(|io| write_error(path, io))?;
-    tmp.flush().map_err(|io| write_error(path, io))?;
-    persist(tmp, path)
+    let partial = partial_path(path);
+    let written = std::fs::File::create(&partial).and_then(|mut f| {
+        f.write_all(bytes)?;
+        f.flush()
+    });
+    if let Err(io) = written {
+        let _ = std::fs::remove_file(&partial);
+        return Err(write_error(&partial, io));
+    }
+    std::fs::rename(&partial, path).map_err(|io| {
+        let _ = std::fs::remove_file(&partial);
+        write_error(path, io)
+    })
+}
+
+/// A picture of `size` pixels drawn by `draw` into an RGB buffer, as PNG bytes.
+pub fn png_bytes(
+    size: (u32, u32),
+    draw: impl FnOnce(&mut [u8]) -> Result<()>,
+) -> std::result::Result<Vec<u8>, PngError> {
+    let mut rgb = vec![0_u8; size.0 as usize * size.1 as usize * 3];
+    draw(&mut rgb).map_err(PngError::Draw)?;
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, size.0, size.1);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(PngError::Encode)?;
+        writer.write_image_data(&rgb).map_err(PngError::Encode)?;
+    }
+    Ok(bytes)
+}
+
+/// Why a PNG could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PngError {
+    /// Drawing failed.
+    #[error("{0}")]
+    Draw(SamError),
+    /// Encoding failed.
+    #[error("encoding the PNG: {0}")]
+    Encode(png::EncodingError),
+}
+
+impl PngError {
+    /// As a [`SamError`] naming `path`.
+    pub fn at(self, path: &Path) -> SamError {
+        match self {
+            PngError::Draw(e) => e,
+            PngError::Encode(e) => write_error(path, std::io::Error::other(e.to_string())),
+        }
+    }
 }
 
 /// Writes the table of `rows` to `path` atomically.

@@ -8,7 +8,7 @@
 use crate::compare::Comparison;
 use crate::engine::{Model, Row};
 use crate::error::{Result, SamError};
-use crate::output::{persist, temp_beside, write_atomic};
+use crate::output::write_atomic;
 use crate::units::{num, Unit};
 use std::path::Path;
 
@@ -354,11 +354,7 @@ pub fn to_svg(fig: &Figure) -> Result<String> {
 pub fn write_figure(fig: &Figure, path: &Path) -> Result<()> {
     match Format::of(path)? {
         Format::Svg => write_atomic(path, to_svg(fig)?.as_bytes()),
-        Format::Png => {
-            let tmp = temp_beside(path, ".png")?;
-            draw::png(fig, FIGURE_SIZE, tmp.path(), path)?;
-            persist(tmp, path)
-        }
+        Format::Png => write_atomic(path, &draw::png(fig, FIGURE_SIZE, path)?),
     }
 }
 

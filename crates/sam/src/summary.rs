@@ -1,7 +1,8 @@
 //! Figures of a run that an analyst reads first: final α, largest |q_r|, and the drift of
 //! the quantities that exact motion conserves (H in N, ε1²+ε2²+ε3²+ε4², the energy balance).
+//! Computed row by row ([`Accumulator`]), so a streamed run needs none of its rows in memory.
 
-use crate::engine::Model;
+use crate::engine::{Model, Row};
 use crate::integrate::Trajectory;
 use crate::units::{num, small, with_unit, Unit};
 
@@ -39,62 +40,109 @@ pub struct Summary {
     pub energy_dissipated_j: Option<f64>,
 }
 
-impl Summary {
-    /// Summarizes a trajectory (which has at least its initial row).
-    pub fn of(traj: &Trajectory) -> Self {
-        let rows = &traj.rows;
-        let first = &rows[0];
-        let last = &rows[rows.len() - 1];
-        let n = first.q.len();
-        let mut q_max_abs = vec![0.0; n];
-        let mut q_max_time_s = vec![0.0; n];
-        let h0 = first.h_n;
-        let h0_mag = h0.norm().max(f64::MIN_POSITIVE);
-        let mut s = Summary {
-            model: traj.model,
-            t_end_s: last.t_s,
-            alpha_initial_deg: first.alpha_deg,
-            alpha_final_deg: last.alpha_deg,
-            alpha_max_deg: f64::NEG_INFINITY,
-            alpha_max_time_s: 0.0,
-            q_max_abs: Vec::new(),
-            q_max_time_s: Vec::new(),
-            h_mag_drift: 0.0,
-            h_vector_drift: 0.0,
-            eps_norm_drift: 0.0,
-            energy_balance_drift: None,
-            energy_dissipated_j: None,
-        };
-        for row in rows {
-            if row.alpha_deg > s.alpha_max_deg {
-                s.alpha_max_deg = row.alpha_deg;
-                s.alpha_max_time_s = row.t_s;
-            }
-            for r in 0..n {
-                if row.q[r].abs() > q_max_abs[r] {
-                    q_max_abs[r] = row.q[r].abs();
-                    q_max_time_s[r] = row.t_s;
-                }
-            }
-            s.h_mag_drift = s.h_mag_drift.max((row.h_mag - h0_mag).abs() / h0_mag);
-            s.h_vector_drift = s.h_vector_drift.max((row.h_n - h0).norm() / h0_mag);
-            s.eps_norm_drift = s.eps_norm_drift.max((row.eps_sq() - 1.0).abs());
+/// A [`Summary`] computed row by row, without holding the rows: [`Accumulator::push`]
+/// each row in order, then [`Accumulator::finish`].
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    /// The figures so far (`t_end_s` and `alpha_final_deg` of the last row pushed).
+    s: Summary,
+    /// The first row's H, |H|, energy balance and energy.
+    first: Option<(crate::jet::Vec3, f64, Option<f64>, Option<f64>)>,
+    /// The last row's energy and energy balance.
+    last_energy: (Option<f64>, Option<f64>),
+}
+
+impl Accumulator {
+    /// An empty summary of a run of `model`.
+    pub fn new(model: Model) -> Self {
+        Accumulator {
+            s: Summary {
+                model,
+                t_end_s: 0.0,
+                alpha_initial_deg: f64::NAN,
+                alpha_final_deg: f64::NAN,
+                alpha_max_deg: f64::NEG_INFINITY,
+                alpha_max_time_s: 0.0,
+                q_max_abs: Vec::new(),
+                q_max_time_s: Vec::new(),
+                h_mag_drift: 0.0,
+                h_vector_drift: 0.0,
+                eps_norm_drift: 0.0,
+                energy_balance_drift: None,
+                energy_dissipated_j: None,
+            },
+            first: None,
+            last_energy: (None, None),
         }
-        s.q_max_abs = q_max_abs;
-        s.q_max_time_s = q_max_time_s;
-        if let (Some(b0), Some(e0)) = (first.energy_balance_j, first.energy_j) {
+    }
+
+    /// Takes the next row into account.
+    pub fn push(&mut self, row: &Row) {
+        let s = &mut self.s;
+        let (h0, h0_mag, b0, e0) = *self.first.get_or_insert_with(|| {
+            s.alpha_initial_deg = row.alpha_deg;
+            s.q_max_abs = vec![0.0; row.q.len()];
+            s.q_max_time_s = vec![0.0; row.q.len()];
+            if row.energy_balance_j.is_some() && row.energy_j.is_some() {
+                s.energy_balance_drift = Some(0.0);
+            }
+            (
+                row.h_n,
+                row.h_n.norm().max(f64::MIN_POSITIVE),
+                row.energy_balance_j,
+                row.energy_j,
+            )
+        });
+        s.t_end_s = row.t_s;
+        s.alpha_final_deg = row.alpha_deg;
+        if row.alpha_deg > s.alpha_max_deg {
+            s.alpha_max_deg = row.alpha_deg;
+            s.alpha_max_time_s = row.t_s;
+        }
+        for (r, q) in row.q.iter().enumerate().take(s.q_max_abs.len()) {
+            if q.abs() > s.q_max_abs[r] {
+                s.q_max_abs[r] = q.abs();
+                s.q_max_time_s[r] = row.t_s;
+            }
+        }
+        s.h_mag_drift = s.h_mag_drift.max((row.h_mag - h0_mag).abs() / h0_mag);
+        s.h_vector_drift = s.h_vector_drift.max((row.h_n - h0).norm() / h0_mag);
+        s.eps_norm_drift = s.eps_norm_drift.max((row.eps_sq() - 1.0).abs());
+        if let (Some(b0), Some(e0), Some(b), Some(drift)) =
+            (b0, e0, row.energy_balance_j, s.energy_balance_drift.as_mut())
+        {
             let scale = e0.abs().max(f64::MIN_POSITIVE);
-            let drift = rows
-                .iter()
-                .filter_map(|r| r.energy_balance_j)
-                .fold(0.0_f64, |m, b| m.max((b - b0).abs() / scale));
-            s.energy_balance_drift = Some(drift);
-            if let (Some(e_end), Some(b_end)) = (last.energy_j, last.energy_balance_j) {
+            *drift = drift.max((b - b0).abs() / scale);
+        }
+        self.last_energy = (row.energy_j, row.energy_balance_j);
+    }
+
+    /// Rows pushed so far: at least one?
+    pub fn is_empty(&self) -> bool {
+        self.first.is_none()
+    }
+
+    /// The summary of the rows pushed.
+    pub fn finish(self) -> Summary {
+        let mut s = self.s;
+        if let (Some(e_end), Some(b_end)) = self.last_energy {
+            if s.energy_balance_drift.is_some() {
                 // E_bal = E − W with W the (negative) work of D; dissipated = −W = E_bal − E.
                 s.energy_dissipated_j = Some(b_end - e_end);
             }
         }
         s
+    }
+}
+
+impl Summary {
+    /// Summarizes a trajectory (which has at least its initial row).
+    pub fn of(traj: &Trajectory) -> Self {
+        let mut acc = Accumulator::new(traj.model);
+        for row in &traj.rows {
+            acc.push(row);
+        }
+        acc.finish()
     }
 
     /// Warnings an analyst should see (empty if none).

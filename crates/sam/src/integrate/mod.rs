@@ -95,7 +95,10 @@ pub enum SettingsError {
         t_end_s: f64,
     },
     /// The table would have more rows than sam will write.
-    #[error("gives more than 10⁸ output rows; use a longer interval")]
+    #[error(
+        "gives more than 10¹² output rows, beyond what double precision resolves on the grid \
+         t = k·dt; use a longer interval"
+    )]
     TooManyRows {
         /// t_end / dt.
         rows: f64,
@@ -120,10 +123,17 @@ pub const RTOL_MIN: f64 = 1e-14;
 /// The largest relative tolerance accepted.
 pub const RTOL_MAX: f64 = 1e-2;
 
-/// The most output rows sam will write (t_end / dt).
-pub const MAX_ROWS: f64 = 1e8;
+/// The most output rows a grid may have (t_end / dt), even with `--force`: beyond, k·dt
+/// is no longer resolved in double precision. The work estimate ([`crate::work`]) refuses
+/// far fewer rows unless the user insists.
+pub const MAX_GRID_ROWS: f64 = 1e12;
 
 impl Integration {
+    /// Rows of the output grid t = 0, dt, …, up to t_end.
+    pub fn rows(&self) -> u64 {
+        dop853::last_row(self) as u64 + 1
+    }
+
     /// Checks the settings (also after command-line overrides).
     pub fn validate(&self) -> std::result::Result<(), SettingsError> {
         for (setting, value) in [
@@ -146,7 +156,7 @@ impl Integration {
             });
         }
         let rows = self.t_end_s / self.dt_s;
-        if rows > MAX_ROWS {
+        if rows > MAX_GRID_ROWS {
             return Err(SettingsError::TooManyRows { rows });
         }
         Ok(())

@@ -115,7 +115,7 @@ impl fmt::Display for SettingsOverrideError {
             }
             SettingsError::TooManyRows { rows } if self.given.t_end_s.is_some() => write!(
                 f,
-                "{t_end} with {dt} gives {rows:.1e} output rows, more than 10⁸; \
+                "{t_end} with {dt} gives {rows:.1e} output rows, more than 10¹²; \
                  shorten the run or lengthen the interval"
             ),
             e => write!(f, "{} {e}", self.source_of(e.setting())),

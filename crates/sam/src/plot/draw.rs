@@ -270,9 +270,12 @@ pub(super) fn svg(fig: &Figure, size: (u32, u32)) -> Result<String> {
     Ok(svg)
 }
 
-/// Draws the figure as PNG into the file `file`; `path` names the output in errors.
-pub(super) fn png(fig: &Figure, size: (u32, u32), file: &Path, path: &Path) -> Result<()> {
+/// The figure as PNG bytes; `path` names the output in errors.
+pub(super) fn png(fig: &Figure, size: (u32, u32), path: &Path) -> Result<Vec<u8>> {
     register_font();
-    let root = BitMapBackend::new(file, size).into_drawing_area();
-    draw(root, fig, path)
+    crate::output::png_bytes(size, |rgb| {
+        let root = BitMapBackend::with_buffer(rgb, size).into_drawing_area();
+        draw(root, fig, path)
+    })
+    .map_err(|e| e.at(path))
 }

@@ -4,7 +4,7 @@
 use super::chart::{Chart, Range};
 use super::Verdict;
 use crate::error::Result;
-use crate::output::{persist, temp_beside, write_atomic};
+use crate::output::write_atomic;
 use crate::plot::draw::{draw_err, register_font, FONT};
 use crate::plot::Format;
 use plotters::coord::Shift;
@@ -28,12 +28,12 @@ pub fn write_chart_figure(chart: &Chart, path: &Path) -> Result<()> {
         }
         Format::Png => {
             register_font();
-            let tmp = temp_beside(path, ".png")?;
-            {
-                let root = BitMapBackend::new(tmp.path(), CHART_SIZE).into_drawing_area();
-                draw(root, chart, path)?;
-            }
-            persist(tmp, path)
+            let png = crate::output::png_bytes(CHART_SIZE, |rgb| {
+                let root = BitMapBackend::with_buffer(rgb, CHART_SIZE).into_drawing_area();
+                draw(root, chart, path)
+            })
+            .map_err(|e| e.at(path))?;
+            write_atomic(path, &png)
         }
     }
 }

@@ -103,12 +103,13 @@ pub fn write(
             crate::output::write_atomic(path, svg.as_bytes()).map_err(SweepError::Sam)
         }
         crate::plot::Format::Png => {
-            let tmp = crate::output::temp_beside(path, ".png")?;
-            {
-                let root = BitMapBackend::new(tmp.path(), FIGURE_SIZE).into_drawing_area();
-                draw(root, plan, table, metric, &title).map_err(fail)?;
-            }
-            crate::output::persist(tmp, path).map_err(SweepError::Sam)
+            let png = crate::output::png_bytes(FIGURE_SIZE, |rgb| {
+                let root = BitMapBackend::with_buffer(rgb, FIGURE_SIZE).into_drawing_area();
+                draw(root, plan, table, metric, &title)
+                    .map_err(|reason| crate::plot::draw::draw_err(path, std::io::Error::other(reason)))
+            })
+            .map_err(|e| SweepError::Sam(e.at(path)))?;
+            crate::output::write_atomic(path, &png).map_err(SweepError::Sam)
         }
     }
 }
