@@ -54,6 +54,11 @@ pub struct Overrides {
     pub dt: Option<f64>,
     #[command(flatten)]
     pub tolerances: Tolerances,
+    /// Run even if the work estimate finds the run absurd (more than 2·10⁷ rows, or more
+    /// than 10⁸ steps forced by the fastest time scale); also lifts the step budget and
+    /// DOP853's stiffness test (docs/output.md, "Bounded work").
+    #[arg(long)]
+    pub force: bool,
     /// Print only the summary (no input echo, no progress bar).
     #[arg(long, short)]
     pub quiet: bool,

@@ -3,9 +3,8 @@
 //! exit code.
 
 use anyhow::{Context, Result};
-use args::{Cli, Command, CompareArgs, Model, PlotArgs, ReportArgs, RunArgs};
+use args::{Cli, Command, CompareArgs, PlotArgs, ReportArgs};
 use clap::Parser;
-use sam::engine::Engine;
 use sam::exact::ExactModel;
 use sam::linear::LinearModel;
 use sam::model::System;
@@ -18,6 +17,8 @@ use std::process::ExitCode;
 use terminal::{intro, simulate, Progress};
 
 mod args;
+mod run;
+mod signals;
 mod stability;
 mod sweep;
 mod terminal;
@@ -25,16 +26,22 @@ mod terminal;
 fn main() -> ExitCode {
     match run() {
         Ok(()) => ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("error: {err:#}");
-            ExitCode::FAILURE
-        }
+        Err(err) => match err.downcast_ref::<signals::Interrupted>() {
+            Some(stopped) => {
+                eprintln!("{stopped}");
+                ExitCode::from(stopped.code)
+            }
+            None => {
+                eprintln!("error: {err:#}");
+                ExitCode::FAILURE
+            }
+        },
     }
 }
 
 fn run() -> Result<()> {
     match Cli::parse().command {
-        Command::Run(args) => cmd_run(&args),
+        Command::Run(args) => run::cmd_run(&args),
         Command::Compare(args) => cmd_compare(&args),
         Command::Check { file } => cmd_check(&file),
         Command::Plot(args) => cmd_plot(&args),
@@ -45,57 +52,10 @@ fn run() -> Result<()> {
 }
 
 /// A plot's path checked before any work: its format (by extension), then as a target.
-fn check_plot(plot: Option<&Path>, inputs: &[&Path]) -> Result<()> {
+pub(crate) fn check_plot(plot: Option<&Path>, inputs: &[&Path]) -> Result<()> {
     if let Some(p) = plot {
         sam::plot::Format::of(p)?;
         check_file("--plot", p, inputs)?;
-    }
-    Ok(())
-}
-
-fn cmd_run(args: &RunArgs) -> Result<()> {
-    let system = load(&args.file, &args.overrides.settings())?;
-    let out = args.output_path();
-    check_file("-o", &out, &[&args.file])?;
-    check_plot(args.plot.as_deref(), &[&args.file])?;
-    // Built before echoing, so that a constants file asked for the exact model fails first.
-    let engine: Box<dyn Engine> = match args.model {
-        Model::Linear => Box::new(LinearModel::new(&system)),
-        Model::Exact => Box::new(ExactModel::new(&system)?),
-    };
-    intro(&system, args.overrides.quiet);
-    let traj = simulate(engine.as_ref(), &system, args.overrides.quiet)?;
-    sam::output::write_table(&out, &traj.rows, system.coordinates())
-        .with_context(|| format!("writing the table for {}", args.file.display()))?;
-    if let Some(p) = &args.plot {
-        let rigid = sam::compare::rigid_body(&system)?;
-        let fig = sam::plot::run_figure(
-            system.title(),
-            system.date(),
-            &traj.rows,
-            system.coordinates(),
-            &units(&system),
-            traj.model,
-            Some(&rigid.rows),
-        );
-        sam::plot::write_figure(&fig, p)?;
-    }
-    let summary = Summary::of(&traj);
-    print!("{}", summary.render(system.coordinates(), &units(&system)));
-    println!(
-        "steps            {} accepted, {} rejected, {} evaluations",
-        traj.accepted_steps, traj.rejected_steps, traj.evaluations
-    );
-    println!(
-        "table            {} ({} rows)",
-        out.display(),
-        traj.rows.len()
-    );
-    if let Some(p) = &args.plot {
-        println!("plot             {}", p.display());
-    }
-    for w in summary.warnings() {
-        eprintln!("{}", sam::summary::wrap(&format!("warning: {w}"), 80, 9));
     }
     Ok(())
 }
@@ -132,8 +92,11 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     // Fail before echoing or integrating if the exact model is not available.
     let exact_engine = ExactModel::new(&system)?;
     intro(&system, quiet);
-    let linear = simulate(&LinearModel::new(&system), &system, quiet)?;
-    let exact = simulate(&exact_engine, &system, quiet)?;
+    let force = args.overrides.force;
+    run::check_work(&args.file, &system, force)?;
+    let max_steps = sam::work::Estimate::max_steps(force);
+    let linear = simulate(&LinearModel::new(&system), &system, quiet, max_steps)?;
+    let exact = simulate(&exact_engine, &system, quiet, max_steps)?;
     let c = sam::compare::Comparison::of(linear, exact, args.threshold);
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating the output folder {}", args.output.display()))?;
@@ -191,6 +154,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         input_text: std::fs::read_to_string(&args.file)
             .with_context(|| format!("{}: cannot read the file", args.file.display()))?,
     };
+    run::check_work(&args.file, &system, args.overrides.force)?;
     let progress = Progress::new(&system, args.overrides.quiet);
     let report = sam::report::Report::build(&system, &options, &mut |m, t| progress.update(m, t))?;
     drop(progress);

@@ -4,7 +4,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use sam::engine::{Engine, Model};
-use sam::integrate::{integrate, Trajectory};
+use sam::integrate::Trajectory;
 use sam::model::System;
 use std::cell::RefCell;
 use std::io::IsTerminal;
@@ -78,12 +78,19 @@ impl Drop for Progress {
     }
 }
 
-/// Integrates with a progress bar on a terminal, silently otherwise.
-pub fn simulate(engine: &dyn Engine, system: &System, quiet: bool) -> sam::Result<Trajectory> {
+/// Integrates with a progress bar on a terminal, silently otherwise, within `max_steps`
+/// steps ([`sam::work::Estimate::max_steps`]).
+pub fn simulate(
+    engine: &dyn Engine,
+    system: &System,
+    quiet: bool,
+    max_steps: u64,
+) -> sam::Result<Trajectory> {
     let progress = Progress::new(system, quiet);
-    integrate(engine, system.integration(), &mut |t| {
-        progress.update(engine.model(), t)
-    })
+    let mut tell = |t| progress.update(engine.model(), t);
+    let mut control = sam::integrate::Control::new(&mut tell);
+    control.max_steps = max_steps;
+    sam::integrate::integrate_with(engine, system.integration(), &mut control)
 }
 
 /// A bar over the `len` cases of a sweep, on a terminal and without --quiet.

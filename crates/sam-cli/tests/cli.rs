@@ -166,13 +166,13 @@ fn overrides_are_checked() {
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     // A run too long for the file's dt is blamed on --t-end, the option given, not on dt.
     let out = sam(
-        &["run", file.to_str().unwrap(), "--t-end", "1e12"],
+        &["run", file.to_str().unwrap(), "--t-end", "1e13"],
         dir.path(),
     );
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(
-        err.contains("--t-end with integration.dt (from the file) gives 1.0e12 output rows"),
+        err.contains("--t-end with integration.dt (from the file) gives 1.0e13 output rows, more than 10¹²"),
         "{err}"
     );
     let out = sam(

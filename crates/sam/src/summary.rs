@@ -108,9 +108,12 @@ impl Accumulator {
         s.h_mag_drift = s.h_mag_drift.max((row.h_mag - h0_mag).abs() / h0_mag);
         s.h_vector_drift = s.h_vector_drift.max((row.h_n - h0).norm() / h0_mag);
         s.eps_norm_drift = s.eps_norm_drift.max((row.eps_sq() - 1.0).abs());
-        if let (Some(b0), Some(e0), Some(b), Some(drift)) =
-            (b0, e0, row.energy_balance_j, s.energy_balance_drift.as_mut())
-        {
+        if let (Some(b0), Some(e0), Some(b), Some(drift)) = (
+            b0,
+            e0,
+            row.energy_balance_j,
+            s.energy_balance_drift.as_mut(),
+        ) {
             let scale = e0.abs().max(f64::MIN_POSITIVE);
             *drift = drift.max((b - b0).abs() / scale);
         }

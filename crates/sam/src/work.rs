@@ -69,13 +69,17 @@ impl Estimate {
     /// The estimate for `system` integrated with `settings`.
     pub fn of(system: &System, settings: &Integration) -> Estimate {
         let scales = TimeScales::of(system);
-        let columns = 11 + 2 * system.coordinates().len() + 5;
+        let columns = 11 + 2 * system.coordinates().len();
         let rows = settings.rows();
         let min_steps = settings.t_end_s / scales.explicit_step_limit_s();
         Estimate {
             rows,
             table_bytes: rows as f64 * columns as f64 * BYTES_PER_NUMBER,
-            min_steps: if min_steps.is_finite() { min_steps } else { 0.0 },
+            min_steps: if min_steps.is_finite() {
+                min_steps
+            } else {
+                0.0
+            },
             scales,
         }
     }

@@ -272,8 +272,18 @@ pub fn integrate<E: Engine + ?Sized>(
     settings: &Integration,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory> {
+    integrate_with(engine, settings, &mut Control::new(progress))
+}
+
+/// [`integrate`] under `control` (a step budget of the caller's, a stop flag): every row
+/// handed on before a stop is in the trajectory.
+pub fn integrate_with<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+) -> Result<Trajectory> {
     let mut rows = Vec::with_capacity(dop853::last_row(settings).saturating_add(1).min(1 << 20));
-    let stats = stream(engine, settings, &mut Control::new(progress), &mut |row| {
+    let stats = stream(engine, settings, control, &mut |row| {
         rows.push(row);
         Ok(Flow::Continue)
     })?;

@@ -105,8 +105,9 @@ pub fn write(
         crate::plot::Format::Png => {
             let png = crate::output::png_bytes(FIGURE_SIZE, |rgb| {
                 let root = BitMapBackend::with_buffer(rgb, FIGURE_SIZE).into_drawing_area();
-                draw(root, plan, table, metric, &title)
-                    .map_err(|reason| crate::plot::draw::draw_err(path, std::io::Error::other(reason)))
+                draw(root, plan, table, metric, &title).map_err(|reason| {
+                    crate::plot::draw::draw_err(path, std::io::Error::other(reason))
+                })
             })
             .map_err(|e| SweepError::Sam(e.at(path)))?;
             crate::output::write_atomic(path, &png).map_err(SweepError::Sam)

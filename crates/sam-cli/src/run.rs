@@ -1,0 +1,124 @@
+//! `sam run`: the table streamed to `OUT.csv.partial` and renamed when complete, the
+//! summary computed row by row, thinned rows for the plot, and SIGINT/SIGTERM stopping
+//! the run at a whole row (see [`crate::signals`]).
+
+use crate::args::{Model, RunArgs};
+use crate::signals::{Interrupted, Signals};
+use crate::terminal::{intro, Progress};
+use anyhow::Result;
+use sam::engine::Engine;
+use sam::exact::ExactModel;
+use sam::integrate::Control;
+use sam::linear::LinearModel;
+use sam::model::System;
+use sam::overrides::load;
+use sam::target::check_file;
+use sam::units::coordinate_units as units;
+use sam::work::Estimate;
+use std::path::Path;
+
+/// The work estimate of `system` (read from `file`) checked before any work: an absurd
+/// run is refused with its numbers unless `force` ([`sam::work`]).
+pub fn check_work(file: &Path, system: &System, force: bool) -> Result<()> {
+    let settings = system.integration();
+    Estimate::of(system, settings)
+        .check(settings, force)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))
+}
+
+/// `sam run FILE`.
+pub fn cmd_run(args: &RunArgs) -> Result<()> {
+    let system = load(&args.file, &args.overrides.settings())?;
+    let out = args.output_path();
+    check_file("-o", &out, &[&args.file])?;
+    crate::check_plot(args.plot.as_deref(), &[&args.file])?;
+    // Built before echoing, so that a constants file asked for the exact model fails first.
+    let engine: Box<dyn Engine> = match args.model {
+        Model::Linear => Box::new(LinearModel::new(&system)),
+        Model::Exact => Box::new(ExactModel::new(&system)?),
+    };
+    let settings = *system.integration();
+    let force = args.overrides.force;
+    check_work(&args.file, &system, force)?;
+    intro(&system, args.overrides.quiet);
+    let signals = Signals::install()?;
+    let stop = || signals.stop();
+    let progress = Progress::new(&system, args.overrides.quiet);
+    let model = engine.model();
+    let mut tell = |t: f64| progress.update(model, t);
+    let mut control = Control {
+        max_steps: Estimate::max_steps(force),
+        stop: &stop,
+        progress: &mut tell,
+    };
+    let run = sam::run::to_table(
+        engine.as_ref(),
+        &system,
+        &settings,
+        &out,
+        &mut control,
+        args.plot.is_some(),
+    );
+    drop(progress);
+    let run = run?;
+    if let (Some((signal, code)), false) = (signals.received(), run.complete) {
+        return Err(Interrupted {
+            code,
+            message: format!(
+                "interrupted by {signal} at t = {} s: the {} rows computed are kept in {}; {} \
+                 was not written",
+                run.summary.t_end_s,
+                run.stats.rows,
+                run.table.display(),
+                out.display()
+            ),
+        }
+        .into());
+    }
+    if let Some(p) = &args.plot {
+        let mut quiet = |_: f64| {};
+        let mut control = Control {
+            max_steps: Estimate::max_steps(force),
+            stop: &stop,
+            progress: &mut quiet,
+        };
+        let rigid = sam::run::rigid_body_kept(&system, &mut control)?;
+        if let Some((signal, code)) = signals.received() {
+            return Err(Interrupted {
+                code,
+                message: format!(
+                    "interrupted by {signal}: the table {} is complete; the plot was not drawn",
+                    run.table.display()
+                ),
+            }
+            .into());
+        }
+        let fig = sam::plot::run_figure(
+            system.title(),
+            system.date(),
+            &run.kept,
+            system.coordinates(),
+            &units(&system),
+            model,
+            Some(&rigid),
+        );
+        sam::plot::write_figure(&fig, p)?;
+    }
+    print!(
+        "{}",
+        run.summary.render(system.coordinates(), &units(&system))
+    );
+    let s = run.stats;
+    println!(
+        "steps            {} accepted, {} rejected, {} evaluations",
+        s.accepted_steps, s.rejected_steps, s.evaluations
+    );
+    println!("table            {} ({} rows)", out.display(), s.rows);
+    if let Some(p) = &args.plot {
+        println!("plot             {}", p.display());
+    }
+    for w in run.summary.warnings() {
+        eprintln!("{}", sam::summary::wrap(&format!("warning: {w}"), 80, 9));
+    }
+    Ok(())
+}

@@ -1,0 +1,65 @@
+//! SIGINT and SIGTERM during a run: the handler only sets a flag, which the integrator
+//! polls after every step ([`sam::integrate::Control::stop`]); the run then stops at a
+//! whole row, keeps its partial table and exits with 130 (SIGINT) or 143 (SIGTERM). A
+//! second signal of the same kind ends the program at once with the same code.
+
+use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::flag;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// The flags the handlers set.
+pub struct Signals {
+    int: Arc<AtomicBool>,
+    term: Arc<AtomicBool>,
+}
+
+impl Signals {
+    /// Installs the handlers of SIGINT and SIGTERM.
+    pub fn install() -> std::io::Result<Signals> {
+        let (int, term) = (
+            Arc::new(AtomicBool::new(false)),
+            Arc::new(AtomicBool::new(false)),
+        );
+        for (signal, seen, code) in [(SIGINT, &int, 130), (SIGTERM, &term, 143)] {
+            // Registered first, so it sees the flag before this signal sets it: a second
+            // signal exits at once.
+            flag::register_conditional_shutdown(signal, code, Arc::clone(seen))?;
+            flag::register(signal, Arc::clone(seen))?;
+        }
+        Ok(Signals { int, term })
+    }
+
+    /// Whether a signal asked the run to stop.
+    pub fn stop(&self) -> bool {
+        self.int.load(Ordering::Relaxed) || self.term.load(Ordering::Relaxed)
+    }
+
+    /// The signal received, if any: its name and the exit code it calls for.
+    pub fn received(&self) -> Option<(&'static str, u8)> {
+        if self.int.load(Ordering::Relaxed) {
+            Some(("SIGINT", 130))
+        } else if self.term.load(Ordering::Relaxed) {
+            Some(("SIGTERM", 143))
+        } else {
+            None
+        }
+    }
+}
+
+/// A run ended by a signal: `main` exits with `code` after printing the message.
+#[derive(Debug)]
+pub struct Interrupted {
+    /// 130 or 143.
+    pub code: u8,
+    /// What was kept.
+    pub message: String,
+}
+
+impl std::fmt::Display for Interrupted {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Interrupted {}

@@ -1,0 +1,159 @@
+//! Interrupted runs: SIGINT, SIGTERM and SIGKILL really sent to a child `sam run` midway.
+//! The partial table `OUT.csv.partial` must hold the header and whole rows only (every
+//! field a number, t on the grid and increasing), `OUT.csv` must not exist, nothing hidden
+//! may be left, and the exit code must be 130 (SIGINT), 143 (SIGTERM) or death by SIGKILL.
+
+mod common;
+
+use common::example;
+use std::os::unix::process::ExitStatusExt;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// A long run (10⁷ rows) of the paper's example writing `s.csv` in `dir`.
+fn long_run(dir: &Path, extra: &[&str]) -> Child {
+    let file = example("nutation_damper.toml");
+    Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args([
+            "run",
+            file.to_str().expect("utf-8 path"),
+            "-q",
+            "-o",
+            "s.csv",
+        ])
+        .args(["--t-end", "1000", "--dt", "1e-4"])
+        .args(extra)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sam starts")
+}
+
+/// Waits until `path` holds more than `bytes` bytes (or 60 s pass).
+fn wait_for(path: &Path, bytes: u64) {
+    let start = Instant::now();
+    while std::fs::metadata(path).map_or(0, |m| m.len()) <= bytes {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "{} never grew",
+            path.display()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn send(child: &Child, signal: libc::c_int) {
+    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
+    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
+    let rc = unsafe { libc::kill(pid, signal) };
+    assert_eq!(rc, 0, "kill failed");
+}
+
+/// Checks the partial table: header, then whole rows of numbers with t = k·1e-4 s. Returns
+/// the number of rows.
+fn check_partial(dir: &Path) -> usize {
+    assert!(!dir.join("s.csv").exists(), "s.csv must not be written");
+    let names: Vec<String> = std::fs::read_dir(dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(
+        names,
+        ["s.csv.partial"],
+        "only the partial table, nothing hidden"
+    );
+    let text = std::fs::read_to_string(dir.join("s.csv.partial")).expect("partial table");
+    assert!(text.ends_with('\n'), "the last row is whole");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(header[..2], ["t", "alpha_deg"]);
+    let mut rows = 0;
+    for (k, line) in lines.enumerate() {
+        let fields: Vec<f64> = line
+            .split(',')
+            .map(|c| {
+                c.parse()
+                    .unwrap_or_else(|_| panic!("row {k}: {c:?} is not a number"))
+            })
+            .collect();
+        assert_eq!(fields.len(), header.len(), "row {k} is whole");
+        assert!(
+            (fields[0] - k as f64 * 1e-4).abs() < 1e-9,
+            "row {k}: t = {}",
+            fields[0]
+        );
+        rows += 1;
+    }
+    rows
+}
+
+fn interrupted(signal: libc::c_int, name: &str, code: i32) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let child = long_run(dir.path(), &[]);
+    wait_for(&dir.path().join("s.csv.partial"), 200_000);
+    send(&child, signal);
+    let out = child.wait_with_output().expect("sam ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{err}");
+    let rows = check_partial(dir.path());
+    assert!(rows > 100, "{rows} rows");
+    assert!(
+        err.contains(&format!("interrupted by {name}"))
+            && err.contains(&format!(
+                "the {rows} rows computed are kept in s.csv.partial"
+            ))
+            && err.contains("s.csv was not written"),
+        "{err}"
+    );
+}
+
+#[test]
+fn regress_sigint_stops_at_a_whole_row_keeps_the_partial_table_exits_130() {
+    interrupted(libc::SIGINT, "SIGINT", 130);
+}
+
+#[test]
+fn regress_sigterm_stops_at_a_whole_row_keeps_the_partial_table_exits_143() {
+    interrupted(libc::SIGTERM, "SIGTERM", 143);
+}
+
+#[test]
+fn regress_sigkill_leaves_whole_rows_only() {
+    for wait in [300_000, 3_000_000] {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let child = long_run(dir.path(), &[]);
+        wait_for(&dir.path().join("s.csv.partial"), wait);
+        send(&child, libc::SIGKILL);
+        let out = child.wait_with_output().expect("sam ends");
+        assert_eq!(out.status.signal(), Some(libc::SIGKILL));
+        assert!(check_partial(dir.path()) > 100);
+    }
+}
+
+#[test]
+fn regress_forced_stiff_run_is_interruptible() {
+    // A spring of 5e16 N/m: refused without --force; with it the run crawls (steps of
+    // 1e-7 s) until SIGINT stops it at its last whole row.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read_to_string(example("nutation_damper.toml"))
+        .expect("example")
+        .replace("sigma = 52.748 ", "sigma = 5e16 ");
+    std::fs::write(dir.path().join("stiff.toml"), text).expect("write");
+    let child = Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(["run", "stiff.toml", "-q", "-o", "s.csv", "--force"])
+        .current_dir(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sam starts");
+    wait_for(&dir.path().join("s.csv.partial"), 0);
+    std::thread::sleep(Duration::from_millis(500));
+    send(&child, libc::SIGINT);
+    let out = child.wait_with_output().expect("sam ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("kept in s.csv.partial"), "{err}");
+    assert!(!dir.path().join("s.csv").exists());
+}
