@@ -172,7 +172,9 @@ fn overrides_are_checked() {
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(
-        err.contains("--t-end with integration.dt (from the file) gives 1.0e13 output rows, more than 10¹²"),
+        err.contains(
+            "--t-end with integration.dt (from the file) gives 1.0e13 output rows, more than 10¹²"
+        ),
         "{err}"
     );
     let out = sam(
