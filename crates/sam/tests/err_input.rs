@@ -4,6 +4,7 @@
 mod common;
 use common::with_line;
 use sam::error::{Reason, SamError};
+use sam::expr::ExprErrorKind;
 use sam::input::Form;
 use sam::model::System;
 use sam::problems::{NUTATION_DAMPER as F, NUTATION_DAMPER_CONSTANTS as C};
@@ -50,7 +51,10 @@ fn assert_undefined(text: &str, field: &str, name: &str) {
     assert_eq!(f, field);
     match reason {
         Reason::Expression { error, .. } => {
-            assert_eq!(error.message, format!("undefined name `{name}`"))
+            assert_eq!(
+                error.kind,
+                ExprErrorKind::UndefinedName { name: name.into() }
+            )
         }
         other => panic!("not an expression error: {other:?}"),
     }

@@ -48,22 +48,87 @@ pub struct Scope<'a> {
     pub vars: &'a [String],
 }
 
-/// Why a text is not a valid expression.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a text is not a valid expression: what ([`ExprErrorKind`]) and where.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{kind} (at character {})", .position + 1)]
 pub struct ExprError {
     /// Byte offset in the text where the problem was found.
     pub position: usize,
     /// What is wrong.
-    pub message: String,
+    pub kind: ExprErrorKind,
 }
 
-impl fmt::Display for ExprError {
+/// What is wrong with an expression. Names and numbers quoted back are cut to 40
+/// characters (with `…`), so a huge value never floods a message.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExprErrorKind {
+    /// Digits and dots that do not make a number (`1.2.3`).
+    #[error("`{text}` is not a number")]
+    NotANumber {
+        /// The text as written (cut).
+        text: String,
+    },
+    /// A character no expression uses (`$`).
+    #[error("unexpected character `{found}`")]
+    UnexpectedCharacter {
+        /// The character.
+        found: char,
+    },
+    /// The text ends where an operand is needed (`x +`, or an empty text).
+    #[error("expression ends too early")]
+    EndsTooEarly,
+    /// A call of a function sam does not know.
+    #[error("unknown function `{name}`")]
+    UnknownFunction {
+        /// The name (cut).
+        name: String,
+    },
+    /// A token where it cannot stand (`x * * x`, `2 x`, `x)`).
+    #[error("unexpected {found}")]
+    Unexpected {
+        /// What was found.
+        found: Found,
+    },
+    /// A `(` or a function call not closed where it must be.
+    #[error("expected `)`, found {found}")]
+    ExpectedClose {
+        /// What was found instead: a `,` or the end.
+        found: Found,
+    },
+    /// `atan2` called with one argument.
+    #[error("expected `,`, found `)` (atan2 takes two arguments)")]
+    Atan2NeedsTwoArguments,
+    /// A name that is no variable, parameter or constant of the file.
+    #[error("undefined name `{name}`")]
+    UndefinedName {
+        /// The name (cut).
+        name: String,
+    },
+}
+
+/// What a parse error found at its position.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Found {
+    /// A number.
+    Number(f64),
+    /// A name (cut to 40 characters).
+    Name(String),
+    /// An operator or punctuation: `+ - * / ^ ( ) ,`.
+    Symbol(char),
+    /// The end of the text.
+    End,
+}
+
+impl fmt::Display for Found {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} (at character {})", self.message, self.position + 1)
+        match self {
+            Found::Number(x) => write!(f, "number {x}"),
+            Found::Name(n) => write!(f, "name `{n}`"),
+            Found::Symbol(c) => write!(f, "`{c}`"),
+            Found::End => write!(f, "the end of the expression"),
+        }
     }
 }
-
-impl std::error::Error for ExprError {}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Func {

@@ -6,7 +6,7 @@
 //! folding constant sub-expressions as it goes (a constant operand is always a single
 //! [`Op::Const`] at the end of the program, so folding looks at the last one or two ops).
 
-use super::{Expr, ExprError, Func, Op, Scope};
+use super::{Expr, ExprError, ExprErrorKind as Kind, Found, Func, Op, Scope};
 
 /// Longest name or number quoted back in a message, in characters.
 const QUOTE_MAX_CHARS: usize = 40;
@@ -19,13 +19,17 @@ enum TokKind {
 }
 
 impl TokKind {
-    fn describe(&self) -> String {
+    fn found(&self) -> Found {
         match self {
-            TokKind::Num(x) => format!("number {x}"),
-            TokKind::Name(n) => format!("name `{}`", quote(n)),
-            TokKind::Op(c) => format!("`{c}`"),
+            TokKind::Num(x) => Found::Number(*x),
+            TokKind::Name(n) => Found::Name(quote(n)),
+            TokKind::Op(c) => Found::Symbol(*c),
         }
     }
+}
+
+fn error(position: usize, kind: Kind) -> ExprError {
+    ExprError { position, kind }
 }
 
 /// `text` cut to [`QUOTE_MAX_CHARS`] characters, with `…` if it was longer.
@@ -68,10 +72,9 @@ fn tokenize(text: &str) -> Result<Vec<Tok>, ExprError> {
                 }
             }
             let s = &text[start..i];
-            let value = s.parse::<f64>().map_err(|_| ExprError {
-                position: start,
-                message: format!("`{}` is not a number", quote(s)),
-            })?;
+            let value = s
+                .parse::<f64>()
+                .map_err(|_| error(start, Kind::NotANumber { text: quote(s) }))?;
             out.push(Tok {
                 kind: TokKind::Num(value),
                 pos: start,
@@ -93,10 +96,7 @@ fn tokenize(text: &str) -> Result<Vec<Tok>, ExprError> {
             i += 1;
         } else {
             let c = text[i..].chars().next().unwrap_or('?');
-            return Err(ExprError {
-                position: i,
-                message: format!("unexpected character `{c}`"),
-            });
+            return Err(error(i, Kind::UnexpectedCharacter { found: c }));
         }
     }
     Ok(out)
@@ -217,10 +217,7 @@ impl Program {
 }
 
 fn end_error(end: usize) -> ExprError {
-    ExprError {
-        position: end,
-        message: "expression ends too early".to_string(),
-    }
+    error(end, Kind::EndsTooEarly)
 }
 
 /// Parses `text` against `scope` into a folded postfix program.
@@ -257,10 +254,10 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
                             match Func::from_name(name) {
                                 Some(f) => Call::One(f),
                                 None => {
-                                    return Err(ExprError {
-                                        position: tok.pos,
-                                        message: format!("unknown function `{}`", quote(name)),
-                                    })
+                                    return Err(error(
+                                        tok.pos,
+                                        Kind::UnknownFunction { name: quote(name) },
+                                    ))
                                 }
                             }
                         };
@@ -280,10 +277,12 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
                 TokKind::Op('-') => stack.push(Pending::Neg),
                 TokKind::Op('+') => {}
                 TokKind::Op(c) => {
-                    return Err(ExprError {
-                        position: tok.pos,
-                        message: format!("unexpected `{c}`"),
-                    })
+                    return Err(error(
+                        tok.pos,
+                        Kind::Unexpected {
+                            found: Found::Symbol(*c),
+                        },
+                    ))
                 }
             }
             continue;
@@ -318,16 +317,20 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
                         want_operand = true;
                     }
                     Some(Pending::Open { call: None, .. }) | None => {
-                        return Err(ExprError {
-                            position: tok.pos,
-                            message: "unexpected `,`".to_string(),
-                        })
+                        return Err(error(
+                            tok.pos,
+                            Kind::Unexpected {
+                                found: Found::Symbol(','),
+                            },
+                        ))
                     }
                     Some(_) => {
-                        return Err(ExprError {
-                            position: tok.pos,
-                            message: "expected `)`, found `,`".to_string(),
-                        })
+                        return Err(error(
+                            tok.pos,
+                            Kind::ExpectedClose {
+                                found: Found::Symbol(','),
+                            },
+                        ))
                     }
                 }
             }
@@ -344,27 +347,27 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
                         args,
                     }) => {
                         if args != 2 {
-                            return Err(ExprError {
-                                position: tok.pos,
-                                message: "expected `,`, found `)` (atan2 takes two arguments)"
-                                    .to_string(),
-                            });
+                            return Err(error(tok.pos, Kind::Atan2NeedsTwoArguments));
                         }
                         out.binary(Op::Atan2, f64::atan2);
                     }
                     _ => {
-                        return Err(ExprError {
-                            position: tok.pos,
-                            message: "unexpected `)`".to_string(),
-                        })
+                        return Err(error(
+                            tok.pos,
+                            Kind::Unexpected {
+                                found: Found::Symbol(')'),
+                            },
+                        ))
                     }
                 }
             }
             other => {
-                return Err(ExprError {
-                    position: tok.pos,
-                    message: format!("unexpected {}", other.describe()),
-                })
+                return Err(error(
+                    tok.pos,
+                    Kind::Unexpected {
+                        found: other.found(),
+                    },
+                ))
             }
         }
     }
@@ -373,10 +376,7 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
     }
     while let Some(top) = stack.pop() {
         if let Pending::Open { .. } = top {
-            return Err(ExprError {
-                position: end,
-                message: "expected `)`, found the end of the expression".to_string(),
-            });
+            return Err(error(end, Kind::ExpectedClose { found: Found::End }));
         }
         out.emit(top);
     }
@@ -403,9 +403,6 @@ fn resolve(name: &str, pos: usize, scope: &Scope<'_>) -> Result<Op, ExprError> {
     } else if name == "pi" {
         Ok(Op::Const(std::f64::consts::PI))
     } else {
-        Err(ExprError {
-            position: pos,
-            message: format!("undefined name `{}`", quote(name)),
-        })
+        Err(error(pos, Kind::UndefinedName { name: quote(name) }))
     }
 }

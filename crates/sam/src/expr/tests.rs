@@ -2,6 +2,7 @@
 
 use super::*;
 use num_dual::HyperDual64;
+use ExprErrorKind as Kind;
 
 fn parse(text: &str, params: &[(&str, f64)], vars: &[&str]) -> Result<Expr, ExprError> {
     let params: HashMap<String, f64> = params.iter().map(|(k, v)| (k.to_string(), *v)).collect();
@@ -55,29 +56,27 @@ fn derivatives_by_hyperdual() {
 
 #[test]
 fn errors_say_what_and_where() {
+    let kind = |t: &str| parse(t, &[], &["x"]).unwrap_err().kind;
     let err = parse("a*x + b", &[("a", 1.0)], &["x"]).unwrap_err();
-    assert_eq!(err.message, "undefined name `b`");
+    assert_eq!(err.kind, Kind::UndefinedName { name: "b".into() });
     assert_eq!(err.position, 6);
-    assert!(parse("2*(x", &[], &["x"])
-        .unwrap_err()
-        .message
-        .contains("expected `)`"));
-    assert!(parse("foo(x)", &[], &["x"])
-        .unwrap_err()
-        .message
-        .contains("unknown function"));
-    assert!(parse("x $ 2", &[], &["x"])
-        .unwrap_err()
-        .message
-        .contains("unexpected character"));
-    assert!(parse("", &[], &[])
-        .unwrap_err()
-        .message
-        .contains("ends too early"));
-    assert!(parse("x x", &[], &["x"])
-        .unwrap_err()
-        .message
-        .contains("unexpected"));
+    assert_eq!(err.to_string(), "undefined name `b` (at character 7)");
+    assert_eq!(kind("2*(x"), Kind::ExpectedClose { found: Found::End });
+    assert_eq!(kind("foo(x)"), Kind::UnknownFunction { name: "foo".into() });
+    assert_eq!(kind("x $ 2"), Kind::UnexpectedCharacter { found: '$' });
+    assert_eq!(kind(""), Kind::EndsTooEarly);
+    assert_eq!(
+        kind("1.2.3"),
+        Kind::NotANumber {
+            text: "1.2.3".into()
+        }
+    );
+    assert_eq!(
+        kind("x x"),
+        Kind::Unexpected {
+            found: Found::Name("x".into())
+        }
+    );
 }
 
 #[test]
@@ -135,20 +134,42 @@ fn constants_fold_inside_variable_expressions() {
 
 #[test]
 fn function_arguments_are_checked() {
-    let msg = |t: &str| parse(t, &[], &["x"]).unwrap_err().message;
+    let err = |t: &str| parse(t, &[], &["x"]).unwrap_err();
+    let symbol = |c| Found::Symbol(c);
+    for (text, kind) in [
+        ("atan2(x)", Kind::Atan2NeedsTwoArguments),
+        ("sin(x, x)", Kind::ExpectedClose { found: symbol(',') }),
+        ("atan2(x, x, x)", Kind::ExpectedClose { found: symbol(',') }),
+        ("x, x", Kind::Unexpected { found: symbol(',') }),
+        ("(x, x)", Kind::Unexpected { found: symbol(',') }),
+        ("sin()", Kind::Unexpected { found: symbol(')') }),
+        ("x)", Kind::Unexpected { found: symbol(')') }),
+        ("(x", Kind::ExpectedClose { found: Found::End }),
+        ("x +", Kind::EndsTooEarly),
+        ("x * * x", Kind::Unexpected { found: symbol('*') }),
+        (
+            "2 x",
+            Kind::Unexpected {
+                found: Found::Name("x".into()),
+            },
+        ),
+        (
+            "x 2",
+            Kind::Unexpected {
+                found: Found::Number(2.0),
+            },
+        ),
+    ] {
+        assert_eq!(err(text).kind, kind, "{text}");
+    }
+    // The messages, as a user reads them.
+    let msg = |t: &str| err(t).kind.to_string();
     assert_eq!(
         msg("atan2(x)"),
         "expected `,`, found `)` (atan2 takes two arguments)"
     );
     assert_eq!(msg("sin(x, x)"), "expected `)`, found `,`");
-    assert_eq!(msg("atan2(x, x, x)"), "expected `)`, found `,`");
-    assert_eq!(msg("x, x"), "unexpected `,`");
-    assert_eq!(msg("(x, x)"), "unexpected `,`");
-    assert_eq!(msg("sin()"), "unexpected `)`");
-    assert_eq!(msg("x)"), "unexpected `)`");
     assert_eq!(msg("(x"), "expected `)`, found the end of the expression");
-    assert_eq!(msg("x +"), "expression ends too early");
-    assert_eq!(msg("x * * x"), "unexpected `*`");
     assert_eq!(msg("2 x"), "unexpected name `x`");
     assert_eq!(msg("x 2"), "unexpected number 2");
     let e = parse("atan2(x, 1) + atan2(1, x)", &[], &["x"]).unwrap();
@@ -159,8 +180,13 @@ fn function_arguments_are_checked() {
 fn messages_quote_at_most_a_short_name() {
     let long = "y".repeat(10_000);
     let err = parse(&format!("x + {long}"), &[], &["x"]).unwrap_err();
-    assert!(err.message.chars().count() < 80, "{}", err.message);
-    assert!(err.message.starts_with("undefined name `yyyy"));
+    let Kind::UndefinedName { name } = &err.kind else {
+        panic!("{err}")
+    };
+    assert_eq!(name.chars().count(), 41, "cut to 40 characters and `…`");
+    let message = err.kind.to_string();
+    assert!(message.chars().count() < 80, "{message}");
+    assert!(message.starts_with("undefined name `yyyy"));
     assert_eq!(one_line("abc\ndef", 80), "abc…");
     assert_eq!(one_line(&"é".repeat(100), 3), "ééé…");
     assert_eq!(one_line("short", 80), "short");
