@@ -9,14 +9,18 @@
 //! printed as `slope: X` (least squares over the sizes run). Set-up times (reading and
 //! checking the file; building the engine) are printed beside.
 //!
+//! Then the exact model ([`sam::exact::ExactModel`]) on spring chains (`sam::problems::
+//! spring_chain`, n particles each on its own coordinate), printed as `exact slope: X`.
+//!
 //! Run: `cargo bench -p sam --bench scale` (or `scripts/bench_scale.sh`); with `--test`,
 //! each size is evaluated a few times only (a smoke test).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use sam::engine::Engine;
+use sam::exact::ExactModel;
 use sam::linear::{EngineKind, LinearModel};
 use sam::model::System;
-use sam::problems::boom;
+use sam::problems::{boom, spring_chain};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -32,8 +36,9 @@ fn state(n: usize) -> Vec<f64> {
 }
 
 /// Seconds per evaluation: the median over `batches` batches of evaluations.
-fn per_rhs_s(engine: &LinearModel, n: usize, batches: usize) -> f64 {
-    let y = state(n);
+fn per_rhs_s(engine: &dyn Engine, n: usize, batches: usize) -> f64 {
+    let mut y = state(n);
+    y.resize(engine.dim(), 0.0);
     let mut dy = vec![0.0; y.len()];
     // Enough evaluations per batch to last about a millisecond.
     let t0 = Instant::now();
@@ -99,9 +104,28 @@ fn family(label: &str, sizes: &[(usize, String)], batches: usize) -> Vec<(usize,
     systems
 }
 
+/// The exact model's cost per evaluation on spring chains; prints `exact slope: X`.
+fn exact_family(batches: usize) {
+    println!("exact model, spring chains (one coordinate per particle)");
+    let mut points = Vec::new();
+    for n in [12usize, 25, 50, 100] {
+        let system =
+            System::from_toml_str(&spring_chain(n, 1.0, 0.1), "chain.toml").expect("valid");
+        let engine = ExactModel::new(&system).expect("functions form");
+        let cost = per_rhs_s(&engine, n, batches);
+        println!("  n = {n:>4}: {:>10.2} µs per RHS", cost * 1e6);
+        points.push((n, cost));
+    }
+    println!(
+        "exact slope: {:.2}  (exact model, per-RHS cost against n, log-log)",
+        slope(&points)
+    );
+}
+
 fn bench(c: &mut Criterion) {
     let quick = std::env::args().any(|a| a == "--test");
     let batches = if quick { 1 } else { 15 };
+    exact_family(batches);
     // Lumped: n = 2N; the element count is capped (sam::appendage::check::MAX_ELEMENTS).
     let lumped: Vec<(usize, String)> = [5usize, 15, 50, 100]
         .iter()

@@ -23,7 +23,7 @@ use crate::engine::{eps_of, Engine, Model, Row};
 use crate::error::{Result, SamError, Unsupported};
 use crate::forces::Forces;
 use crate::jet::{BodyJet, Mat3, Vec3};
-use crate::mass::{MassProperties, Needs};
+use crate::mass::{convective, MassProperties, Needs};
 use crate::model::{Geometry, System};
 use crate::scalar::Real;
 use nalgebra::{DVector, Matrix3, Vector3};
@@ -75,8 +75,9 @@ impl ExactModel {
         self.system.n()
     }
 
-    /// Mass properties at configuration `q`, in the (possibly rotated) B.
-    fn mass_properties<T: Real>(&self, q: &[T]) -> MassProperties<T> {
+    /// Mass properties at configuration `q`, in the (possibly rotated) B, and the velocity
+    /// terms κ_u = Σ_{r,s} (M_{ur,s} − ½ M_{rs,u}) q̇_r q̇_s ([`crate::mass::convective`]).
+    fn mass_properties<T: Real>(&self, q: &[T], qd: &[T]) -> (MassProperties<T>, Vec<T>) {
         let rotation = self.system.b_rotation();
         let jets: Vec<(f64, Mat3, BodyJet<T>)> = self
             .geometry
@@ -96,9 +97,10 @@ impl ExactModel {
             .collect();
         let needs = Needs {
             inertia_rs: false,
-            m_s: true,
+            m_s: false,
         };
-        MassProperties::from_jets(self.n(), &jets, needs)
+        let kappa = convective(self.n(), &jets, qd);
+        (MassProperties::from_jets(self.n(), &jets, needs), kappa)
     }
 
     fn point(&self, y: &[f64]) -> Point {
@@ -113,7 +115,7 @@ impl ExactModel {
         let n = self.n();
         let w = *w;
         let zero = T::from(0.0);
-        let mp = self.mass_properties(q);
+        let (mp, kappa) = self.mass_properties(q, qd);
         let i_inv = T::inverse3(&mp.inertia).unwrap_or_else(|| Matrix3::from_element(zero));
         let mut hq = Vector3::from_element(zero);
         let mut i_dot = Matrix3::from_element(zero);
@@ -135,12 +137,10 @@ impl ExactModel {
         let mut b = DVector::from_element(n, zero);
         for u in 0..n {
             let ih_u = i_inv * mp.h[u];
-            let mut rhs = -ih_u.dot(&free) + w.dot(&(mp.inertia_r[u] * w)) * 0.5 - v_u[u] + d_u[u];
+            let mut rhs =
+                -ih_u.dot(&free) + w.dot(&(mp.inertia_r[u] * w)) * 0.5 - v_u[u] + d_u[u] - kappa[u]; // −(M_ur,s − ½M_rs,u) q̇_r q̇_s
             for r in 0..n {
                 rhs -= w.dot(&(mp.h_ur[u][r] - mp.h_ur[r][u])) * qd[r];
-                for s in 0..n {
-                    rhs -= (mp.m_s[s][(u, r)] - mp.m_s[u][(r, s)] * 0.5) * qd[r] * qd[s];
-                }
             }
             b[u] = rhs; // (19), with ω̇ eliminated through (16)
         }

@@ -237,6 +237,91 @@ impl<T: Real> MassProperties<T> {
     }
 }
 
+/// The velocity terms of the exact equations (19), contracted without forming M_{ur,s}:
+/// κ_u = Σ_{r,s} (M_{ur,s} − ½ M_{rs,u}) q̇_r q̇_s, at the configuration of the jets.
+///
+/// Body by body (local coordinates a, b, c of its `deps`), with ġ-like sums
+/// A = Σ_{b,c} g_{,bc} q̇_b q̇_c, Ω = Σ_b ω_{,b} q̇_b, W_a = Σ_c ω_{,ac} q̇_c,
+/// W'_a = Σ_b ω_{,ba} q̇_b, B = Σ_b W_b q̇_b and J̇ = Σ_c J_{,c} q̇_c, the product rule on
+/// (55) gives
+///
+/// ```text
+/// κ_a = m g_{,a}·A + (W_a − W'_a)·J Ω + ω_{,a}·J̇ Ω + ω_{,a}·J B − ½ Ω·J_{,a} Ω
+/// ```
+///
+/// and the particle at S* (mass −m, g*_{,u} = Σ m_R g^R_{,u} / m) adds
+/// −(Σ_R m_R g^R_{,u})·(Σ_R m_R A^R) / m. Each body costs O(k²) for its k coordinates, so
+/// κ costs O(Σ k²) where M_{ur,s} would cost O(n³).
+pub fn convective<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)], qd: &[T]) -> Vec<T> {
+    let zero = T::from(0.0);
+    let v0 = Vector3::from_element(zero);
+    let mut kappa = vec![zero; n];
+    let mut weighted_gu = vec![v0; n];
+    let mut weighted_a = v0;
+    let mut total = 0.0;
+    for (m, inertia, j) in bodies {
+        total += m;
+        let k = j.deps.len();
+        let mt = T::from(*m);
+        let mut acc = v0;
+        for b in 0..k {
+            for c in 0..k {
+                acc += j.g_rs[b][c] * (qd[j.deps[b]] * qd[j.deps[c]]);
+            }
+        }
+        weighted_a += acc * mt;
+        for a in 0..k {
+            let u = j.deps[a];
+            kappa[u] += j.g_r[a].dot(&acc) * mt; // translational part
+            weighted_gu[u] += j.g_r[a] * mt;
+        }
+        if inertia.iter().all(|x| *x == 0.0) || k == 0 {
+            continue;
+        }
+        let ib: Matrix3<T> = inertia.map(T::from);
+        let bt = j.beta.transpose();
+        let jm = j.beta * ib * bt;
+        let mut omega = v0;
+        let mut j_dot = Matrix3::from_element(zero);
+        let mut w = vec![v0; k];
+        let mut w_t = vec![v0; k];
+        let j_r: Vec<Matrix3<T>> = (0..k)
+            .map(|a| {
+                let x = j.beta_r[a] * ib * bt;
+                x + x.transpose()
+            })
+            .collect();
+        for b in 0..k {
+            let qb = qd[j.deps[b]];
+            omega += j.omega_r[b] * qb;
+            j_dot += j_r[b] * qb;
+            for c in 0..k {
+                let qc = qd[j.deps[c]];
+                w[b] += j.omega_rs[b][c] * qc; // W_b = Σ_c ω_{,bc} q̇_c
+                w_t[c] += j.omega_rs[b][c] * qb; // W'_c = Σ_b ω_{,bc} q̇_b
+            }
+        }
+        let mut bb = v0;
+        for b in 0..k {
+            bb += w[b] * qd[j.deps[b]];
+        }
+        let j_omega = jm * omega;
+        let jd_omega = j_dot * omega;
+        let j_b = jm * bb;
+        for a in 0..k {
+            let wa = j.omega_r[a];
+            kappa[j.deps[a]] += (w[a] - w_t[a]).dot(&j_omega) + wa.dot(&jd_omega) + wa.dot(&j_b)
+                - omega.dot(&(j_r[a] * omega)) * 0.5; // rotational part
+        }
+    }
+    if total > 0.0 {
+        for u in 0..n {
+            kappa[u] -= weighted_gu[u].dot(&weighted_a) / T::from(total); // S*
+        }
+    }
+    kappa
+}
+
 /// The jet of the mass centre S*: g* = Σ m_R g^R / Σ m_R, over all coordinates used.
 fn centroid_jet<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)]) -> BodyJet<T> {
     let mut used = vec![false; n];

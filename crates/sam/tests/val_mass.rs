@@ -83,3 +83,39 @@ fn val_mass_derivatives_match_finite_differences() {
     assert!(mp.inertia_r.iter().any(|a| a.amax() > 1e-3 * scale));
     assert!(mp.m_s.iter().any(|a| a.amax() > 1e-6));
 }
+
+#[test]
+fn val_convective_terms_equal_the_contracted_m_ur_s() {
+    // κ_u = Σ_{r,s} (M_ur,s − ½ M_rs,u) q̇_r q̇_s, formed body by body without M_ur,s, against
+    // the same sum over the materialized M_ur,s (itself checked against finite differences
+    // above), on a hinged panel with two sliding dampers (rotational and translational
+    // terms) and on two lumped booms (foreshortening: g_,rs ≠ 0).
+    for file in ["two_dampers_and_panel.toml", "spinning_booms.toml"] {
+        let s = system(&example(file));
+        let n = s.n();
+        let q: Vec<f64> = (0..n).map(|r| 0.05 + 0.03 * (r as f64).sin()).collect();
+        let qd: Vec<f64> = (0..n).map(|r| 0.2 - 0.07 * (r as f64).cos()).collect();
+        let mp = s.mass_properties(&q, ALL);
+        let kappa = sam::mass::convective(n, &s.jets(&q), &qd);
+        let mut scale: f64 = 0.0;
+        let mut worst: f64 = 0.0;
+        for (u, k) in kappa.iter().enumerate() {
+            let mut full = 0.0;
+            for r in 0..n {
+                for t in 0..n {
+                    full += (mp.m_s[t][(u, r)] - 0.5 * mp.m_s[u][(r, t)]) * qd[r] * qd[t];
+                }
+            }
+            scale = scale.max(full.abs());
+            worst = worst.max((full - k).abs());
+        }
+        assert!(
+            scale > 0.0,
+            "{file}: the test must exercise the velocity terms"
+        );
+        assert!(
+            worst <= 1e-12 * scale,
+            "{file}: κ differs by {worst:e} (scale {scale:e})"
+        );
+    }
+}
