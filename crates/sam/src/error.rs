@@ -351,6 +351,16 @@ pub enum Reason {
         /// The 1-based index of the first body with that name.
         first: usize,
     },
+    /// `[initial] q` / `q_dot` names a coordinate the system does not have.
+    NoSuchCoordinate {
+        /// The coordinates the system has (those sam makes, shortened if many).
+        known: String,
+    },
+    /// `[initial] q` / `q_dot` names a `[[coordinates]]` entry, which has its own field.
+    SetInCoordinates {
+        /// Where to give it instead, e.g. `coordinates[1] (x).initial`.
+        field: String,
+    },
     /// A coordinate moves no mass: M̃_rr = 0.
     MovesNoMass {
         /// The coordinate.
@@ -425,6 +435,12 @@ impl fmt::Display for Reason {
                 "`{}` is already the name of bodies[{first}]; each body needs its own name",
                 crate::expr::one_line(name, 60)
             ),
+            NoSuchCoordinate { known } => {
+                write!(f, "is not a coordinate of this system (its appendages' are: {known})")
+            }
+            SetInCoordinates { field } => {
+                write!(f, "is a [[coordinates]] entry: give its initial value as {field}")
+            }
             MovesNoMass { name, m_rr } => write!(
                 f,
                 "U (the paper's (49)) is not positive definite: `{name}` moves no mass \

@@ -231,12 +231,19 @@ pub struct RawForces {
     pub d_rsdot: Option<Vec<Vec<RawExpr>>>,
 }
 
-/// Initial attitude rates.
+/// Initial attitude rates, and initial values of coordinates by name.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawInitial {
     /// ω(0), b-components, rad/s.
     pub omega: Vec<RawExpr>,
+    /// q_r(0) by coordinate name: for the coordinates sam makes (appendages'); a
+    /// `[[coordinates]]` entry takes its own `initial`.
+    #[serde(default)]
+    pub q: BTreeMap<String, RawExpr>,
+    /// q̇_r(0) by coordinate name, likewise.
+    #[serde(default)]
+    pub q_dot: BTreeMap<String, RawExpr>,
 }
 
 /// Integration settings (the paper's "four integration parameters").

@@ -109,6 +109,7 @@ impl System {
         let n = names.len();
         q0.resize(n, 0.0);
         q0_dot.resize(n, 0.0);
+        parameters::initial_by_name(&ctx, raw, &names, &mut q0, &mut q0_dot)?;
         let mut rate_vars = names.clone();
         rate_vars.extend(names.iter().map(|x| format!("{x}_dot")));
 

@@ -160,3 +160,45 @@ pub(crate) fn check_coordinates(ctx: &Ctx<'_>, raw: &RawSystem) -> Result<Coordi
     }
     Ok(Coordinates { names, q0, q0_dot })
 }
+
+/// Reads `[initial] q` and `q_dot`: initial values by coordinate name, for the coordinates
+/// sam makes (the appendages', which follow the file's `[[coordinates]]` in `names`).
+pub(crate) fn initial_by_name(
+    ctx: &Ctx<'_>,
+    raw: &RawSystem,
+    names: &[String],
+    q0: &mut [f64],
+    q0_dot: &mut [f64],
+) -> Result<()> {
+    let own = raw.coordinates.len();
+    for (table, key, values) in [
+        (&raw.initial.q, "initial.q", &mut *q0),
+        (&raw.initial.q_dot, "initial.q_dot", &mut *q0_dot),
+    ] {
+        for (name, value) in table {
+            let field = format!("{key}.{name}");
+            match names.iter().position(|x| x == name) {
+                Some(r) if r < own => {
+                    let what = if key == "initial.q" {
+                        "initial"
+                    } else {
+                        "initial_rate"
+                    };
+                    let field_there = format!("{}.{what}", item("coordinates", r, name));
+                    return Err(ctx.err(field, Reason::SetInCoordinates { field: field_there }));
+                }
+                Some(r) => values[r] = ctx.number(value, &field)?,
+                None => {
+                    let made = &names[own..];
+                    let known = match made.len() {
+                        0 => "none".to_string(),
+                        1..=6 => made.join(", "),
+                        k => format!("{}, …, {} ({k} in all)", made[..3].join(", "), made[k - 1]),
+                    };
+                    return Err(ctx.err(field, Reason::NoSuchCoordinate { known }));
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -15,6 +15,8 @@
 //! | `omega1`, `omega2`, `omega3` | ω(0) · b_1, b_2, b_3, rad/s (`initial.omega`) |
 //! | a coordinate's name, e.g. `x` | q_r(0) (`coordinates[r].initial`) |
 //! | a coordinate's name + `_dot`, e.g. `x_dot` | q̇_r(0) (`coordinates[r].initial_rate`) |
+//! | a name of `[initial] q` (an appendage's coordinate), e.g. `boom_m1` | its q(0) |
+//! | a name of `[initial] q_dot` + `_dot`, e.g. `boom_m1_dot` | its q̇(0) |
 //!
 //! ```
 //! use sam::overrides::{apply_all, Target};
@@ -45,6 +47,10 @@ pub enum Target {
     Q(usize),
     /// q̇_r(0) of coordinate r (0-based).
     QDot(usize),
+    /// q(0) of a coordinate sam makes, named in `[initial] q`.
+    NamedQ(String),
+    /// q̇(0) of a coordinate sam makes, named in `[initial] q_dot`.
+    NamedQDot(String),
 }
 
 /// Why an override cannot be applied. Each names the file and the override.
@@ -119,6 +125,8 @@ pub fn initial_names(raw: &RawSystem) -> Vec<String> {
         names.push(c.name.clone());
         names.push(format!("{}_dot", c.name));
     }
+    names.extend(raw.initial.q.keys().cloned());
+    names.extend(raw.initial.q_dot.keys().map(|k| format!("{k}_dot")));
     names
 }
 
@@ -159,9 +167,15 @@ impl Target {
         if let Some(r) = coordinate(name) {
             return Some(Target::Q(r));
         }
+        if let Some(r) = name.strip_suffix("_dot").and_then(coordinate) {
+            return Some(Target::QDot(r));
+        }
+        if raw.initial.q.contains_key(name) {
+            return Some(Target::NamedQ(name.to_string()));
+        }
         name.strip_suffix("_dot")
-            .and_then(coordinate)
-            .map(Target::QDot)
+            .filter(|n| raw.initial.q_dot.contains_key(*n))
+            .map(|n| Target::NamedQDot(n.to_string()))
     }
 
     /// What the target is, in words, e.g. "q(0) of coordinate `x`".
@@ -172,6 +186,8 @@ impl Target {
             Target::Omega(i) => format!("component {} of omega(0)", i + 1),
             Target::Q(r) => format!("q(0) of coordinate `{}`", coordinate(*r)),
             Target::QDot(r) => format!("q_dot(0) of coordinate `{}`", coordinate(*r)),
+            Target::NamedQ(n) => format!("q(0) of coordinate `{n}`"),
+            Target::NamedQDot(n) => format!("q_dot(0) of coordinate `{n}`"),
         }
     }
 
@@ -197,6 +213,12 @@ impl Target {
                 if let Some(c) = raw.coordinates.get_mut(*r) {
                     c.initial_rate = Some(v);
                 }
+            }
+            Target::NamedQ(n) => {
+                raw.initial.q.insert(n.clone(), v);
+            }
+            Target::NamedQDot(n) => {
+                raw.initial.q_dot.insert(n.clone(), v);
             }
         }
     }
