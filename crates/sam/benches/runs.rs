@@ -1,4 +1,5 @@
-//! Whole runs of the shared test problems (`sam::problems`): the paper's example over
+//! Whole runs of the shared test problems (`sam::problems`, each checked against its known
+//! figures before it is timed), then the paper's example over
 //! 0..2000 s at its shipped tolerances, and generated spring chains of growing n, to show
 //! the O(n²) cost of a linear-model step. Throughput is reported twice: per integrator step
 //! (elements = accepted steps) and per simulated second (elements = seconds).
@@ -102,6 +103,28 @@ fn bench(c: &mut Criterion) {
             black_box(common::hand_written::whole_run(s.t_end_s, s.dt_s, s.rtol, s.atol).len())
         })
     });
+    g.finish();
+
+    // Whole runs (text checked, engine built, motion integrated) of every shared problem
+    // with known answers, linear model, at the problem's own settings; each run is checked
+    // against the problem's figures once first, so the benchmark times correct runs.
+    let mut g = c.benchmark_group("problems_whole_run_linear");
+    g.sample_size(10);
+    for p in sam::problems::all() {
+        let run = || {
+            let system = p.system().expect("valid");
+            let engine = LinearModel::new(&system);
+            integrate(&engine, system.integration(), &mut |_| {}).expect("integrates")
+        };
+        let traj = run();
+        let misses: Vec<_> = p
+            .check(&[&traj])
+            .into_iter()
+            .filter(|m| m.expected.model == traj.model && m.value.is_some())
+            .collect();
+        assert!(misses.is_empty(), "{}: {misses:?}", p.name);
+        g.bench_function(p.name, |b| b.iter(|| black_box(run().rows.len())));
+    }
     g.finish();
 
     // Integration only (the system is built once outside the loop): cost per step vs n.

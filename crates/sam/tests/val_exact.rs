@@ -13,7 +13,7 @@ fn val_exact_rigid_body_matches_euler_equations() {
     let w0 = [0.2, 1.0, 0.1];
     let s = system(&rigid_body(inertia, w0, 40.0, 0.5));
     let traj = run_exact(&s, 40.0, 0.5, 1e-12, 1e-14);
-    let reference = euler_equations_rk4(inertia, w0, 0.5, traj.rows.len());
+    let reference = sam::problems::euler_rk4(inertia, w0, 0.5, traj.rows.len());
     let worst = traj
         .rows
         .iter()

@@ -1,5 +1,6 @@
 //! Validation of the linearized model against known answers: the paper's example, the
-//! torque-free rigid body, and the integrator's accuracy on the output grid.
+//! torque-free rigid body, and the integrator's accuracy on the output grid. (The paper's
+//! published figures are checked with the shared problems, in val_problems.)
 
 mod common;
 use common::*;
@@ -35,27 +36,6 @@ fn val_initial_alpha_from_inertia() {
     assert!((traj.rows[0].alpha_deg - alpha0).abs() < 1e-9);
 }
 
-/// The paper's claims: α grows under the damper (the minor-axis spin is unstable), the
-/// locked system's α stays put, and |x| never exceeds 0.31 m.
-#[test]
-fn val_paper_example_damper_destabilizes_minor_axis_spin() {
-    let s = system(NUTATION_DAMPER);
-    let damped = run_linear(&s, 2000.0, 1.0, 1e-9, 1e-11);
-    let rigid = run_linear(&s.locked(), 2000.0, 1.0, 1e-9, 1e-11);
-    let a0 = damped.rows[0].alpha_deg;
-    let a_end = damped.rows.last().unwrap().alpha_deg;
-    assert!(a_end > a0 + 60.0, "alpha went from {a0} to {a_end}");
-    // Nearly flat for the locked body (Ĩ2 and Ĩ3 differ by 0.03 %).
-    let spread = rigid
-        .rows
-        .iter()
-        .map(|r| (r.alpha_deg - a0).abs())
-        .fold(0.0, f64::max);
-    assert!(spread < 0.05, "locked alpha varied by {spread} deg");
-    let x_max = damped.rows.iter().map(|r| r.q[0].abs()).fold(0.0, f64::max);
-    assert!(x_max < 0.31 && x_max > 0.2, "max |x| = {x_max}");
-}
-
 /// n = 0: SAM's equations reduce to the torque-free rigid body. Compare ω(t) with an
 /// independent fixed-step RK4 integration of Euler's equations, and check conservation.
 #[test]
@@ -65,7 +45,7 @@ fn val_rigid_body_matches_euler_equations() {
     let s = system(&rigid_body(inertia, w0, 40.0, 0.5));
     assert_eq!(s.n(), 0);
     let traj = run_linear(&s, 40.0, 0.5, 1e-12, 1e-14);
-    let reference = euler_equations_rk4(inertia, w0, 0.5, traj.rows.len());
+    let reference = sam::problems::euler_rk4(inertia, w0, 0.5, traj.rows.len());
     let mut worst: f64 = 0.0;
     for (row, w) in traj.rows.iter().zip(&reference) {
         for (i, wi) in w.iter().enumerate() {

@@ -59,36 +59,6 @@ pub fn run_exact(system: &System, t_end: f64, dt: f64, rtol: f64, atol: f64) -> 
     integrate(&engine, &s, &mut |_| {}).expect("integration")
 }
 
-/// An independent reference: ω(t) of a torque-free rigid body on the grid k·dt, by
-/// fixed-step RK4 of Euler's equations I ω̇ = (Iω) × ω (step dt/500).
-pub fn euler_equations_rk4(inertia: [f64; 3], w0: [f64; 3], dt: f64, rows: usize) -> Vec<[f64; 3]> {
-    let f = |w: [f64; 3]| {
-        let h = [inertia[0] * w[0], inertia[1] * w[1], inertia[2] * w[2]];
-        let c = [
-            h[1] * w[2] - h[2] * w[1],
-            h[2] * w[0] - h[0] * w[2],
-            h[0] * w[1] - h[1] * w[0],
-        ];
-        [c[0] / inertia[0], c[1] / inertia[1], c[2] / inertia[2]]
-    };
-    let h = dt / 500.0;
-    let mut w = w0;
-    let mut out = vec![w];
-    for _ in 1..rows {
-        for _ in 0..500 {
-            let k1 = f(w);
-            let k2 = f(std::array::from_fn(|i| w[i] + 0.5 * h * k1[i]));
-            let k3 = f(std::array::from_fn(|i| w[i] + 0.5 * h * k2[i]));
-            let k4 = f(std::array::from_fn(|i| w[i] + h * k3[i]));
-            w = std::array::from_fn(|i| {
-                w[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
-        }
-        out.push(w);
-    }
-    out
-}
-
 /// The shipped example `name` (examples/NAME).
 pub fn example(name: &str) -> String {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
