@@ -629,6 +629,11 @@ fn nodal_boom_example_checks_runs_and_compares() {
         s.contains("4 lowest cantilever modes of 80") && s.contains("first dropped mode"),
         "{s}"
     );
+    // The hub is the one body; the booms' mass points are counted apart.
+    assert!(
+        s.contains("\nbodies           1 (and 162 mass points of 2 appendages, below)\n"),
+        "{s}"
+    );
     // The appendage sections (other sections have their own width tests).
     let wide = |l: &&str| {
         !l.starts_with("file ") && !l.starts_with("stability ") && l.chars().count() > 80

@@ -28,7 +28,24 @@ pub fn echo(system: &System) -> String {
         "constants"
     };
     let _ = writeln!(s, "form             {form}");
-    let _ = writeln!(s, "bodies           {}", system.bodies().len());
+    let points = system
+        .bodies()
+        .iter()
+        .filter(|b| matches!(b.geometry, Geometry::Polynomial(_)))
+        .count();
+    let own = system.bodies().len() - points;
+    match system.appendages().len() {
+        0 => {
+            let _ = writeln!(s, "bodies           {own}");
+        }
+        k => {
+            let _ = writeln!(
+                s,
+                "bodies           {own} (and {points} mass points of {k} appendage{}, below)",
+                if k == 1 { "" } else { "s" }
+            );
+        }
+    }
     for (k, b) in system.bodies().iter().enumerate() {
         if matches!(b.geometry, Geometry::Polynomial(_)) {
             continue; // listed with their appendage below
