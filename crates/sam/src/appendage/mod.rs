@@ -255,22 +255,35 @@ impl Appendage {
             }
         }
         let nc = coords.len();
-        let same = |a: usize, b: usize| coords[a].0 == coords[b].0;
-        let project = |m: &DMatrix<f64>, a: usize, b: usize| coords[a].1.dot(&(m * &coords[b].1));
-        let stiffness = DMatrix::from_fn(nc, nc, |a, b| {
-            if same(a, b) {
-                spec.ei_nm2[coords[a].0] * project(&plane.stiffness_per_ei, a, b)
-            } else {
-                0.0
+        // Per plane: its coordinates and Φ_p (dim × n_p), so that every projection is one
+        // product Φ_pᵀ A Φ_p, or none when Φ_p is the identity (nodal coordinates).
+        let planes: [Vec<usize>; 2] =
+            [0, 1].map(|p| (0..nc).filter(|&c| coords[c].0 == p).collect());
+        let phi: Vec<Option<DMatrix<f64>>> = planes
+            .iter()
+            .map(|idx| {
+                let m = DMatrix::from_fn(dim, idx.len(), |i, j| coords[idx[j]].1[i]);
+                let identity = idx.len() == dim && m == DMatrix::identity(dim, dim);
+                (!identity).then_some(m)
+            })
+            .collect();
+        let project = |a: &DMatrix<f64>, p: usize| match &phi[p] {
+            Some(f) => f.transpose() * a * f,
+            None => a.clone(),
+        };
+        let place = |blocks: [DMatrix<f64>; 2]| {
+            let mut out = DMatrix::zeros(nc, nc);
+            for (p, block) in blocks.iter().enumerate() {
+                for (i, &ci) in planes[p].iter().enumerate() {
+                    for (j, &cj) in planes[p].iter().enumerate() {
+                        out[(ci, cj)] = block[(i, j)];
+                    }
+                }
             }
-        });
-        let mass = DMatrix::from_fn(nc, nc, |a, b| {
-            if same(a, b) {
-                project(&plane.mass_kg, a, b)
-            } else {
-                0.0
-            }
-        });
+            out
+        };
+        let stiffness = place([0, 1].map(|p| project(&plane.stiffness_per_ei, p) * spec.ei_nm2[p]));
+        let mass = place([0, 1].map(|p| project(&plane.mass_kg, p)));
         let damping = match spec.damping {
             Damping::None => DMatrix::zeros(nc, nc),
             Damping::Rayleigh(a, b) => a * &mass + b * &stiffness,
@@ -287,13 +300,7 @@ impl Appendage {
                         &mphi * d * mphi.transpose()
                     })
                     .collect();
-                DMatrix::from_fn(nc, nc, |a, b| {
-                    if same(a, b) {
-                        project(&c_x[coords[a].0], a, b)
-                    } else {
-                        0.0
-                    }
-                })
+                place([0, 1].map(|p| project(&c_x[p], p)))
             }
         };
         let d = spec.direction;
@@ -312,19 +319,27 @@ impl Appendage {
         }
         for pt in &plane.points {
             // Linear part ψ·Φ_c along the plane's direction; quadratic Φ_cᵀ F Φ_c'.
-            let lin: Vec<f64> = coords.iter().map(|(_, phi)| pt.shape.dot(phi)).collect();
-            let f_phi: Vec<DVector<f64>> = coords
-                .iter()
-                .map(|(_, phi)| &pt.foreshortening * phi)
-                .collect();
-            let deps_local: Vec<usize> = (0..nc)
-                .filter(|&c| lin[c] != 0.0 || f_phi[c].iter().any(|x| *x != 0.0))
-                .collect();
+            let lin_p = [0, 1].map(|p| match &phi[p] {
+                Some(f) => f.transpose() * &pt.shape,
+                None => pt.shape.clone(),
+            });
+            let q_p = [0, 1].map(|p| project(&pt.foreshortening, p));
+            let mut lin = vec![0.0; nc];
+            let mut local = vec![(0, 0); nc];
+            let mut used = vec![false; nc];
+            for p in 0..2 {
+                for (i, &c) in planes[p].iter().enumerate() {
+                    lin[c] = lin_p[p][i];
+                    local[c] = (p, i);
+                    used[c] = lin[c] != 0.0 || q_p[p].row(i).iter().any(|x| *x != 0.0);
+                }
+            }
+            let deps_local: Vec<usize> = (0..nc).filter(|&c| used[c]).collect();
             let k = deps_local.len();
             let quadratic = DMatrix::from_fn(k, k, |a, b| {
-                let (ca, cb) = (deps_local[a], deps_local[b]);
-                if same(ca, cb) {
-                    coords[ca].1.dot(&f_phi[cb])
+                let ((pa, ia), (pb, ib)) = (local[deps_local[a]], local[deps_local[b]]);
+                if pa == pb {
+                    q_p[pa][(ia, ib)]
                 } else {
                     0.0
                 }
