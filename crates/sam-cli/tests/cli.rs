@@ -1,12 +1,11 @@
 //! The `sam` program as a user meets it: commands, files written, exit codes.
 
 mod common;
-use common::{example, sam, text};
+use common::{example, fits_80_columns, no_unreadable_numbers, read_table, sam, sam_ok, text};
 use std::path::Path;
-use std::process::Command;
 
 #[test]
-fn run_writes_the_paper_table() {
+fn val_run_writes_the_paper_table() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("nutation_damper.toml");
     let out = sam(
@@ -38,7 +37,7 @@ fn run_writes_the_paper_table() {
 }
 
 #[test]
-fn run_both_forms_and_options() {
+fn val_run_both_forms_and_options() {
     let dir = tempfile::tempdir().unwrap();
     for (f, o) in [
         ("nutation_damper.toml", "a.csv"),
@@ -82,7 +81,7 @@ fn run_both_forms_and_options() {
 }
 
 #[test]
-fn check_prints_derived_quantities() {
+fn val_check_prints_derived_quantities() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("nutation_damper.toml");
     let out = sam(&["check", file.to_str().unwrap()], dir.path());
@@ -133,7 +132,7 @@ fn check_prints_derived_quantities() {
 }
 
 #[test]
-fn bad_file_fails_cleanly_and_writes_nothing() {
+fn err_bad_file_fails_cleanly_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let good = std::fs::read_to_string(example("nutation_damper.toml")).unwrap();
     let bad = good.replace("mass = \"m_P\"", "mass = -5");
@@ -157,7 +156,7 @@ fn bad_file_fails_cleanly_and_writes_nothing() {
 }
 
 #[test]
-fn overrides_are_checked() {
+fn err_overrides_are_checked() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("nutation_damper.toml");
     let out = sam(&["run", file.to_str().unwrap(), "--dt", "0"], dir.path());
@@ -203,7 +202,7 @@ const FUNCTION_EXAMPLES: [&str; 4] = [
 ];
 
 #[test]
-fn exact_run_and_compare_on_every_shipped_example() {
+fn val_exact_run_and_compare_on_every_shipped_example() {
     let dir = tempfile::tempdir().unwrap();
     for name in FUNCTION_EXAMPLES {
         let file = example(name);
@@ -230,14 +229,10 @@ fn exact_run_and_compare_on_every_shipped_example() {
                 && s.contains("drift H in N"),
             "{s}"
         );
-        let out = sam(
-            &[
-                "compare", f, "-o", "cmp", "--t-end", "20", "--dt", "0.5", "-q",
-            ],
-            dir.path(),
-        );
-        assert!(out.status.success(), "{name}: {}", text(&out.stderr));
-        let s = text(&out.stdout);
+        let compare = [
+            "compare", f, "-o", "cmp", "--t-end", "20", "--dt", "0.5", "-q",
+        ];
+        let s = sam_ok(&compare, dir.path());
         // The verdict comes last, folded at 80 columns with a hanging indent.
         let (_, verdict) = s.rsplit_once("\nverdict: ").expect("a verdict");
         assert!(
@@ -253,7 +248,7 @@ fn exact_run_and_compare_on_every_shipped_example() {
 }
 
 #[test]
-fn exact_model_of_a_constants_file_is_refused() {
+fn err_exact_model_of_a_constants_file_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("nutation_damper_constants.toml");
     let out = sam(
@@ -279,223 +274,7 @@ fn exact_model_of_a_constants_file_is_refused() {
 }
 
 #[test]
-fn piped_output_is_the_summary_alone_and_a_terminal_gets_a_progress_bar() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = example("spinning_booms_modal.toml");
-    let f = file.to_str().unwrap();
-    let out = sam(
-        &["run", f, "--model", "exact", "--t-end", "5", "-o", "a.csv"],
-        dir.path(),
-    );
-    assert!(out.status.success());
-    let s = text(&out.stdout);
-    assert!(
-        !s.contains("integration      t_end") && !s.contains("eta"),
-        "{s}"
-    );
-    assert!(s
-        .lines()
-        .next()
-        .unwrap()
-        .starts_with("Spinning hub with two flexible booms (modal"));
-    assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
-    // On a terminal (a pseudo-terminal made by `script`): the echo and a progress bar.
-    if !Path::new("/usr/bin/script").exists() {
-        eprintln!("no `script` here: skipping the terminal half");
-        return;
-    }
-    // (A short relative path, so that the echo's `file` line is short too.)
-    std::fs::copy(&file, dir.path().join("boom.toml")).unwrap();
-    let cmd = format!(
-        "stty cols 80 rows 24; {} run boom.toml --model exact --t-end 10 -o b.csv",
-        env!("CARGO_BIN_EXE_sam")
-    );
-    let out = Command::new("/usr/bin/script")
-        .args(["-qec", &cmd, "/dev/null"])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let s = text(&out.stdout);
-    assert!(
-        s.contains("integration      t_end"),
-        "no echo on a terminal: {s}"
-    );
-    assert!(
-        s.contains("eta") && s.contains("s/s"),
-        "no progress bar on a terminal: {s}"
-    );
-    // Everything drawn, progress bar included, fits the 80-column terminal: each stretch of
-    // text between carriage returns and newlines, escape sequences removed.
-    for drawn in strip_escapes(&s).split(['\r', '\n']) {
-        assert!(
-            drawn.chars().count() <= 80,
-            "wider than 80 columns ({}): {drawn}",
-            drawn.chars().count()
-        );
-    }
-}
-
-/// `s` without ANSI escape sequences (ESC [ … final byte, and ESC + one character).
-fn strip_escapes(s: &str) -> String {
-    let mut out = String::new();
-    let mut chars = s.chars().peekable();
-    while let Some(c) = chars.next() {
-        if c != '\u{1b}' {
-            out.push(c);
-            continue;
-        }
-        if chars.next_if_eq(&'[').is_some() {
-            // Parameters and intermediates, then one final byte in @..~.
-            for k in chars.by_ref() {
-                if ('@'..='~').contains(&k) {
-                    break;
-                }
-            }
-        } else {
-            chars.next();
-        }
-    }
-    out
-}
-
-/// Asserts that no line of `s` is wider than 80 columns.
-fn fits_80_columns(s: &str) {
-    for line in s.lines() {
-        assert!(
-            line.chars().count() <= 80,
-            "wider than 80 columns ({}): {line}",
-            line.chars().count()
-        );
-    }
-}
-
-#[test]
-fn help_says_what_sam_does_and_fits_80_columns() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = sam(&["--help"], dir.path());
-    assert!(out.status.success());
-    let s = text(&out.stdout);
-    assert!(
-        s.starts_with("Attitude motions of torque-free, deformable spacecraft"),
-        "{s}"
-    );
-    assert!(!s.contains("command-line program"), "{s}");
-    // The one-line description fits a line of its own.
-    assert!(
-        s.lines().next().unwrap().ends_with("(Roth & Kane's SAM)."),
-        "{s}"
-    );
-    for args in [
-        &["--help"][..],
-        &["-h"],
-        &["run", "--help"],
-        &["compare", "--help"],
-        &["check", "--help"],
-        &["plot", "--help"],
-        &["report", "--help"],
-        &["sweep", "--help"],
-        &["stability", "--help"],
-    ] {
-        let out = sam(args, dir.path());
-        assert!(out.status.success(), "{args:?}");
-        fits_80_columns(&text(&out.stdout));
-    }
-}
-
-#[test]
-fn summary_gives_every_figure_its_unit_in_plain_decimals_within_80_columns() {
-    let dir = tempfile::tempdir().unwrap();
-    let file = example("nutation_damper.toml");
-    let out = sam(
-        &["run", file.to_str().unwrap(), "--plot", "fig.png"],
-        dir.path(),
-    );
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let s = text(&out.stdout);
-    // The paper's figure, to the digits sam prints (the paper: "|x| < 0.31 m").
-    assert!(
-        s.contains("max |x|          0.3049244 m at t = 236 s"),
-        "{s}"
-    );
-    for part in [
-        "alpha            13.856",
-        " deg at t = 0 s, 83.",
-        " deg at t = 2000 s",
-        "drift |H_lin|    1.02e-4 (relative to |H_lin(0)|)",
-        "plot             fig.png",
-        "table            nutation_damper.csv (2001 rows)",
-    ] {
-        assert!(s.contains(part), "`{part}` missing: {s}");
-    }
-    assert!(dir.path().join("fig.png").exists());
-    fits_80_columns(&s);
-    no_unreadable_numbers(&s);
-    // The exact model's summary and `compare`'s, with units on the differences.
-    let file = example("two_dampers_and_panel.toml");
-    let out = sam(
-        &["compare", file.to_str().unwrap(), "--t-end", "200", "-q"],
-        dir.path(),
-    );
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let s = text(&out.stdout);
-    for part in [
-        "max |theta|      0.16",
-        " rad at t = ",
-        "max |x1|         0.3",
-        "dissipated       ",
-        " J\n",
-        "max |delta alpha|    0.3",
-        "max |delta theta_dot| 0.01",
-        "max |delta x1|       0.07",
-        " m/s\n",
-        " rad/s\n",
-        "|delta alpha| > 0.2 deg first at t = 1",
-    ] {
-        assert!(s.contains(part), "`{part}` missing: {s}");
-    }
-    fits_80_columns(&s);
-    no_unreadable_numbers(&s);
-    assert!(
-        s.contains("\nverdict: the linearized model is NOT trustworthy"),
-        "{s}"
-    );
-}
-
-/// No `-0`, no `e0` exponents, no padded mantissas like `1.500000e3`.
-fn no_unreadable_numbers(s: &str) {
-    for word in s.split(|c: char| c.is_whitespace() || "[],()".contains(c)) {
-        assert!(
-            word.parse::<f64>() != Ok(0.0) || !word.starts_with('-'),
-            "negative zero `{word}` in {s}"
-        );
-        if let Some((mantissa, _)) = word.split_once('e') {
-            if mantissa.parse::<f64>().is_ok() {
-                assert!(!word.ends_with("e0"), "`{word}` in {s}");
-                assert!(!mantissa.ends_with('0'), "padded `{word}` in {s}");
-            }
-        }
-    }
-}
-
-/// Parses a CSV table: (header, rows of numbers).
-fn table(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let csv = std::fs::read_to_string(path).unwrap();
-    let mut lines = csv.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
-
-#[test]
-fn exact_table_appends_energy_work_and_h_in_n_which_balance() {
+fn val_exact_table_appends_energy_work_and_h_in_n_which_balance() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("hinged_panel.toml");
     let out = sam(
@@ -511,7 +290,7 @@ fn exact_table_appends_energy_work_and_h_in_n_which_balance() {
         dir.path(),
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let (header, rows) = table(&dir.path().join("exact.csv"));
+    let (header, rows) = read_table(&dir.path().join("exact.csv"));
     assert_eq!(
         header.join(","),
         "t,alpha_deg,H_mag,omega1,omega2,omega3,eps1,eps2,eps3,eps4,eps_sq,theta,theta_dot,\
@@ -549,12 +328,12 @@ fn exact_table_appends_energy_work_and_h_in_n_which_balance() {
         dir.path(),
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let (header, _) = table(&dir.path().join("linear.csv"));
+    let (header, _) = read_table(&dir.path().join("linear.csv"));
     assert_eq!(header.last().unwrap(), "theta_dot");
 }
 
 #[test]
-fn readme_installs_sam_before_the_tour_calls_it() {
+fn regress_readme_installs_sam_before_the_tour_calls_it() {
     let readme =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
             .unwrap();
@@ -600,7 +379,7 @@ fn readme_installs_sam_before_the_tour_calls_it() {
 /// The nodal boom example runs in both models and in `sam compare` (briefly: its exact
 /// model is costly), and `sam check` reports the booms' cantilever frequencies.
 #[test]
-fn nodal_boom_example_checks_runs_and_compares() {
+fn val_nodal_boom_example_checks_runs_and_compares() {
     let dir = tempfile::tempdir().unwrap();
     let file = example("spinning_booms.toml");
     let f = file.to_str().unwrap();
@@ -613,14 +392,12 @@ fn nodal_boom_example_checks_runs_and_compares() {
             && s.contains("rad/s"),
         "{s}"
     );
-    let out = sam(
+    let s = sam_ok(
         &[
             "compare", f, "-o", "cmp", "--t-end", "1", "--dt", "0.1", "-q",
         ],
         dir.path(),
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let s = text(&out.stdout);
     assert!(s.contains("\nverdict: "), "{s}");
     let modal = example("spinning_booms_modal.toml");
     let out = sam(&["check", modal.to_str().unwrap()], dir.path());

@@ -3,25 +3,26 @@
 //! (run, compare, report, sweep; stability computes eigenvalues and integrates nothing).
 
 mod common;
-use common::{example, sam, text};
-use std::path::Path;
+use common::{copy_example, example, sam, sam_fails, text};
 
-/// Runs sam expecting failure; returns stderr, checking that nothing was written.
-fn refused(args: &[&str], dir: &Path) -> String {
-    let out = sam(args, dir);
-    assert_eq!(out.status.code(), Some(1), "{args:?} did not fail");
-    let err = text(&out.stderr);
-    assert!(!err.contains("tip:") && !err.contains("panicked"), "{err}");
-    assert_eq!(std::fs::read_dir(dir).unwrap().count(), 0, "{args:?} wrote");
-    err
+/// Runs each command line expecting failure with its message (and no clap tip), in a
+/// folder that stays empty.
+fn refused(cases: &[(Vec<&str>, &str)]) {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, expected) in cases {
+        let err = text(&sam_fails(args, dir.path()).stderr);
+        assert!(!err.contains("tip:"), "{err}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+        let written = std::fs::read_dir(dir.path()).unwrap().count();
+        assert_eq!(written, 0, "{args:?} wrote");
+    }
 }
 
 #[test]
 fn err_negative_option_values_are_checked_not_taken_for_flags() {
-    let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     let f = f.to_str().unwrap();
-    for (args, expected) in [
+    refused(&[
         (
             vec!["run", f, "--dt", "-1"],
             "--dt must be a positive number, found -1",
@@ -50,18 +51,14 @@ fn err_negative_option_values_are_checked_not_taken_for_flags() {
             vec!["stability", f, "--spin", "-1"],
             "the spin rate must be a positive number of rad/s, found -1",
         ),
-    ] {
-        let err = refused(&args, dir.path());
-        assert!(err.contains(expected), "{args:?}: {err}");
-    }
+    ]);
 }
 
 #[test]
 fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
-    let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     let f = f.to_str().unwrap();
-    for (args, expected) in [
+    refused(&[
         (
             vec!["run", f, "--rtol", "1e-20"],
             "nutation_damper.toml: --rtol must lie between 1e-14 and 1e-2, found 1e-20",
@@ -78,10 +75,7 @@ fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
             vec!["run", f, "--atol", "nan"],
             "--atol must be a positive number, found NaN",
         ),
-    ] {
-        let err = refused(&args, dir.path());
-        assert!(err.contains(expected), "{args:?}: {err}");
-    }
+    ]);
 }
 
 /// The steps line of `sam run`: accepted steps.
@@ -154,7 +148,7 @@ fn val_help_documents_the_tolerance_flags() {
 fn val_sweep_tolerances_reach_every_case_and_guard_resume() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
-    std::fs::copy(example("nutation_damper.toml"), p.join("sys.toml")).unwrap();
+    copy_example("nutation_damper.toml", p, "sys.toml");
     std::fs::write(
         p.join("sw.toml"),
         "system = \"sys.toml\"\nt_end = 20.0\n[vary]\nmu = [50.0, 100.0]\n",

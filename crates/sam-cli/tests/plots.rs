@@ -69,7 +69,7 @@ const ALL: [&str; 5] = [
 ];
 
 #[test]
-fn run_plot_png_and_svg_for_every_example() {
+fn val_run_plot_png_and_svg_for_every_example() {
     let dir = tempfile::tempdir().unwrap();
     for name in ALL {
         let f = example(name);
@@ -113,7 +113,7 @@ fn run_plot_png_and_svg_for_every_example() {
 }
 
 #[test]
-fn compare_plot_overlays_both_models() {
+fn val_compare_plot_overlays_both_models() {
     let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     ok(&sam(
@@ -225,7 +225,7 @@ fn curves_right_edge(svg: &str, left: f64, right: f64) -> f64 {
 }
 
 #[test]
-fn plot_warns_about_tables_of_unrelated_systems() {
+fn regress_plot_warns_about_tables_of_unrelated_systems() {
     let dir = tempfile::tempdir().unwrap();
     for (name, out) in [
         ("nutation_damper.toml", "a.csv"),
@@ -287,7 +287,7 @@ fn plot_warns_about_tables_of_unrelated_systems() {
 }
 
 #[test]
-fn plot_axes_name_each_coordinates_unit() {
+fn regress_plot_axes_name_each_coordinates_unit() {
     let dir = tempfile::tempdir().unwrap();
     for (name, label) in [
         ("nutation_damper.toml", "q_r (m)"),
@@ -325,7 +325,7 @@ fn plot_axes_name_each_coordinates_unit() {
 }
 
 #[test]
-fn plot_errors_are_clean() {
+fn err_plot_errors_are_clean() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("bad.csv"), "a,b\n1,2\n").unwrap();
     let out = sam(&["plot", "bad.csv", "-o", "x.png"], dir.path());
@@ -374,7 +374,7 @@ fn chromium() -> Option<PathBuf> {
 }
 
 #[test]
-fn report_for_every_example_and_it_renders_offline() {
+fn val_report_for_every_example_and_it_renders_offline() {
     let dir = tempfile::tempdir().unwrap();
     for name in ALL {
         let f = example(name);

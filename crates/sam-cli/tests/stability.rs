@@ -6,7 +6,7 @@ mod common;
 use common::{example, sam, text};
 
 #[test]
-fn stability_prints_each_axis_with_its_verdict() {
+fn val_stability_prints_each_axis_with_its_verdict() {
     let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     let out = sam(&["stability", f.to_str().unwrap()], dir.path());
@@ -41,7 +41,7 @@ fn stability_prints_each_axis_with_its_verdict() {
 }
 
 #[test]
-fn stability_chart_writes_a_table_and_plots() {
+fn val_stability_chart_writes_a_table_and_plots() {
     let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     let out = sam(

@@ -2,18 +2,14 @@
 //! after a real kill, clear errors for bad sweep files before any case runs, and plots.
 
 mod common;
-use common::{example, sam, text};
+use common::{copy_example, read_table, sam, sam_ok, text};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
 /// A folder holding the paper's example as `system.toml` and `sweep` as `sweep.toml`.
 fn setup(sweep: &str) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::copy(
-        example("nutation_damper.toml"),
-        dir.path().join("system.toml"),
-    )
-    .unwrap();
+    copy_example("nutation_damper.toml", dir.path(), "system.toml");
     std::fs::write(dir.path().join("sweep.toml"), sweep).unwrap();
     dir
 }
@@ -38,12 +34,6 @@ sigma = { from = 20.0, to = 80.0, n = 3 }
 mu = [50.0, 100.0]
 "#;
 
-fn run_ok(dir: &Path, args: &[&str]) -> String {
-    let out = sam(args, dir);
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    text(&out.stdout)
-}
-
 fn read(dir: &Path, name: &str) -> Vec<u8> {
     std::fs::read(dir.join(name)).unwrap()
 }
@@ -52,14 +42,14 @@ fn read(dir: &Path, name: &str) -> Vec<u8> {
 fn regress_thread_count_does_not_change_the_table() {
     let dir = setup(MONTE_CARLO);
     let d = dir.path();
-    let one = run_ok(
-        d,
+    let one = sam_ok(
         &["sweep", "sweep.toml", "-o", "one.csv", "--threads", "1"],
+        d,
     );
     assert!(one.contains("on 1 threads"), "{one}");
-    run_ok(
-        d,
+    sam_ok(
         &["sweep", "sweep.toml", "-o", "two.csv", "--threads", "2"],
+        d,
     );
     assert_eq!(read(d, "one.csv"), read(d, "two.csv"));
     // RAYON_NUM_THREADS is honoured when --threads is not given.
@@ -87,15 +77,14 @@ fn regress_thread_count_does_not_change_the_table() {
 fn regress_shards_merged_equal_one_run_byte_for_byte() {
     let dir = setup(MONTE_CARLO);
     let d = dir.path();
-    run_ok(d, &["sweep", "sweep.toml", "-o", "all.csv"]);
+    sam_ok(&["sweep", "sweep.toml", "-o", "all.csv"], d);
     for k in 1..=3 {
         let shard = format!("{k}/3");
         let out = format!("part{k}.csv");
-        run_ok(d, &["sweep", "sweep.toml", "--shard", &shard, "-o", &out]);
+        sam_ok(&["sweep", "sweep.toml", "--shard", &shard, "-o", &out], d);
     }
     // Parts in any order.
-    let merged = run_ok(
-        d,
+    let merged = sam_ok(
         &[
             "sweep",
             "--merge",
@@ -105,6 +94,7 @@ fn regress_shards_merged_equal_one_run_byte_for_byte() {
             "part1.csv",
             "part2.csv",
         ],
+        d,
     );
     assert!(
         merged.contains("merged           13 cases from 3 parts"),
@@ -144,7 +134,7 @@ mu = { from = 20.0, to = 400.0, n = 40, log = true }
 "#;
     let dir = setup(sweep);
     let d = dir.path();
-    run_ok(d, &["sweep", "sweep.toml", "-o", "whole.csv"]);
+    sam_ok(&["sweep", "sweep.toml", "-o", "whole.csv"], d);
     let mut child = Command::new(env!("CARGO_BIN_EXE_sam"))
         .args(["sweep", "sweep.toml", "-o", "out.csv", "--threads", "1"])
         .current_dir(d)
@@ -172,7 +162,7 @@ mu = { from = 20.0, to = 400.0, n = 40, log = true }
     assert_eq!(bytes.last(), Some(&b'\n'), "a half row was left");
     let done = bytes.iter().filter(|&&c| c == b'\n').count() - 1;
     assert!(done < 40, "{done}");
-    let again = run_ok(d, &["sweep", "sweep.toml", "-o", "out.csv"]);
+    let again = sam_ok(&["sweep", "sweep.toml", "-o", "out.csv"], d);
     assert!(
         again.contains(&format!("resumed          {done} cases")),
         "{again}"
@@ -184,7 +174,7 @@ mu = { from = 20.0, to = 400.0, n = 40, log = true }
     assert_eq!(read(d, "whole.csv"), read(d, "out.csv"));
     assert!(!partial.exists());
     // Once complete, a rerun runs nothing and leaves the table as it is.
-    let third = run_ok(d, &["sweep", "sweep.toml", "-o", "out.csv"]);
+    let third = sam_ok(&["sweep", "sweep.toml", "-o", "out.csv"], d);
     assert!(third.contains("ran              0 cases"), "{third}");
     assert_eq!(read(d, "whole.csv"), read(d, "out.csv"));
     // A changed sweep file is refused instead of mixing cases.
@@ -299,9 +289,9 @@ fn val_a_case_equals_sam_run_of_the_edited_file() {
     // The independent reference: `sam run` on the system file with the values typed in.
     let dir = setup(GRID);
     let d = dir.path();
-    run_ok(
-        d,
+    sam_ok(
         &["sweep", "sweep.toml", "-o", "grid.csv", "--tables", "cases"],
+        d,
     );
     let csv = text(&read(d, "grid.csv"));
     // Case 3: sigma = 50 (second of 20, 50, 80), mu = 100 (second of 50, 100).
@@ -312,8 +302,7 @@ fn val_a_case_equals_sam_run_of_the_edited_file() {
         .replace("sigma = 52.748", "sigma = 50.0")
         .replace("mu = 105.496", "mu = 100.0");
     std::fs::write(d.join("edited.toml"), edited).unwrap();
-    run_ok(
-        d,
+    sam_ok(
         &[
             "run",
             "edited.toml",
@@ -323,6 +312,7 @@ fn val_a_case_equals_sam_run_of_the_edited_file() {
             "edited.csv",
             "-q",
         ],
+        d,
     );
     let run_csv = text(&read(d, "edited.csv"));
     let last: Vec<&str> = run_csv.lines().last().unwrap().split(',').collect();
@@ -346,7 +336,7 @@ omega3 = { uniform = [-0.02, 0.02] }
 "#;
     let dir = setup(sweep);
     let d = dir.path();
-    run_ok(d, &["sweep", "sweep.toml", "-o", "mc.csv"]);
+    sam_ok(&["sweep", "sweep.toml", "-o", "mc.csv"], d);
     let csv = text(&read(d, "mc.csv"));
     let cols: Vec<(f64, f64)> = csv
         .lines()
@@ -371,8 +361,7 @@ omega3 = { uniform = [-0.02, 0.02] }
 fn plots_of_grids_and_monte_carlo_are_written() {
     let dir = setup(GRID);
     let d = dir.path();
-    run_ok(
-        d,
+    sam_ok(
         &[
             "sweep",
             "sweep.toml",
@@ -383,18 +372,19 @@ fn plots_of_grids_and_monte_carlo_are_written() {
             "--metric",
             "max_abs_x",
         ],
+        d,
     );
     std::fs::write(
         d.join("line.toml"),
         "system = \"system.toml\"\nt_end = 50.0\n[vary]\nmu = { from = 10.0, to = 1000.0, n = 5, log = true }\n",
     )
     .unwrap();
-    run_ok(
-        d,
+    sam_ok(
         &["sweep", "line.toml", "-o", "line.csv", "--plot", "line.svg"],
+        d,
     );
     std::fs::write(d.join("mc.toml"), MONTE_CARLO).unwrap();
-    let summary = run_ok(d, &["sweep", "mc.toml", "-o", "mc.csv", "--plot", "mc.png"]);
+    let summary = sam_ok(&["sweep", "mc.toml", "-o", "mc.csv", "--plot", "mc.png"], d);
     assert!(
         summary.contains("alpha_final_deg  min") && summary.contains("P99"),
         "{summary}"
@@ -441,8 +431,7 @@ fn regress_the_documented_slurm_array_script_runs_and_merges() {
             .unwrap();
         assert!(out.status.success(), "{}", text(&out.stderr));
     }
-    run_ok(
-        d,
+    sam_ok(
         &[
             "sweep",
             "--merge",
@@ -451,8 +440,9 @@ fn regress_the_documented_slurm_array_script_runs_and_merges() {
             "parts/part-1-of-2.csv",
             "parts/part-2-of-2.csv",
         ],
+        d,
     );
-    run_ok(d, &["sweep", "sweep.toml", "-o", "single.csv"]);
+    sam_ok(&["sweep", "sweep.toml", "-o", "single.csv"], d);
     assert_eq!(read(d, "single.csv"), read(d, "merged.csv"));
 }
 
@@ -464,29 +454,12 @@ fn val_model_both_matches_sam_compare_tables() {
         "system = \"system.toml\"\nmodel = \"both\"\nt_end = 60.0\n[vary]\nmu = [105.496]\n";
     let dir = setup(sweep);
     let d = dir.path();
-    run_ok(d, &["sweep", "sweep.toml", "-o", "both.csv"]);
-    run_ok(
-        d,
+    sam_ok(&["sweep", "sweep.toml", "-o", "both.csv"], d);
+    sam_ok(
         &["compare", "system.toml", "--t-end", "60", "-o", "cmp", "-q"],
+        d,
     );
-    let table = |name: &str| -> (Vec<String>, Vec<Vec<f64>>) {
-        let t = text(&read(d, name));
-        let mut lines = t.lines();
-        let header = lines
-            .next()
-            .unwrap()
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let rows = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|c| c.parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
-        (header, rows)
-    };
+    let table = |name: &str| read_table(&d.join(name));
     let (h, rows) = table("both.csv");
     let col = |name: &str| rows[0][h.iter().position(|c| c == name).unwrap()];
     let (lh, linear) = table("cmp/linear.csv");

@@ -3,7 +3,7 @@
 //! file itself are each refused, naming the option and the path, with nothing written.
 
 mod common;
-use common::{example, sam, text};
+use common::{copy_example, sam, sam_fails, text};
 use std::path::Path;
 
 /// A folder with the paper's example (`sys.toml`), a sweep over it (`sweep.toml`), a
@@ -11,7 +11,7 @@ use std::path::Path;
 fn setup() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
-    std::fs::copy(example("nutation_damper.toml"), p.join("sys.toml")).unwrap();
+    copy_example("nutation_damper.toml", p, "sys.toml");
     std::fs::write(
         p.join("sweep.toml"),
         "system = \"sys.toml\"\nt_end = 2.0\n[vary]\nmu = [50.0, 100.0]\n",
@@ -51,11 +51,9 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
 fn refused_everywhere(dir: &Path, cases: &[(Vec<&str>, String)]) {
     for (args, expected) in cases {
         let before = snapshot(dir);
-        let out = sam(args, dir);
+        let out = sam_fails(args, dir);
         let err = text(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         assert!(err.contains(expected.as_str()), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
         let stdout = text(&out.stdout);
         assert!(
             !stdout.contains("max |"),
@@ -129,13 +127,22 @@ fn file_cases<'a>(target: &'a str, reason: &str) -> Vec<(Vec<&'a str>, String)> 
         .collect()
 }
 
+/// The five commands that take a file target, each refused for `target` with `reason`.
+fn refused_as_file_target(dir: &Path, target: &str, reason: &str) {
+    let cases = file_cases(target, reason);
+    assert_eq!(cases.len(), 5);
+    refused_everywhere(dir, &cases);
+}
+
 #[test]
 fn err_a_missing_folder_is_refused_before_work() {
     // (A folder target of compare or report is created, missing parents too.)
     let dir = setup();
-    let cases = file_cases("missing/out.png", "the folder missing does not exist");
-    assert_eq!(cases.len(), 5);
-    refused_everywhere(dir.path(), &cases);
+    refused_as_file_target(
+        dir.path(),
+        "missing/out.png",
+        "the folder missing does not exist",
+    );
 }
 
 #[test]
@@ -183,9 +190,7 @@ fn err_a_device_is_refused_and_stays_a_device() {
 fn err_a_directory_is_refused_as_a_file_target() {
     let dir = setup();
     std::fs::create_dir(dir.path().join("out.png")).unwrap();
-    let cases = file_cases("out.png", "is a directory; name a file");
-    assert_eq!(cases.len(), 5);
-    refused_everywhere(dir.path(), &cases);
+    refused_as_file_target(dir.path(), "out.png", "is a directory; name a file");
 }
 
 #[test]

@@ -10,31 +10,12 @@ use sam::model::System;
 /// spinning mostly about b3 with a transverse rate: the boom is loaded centrifugally and
 /// excited by the nutation.
 fn spinning(extra: &str) -> System {
-    common::system(&format!(
-        r#"title = "Hub and beam"
-form = "functions"
-[[bodies]]
-name = "hub"
-mass = 100.0
-inertia = [40.0, 50.0, 70.0]
-position = [0, 0, 0]
-[[appendages]]
-name = "b"
-kind = "beam"
-root = [0.3, 0, 0]
-direction = [1, 0, 0]
-length = 2.0
-mass_per_length = 1.5
-EI = [30.0, 20.0]
-tip_mass = 0.2
-damping_ratio = 0.02
-{extra}
-[initial]
-omega = [0.05, 0.03, 0.8]
-[integration]
-t_end = 1.0
-dt = 0.1
-"#
+    common::system(&common::hub_with_beam(
+        100.0,
+        [40.0, 50.0, 70.0],
+        [0.3, 0.0, 0.0],
+        &format!("tip_mass = 0.2\ndamping_ratio = 0.02\n{extra}"),
+        [0.05, 0.03, 0.8],
     ))
 }
 

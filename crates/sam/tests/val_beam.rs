@@ -12,30 +12,12 @@ use sam::model::System;
 
 /// A hub with one beam along +b1 from O, spinning about b3 at `omega_rad_s`.
 fn hub_with_beam(hub: f64, extra: &str, omega_rad_s: f64) -> String {
-    format!(
-        r#"title = "Hub and beam"
-form = "functions"
-[[bodies]]
-name = "hub"
-mass = {hub}
-inertia = [{hub}, {hub}, {hub}]
-position = [0, 0, 0]
-[[appendages]]
-name = "b"
-kind = "beam"
-root = [0, 0, 0]
-direction = [1, 0, 0]
-bending = [[0, 1, 0], [0, 0, 1]]
-length = 2.0
-mass_per_length = 1.5
-EI = [30.0, 20.0]
-{extra}
-[initial]
-omega = [0, 0, {omega_rad_s}]
-[integration]
-t_end = 1.0
-dt = 0.1
-"#
+    common::hub_with_beam(
+        hub,
+        [hub, hub, hub],
+        [0.0, 0.0, 0.0],
+        &format!("bending = [[0, 1, 0], [0, 0, 1]]\n{extra}"),
+        [0.0, 0.0, omega_rad_s],
     )
 }
 

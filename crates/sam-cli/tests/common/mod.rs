@@ -24,3 +24,94 @@ pub fn example(name: &str) -> PathBuf {
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).to_string()
 }
+
+/// Runs the built `sam` with `args` in `dir`, expecting success; returns stdout.
+pub fn sam_ok(args: &[&str], dir: &Path) -> String {
+    let out = sam(args, dir);
+    assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+    text(&out.stdout)
+}
+
+/// Runs the built `sam` expecting exit code 1 with a message and no panic.
+pub fn sam_fails(args: &[&str], dir: &Path) -> Output {
+    let out = sam(args, dir);
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    out
+}
+
+/// A CSV table of numbers: the header and the rows (a cell that is no number is NaN).
+pub fn read_table(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let csv = std::fs::read_to_string(path).expect("the table exists");
+    let mut lines = csv.lines();
+    let header = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| c.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// Copies the shipped example `name` into `dir` as `as_name`.
+pub fn copy_example(name: &str, dir: &Path, as_name: &str) {
+    std::fs::copy(example(name), dir.join(as_name)).expect("the example copies");
+}
+
+/// `s` without ANSI escape sequences (ESC [ … final byte, and ESC + one character).
+pub fn strip_escapes(s: &str) -> String {
+    let mut out = String::new();
+    let mut chars = s.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c != '\u{1b}' {
+            out.push(c);
+            continue;
+        }
+        if chars.next_if_eq(&'[').is_some() {
+            // Parameters and intermediates, then one final byte in @..~.
+            for k in chars.by_ref() {
+                if ('@'..='~').contains(&k) {
+                    break;
+                }
+            }
+        } else {
+            chars.next();
+        }
+    }
+    out
+}
+
+/// Asserts that no line of `s` is wider than 80 columns.
+pub fn fits_80_columns(s: &str) {
+    for line in s.lines() {
+        assert!(
+            line.chars().count() <= 80,
+            "wider than 80 columns ({}): {line}",
+            line.chars().count()
+        );
+    }
+}
+
+/// No `-0`, no `e0` exponents, no padded mantissas like `1.500000e3`.
+pub fn no_unreadable_numbers(s: &str) {
+    for word in s.split(|c: char| c.is_whitespace() || "[],()".contains(c)) {
+        assert!(
+            word.parse::<f64>() != Ok(0.0) || !word.starts_with('-'),
+            "negative zero `{word}` in {s}"
+        );
+        if let Some((mantissa, _)) = word.split_once('e') {
+            if mantissa.parse::<f64>().is_ok() {
+                assert!(!word.ends_with("e0"), "`{word}` in {s}");
+                assert!(!mantissa.ends_with('0'), "padded `{word}` in {s}");
+            }
+        }
+    }
+}

@@ -66,3 +66,44 @@ pub fn example(name: &str) -> String {
         .join(name);
     std::fs::read_to_string(path).expect("example exists")
 }
+
+/// A rigid hub at O (mass `hub_kg`, principal moments `inertia_kgm2`) with one beam `b`
+/// along +b1 from `root_m`: 2 m long, 1.5 kg/m, EI = (30, 20) N m²; `extra` adds beam
+/// fields (elements, modes, bending, tip mass...); ω(0) = `omega_rad_s`; 0..1 s by 0.1 s.
+pub fn hub_with_beam(
+    hub_kg: f64,
+    inertia_kgm2: [f64; 3],
+    root_m: [f64; 3],
+    extra: &str,
+    omega_rad_s: [f64; 3],
+) -> String {
+    // Debug formatting keeps the decimal point (`100.0`, not `100`): TOML floats.
+    let list = |v: [f64; 3]| format!("[{:?}, {:?}, {:?}]", v[0], v[1], v[2]);
+    format!(
+        r#"title = "Hub and beam"
+form = "functions"
+[[bodies]]
+name = "hub"
+mass = {hub_kg:?}
+inertia = {}
+position = [0, 0, 0]
+[[appendages]]
+name = "b"
+kind = "beam"
+root = {}
+direction = [1, 0, 0]
+length = 2.0
+mass_per_length = 1.5
+EI = [30.0, 20.0]
+{extra}
+[initial]
+omega = {}
+[integration]
+t_end = 1.0
+dt = 0.1
+"#,
+        list(inertia_kgm2),
+        list(root_m),
+        list(omega_rad_s)
+    )
+}
