@@ -503,3 +503,57 @@ fn val_report_for_every_example_and_it_renders_offline() {
         "no plotted curve in the rendered page"
     );
 }
+
+#[test]
+fn regress_plot_of_columns_near_the_largest_double_finishes() {
+    // Values near ±1.8e308: the axis range and its padding used to overflow to infinity and
+    // the tick search never ended. The plot must be drawn (edges at ±f64::MAX / 4) quickly.
+    let dir = tempfile::tempdir().unwrap();
+    let out = sam(
+        &[
+            "run",
+            &example("nutation_damper.toml"),
+            "-q",
+            "-o",
+            "a.csv",
+            "--t-end",
+            "20",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(dir.path().join("a.csv")).unwrap();
+    let mut lines = text.lines();
+    let mut table = format!("{}\n", lines.next().unwrap());
+    for (i, line) in lines.enumerate() {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+        cells[2] = (1.79e308 * (i % 2) as f64 + 1.0).to_string(); // H_mag: drift panel (log)
+        cells[3] = (sign * f64::MAX).to_string(); // omega1
+        cells[11] = (-sign * 1.7e308).to_string(); // x
+        table.push_str(&cells.join(","));
+        table.push('\n');
+    }
+    std::fs::write(dir.path().join("huge.csv"), table).unwrap();
+    for image in ["huge.png", "huge.svg"] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sam"))
+            .args(["plot", "huge.csv", "-o", image])
+            .current_dir(dir.path())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let start = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if start.elapsed() > std::time::Duration::from_secs(60) {
+                child.kill().unwrap();
+                panic!("sam plot {image} hangs");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        assert!(status.success());
+        assert!(dir.path().join(image).metadata().unwrap().len() > 1000);
+    }
+}

@@ -33,17 +33,30 @@ fn colour(s: &Series) -> RGBColor {
     PALETTE[s.colour % PALETTE.len()]
 }
 
+/// Largest |value| an axis spans: a quarter of the largest double, so that the axis'
+/// width, its padding and the tick arithmetic stay finite (values near ±1.8e308 would
+/// overflow them and leave the tick search without end). Values beyond sit on the edge.
+pub(crate) const AXIS_LIMIT: f64 = f64::MAX / 4.0;
+
 /// The finite points of `s`, on a log axis raised to its floor `log_floor` (so that a
-/// drift of exactly 0, as at t = 0, or below the axis sits on the axis, inside the panel).
+/// drift of exactly 0, as at t = 0, or below the axis sits on the axis, inside the panel),
+/// within ±[`AXIS_LIMIT`].
 fn drawable(s: &Series, log_floor: Option<f64>) -> impl Iterator<Item = (f64, f64)> + Clone + '_ {
     s.points
         .iter()
         .copied()
         .filter(|p| p.0.is_finite() && p.1.is_finite())
-        .map(move |(t, v)| (t, log_floor.map_or(v, |f| v.max(f))))
+        .map(move |(t, v)| {
+            let v = log_floor.map_or(v, |f| v.max(f));
+            (
+                t.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+                v.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+            )
+        })
 }
 
-/// The finite values' range, padded by 5 % ((-1, 1) if there are none).
+/// The finite values' range within ±[`AXIS_LIMIT`], padded by 5 % ((-1, 1) if there are
+/// none).
 pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
@@ -53,6 +66,10 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (-1.0, 1.0);
     }
+    let (lo, hi) = (
+        lo.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+        hi.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+    );
     let pad = ((hi - lo) * 0.05)
         .max(1e-12 * lo.abs().max(hi.abs()))
         .max(1e-15);
@@ -74,7 +91,7 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (1e-16, 1.0);
     }
-    let hi = 10f64.powf(hi.log10().ceil());
+    let hi = 10f64.powf(hi.log10().ceil()).min(1e307);
     let lo = 10f64
         .powf(lo.log10().floor())
         .max(hi / 10f64.powf(LOG_DECADES))

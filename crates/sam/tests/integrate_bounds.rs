@@ -1,0 +1,156 @@
+//! The integration driver's contract (`sam::integrate::drive`): rows in order on the exact
+//! grid, bounded memory through windows that keep the accuracy, a step budget, an early
+//! stop for runs whose steps are too small, the stop flag and `Flow::Stop`, determinism.
+
+mod common;
+
+use common::{max_diff, run_linear, settings, system, with_line};
+use sam::error::IntegrationFailure;
+use sam::integrate::{drive, integrate_with, stream, Control, Flow};
+use sam::linear::LinearModel;
+use sam::problems::NUTATION_DAMPER;
+use sam::SamError;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A run of many windows (3·10⁵ rows, windows of at most 65 536) meets the tolerance on
+/// its whole grid, across the window boundaries: compared at every second with a converged
+/// run that needs a single window.
+#[test]
+fn val_windowed_run_meets_tolerance_across_windows() {
+    let s = system(NUTATION_DAMPER);
+    let fine = run_linear(&s, 300.0, 1e-3, 1e-10, 1e-12);
+    assert_eq!(fine.rows.len(), 300_001);
+    let reference = run_linear(&s, 300.0, 1.0, 1e-13, 1e-15);
+    let every_second: Vec<_> = fine.rows.iter().step_by(1000).cloned().collect();
+    for (k, row) in every_second.iter().enumerate() {
+        assert_eq!(row.t_s, k as f64, "t on the grid k·dt exactly");
+    }
+    let d = max_diff(&every_second, &reference.rows, |r| r.alpha_deg);
+    assert!(d < 1e-6, "alpha off by {d} deg");
+    let d = max_diff(&every_second, &reference.rows, |r| r.q[0]);
+    assert!(d < 1e-8, "x off by {d} m");
+    let drift = fine
+        .rows
+        .iter()
+        .map(|r| (r.eps_sq() - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(drift < 1e-9, "eps norm drift {drift}");
+}
+
+#[test]
+fn regress_runs_are_deterministic() {
+    let s = system(NUTATION_DAMPER);
+    let a = run_linear(&s, 100.0, 1e-3, 1e-9, 1e-11);
+    let b = run_linear(&s, 100.0, 1e-3, 1e-9, 1e-11);
+    assert_eq!(a.rows, b.rows);
+    assert_eq!(
+        (a.accepted_steps, a.rejected_steps, a.evaluations),
+        (b.accepted_steps, b.rejected_steps, b.evaluations)
+    );
+}
+
+#[test]
+fn regress_step_budget_is_enforced() {
+    let s = system(NUTATION_DAMPER);
+    let mut progress = |_| {};
+    let mut control = Control::new(&mut progress);
+    control.max_steps = 3000;
+    let err = integrate_with(
+        &LinearModel::new(&s),
+        &settings(1e5, 1.0, 1e-12, 1e-14),
+        &mut control,
+    )
+    .expect_err("the budget is too small");
+    match err {
+        SamError::Integration {
+            reason: IntegrationFailure::StepBudgetSpent { steps, .. },
+            ..
+        } => assert_eq!(steps, 3000),
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn regress_a_run_whose_steps_are_too_small_stops_early() {
+    // A spring of 5e10 N/m: steps of about 1e-4 s; 2000 s would take about 2·10⁷ steps.
+    let s = system(&with_line(NUTATION_DAMPER, "sigma", "5e10"));
+    let mut progress = |_| {};
+    let mut control = Control::new(&mut progress);
+    control.max_steps = 1_000_000;
+    let err = integrate_with(
+        &LinearModel::new(&s),
+        &settings(2000.0, 1.0, 1e-9, 1e-11),
+        &mut control,
+    )
+    .expect_err("too many steps");
+    let message = err.to_string();
+    match err {
+        SamError::Integration {
+            t_s,
+            reason:
+                IntegrationFailure::StepsTooSmall {
+                    projected_steps,
+                    mean_step_s,
+                    ..
+                },
+            ..
+        } => {
+            assert!(t_s < 20.0, "stopped early, at t = {t_s} s");
+            assert!(projected_steps > 1e6 && mean_step_s < 1e-3, "{message}");
+        }
+        other => panic!("{other}"),
+    }
+    assert!(message.contains("a larger dt does not help"), "{message}");
+}
+
+#[test]
+fn regress_the_stop_flag_ends_the_run_after_a_whole_row() {
+    let s = system(NUTATION_DAMPER);
+    let polls = AtomicU64::new(0);
+    let stop = || polls.fetch_add(1, Ordering::Relaxed) >= 500;
+    let mut progress = |_| {};
+    let mut control = Control {
+        max_steps: u64::MAX,
+        stop: &stop,
+        progress: &mut progress,
+    };
+    let mut times = Vec::new();
+    let stats = stream(
+        &LinearModel::new(&s),
+        &settings(2000.0, 0.01, 1e-10, 1e-12),
+        &mut control,
+        &mut |row| {
+            times.push(row.t_s);
+            Ok(Flow::Continue)
+        },
+    )
+    .expect("stopped, not failed");
+    let last = *times.last().expect("rows before the stop");
+    assert_eq!(stats.stopped_at_s, Some(last));
+    assert_eq!(stats.rows, times.len() as u64);
+    assert!(last > 1.0 && last < 1999.0, "{last}");
+    for (k, t) in times.iter().enumerate() {
+        assert_eq!(*t, k as f64 * 0.01);
+    }
+}
+
+#[test]
+fn regress_flow_stop_ends_the_run_at_that_row() {
+    let s = system(NUTATION_DAMPER);
+    let mut progress = |_| {};
+    let mut seen = Vec::new();
+    let stats = drive(
+        &LinearModel::new(&s),
+        &settings(2000.0, 1.0, 1e-10, 1e-12),
+        &mut Control::new(&mut progress),
+        &mut |k, t_s, y| {
+            assert_eq!(y.len(), 6);
+            seen.push((k, t_s));
+            Ok(if k == 10 { Flow::Stop } else { Flow::Continue })
+        },
+    )
+    .expect("runs");
+    assert_eq!(stats.rows, 11);
+    assert_eq!(stats.stopped_at_s, None);
+    assert_eq!(seen, (0..=10).map(|k| (k, k as f64)).collect::<Vec<_>>());
+}
