@@ -111,42 +111,6 @@ impl<T: Real> MassProperties<T> {
         out
     }
 
-    /// The bodies' own sums about the mass centre S* at this configuration, without the
-    /// fictitious particle at S*, and the partial velocities c_r = g*_{,r} of S*.
-    ///
-    /// With every g^R measured from S* (g* = 0 in this frame), the particle's terms reduce
-    /// to products of the c_r: I = Ī, I_{,r} = Ī_{,r} and h_u = h̄_u exactly, while
-    /// h_{u,r} = h̄_{u,r} − m c_r × c_u, M_ur = M̄_ur − m c_u·c_r and
-    /// I_{,ur} = Ī_{,ur} − m (2 c_u·c_r E − c_u c_rᵀ − c_r c_uᵀ) (the terms of (55), (62),
-    /// (67) with g* = 0). The barred sums are as sparse as the bodies' own dependencies
-    /// (entries no body couples are exactly zero); the c_r terms are of rank 3.
-    pub fn about_centre(
-        n: usize,
-        bodies: &[(f64, Mat3, BodyJet<T>)],
-        needs: Needs,
-    ) -> (Self, Vec<Vector3<T>>) {
-        let mut out = MassProperties::zero(n, needs);
-        let mass: f64 = bodies.iter().map(|b| b.0).sum();
-        out.mass_kg = mass;
-        let centre = centroid_jet(n, bodies);
-        out.mass_centre_m = centre.g;
-        for (m, inertia, jet) in bodies {
-            let has_inertia = inertia.iter().any(|x| *x != 0.0);
-            let mut shifted = jet.clone();
-            shifted.g -= centre.g;
-            out.add(&Term {
-                mass: *m,
-                jet: &shifted,
-                inertia_body: has_inertia.then_some(inertia),
-            });
-        }
-        let mut c = vec![Vector3::from_element(T::from(0.0)); n];
-        for (a, &r) in centre.deps.iter().enumerate() {
-            c[r] = centre.g_r[a];
-        }
-        (out, c)
-    }
-
     /// U_ur = M_ur − h_u·I⁻¹h_r, the paper's (49) at q = 0 (with Ĩ⁻¹); at any q, the matrix
     /// of q̈ in the exact equations (19) once ω̇ is eliminated. `inertia_inv` is I⁻¹.
     pub fn u_matrix(&self, inertia_inv: &Matrix3<T>) -> DMatrix<T> {

@@ -2,12 +2,17 @@
 //! per evaluation, for systems whose couplings are sparse (chains, booms, many bodies
 //! each moving with few coordinates).
 //!
-//! With every position measured from S* ([`MassProperties::about_centre`]), the
-//! coefficient tensors of (50)–(52) split into parts each cheap to contract:
+//! Measured from S*, the coefficient tensors of (50)–(52) split into parts each cheap to
+//! contract. With c_u = g̃*_{,u} (the partial velocities of S*) and m the total mass, the
+//! fictitious particle at S* contributes exactly −m c_r × c_u to h̃_{u,r}, −m c_u·c_r to
+//! M̃_ur and −m (2 c_u·c_r E − c_u c_rᵀ − c_r c_uᵀ) to Ĩ_{,ur} wherever no body couples
+//! u and r ((55), (62), (67) in [`crate::mass`]); adding these back gives the barred
+//! tensors, whose entries vanish (exactly, in floating point too: the same products are
+//! added back) wherever no body couples u and r:
 //!
 //! - rank-3 parts, through n-vectors: h̃_u, A_u = Ĩ_{,u}, c_u = g̃*_{,u}, e.g.
 //!   Σ_r h̃_u·Ĩ⁻¹A_r ω⁰ q̇_r = h̃_u·Ĩ⁻¹(Σ_r q̇_r A_r) ω⁰ and the particle-at-S* terms
-//!   m c_r × c_u, m c_u·c_r (module doc of [`MassProperties::about_centre`]);
+//!   m c_r × c_u, m c_u·c_r, m (2 c_u·c_r E − c_u c_rᵀ − c_r c_uᵀ);
 //! - sparse parts, as lists of non-zero entries: h̄_{u,r}, Ī_{,ur}, D̃_{u,ṙ},
 //!   −Ṽ_{,ur} + D̃_{u,r};
 //! - U = M̄ − W D Wᵀ of (49), solved by Woodbury over M̄'s band Cholesky factor
@@ -19,9 +24,9 @@
 
 use super::banded::{half_bandwidth, Woodbury};
 use super::dense::PAIRS;
+use crate::jet::BodyJet;
 use crate::jet::{Mat3, Vec3};
-use crate::mass::{MassProperties, Needs};
-use crate::model::System;
+use crate::model::{Geometry, System};
 use crate::scalar::Real;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -98,16 +103,18 @@ impl Structured {
     pub(super) fn new(system: &System) -> Option<(Self, Sparsity)> {
         let n = system.n();
         let t = system.tilde();
-        let needs = Needs {
-            inertia_rs: true,
-            m_s: false,
-        };
-        let (bar, c) = MassProperties::about_centre(n, &system.jets(&vec![0.0; n]), needs);
+        let mp = &t.mass;
+        let c = centre_partials(system);
+        let m = mp.mass_kg;
+        let eye = Mat3::identity();
         let mut h_ur = Vec::new();
         let mut i_ur = Vec::new();
+        let mut m_bar = mp.m.clone();
         for u in 0..n {
             for r in 0..n {
-                let v = bar.h_ur[u][r];
+                let (cu, cr) = (c[u], c[r]);
+                // (62): S*'s −m c_r × c_u added back, with the products of mass.rs.
+                let v = mp.h_ur[u][r] + cr.cross(&cu) * m;
                 if v != Vec3::zeros() {
                     h_ur.push(Entry {
                         u: u as u32,
@@ -115,7 +122,10 @@ impl Structured {
                         v,
                     });
                 }
-                let a = bar.inertia_rs[u][r];
+                // (67): S*'s −m (2 c_u·c_r E − c_u c_rᵀ − c_r c_uᵀ) added back.
+                let star =
+                    (eye * (cr.dot(&cu) * 2.0) - cu * cr.transpose() - cr * cu.transpose()) * m;
+                let a = mp.inertia_rs[u][r] + star;
                 if a != Mat3::zeros() {
                     let s = PAIRS.map(|(j, l)| {
                         if j == l {
@@ -130,18 +140,17 @@ impl Structured {
                         v: s,
                     });
                 }
+                m_bar[(u, r)] += m * cu.dot(&cr); // (55): S*'s −m c_u·c_r added back
             }
         }
         let f = &t.forces;
         let d_dot = entries(&f.d_rsdot);
         let y0 = entries(&(-&f.v_rs + &f.d_rs));
-        let band = half_bandwidth(&bar.m);
-        let mp = &t.mass;
+        let band = half_bandwidth(&m_bar);
         let i_diag = mp.inertia.diagonal();
         let w = DMatrix::from_fn(n, 6, |u, k| if k < 3 { c[u][k] } else { mp.h[u][k - 3] });
-        let m = bar.mass_kg;
         let d = [m, m, m, 1.0 / i_diag[0], 1.0 / i_diag[1], 1.0 / i_diag[2]];
-        let u_solve = Woodbury::new(&bar.m, band, w, d)?; // (49)
+        let u_solve = Woodbury::new(&m_bar, band, w, d)?; // (49)
         let sparsity = Sparsity {
             nnz: h_ur.len() + i_ur.len() + d_dot.len() + y0.len(),
             band,
@@ -234,4 +243,35 @@ impl Structured {
         }
         self.u_solve.solve_in_place(qdd); // (54)
     }
+}
+
+/// c_r = g̃*_{,r} = Σ_R m_R g̃^R_{,r} / m, in B (rotated as the system's B is), summed in
+/// the order and with the products of [`crate::mass`]'s mass-centre jet, so that S*'s
+/// terms added back cancel its terms in the tilde quantities bit for bit. Only first
+/// derivatives are formed (an appendage point's are its linear part).
+fn centre_partials(system: &System) -> Vec<Vec3> {
+    let n = system.n();
+    let zero_q = vec![0.0; n];
+    let total: f64 = system.bodies().iter().map(|b| b.mass_kg).sum();
+    let rt = system.b_rotation().map(|r| r.transpose());
+    let mut c = vec![Vec3::zeros(); n];
+    for b in system.bodies() {
+        let (deps, g_r): (Vec<usize>, Vec<Vec3>) = match &b.geometry {
+            Geometry::Functions(f) => {
+                let j: BodyJet = f.jet(&zero_q);
+                (j.deps, j.g_r)
+            }
+            Geometry::Constants(j) => (j.deps.clone(), j.g_r.clone()),
+            Geometry::Polynomial(p) => (p.deps.clone(), p.linear.clone()),
+        };
+        let w = b.mass_kg / total;
+        for (&r, g) in deps.iter().zip(&g_r) {
+            let g = match &rt {
+                Some(rt) => rt * g,
+                None => *g,
+            };
+            c[r] += g * w;
+        }
+    }
+    c
 }
