@@ -286,7 +286,8 @@ pub fn convective<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)], qd: &[T
     kappa
 }
 
-/// The jet of the mass centre S*: g* = Σ m_R g^R / Σ m_R, over all coordinates used.
+/// The jet of the mass centre S*: g* = Σ m_R g^R / Σ m_R, over all coordinates used
+/// (translational part only: β, ω and their derivatives are left empty).
 fn centroid_jet<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)]) -> BodyJet<T> {
     let mut used = vec![false; n];
     for (_, _, jet) in bodies {
@@ -299,7 +300,21 @@ fn centroid_jet<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)]) -> BodyJe
     for (a, &r) in deps.iter().enumerate() {
         local[r] = a;
     }
-    let mut c = BodyJet::zero(deps);
+    // S* is a particle: only g, g_{,r}, g_{,rs} are read (`add` with no inertia), so the
+    // rotational derivatives (k² matrices) are left empty rather than allocated as zeros.
+    let k = deps.len();
+    let v0 = Vector3::from_element(T::from(0.0));
+    let mut c = BodyJet {
+        g: v0,
+        g_r: vec![v0; k],
+        g_rs: vec![vec![v0; k]; k],
+        beta: Matrix3::identity(),
+        beta_r: Vec::new(),
+        beta_rs: Vec::new(),
+        omega_r: Vec::new(),
+        omega_rs: Vec::new(),
+        deps,
+    };
     let total: f64 = bodies.iter().map(|b| b.0).sum();
     for (m, _, jet) in bodies {
         let w = T::from(m / total);
