@@ -14,7 +14,7 @@
 //! a right-hand side takes, for each u, the dot product of that row with the coefficient
 //! vector w = [c_z | c_x ⊗ q̇ | c_z ⊗ q] (14n + 10 numbers). For n ≤ 4 the loops have
 //! lengths known at compile time (fully unrolled, nothing formed); beyond, w is formed once
-//! (on the stack up to n = 5).
+//! (on the stack up to n = 16; beyond, one allocation against 14n² operations).
 
 use crate::jet::Mat3;
 use crate::model::Tilde;
@@ -24,8 +24,9 @@ use nalgebra::{DMatrix, Vector3};
 /// Pairs (j, l), j ≤ l, for quadratic forms in η.
 pub(super) const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
 
-/// Coefficient vectors up to this length live on the stack (n ≤ 5).
-const STACK: usize = 80;
+/// Coefficient vectors up to this length live on the stack (n ≤ 16: every n below
+/// [`super::STRUCTURED_MIN_N`], where the dense engine is always used).
+const STACK: usize = 10 + 14 * 16;
 
 /// The dense engine's precomputed tensors.
 #[derive(Debug, Clone)]
