@@ -162,6 +162,11 @@ fn expect(
     }
 }
 
+/// The range value ± tolerance.
+fn within(value: f64, tolerance: f64) -> RangeInclusive<f64> {
+    value - tolerance..=value + tolerance
+}
+
 /// Conservation by the equations, kept by DOP853 at the problems' rtol ≤ 1e-9 to within
 /// 100·rtol over a run.
 const CONSERVED: &str = "conserved by the equations; DOP853 keeps it to 100 rtol";
@@ -184,7 +189,7 @@ fn paper_linear_figures() -> Vec<Expected> {
         expect(
             Figure::InitialAlphaDeg,
             Model::Linear,
-            a0 - 1e-6..=a0 + 1e-6,
+            within(a0, 1e-6),
             "Table 1: angle between b1 and I~ omega(0), the particle at its reduced mass",
         ),
         expect(
@@ -271,7 +276,7 @@ atol = 1e-12
             expect(
                 Figure::InitialAlphaDeg,
                 Model::Linear,
-                a0 - 1e-6..=a0 + 1e-6,
+                within(a0, 1e-6),
                 "Table 1, as for the example",
             ),
             expect(
@@ -298,7 +303,7 @@ pub fn axisymmetric_rigid_body() -> Problem {
             expected.push(expect(
                 Figure::OmegaAt { axis, t_s },
                 Model::Linear,
-                value - 1e-8..=value + 1e-8,
+                within(value, 1e-8),
                 source,
             ));
         }
@@ -308,7 +313,7 @@ pub fn axisymmetric_rigid_body() -> Problem {
         expect(
             Figure::InitialAlphaDeg,
             Model::Linear,
-            a0 - 1e-9..=a0 + 1e-9,
+            within(a0, 1e-9),
             "alpha = atan(I2 w / (I1 omega1)), constant",
         ),
         expect(
@@ -342,7 +347,7 @@ pub fn tumbling_rigid_body() -> Problem {
                     t_s: k as f64 * dt,
                 },
                 Model::Linear,
-                value - 1e-8..=value + 1e-8,
+                within(value, 1e-8),
                 "Euler's equations I omega' = (I omega) x omega, fixed-step RK4 (euler_rk4)",
             ));
         }
