@@ -5,6 +5,7 @@
 use anyhow::{Context, Result};
 use args::{Cli, Command, CompareArgs, PlotArgs, ReportArgs};
 use clap::Parser;
+use sam::engine::Engine;
 use sam::exact::ExactModel;
 use sam::linear::LinearModel;
 use sam::model::System;
@@ -95,8 +96,15 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     let force = args.overrides.force;
     run::check_work(&args.file, &system, force)?;
     let max_steps = sam::work::Estimate::max_steps(force);
-    let linear = simulate(&LinearModel::new(&system), &system, quiet, max_steps)?;
-    let exact = simulate(&exact_engine, &system, quiet, max_steps)?;
+    let mut runs = Vec::with_capacity(2);
+    let signals = signals::Signals::install()?;
+    let stop = || signals.stop();
+    for engine in [&LinearModel::new(&system) as &dyn Engine, &exact_engine] {
+        let run = simulate(engine, &system, quiet, max_steps, &stop)?;
+        signals.check(|signal| interrupted(signal, &run))?;
+        runs.push(run);
+    }
+    let [linear, exact] = <[_; 2]>::try_from(runs).map_err(|_| anyhow::anyhow!("two runs"))?;
     let c = sam::compare::Comparison::of(linear, exact, args.threshold);
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating the output folder {}", args.output.display()))?;
@@ -121,6 +129,16 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     );
     println!("{}", sam::summary::wrap(&c.verdict(), 80, 9));
     Ok(())
+}
+
+/// What `sam compare` says when a signal stopped `run`.
+fn interrupted(signal: &str, run: &sam::integrate::Trajectory) -> String {
+    format!(
+        "interrupted by {signal} at t = {} s of the {} model: nothing was written (compare \
+         writes its tables and plot only once both models are complete)",
+        run.rows.last().map_or(0.0, |r| r.t_s),
+        run.model
+    )
 }
 
 fn cmd_plot(args: &PlotArgs) -> Result<()> {
@@ -153,11 +171,27 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         input_name: args.file.display().to_string(),
         input_text: std::fs::read_to_string(&args.file)
             .with_context(|| format!("{}: cannot read the file", args.file.display()))?,
+        max_steps: sam::work::Estimate::max_steps(args.overrides.force),
     };
     run::check_work(&args.file, &system, args.overrides.force)?;
+    let signals = signals::Signals::install()?;
     let progress = Progress::new(&system, args.overrides.quiet);
-    let report = sam::report::Report::build(&system, &options, &mut |m, t| progress.update(m, t))?;
+    let report = sam::report::Report::build(&system, &options, &|| signals.stop(), &mut |m, t| {
+        progress.update(m, t)
+    });
     drop(progress);
+    let report = match report {
+        Err(sam::SamError::Stopped { model, t_s }) => {
+            signals.check(|signal| {
+                format!(
+                    "interrupted by {signal} at t = {t_s} s of the {model} model: nothing was \
+                     written (report writes its page and tables only once every run is complete)"
+                )
+            })?;
+            anyhow::bail!("stopped at t = {t_s} s of the {model} model")
+        }
+        other => other?,
+    };
     let page = report.write(&args.output)?;
     println!("report           {}", page.display());
     println!("{}", sam::summary::wrap(&report.verdict(), 80, 9));

@@ -1,7 +1,9 @@
 //! SIGINT and SIGTERM during a run: the handler only sets a flag, which the integrator
 //! polls after every step ([`sam::integrate::Control::stop`]); the run then stops at a
-//! whole row, keeps its partial table and exits with 130 (SIGINT) or 143 (SIGTERM). A
-//! second signal of the same kind ends the program at once with the same code.
+//! whole row and sam exits with 130 (SIGINT) or 143 (SIGTERM), saying what was kept.
+//! `sam run` keeps its partial table `OUT.csv.partial`; `sam compare` and `sam report`
+//! hold their runs in memory and write nothing (no table, plot or page, nothing hidden).
+//! A second signal of the same kind ends the program at once with the same code.
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::flag;
@@ -43,6 +45,20 @@ impl Signals {
             Some(("SIGTERM", 143))
         } else {
             None
+        }
+    }
+}
+
+impl Signals {
+    /// `Err(Interrupted)` with the signal's exit code if a signal came; `message` is given
+    /// the signal's name and says what was kept.
+    pub fn check(&self, message: impl FnOnce(&str) -> String) -> Result<(), Interrupted> {
+        match self.received() {
+            Some((signal, code)) => Err(Interrupted {
+                code,
+                message: message(signal),
+            }),
+            None => Ok(()),
         }
     }
 }

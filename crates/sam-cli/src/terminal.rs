@@ -79,17 +79,22 @@ impl Drop for Progress {
 }
 
 /// Integrates with a progress bar on a terminal, silently otherwise, within `max_steps`
-/// steps ([`sam::work::Estimate::max_steps`]).
+/// steps ([`sam::work::Estimate::max_steps`]), until the end or until `stop` is true
+/// (the rows up to then are returned).
 pub fn simulate(
     engine: &dyn Engine,
     system: &System,
     quiet: bool,
     max_steps: u64,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> sam::Result<Trajectory> {
     let progress = Progress::new(system, quiet);
     let mut tell = |t| progress.update(engine.model(), t);
-    let mut control = sam::integrate::Control::new(&mut tell);
-    control.max_steps = max_steps;
+    let mut control = sam::integrate::Control {
+        max_steps,
+        stop,
+        progress: &mut tell,
+    };
     sam::integrate::integrate_with(engine, system.integration(), &mut control)
 }
 

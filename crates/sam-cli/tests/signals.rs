@@ -157,3 +157,65 @@ fn regress_forced_stiff_run_is_interruptible() {
     assert!(err.contains("kept in s.csv.partial"), "{err}");
     assert!(!dir.path().join("s.csv").exists());
 }
+
+/// `sam compare` or `sam report` (`command`) of the paper's example over a long span,
+/// writing into the folder `out` of `dir`.
+fn long_two_model_run(dir: &Path, command: &str) -> Child {
+    let file = example("nutation_damper.toml");
+    Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args([
+            command,
+            file.to_str().expect("utf-8 path"),
+            "-q",
+            "-o",
+            "out",
+        ])
+        .args(["--t-end", "1000000", "--dt", "1", "--force"])
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sam starts")
+}
+
+/// Sends `signal` to a long `sam compare` or `sam report` midway: it must exit with `code`,
+/// say what happened, and leave `dir` as it found it (no folder, table, page, nothing hidden).
+fn two_model_run_interrupted(command: &str, signal: libc::c_int, name: &str, code: i32) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let child = long_two_model_run(dir.path(), command);
+    std::thread::sleep(Duration::from_millis(1500));
+    send(&child, signal);
+    let out = child.wait_with_output().expect("sam ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{err}");
+    assert!(
+        err.contains(&format!("interrupted by {name} at t = "))
+            && err.contains("model: nothing was written"),
+        "{err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert!(left.is_empty(), "{command} left {left:?}");
+}
+
+#[test]
+fn regress_sigint_stops_compare_writes_nothing_exits_130() {
+    two_model_run_interrupted("compare", libc::SIGINT, "SIGINT", 130);
+}
+
+#[test]
+fn regress_sigterm_stops_compare_writes_nothing_exits_143() {
+    two_model_run_interrupted("compare", libc::SIGTERM, "SIGTERM", 143);
+}
+
+#[test]
+fn regress_sigint_stops_report_writes_nothing_exits_130() {
+    two_model_run_interrupted("report", libc::SIGINT, "SIGINT", 130);
+}
+
+#[test]
+fn regress_sigterm_stops_report_writes_nothing_exits_143() {
+    two_model_run_interrupted("report", libc::SIGTERM, "SIGTERM", 143);
+}

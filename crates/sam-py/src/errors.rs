@@ -7,7 +7,7 @@
 //! `sam.IntegrationError` (a `RuntimeError`, attributes `t_s` and `reason`); an output that
 //! cannot be written, `OSError`; a plot file name sam cannot draw to, `ValueError`.
 
-use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use sam::SamError;
 
@@ -83,6 +83,7 @@ pub fn to_py(err: SamError) -> PyErr {
             }
         }),
         SamError::Write { .. } => PyOSError::new_err(message),
+        SamError::Stopped { .. } => PyKeyboardInterrupt::new_err(message),
         SamError::PlotFormat { .. } => PyValueError::new_err(message),
         SamError::Settings(e) => input_error(
             &e.file,

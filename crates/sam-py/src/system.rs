@@ -309,9 +309,10 @@ impl System {
             ),
             input_name: self.inner.source().to_string(),
             input_text: self.text.as_ref().clone(),
+            max_steps: sam::integrate::DEFAULT_MAX_STEPS,
         };
         py.detach(|| {
-            let report = sam::report::Report::build(&system, &options, &mut |_, _| {})?;
+            let report = sam::report::Report::build(&system, &options, &|| false, &mut |_, _| {})?;
             report.write(&output)
         })
         .map_err(to_py)

@@ -70,6 +70,15 @@ pub enum SamError {
     /// Integration settings given on the command line do not fit (named by their option).
     #[error(transparent)]
     Settings(Box<crate::overrides::SettingsOverrideError>),
+    /// The caller's stop flag ([`crate::integrate::Control::stop`], set by SIGINT or
+    /// SIGTERM in the CLI) ended a run before its outputs were complete; nothing was written.
+    #[error("stopped on request at t = {} s of the {model} model's run", crate::units::num(*t_s, 7))]
+    Stopped {
+        /// The model being integrated when the stop came.
+        model: crate::engine::Model,
+        /// Time of its last whole row, s.
+        t_s: f64,
+    },
     /// A plot was asked for in a format sam cannot draw (by the file's extension).
     #[error("{}: a plot file must end in .png or .svg", path.display())]
     PlotFormat {

@@ -2,13 +2,17 @@
 //! exact one), the rigid-body reference, and gather the echo, the derived quantities, the
 //! summaries, the verdict and the figures into one page, headed by its provenance (sam's
 //! version, the date, the command line) and closed by the input file itself.
+//!
+//! Every run is made within [`Options::max_steps`] and polls the caller's stop flag: a
+//! stop (SIGINT or SIGTERM in the CLI) ends the report with [`SamError::Stopped`] at a
+//! whole row, before anything is written.
 
 use super::html::{html_page, Section};
 use super::{derived, echo};
-use crate::compare::{rigid_body, Comparison};
-use crate::engine::Model;
+use crate::compare::Comparison;
+use crate::engine::{Engine, Model};
 use crate::exact::ExactModel;
-use crate::integrate::{integrate, Trajectory};
+use crate::integrate::{integrate_with, Control, Trajectory};
 use crate::linear::LinearModel;
 use crate::model::System;
 use crate::output::{write_atomic, write_table};
@@ -29,6 +33,9 @@ pub struct Options {
     pub input_name: String,
     /// The input file's text, embedded in the page as it was read.
     pub input_text: String,
+    /// The step budget of each run ([`crate::work::Estimate::max_steps`]: `u64::MAX`,
+    /// as with `--force`, lifts it and DOP853's stiffness test).
+    pub max_steps: u64,
 }
 
 /// A finished report: the page and the runs it shows.
@@ -50,18 +57,35 @@ enum Runs {
 }
 
 impl Report {
-    /// Runs `system` and assembles its report; `progress` is told (model, t reached).
+    /// Runs `system` and assembles its report; `progress` is told (model, t reached);
+    /// `stop` is polled after every step and, once true, ends the build with
+    /// [`SamError::Stopped`].
     pub fn build(
         system: &System,
         options: &Options,
+        stop: &(dyn Fn() -> bool + Sync),
         progress: &mut dyn FnMut(Model, f64),
     ) -> Result<Report> {
         let names = system.coordinates();
         let units = coordinate_units(system);
-        let linear = integrate(&LinearModel::new(system), system.integration(), &mut |t| {
-            progress(Model::Linear, t)
-        })?;
-        let rigid = rigid_body(system)?;
+        let mut motion = |engine: &dyn Engine, on: &System, model: Model| {
+            let mut tell = |t: f64| progress(model, t);
+            let mut control = Control {
+                max_steps: options.max_steps,
+                stop,
+                progress: &mut tell,
+            };
+            let trajectory = integrate_with(engine, on.integration(), &mut control)?;
+            if stop() {
+                let t_s = trajectory.rows.last().map_or(0.0, |r| r.t_s);
+                return Err(SamError::Stopped { model, t_s });
+            }
+            Ok(trajectory)
+        };
+        let linear = motion(&LinearModel::new(system), system, Model::Linear)?;
+        // The paper's Fig. 2 rigid-body line (see [`crate::compare::rigid_body`]).
+        let locked = system.locked();
+        let rigid = motion(&LinearModel::new(&locked), &locked, Model::Linear)?;
         let mut sections = vec![
             Section::Text("About this report".into(), provenance(options)),
             Section::Text("Input as sam read it".into(), echo(system)),
@@ -90,9 +114,7 @@ impl Report {
         )];
         let runs = if system.has_functions() {
             let engine = ExactModel::new(system)?;
-            let exact = integrate(&engine, system.integration(), &mut |t| {
-                progress(Model::Exact, t)
-            })?;
+            let exact = motion(&engine, system, Model::Exact)?;
             let c = Comparison::of(linear, exact, options.threshold_deg);
             sections.push(Section::Text(
                 "Summary: exact model".into(),
