@@ -25,6 +25,13 @@ mod sweep;
 mod terminal;
 
 fn main() -> ExitCode {
+    // A closed pipe (`sam check FILE | head`) ends sam quietly, as it ends other Unix
+    // tools, instead of a panic in `println!`: Rust ignores SIGPIPE unless told otherwise.
+    // SAFETY: restoring the default disposition of one signal, before any thread starts.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => match err.downcast_ref::<signals::Interrupted>() {

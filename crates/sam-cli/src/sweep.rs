@@ -72,8 +72,9 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         );
     }
     println!(
-        "ran              {ran} cases in {seconds:.2} s on {} threads ({:.1} cases/s)",
+        "ran              {ran} cases in {seconds:.2} s on {} thread{} ({:.1} cases/s)",
         report.threads,
+        if report.threads == 1 { "" } else { "s" },
         ran as f64 / seconds.max(1e-9)
     );
     let t = table::SweepTable::parse(&report.table).map_err(|e| anyhow::anyhow!(e))?;

@@ -8,6 +8,7 @@
 use crate::expr::ExprError;
 use crate::input::Form;
 use crate::integrate::SettingsError;
+use crate::units::{component, num, nums};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -423,7 +424,11 @@ impl fmt::Display for Reason {
         use Reason::*;
         match self {
             Expression { text, error } => {
-                write!(f, "`{}`: {error}", crate::expr::excerpt(text, error.position))
+                write!(
+                    f,
+                    "`{}`: {error}",
+                    crate::expr::excerpt(text, error.position)
+                )
             }
             Appendage { message } => write!(f, "{message}"),
             DependsOnCoordinates => write!(f, "must not depend on the coordinates"),
@@ -445,10 +450,16 @@ impl fmt::Display for Reason {
                 crate::expr::one_line(name, 60)
             ),
             NoSuchCoordinate { known } => {
-                write!(f, "is not a coordinate of this system (its appendages' are: {known})")
+                write!(
+                    f,
+                    "is not a coordinate of this system (its appendages' are: {known})"
+                )
             }
             SetInCoordinates { field } => {
-                write!(f, "is a [[coordinates]] entry: give its initial value as {field}")
+                write!(
+                    f,
+                    "is a [[coordinates]] entry: give its initial value as {field}"
+                )
             }
             MovesNoMass { name, m_rr } => write!(
                 f,
@@ -502,9 +513,9 @@ impl fmt::Display for Reason {
             HessianNotSymmetric => write!(f, "Ṽ_{{,rs}} must be symmetric (it is a Hessian)"),
             NotPhysicalInertia { moments_kgm2: m } => write!(
                 f,
-                "principal moments {:.6e}, {:.6e}, {:.6e} kg m² are not those of a physical body \
+                "principal moments {} kg m² are not those of a physical body \
                  (each must be ≥ 0 and no larger than the sum of the other two)",
-                m[0], m[1], m[2]
+                nums(m)
             ),
             NotAnAxis { axis } => write!(f, "must be 1, 2 or 3, found {axis}"),
             NotRotation {
@@ -514,7 +525,8 @@ impl fmt::Display for Reason {
             } => write!(
                 f,
                 "β must be a proper rotation (orthonormal, determinant +1){}; β βᵀ differs from \
-                 the identity by {deviation:.3e} and det β = {determinant:.6}",
+                 the identity by {deviation:.3e} and det β = {}",
+                num(*determinant, 7),
                 at_q(at)
             ),
             NotFiniteAt { at } => write!(f, "is not finite{}", at_q(at)),
@@ -535,7 +547,8 @@ impl fmt::Display for Reason {
             PotentialDependsOnRates => write!(f, "V must depend on q only, not on the rates"),
             DissipationAtRest { value, at } => write!(
                 f,
-                "D_r(q, 0) must vanish (the paper's (3)): with all rates zero it is {value:.6e}{}",
+                "D_r(q, 0) must vanish (the paper's (3)): with all rates zero it is {}{}",
+                num(*value, 7),
                 if at.is_none() {
                     " at q = 0".to_string()
                 } else {
@@ -549,17 +562,17 @@ impl fmt::Display for Reason {
             } => {
                 let products: Vec<String> = products
                     .iter()
-                    .map(|(i, j, v)| format!("I{i}{j} = {v:.6e} kg m²"))
+                    .map(|(i, j, v)| format!("I{i}{j} = {} kg m²", num(*v, 7)))
                     .collect();
                 let axes: Vec<String> = (0..3)
                     .map(|k| {
                         format!(
-                            "b{}' = [{:.6}, {:.6}, {:.6}] (moment {:.6e} kg m²)",
+                            "b{}' = [{}, {}, {}] (moment {} kg m²)",
                             k + 1,
-                            axes[0][k],
-                            axes[1][k],
-                            axes[2][k],
-                            moments_kgm2[k]
+                            component(axes[0][k]),
+                            component(axes[1][k]),
+                            component(axes[2][k]),
+                            num(moments_kgm2[k], 7)
                         )
                     })
                     .collect();
@@ -575,9 +588,9 @@ impl fmt::Display for Reason {
             }
             MomentsNotPositive { moments_kgm2: d } => write!(
                 f,
-                "the central principal moments of inertia of S at q = 0 ({:.6e}, {:.6e}, {:.6e} kg m²) \
+                "the central principal moments of inertia of S at q = 0 ({} kg m²) \
                  must all be positive",
-                d[0], d[1], d[2]
+                nums(d)
             ),
             Settings(e) => write!(f, "{e}"),
             NotASamTable { expected } => {

@@ -86,6 +86,17 @@ pub fn num(x: f64, sig: usize) -> String {
     no_negative_zero(text)
 }
 
+/// Three figures with 7 significant digits each, comma-separated: `1400, 700, 1100`.
+pub fn nums(x: &[f64; 3]) -> String {
+    x.map(|v| num(v, 7)).join(", ")
+}
+
+/// A component of a unit vector: 6 decimals, round-off below 1e-9 shown as `0` (never
+/// `-0.000000`).
+pub fn component(x: f64) -> String {
+    num(if x.abs() < 1e-9 { 0.0 } else { x }, 6)
+}
+
 /// `x` with 7 significant digits and its unit: `0.3049244 m`.
 pub fn with_unit(x: f64, unit: &str) -> String {
     format!("{} {unit}", num(x, 7))

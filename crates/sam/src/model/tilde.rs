@@ -134,7 +134,11 @@ impl fmt::Display for SimpleSpin {
                 "exists for every spin rate (b1·I~_,u·b1 = 0 and V~_,u = 0 for every u)"
             ),
             SimpleSpin::OnlyAt { omega_rad_s } => {
-                write!(f, "exists only at the spin rate {omega_rad_s:.6e} rad/s")
+                write!(
+                    f,
+                    "exists only at the spin rate {} rad/s",
+                    crate::units::num(*omega_rad_s, 7)
+                )
             }
             SimpleSpin::Never => write!(f, "does not exist: (23) cannot hold for any spin rate"),
         }

@@ -58,11 +58,11 @@ impl AxisReport {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "axis b{} ({} axis, Ĩ{} = {:.7e} kg m²)",
+            "axis b{} ({} axis, Ĩ{} = {} kg m²)",
             self.axis + 1,
             self.kind,
             self.axis + 1,
-            self.moment_kgm2
+            crate::units::num(self.moment_kgm2, 8)
         );
         match &self.outcome {
             Outcome::NoSpin { reason } => {
@@ -130,7 +130,7 @@ fn sig7(x: f64) -> String {
         let decimals = (6 - a.log10().floor() as i64).max(0) as usize;
         format!("{x:.decimals$}")
     } else {
-        format!("{x:.6e}")
+        crate::units::num(x, 7)
     }
 }
 

@@ -194,7 +194,7 @@ pub fn summary(plan: &SweepPlan, table: &SweepTable) -> String {
     let mut out = format!("{:<17}{} ({failed} failed)\n", "cases", table.rows.len());
     for m in metric_columns(plan).iter().filter(|m| *m != "stability") {
         let Some(v) = table.column(m) else { continue };
-        let p = |q: f64| percentile(&v, q).map_or("-".to_string(), |x| format!("{x:.6e}"));
+        let p = |q: f64| percentile(&v, q).map_or("-".to_string(), |x| crate::units::num(x, 7));
         out.push_str(&format!(
             "{m:<17}min {}  P50 {}  P99 {}  max {}\n",
             p(0.0),
