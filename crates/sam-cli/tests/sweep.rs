@@ -46,7 +46,7 @@ fn regress_thread_count_does_not_change_the_table() {
         &["sweep", "sweep.toml", "-o", "one.csv", "--threads", "1"],
         d,
     );
-    assert!(one.contains("on 1 threads"), "{one}");
+    assert!(one.contains("on 1 thread ("), "{one}");
     sam_ok(
         &["sweep", "sweep.toml", "-o", "two.csv", "--threads", "2"],
         d,
