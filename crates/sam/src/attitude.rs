@@ -3,33 +3,37 @@
 //! Roth & Kane 1976, (47) and (48); EQUATIONS.md, "Attitude kinematics". C_ij = n_i · b_j,
 //! so a vector's N-components are C times its b-components. At t = 0, ε = (0, 0, 0, 1).
 
-use crate::jet::{Mat3, Vec3};
+use crate::jet::Vec3;
+use crate::scalar::Real;
+use nalgebra::{Matrix3, Vector3};
 
-/// C from Euler parameters, (47).
-pub fn direction_cosines(e: &[f64; 4]) -> Mat3 {
+/// C from Euler parameters, (47) (over `f64`, or a dual number for Jacobians).
+pub fn direction_cosines<T: Real>(e: &[T; 4]) -> Matrix3<T> {
     let [e1, e2, e3, e4] = *e;
-    Mat3::new(
-        1.0 - 2.0 * (e2 * e2 + e3 * e3),
-        2.0 * (e1 * e2 - e3 * e4),
-        2.0 * (e3 * e1 + e2 * e4),
-        2.0 * (e1 * e2 + e3 * e4),
-        1.0 - 2.0 * (e3 * e3 + e1 * e1),
-        2.0 * (e2 * e3 - e1 * e4),
-        2.0 * (e3 * e1 - e2 * e4),
-        2.0 * (e2 * e3 + e1 * e4),
-        1.0 - 2.0 * (e1 * e1 + e2 * e2),
+    let (one, two) = (T::from(1.0), T::from(2.0));
+    Matrix3::new(
+        one - two * (e2 * e2 + e3 * e3),
+        two * (e1 * e2 - e3 * e4),
+        two * (e3 * e1 + e2 * e4),
+        two * (e1 * e2 + e3 * e4),
+        one - two * (e3 * e3 + e1 * e1),
+        two * (e2 * e3 - e1 * e4),
+        two * (e3 * e1 - e2 * e4),
+        two * (e2 * e3 + e1 * e4),
+        one - two * (e1 * e1 + e2 * e2),
     )
 }
 
-/// ε̇ from ε and ω (b-components), (48).
-pub fn euler_parameter_rates(e: &[f64; 4], w: &Vec3) -> [f64; 4] {
+/// ε̇ from ε and ω (b-components), (48) (over `f64`, or a dual number for Jacobians).
+pub fn euler_parameter_rates<T: Real>(e: &[T; 4], w: &Vector3<T>) -> [T; 4] {
     let [e1, e2, e3, e4] = *e;
     let (w1, w2, w3) = (w[0], w[1], w[2]);
+    let half = T::from(0.5);
     [
-        0.5 * (w1 * e4 - w2 * e3 + w3 * e2),
-        0.5 * (w1 * e3 + w2 * e4 - w3 * e1),
-        0.5 * (-w1 * e2 + w2 * e1 + w3 * e4),
-        0.5 * (-w1 * e1 - w2 * e2 - w3 * e3),
+        half * (w1 * e4 - w2 * e3 + w3 * e2),
+        half * (w1 * e3 + w2 * e4 - w3 * e1),
+        half * (-w1 * e2 + w2 * e1 + w3 * e4),
+        half * (-w1 * e1 - w2 * e2 - w3 * e3),
     ]
 }
 
@@ -47,6 +51,7 @@ pub fn angle_from_b1_deg(v_b: &Vec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::jet::Mat3;
 
     #[test]
     fn c_is_a_rotation_and_rates_follow_omega() {

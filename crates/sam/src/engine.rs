@@ -71,6 +71,9 @@ pub trait Engine {
     fn initial_state(&self) -> Vec<f64>;
     /// f(y) into `dy` (both of length [`Engine::dim`]).
     fn rhs(&self, y: &[f64], dy: &mut [f64]);
+    /// J(y)·v = (∂f/∂y)(y) v into `jv`: the derivative of [`Engine::rhs`] at `y` in the
+    /// direction `v`, by dual numbers through the same equations ([`crate::jacobian`]).
+    fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]);
     /// The output row at (t, y).
     fn observe(&self, t_s: f64, y: &[f64]) -> Row;
     /// Which equations these are.

@@ -47,7 +47,7 @@ pub(crate) struct Point<T = f64> {
     pub(crate) eta: Vector3<T>,
     pub(crate) q_ddot: DVector<T>,
     pub(crate) omega_dot: Vector3<T>,
-    power_w: T,
+    pub(crate) power_w: T,
 }
 
 impl ExactModel {
@@ -220,6 +220,10 @@ impl Engine for ExactModel {
             dy[4 + 2 * n + i] = p.omega_dot[i];
         }
         dy[7 + 2 * n] = p.power_w;
+    }
+
+    fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]) {
+        crate::jacobian::exact_times(self, y, v, jv);
     }
 
     fn observe(&self, t_s: f64, y: &[f64]) -> Row {

@@ -13,7 +13,8 @@
 //! - [`beam`], [`appendage`]: flexible booms from their engineering data (finite elements,
 //!   foreshortening, cantilever modes), as mass points with positions polynomial in q;
 //! - [`linear`] (SAM's model, linearized in q) and [`exact`] (nonlinear in q), behind the
-//!   [`engine::Engine`] trait; [`compare`] runs both;
+//!   [`engine::Engine`] trait, with Jacobian-vector products by dual numbers
+//!   ([`jacobian`]); [`compare`] runs both;
 //! - [`attitude`]: Euler parameters;
 //! - [`integrate`]: DOP853 on a fixed output grid;
 //! - [`summary`], [`output`], [`plot`], [`report`]: figures, tables, plots, the HTML report;
@@ -48,6 +49,7 @@ pub mod expr;
 pub mod forces;
 pub mod input;
 pub mod integrate;
+pub mod jacobian;
 pub mod jet;
 pub mod linear;
 pub mod mass;

@@ -272,6 +272,10 @@ impl Engine for LinearModel {
         dy[4..4 + n].copy_from_slice(qd);
     }
 
+    fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]) {
+        crate::jacobian::linear_times(self, y, v, jv);
+    }
+
     fn observe(&self, t_s: f64, y: &[f64]) -> Row {
         let n = self.n;
         let eps = eps_of(y);
