@@ -48,8 +48,9 @@ class System:
     @property
     def has_functions(self) -> bool: ...
     @property
-    def integration(self) -> Dict[str, float]:
-        """{"t_end": s, "dt": s, "rtol": ..., "atol": ...} from the file."""
+    def integration(self) -> Dict[str, Union[float, str]]:
+        """{"t_end": s, "dt": s, "rtol": ..., "atol": ..., "method": "auto"|"dop853"|"bdf"}
+        from the file."""
     def describe(self) -> str:
         """What `sam check` prints."""
     def run(
@@ -59,6 +60,7 @@ class System:
         dt: Optional[float] = None,
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
+        method: Optional[str] = None,
     ) -> Run:
         """Integrates `model` ("linear" or "exact"); the GIL is released meanwhile."""
     def compare(
@@ -68,6 +70,7 @@ class System:
         dt: Optional[float] = None,
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
+        method: Optional[str] = None,
     ) -> Comparison:
         """Both models and their differences, as `sam compare`."""
     def stability(self, axis: Optional[int] = None, spin: Optional[float] = None) -> Stability:

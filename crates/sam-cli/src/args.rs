@@ -5,6 +5,7 @@
 //! than clap taking `-1` for a flag.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use sam::integrate::Method;
 use sam::overrides::SettingsOverrides;
 use std::path::PathBuf;
 
@@ -75,6 +76,32 @@ pub struct Tolerances {
     /// integration.atol).
     #[arg(long, value_name = "ATOL", allow_hyphen_values = true)]
     pub atol: Option<f64>,
+    /// Integration method (overrides the file's integration.method): auto picks bdf
+    /// when the model is stiff at the output interval (docs/integration.md).
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
+}
+
+/// `--method`: the integration method.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// DOP853 unless the model is stiff at the output interval, then BDF.
+    Auto,
+    /// Dormand-Prince 8(5,3), explicit.
+    Dop853,
+    /// Backward differentiation formulas (orders 1-5), implicit: for stiff models.
+    Bdf,
+}
+
+impl MethodArg {
+    /// The library's method.
+    pub fn method(self) -> Method {
+        match self {
+            MethodArg::Auto => Method::Auto,
+            MethodArg::Dop853 => Method::Dop853,
+            MethodArg::Bdf => Method::Bdf,
+        }
+    }
 }
 
 impl Overrides {
@@ -94,6 +121,7 @@ impl Tolerances {
         SettingsOverrides {
             rtol: self.rtol,
             atol: self.atol,
+            method: self.method.map(MethodArg::method),
             ..SettingsOverrides::default()
         }
     }

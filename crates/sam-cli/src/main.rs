@@ -82,6 +82,9 @@ fn cmd_check(file: &Path) -> Result<()> {
         let head = if i == 0 { "stability" } else { "" };
         println!("{head:<17}{line}");
     }
+    let scales = sam::time_scales::TimeScales::of(&system);
+    let method = sam::integrate::choose(system.integration(), &scales);
+    println!("{}", sam::summary::method_line(&method));
     println!("check            OK: ready to integrate");
     Ok(())
 }
@@ -124,6 +127,8 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         println!();
     }
     print!("{}", c.render(names, &units));
+    let method = sam::integrate::choose(system.integration(), &exact_engine.time_scales());
+    println!("{}", sam::summary::method_line(&method));
     if let Some(p) = &args.plot {
         let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names, &units);
         sam::plot::write_figure(&fig, p)?;

@@ -109,9 +109,11 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         run.summary.render(system.coordinates(), &units(&system))
     );
     let s = run.stats;
+    let method = sam::integrate::choose(&settings, &engine.time_scales());
+    println!("{}", sam::summary::method_line(&method));
     println!(
-        "steps            {} accepted, {} rejected, {} evaluations",
-        s.accepted_steps, s.rejected_steps, s.evaluations
+        "steps            {} accepted, {} rejected, {} evaluations, {} Jacobians",
+        s.accepted_steps, s.rejected_steps, s.evaluations, s.jacobian_evaluations
     );
     println!("table            {} ({} rows)", out.display(), s.rows);
     if let Some(p) = &args.plot {

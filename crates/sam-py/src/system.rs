@@ -8,8 +8,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::exact::ExactModel;
-use sam::integrate::Integration;
 use sam::integrate::{integrate, Setting};
+use sam::integrate::{Integration, Method};
 use sam::linear::LinearModel;
 use sam::SamError;
 use std::path::PathBuf;
@@ -42,13 +42,25 @@ fn with_settings(
     dt: Option<f64>,
     rtol: Option<f64>,
     atol: Option<f64>,
+    method: Option<&str>,
 ) -> PyResult<sam::model::System> {
     let file = system.integration();
+    let method = match method {
+        None => file.method,
+        Some(name) => Method::from_name(name).ok_or_else(|| {
+            argument_error(
+                system.source(),
+                "method",
+                &format!("must be {}, found {name:?}", Method::allowed()),
+            )
+        })?,
+    };
     let s = Integration {
         t_end_s: t_end.unwrap_or(file.t_end_s),
         dt_s: dt.unwrap_or(file.dt_s),
         rtol: rtol.unwrap_or(file.rtol),
         atol: atol.unwrap_or(file.atol),
+        method,
     };
     system.clone().with_integration(s).map_err(|e| {
         let key = e.setting().key();
@@ -137,7 +149,8 @@ impl System {
         self.inner.has_functions()
     }
 
-    /// The file's integration settings: {"t_end": s, "dt": s, "rtol": .., "atol": ..}.
+    /// The file's integration settings: {"t_end": s, "dt": s, "rtol": .., "atol": ..,
+    /// "method": "auto" | "dop853" | "bdf"}.
     #[getter]
     fn integration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.integration();
@@ -146,6 +159,7 @@ impl System {
         d.set_item("dt", s.dt_s)?;
         d.set_item("rtol", s.rtol)?;
         d.set_item("atol", s.atol)?;
+        d.set_item("method", s.method.name())?;
         Ok(d)
     }
 
@@ -163,8 +177,10 @@ impl System {
     ///
     /// ``model`` is ``"linear"`` (SAM's equations, linearized in q) or ``"exact"`` (the
     /// nonlinear equations; functions form only). ``t_end``, ``dt`` (s), ``rtol`` and
-    /// ``atol`` override the file's ``[integration]``. The GIL is released while integrating.
-    #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None))]
+    /// ``atol`` override the file's ``[integration]``, and ``method`` (``"auto"``,
+    /// ``"dop853"`` or ``"bdf"``) its ``integration.method``. The GIL is released while
+    /// integrating.
+    #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None, method = None))]
     fn run(
         &self,
         py: Python<'_>,
@@ -173,8 +189,9 @@ impl System {
         dt: Option<f64>,
         rtol: Option<f64>,
         atol: Option<f64>,
+        method: Option<&str>,
     ) -> PyResult<Run> {
-        let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol)?);
+        let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol, method)?);
         let s = *system.integration();
         let traj = match model {
             "linear" => py.detach(|| integrate(&LinearModel::new(&system), &s, &mut |_| {})),
@@ -195,8 +212,9 @@ impl System {
     /// Integrates both models on the same grid and compares them (``sam compare``).
     ///
     /// ``threshold`` is the |Δα| in degrees beyond which the linearization is judged
-    /// untrustworthy (default 0.2°, the paper's figure). Functions form only.
-    #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None))]
+    /// untrustworthy (default 0.2°, the paper's figure). Functions form only. The settings
+    /// keywords are those of ``run()``.
+    #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None))]
     fn compare(
         &self,
         py: Python<'_>,
@@ -205,8 +223,9 @@ impl System {
         dt: Option<f64>,
         rtol: Option<f64>,
         atol: Option<f64>,
+        method: Option<&str>,
     ) -> PyResult<Comparison> {
-        let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol)?);
+        let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol, method)?);
         if !(threshold.is_finite() && threshold > 0.0) {
             return Err(argument_error(
                 self.inner.source(),
@@ -292,7 +311,7 @@ impl System {
         rtol: Option<f64>,
         atol: Option<f64>,
     ) -> PyResult<PathBuf> {
-        let system = with_settings(&self.inner, t_end, dt, rtol, atol)?;
+        let system = with_settings(&self.inner, t_end, dt, rtol, atol, None)?;
         if !(threshold.is_finite() && threshold > 0.0) {
             return Err(argument_error(
                 self.inner.source(),

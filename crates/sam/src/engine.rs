@@ -4,6 +4,7 @@
 //! append states of its own (the exact engine integrates the dissipated work).
 
 use crate::jet::Vec3;
+use crate::time_scales::TimeScales;
 use std::fmt;
 
 /// Which equations of motion an engine integrates.
@@ -74,6 +75,9 @@ pub trait Engine {
     /// J(y)·v = (∂f/∂y)(y) v into `jv`: the derivative of [`Engine::rhs`] at `y` in the
     /// direction `v`, by dual numbers through the same equations ([`crate::jacobian`]).
     fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]);
+    /// The model's fastest rates at q = 0 ([`crate::time_scales`]), for the choice of
+    /// integration method.
+    fn time_scales(&self) -> TimeScales;
     /// The output row at (t, y).
     fn observe(&self, t_s: f64, y: &[f64]) -> Row;
     /// Which equations these are.

@@ -342,6 +342,11 @@ pub enum Reason {
     },
     /// Integration settings.
     Settings(SettingsError),
+    /// `integration.method` names no method.
+    UnknownMethod {
+        /// The name given.
+        found: String,
+    },
     /// A function or one of its first two derivatives is not finite at q = 0.
     SingularAtZero {
         /// Which quantity, e.g. "∂V/∂x".
@@ -593,6 +598,11 @@ impl fmt::Display for Reason {
                 nums(d)
             ),
             Settings(e) => write!(f, "{e}"),
+            UnknownMethod { found } => write!(
+                f,
+                "must be {}, found \"{found}\"",
+                crate::integrate::Method::allowed()
+            ),
             NotASamTable { expected } => {
                 write!(f, "not a sam table: the columns must start with {expected}")
             }

@@ -26,6 +26,7 @@ use crate::jet::{BodyJet, Mat3, Vec3};
 use crate::mass::{convective, MassProperties, Needs};
 use crate::model::{Geometry, System};
 use crate::scalar::Real;
+use crate::time_scales::TimeScales;
 use nalgebra::{DVector, Matrix3, Vector3};
 
 /// The exact engine of a functions-form system.
@@ -224,6 +225,10 @@ impl Engine for ExactModel {
 
     fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]) {
         crate::jacobian::exact_times(self, y, v, jv);
+    }
+
+    fn time_scales(&self) -> TimeScales {
+        TimeScales::of(&self.system)
     }
 
     fn observe(&self, t_s: f64, y: &[f64]) -> Row {

@@ -260,4 +260,7 @@ pub struct RawIntegration {
     /// Absolute tolerance.
     #[serde(default)]
     pub atol: Option<f64>,
+    /// `"auto"` (default), `"dop853"` or `"bdf"`.
+    #[serde(default)]
+    pub method: Option<String>,
 }

@@ -45,13 +45,17 @@ impl Real for f64 {
 }
 
 impl Real for Dual64 {
+    /// The value and derivative parts separately, each an `f64` matrix-vector product
+    /// (`m` is constant): the same sums as the dual arithmetic, at BLAS-like speed.
     fn gemv(out: &mut [Dual64], m: &DMatrix<f64>, v: &[Dual64], accumulate: bool) {
-        for (u, o) in out.iter_mut().enumerate() {
-            let mut acc = if accumulate { *o } else { Dual64::from(0.0) };
-            for (k, x) in v.iter().enumerate() {
-                acc += *x * m[(u, k)];
-            }
-            *o = acc;
+        let re: Vec<f64> = v.iter().map(|x| x.re).collect();
+        let eps: Vec<f64> = v.iter().map(|x| x.eps).collect();
+        let mut out_re: Vec<f64> = out.iter().map(|x| x.re).collect();
+        let mut out_eps: Vec<f64> = out.iter().map(|x| x.eps).collect();
+        f64::gemv(&mut out_re, m, &re, accumulate);
+        f64::gemv(&mut out_eps, m, &eps, accumulate);
+        for ((o, r), e) in out.iter_mut().zip(out_re).zip(out_eps) {
+            *o = Dual64::new(r, e);
         }
     }
 
@@ -59,8 +63,15 @@ impl Real for Dual64 {
         inverse3_generic(m)
     }
 
+    /// (A₀ + εA₁)(x₀ + εx₁) = b₀ + εb₁: x₀ = A₀⁻¹b₀, x₁ = A₀⁻¹(b₁ − A₁x₀), with one `f64`
+    /// LU factorization of A₀.
     fn solve(a: DMatrix<Dual64>, b: DVector<Dual64>) -> Option<DVector<Dual64>> {
-        solve_generic(a, b)
+        let a0 = a.map(|x| x.re);
+        let a1 = a.map(|x| x.eps);
+        let lu = a0.lu();
+        let x0 = lu.solve(&b.map(|x| x.re))?;
+        let x1 = lu.solve(&(b.map(|x| x.eps) - a1 * &x0))?;
+        Some(x0.zip_map(&x1, Dual64::new))
     }
 }
 
@@ -79,40 +90,6 @@ fn inverse3_generic<T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar>(
     }
     // inverse_ij = cofactor_ji / det
     Some(Matrix3::from_fn(|i, j| c(j, i) / det))
-}
-
-/// Gaussian elimination with partial pivoting (on the real parts), over any dual type.
-fn solve_generic<T: DualNum<Primitive = f64> + Copy + nalgebra::Scalar>(
-    mut a: DMatrix<T>,
-    mut b: DVector<T>,
-) -> Option<DVector<T>> {
-    let n = b.len();
-    for col in 0..n {
-        let pivot =
-            (col..n).max_by(|&x, &y| a[(x, col)].re().abs().total_cmp(&a[(y, col)].re().abs()))?;
-        if a[(pivot, col)].re() == 0.0 {
-            return None;
-        }
-        a.swap_rows(col, pivot);
-        b.swap_rows(col, pivot);
-        for row in col + 1..n {
-            let f = a[(row, col)] / a[(col, col)];
-            for k in col..n {
-                let v = a[(col, k)];
-                a[(row, k)] -= f * v;
-            }
-            let v = b[col];
-            b[row] -= f * v;
-        }
-    }
-    for row in (0..n).rev() {
-        let mut s = b[row];
-        for k in row + 1..n {
-            s -= a[(row, k)] * b[k];
-        }
-        b[row] = s / a[(row, row)];
-    }
-    Some(b)
 }
 
 #[cfg(test)]
@@ -134,6 +111,15 @@ mod tests {
         for i in 0..3 {
             assert!((x[i].re - x0[i]).abs() < 1e-14);
             assert!((x[i].eps - dx[i]).abs() < 1e-14);
+        }
+        // m v and its derivative m v̇ for constant m.
+        let vd: Vec<Dual64> = (0..3).map(|i| Dual64::new(b[i], a1[(i, 0)])).collect();
+        let mut mv = vec![Dual64::from(1.0); 3];
+        Dual64::gemv(&mut mv, &a0, &vd, true);
+        let (m_re, m_eps) = (&a0 * &b, &a0 * a1.column(0));
+        for i in 0..3 {
+            assert!((mv[i].re - 1.0 - m_re[i]).abs() < 1e-14);
+            assert!((mv[i].eps - m_eps[i]).abs() < 1e-14);
         }
         let m3 = Matrix3::from_fn(|i, j| ad[(i, j)]);
         let i3 = Dual64::inverse3(&m3).unwrap();

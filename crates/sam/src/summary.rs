@@ -241,6 +241,18 @@ impl Summary {
     }
 }
 
+/// The summary's line saying which integration method ran and why, folded at 80 columns:
+/// "method           bdf (auto, stiff: fastest rate …)".
+pub fn method_line(choice: &crate::integrate::Choice) -> String {
+    // The label and its padding fold as one word of 16 characters.
+    let folded = wrap(&format!("{:_<16} {choice}", "method"), 80, 17);
+    folded.replacen(
+        &format!("{:_<16}", "method"),
+        &format!("{:<16}", "method"),
+        1,
+    )
+}
+
 /// `text` folded at spaces into lines of at most `width` characters, every line after the
 /// first indented by `indent` spaces (a word longer than a line stays whole).
 pub fn wrap(text: &str, width: usize, indent: usize) -> String {

@@ -1,6 +1,11 @@
-//! The time scales behind `integration.method = "auto"`: the fastest rates of shipped
-//! examples against hand formulas and the finite-element scaling law.
+//! BDF against DOP853 on the paper's example and on a stiff boom, the choice
+//! `integration.method = "auto"` makes and its explanation, and the time scales behind it
+//! (against hand formulas and the finite-element scaling law).
 
+use sam::engine::Engine;
+use sam::exact::ExactModel;
+use sam::integrate::{choose, stream, Control, Flow, Integration, Method, Stats};
+use sam::linear::LinearModel;
 use sam::model::System;
 use sam::time_scales::TimeScales;
 
@@ -11,6 +16,105 @@ fn example_text(name: &str) -> String {
 
 fn system(text: &str) -> System {
     System::from_toml_str(text, "test.toml").expect("valid system")
+}
+
+/// α on the grid and the run's statistics, with `method` and the given tolerances; an
+/// unlimited step budget (so DOP853's stiffness test is off for the reference runs).
+fn alpha(engine: &dyn Engine, base: &Integration, method: Method, rtol: f64) -> (Vec<f64>, Stats) {
+    let settings = Integration {
+        method,
+        rtol,
+        atol: rtol * 1e-2,
+        ..*base
+    };
+    let mut rows = Vec::new();
+    let mut progress = |_t: f64| {};
+    let mut control = Control::new(&mut progress);
+    control.max_steps = u64::MAX;
+    let stats = stream(engine, &settings, &mut control, &mut |row| {
+        rows.push(row.alpha_deg);
+        Ok(Flow::Continue)
+    })
+    .expect("integrates");
+    (rows, stats)
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn max_abs(a: &[f64]) -> f64 {
+    a.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// The accuracy contract of both methods: α on the grid within 10·rtol·max|α| of a
+/// reference (DOP853 at rtol 1e-13) over the whole run.
+fn assert_meets_contract(what: &str, got: &[f64], reference: &[f64], rtol: f64) {
+    let err = max_diff(got, reference);
+    let bound = 10.0 * rtol * max_abs(reference);
+    assert!(err <= bound, "{what}: |Δα| = {err:.3e}° > {bound:.3e}°");
+}
+
+/// The paper's example over its whole 2000 s (α from 13.9° to 83°, about 300 nutation
+/// periods), linear and exact models: BDF and DOP853 both meet the contract at rtol 1e-7.
+#[test]
+fn val_bdf_agrees_with_dop853_on_the_paper_example() {
+    let s = system(&example_text("nutation_damper.toml"));
+    let base = *s.integration();
+    let rtol = 1e-7;
+    let linear = LinearModel::new(&s);
+    let (reference, _) = alpha(&linear, &base, Method::Dop853, 1e-13);
+    let (dop, _) = alpha(&linear, &base, Method::Dop853, rtol);
+    let (bdf, stats) = alpha(&linear, &base, Method::Bdf, rtol);
+    assert_meets_contract("linear, DOP853", &dop, &reference, rtol);
+    assert_meets_contract("linear, BDF", &bdf, &reference, rtol);
+    assert!(stats.jacobian_evaluations > 0 && stats.evaluations > stats.accepted_steps);
+    assert_eq!(stats.rows, 2001);
+
+    let exact = ExactModel::new(&s).expect("functions form");
+    let short = Integration {
+        t_end_s: 500.0,
+        ..base
+    };
+    let (reference, _) = alpha(&exact, &short, Method::Dop853, 1e-13);
+    let (bdf, _) = alpha(&exact, &short, Method::Bdf, rtol);
+    assert_meets_contract("exact, BDF", &bdf, &reference, rtol);
+}
+
+/// "auto" keeps DOP853 for the paper's example and says why, with the numbers.
+#[test]
+fn val_auto_keeps_dop853_for_the_paper_example() {
+    let s = system(&example_text("nutation_damper.toml"));
+    let choice = choose(s.integration(), &TimeScales::of(&s));
+    assert_eq!(choice.method, Method::Dop853);
+    assert!(
+        choice
+            .reason
+            .starts_with("auto, not stiff: fastest rate 2.07 1/s (damping"),
+        "{}",
+        choice.reason
+    );
+    assert!(
+        choice.reason.contains("0.591 per 1 s output interval"),
+        "{}",
+        choice.reason
+    );
+    // Asked for, the method is kept, and the time scales still explained.
+    let bdf = Integration {
+        method: Method::Bdf,
+        ..*s.integration()
+    };
+    let choice = choose(&bdf, &TimeScales::of(&s));
+    assert_eq!(choice.method, Method::Bdf);
+    assert!(
+        choice.reason.starts_with("asked for; fastest rate"),
+        "{}",
+        choice.reason
+    );
 }
 
 /// The paper's example (Table 1): P slides along b1 at offset a·b2 with spring σ and dashpot
@@ -65,5 +169,80 @@ fn val_boom_rate_grows_like_elements_squared() {
     assert!(
         reason.contains("(mode ") && reason.contains("stiff above 100"),
         "{reason}"
+    );
+}
+
+/// An unknown method is refused, naming the field and the allowed values.
+#[test]
+fn err_unknown_method_names_the_field_and_the_choices() {
+    let text = example_text("nutation_damper.toml")
+        .replace("atol = 1e-9", "atol = 1e-9\nmethod = \"rk4\"");
+    let err = System::from_toml_str(&text, "nd.toml").expect_err("refused");
+    let msg = err.to_string();
+    assert!(msg.contains("integration.method"), "{msg}");
+    assert!(
+        msg.contains("must be \"auto\", \"dop853\" or \"bdf\", found \"rk4\""),
+        "{msg}"
+    );
+    let ok = example_text("nutation_damper.toml")
+        .replace("atol = 1e-9", "atol = 1e-9\nmethod = \"bdf\"");
+    assert_eq!(system(&ok).integration().method, Method::Bdf);
+}
+
+/// `spinning_booms.toml` made stiff: 4 elements per boom (n = 16), EI = 10⁹ N m² and
+/// stiffness-proportional damping C = 2·10⁻⁵ s · K, which critically damps the top mode
+/// (rate 1.4·10⁵ 1/s, DOP853 stable only below 2.5·10⁻⁵ s: 3941 steps per 0.1 s interval).
+fn stiff_boom() -> System {
+    let text = example_text("spinning_booms.toml")
+        .replace("elements = 10", "elements = 4")
+        .replace("EI = 2000.0", "EI = 1.0e9")
+        .replace("damping_ratio = 0.01", "rayleigh = [0.0, 2.0e-5]")
+        .replace("t_end = 100.0", "t_end = 2.0");
+    system(&text)
+}
+
+/// On the stiff boom "auto" picks BDF and says why; BDF and DOP853 both meet the contract
+/// against a tight DOP853 reference, and BDF gets there in far fewer steps and
+/// right-hand-side evaluations (Jacobian-vector products counted as evaluations).
+#[test]
+fn val_auto_picks_bdf_for_a_stiff_boom_which_agrees_in_far_fewer_steps() {
+    let s = stiff_boom();
+    let base = *s.integration();
+    let engine = LinearModel::new(&s);
+    let choice = choose(&base, &engine.time_scales());
+    assert_eq!(choice.method, Method::Bdf, "{}", choice.reason);
+    assert!(
+        choice
+            .reason
+            .starts_with("auto, stiff: fastest rate 1.38e5 1/s (damping"),
+        "{}",
+        choice.reason
+    );
+    assert!(
+        choice.reason.contains("3941 per 0.1 s output interval"),
+        "{}",
+        choice.reason
+    );
+
+    let rtol = 1e-6;
+    let (reference, _) = alpha(&engine, &base, Method::Dop853, 1e-10);
+    let (dop, dop_stats) = alpha(&engine, &base, Method::Dop853, rtol);
+    let (bdf, bdf_stats) = alpha(&engine, &base, Method::Auto, rtol);
+    assert_meets_contract("stiff boom, DOP853", &dop, &reference, rtol);
+    assert_meets_contract("stiff boom, BDF", &bdf, &reference, rtol);
+    assert!(
+        bdf_stats.jacobian_evaluations > 0,
+        "auto ran BDF: {bdf_stats:?}"
+    );
+
+    let steps = |s: &Stats| s.accepted_steps + s.rejected_steps;
+    let work = |s: &Stats| s.evaluations + s.jacobian_evaluations * engine.dim() as u64;
+    assert!(
+        2 * steps(&bdf_stats) < steps(&dop_stats),
+        "steps: BDF {bdf_stats:?}, DOP853 {dop_stats:?}"
+    );
+    assert!(
+        10 * work(&bdf_stats) < work(&dop_stats),
+        "evaluations: BDF {bdf_stats:?}, DOP853 {dop_stats:?}"
     );
 }

@@ -283,7 +283,7 @@ where
 
 /// A run that, at the pace of its `steps` so far up to `t_s`, would need more than
 /// `budget` steps to reach t_end.
-fn too_small(
+pub(super) fn too_small(
     steps: u64,
     t_s: f64,
     settings: &Integration,

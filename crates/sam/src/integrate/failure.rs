@@ -38,6 +38,12 @@ pub enum IntegrationFailure {
     },
     /// The state is no longer finite: the motion diverged (or overflowed).
     NotFinite,
+    /// BDF's Newton iterations kept failing to converge, even at small steps.
+    NewtonFailed,
+    /// BDF's local error test kept failing within one step.
+    ErrorTestFailed,
+    /// The BDF solver failed otherwise (its message follows as advice).
+    ImplicitSolver,
 }
 
 impl fmt::Display for IntegrationFailure {
@@ -89,6 +95,19 @@ impl fmt::Display for IntegrationFailure {
                  a negative stiffness, grows without bound) or overflowed; the last row written \
                  is the last finite one"
             ),
+            IntegrationFailure::NewtonFailed => write!(
+                f,
+                "BDF's Newton iterations kept failing to converge, even at small steps; the \
+                 motion may be singular (e.g. Ĩ + A_r q_r no longer invertible) or change too \
+                 fast for its Jacobian: try --method dop853"
+            ),
+            IntegrationFailure::ErrorTestFailed => write!(
+                f,
+                "BDF's error test kept failing within one step; the motion may be singular or \
+                 the tolerances too tight for a method of order 5 at most: loosen rtol or try \
+                 --method dop853"
+            ),
+            IntegrationFailure::ImplicitSolver => write!(f, "the BDF solver failed"),
         }
     }
 }

@@ -4,8 +4,11 @@
 //! A driver calls `on_grid(k, t_k_s, y)` for k = 0, 1, 2, … in order, with t_k = k·dt
 //! exactly, up to t_end, and stops early when `on_grid` says [`Flow::Stop`] or
 //! [`Control::stop`] becomes true (after a whole row). Its memory does not grow with the
-//! number of rows. The one method today is DOP853 ([`dop853`]); its grid values meet the
-//! requested tolerance (`val_dense_output_meets_tolerance`).
+//! number of rows. Two methods implement it ([`Method`]): DOP853 ([`dop853`], explicit,
+//! order 8; its grid values meet the requested tolerance, `val_dense_output_meets_tolerance`)
+//! and BDF ([`bdf`], implicit, orders 1–5, for stiff models; it agrees with DOP853 to the
+//! tolerance asked for, `val_bdf`). `integration.method = "auto"` picks one from the model's
+//! fastest time scale ([`crate::time_scales`], [`choose`]).
 //!
 //! Entry points: [`integrate`] collects every row into a [`Trajectory`] (memory grows
 //! with the rows: for summaries, comparisons and fits of short runs); [`stream`] hands
@@ -15,13 +18,16 @@
 //! are so small that it would (projected from the steps so far), stops with an
 //! [`IntegrationFailure`] that says so.
 
+mod bdf;
 pub mod dop853;
 pub mod failure;
+mod method;
 
 use crate::engine::{Engine, Model, Row};
 #[cfg(doc)]
 use crate::error::IntegrationFailure;
 use crate::error::Result;
+pub use method::{choose, Choice, Method};
 
 /// Default relative tolerance of the integrator.
 pub const DEFAULT_RTOL: f64 = 1e-10;
@@ -39,6 +45,8 @@ pub struct Integration {
     pub rtol: f64,
     /// Absolute tolerance.
     pub atol: f64,
+    /// The integration method (`"auto"` unless the file or the command line says).
+    pub method: Method,
 }
 
 /// One of the four integration settings.
@@ -176,6 +184,8 @@ pub struct Trajectory {
     pub accepted_steps: u64,
     /// Rejected steps.
     pub rejected_steps: u64,
+    /// Jacobian evaluations (BDF; 0 for DOP853).
+    pub jacobian_evaluations: u64,
 }
 
 /// Whether the driver goes on after a grid row.
@@ -249,7 +259,10 @@ pub fn drive<E: Engine + ?Sized>(
     control: &mut Control<'_>,
     on_grid: &mut OnGrid<'_>,
 ) -> Result<Stats> {
-    dop853::drive(engine, settings, control, on_grid)
+    match choose(settings, &engine.time_scales()).method {
+        Method::Bdf => bdf::drive(engine, settings, control, on_grid),
+        Method::Dop853 | Method::Auto => dop853::drive(engine, settings, control, on_grid),
+    }
 }
 
 /// Integrates `engine` and hands each output [`Row`] to `on_row` as soon as it is known:
@@ -293,5 +306,6 @@ pub fn integrate_with<E: Engine + ?Sized>(
         evaluations: stats.evaluations,
         accepted_steps: stats.accepted_steps,
         rejected_steps: stats.rejected_steps,
+        jacobian_evaluations: stats.jacobian_evaluations,
     })
 }

@@ -30,6 +30,7 @@ use crate::engine::{eps_of, Engine, Model, Row};
 use crate::jet::{Mat3, Vec3};
 use crate::model::System;
 use crate::scalar::Real;
+use crate::time_scales::TimeScales;
 use nalgebra::Vector3;
 
 mod banded;
@@ -112,6 +113,8 @@ pub struct LinearModel {
     /// The engine of (54).
     core: Core,
     choice: EngineChoice,
+    /// The system's fastest rates at q = 0 (for the choice of integrator).
+    time_scales: TimeScales,
 }
 
 impl LinearModel {
@@ -177,6 +180,7 @@ impl LinearModel {
             q0_dot,
             core,
             choice,
+            time_scales: TimeScales::of(system),
         };
         // (39) at t = 0, with C = identity: H = (Ĩ + A_r q_r) ω + h̃_r q̇_r.
         model.h_n = model.h_lin_b(&model.q0, &model.q0_dot, &system.omega0_rad_s());
@@ -274,6 +278,10 @@ impl Engine for LinearModel {
 
     fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]) {
         crate::jacobian::linear_times(self, y, v, jv);
+    }
+
+    fn time_scales(&self) -> TimeScales {
+        self.time_scales
     }
 
     fn observe(&self, t_s: f64, y: &[f64]) -> Row {

@@ -29,7 +29,7 @@ use crate::expr::Expr;
 use crate::forces::check::check_forces;
 use crate::forces::{ForceTildes, Forces};
 use crate::input::RawSystem;
-use crate::integrate::{Integration, SettingsError, DEFAULT_ATOL, DEFAULT_RTOL};
+use crate::integrate::{Integration, Method, SettingsError, DEFAULT_ATOL, DEFAULT_RTOL};
 use crate::jet::{BodyJet, FunctionGeometry, Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
 use fields::Ctx;
@@ -154,11 +154,23 @@ impl System {
 
         let omega0 = ctx.vec3(&raw.initial.omega, "initial.omega")?;
         let it = &raw.integration;
+        let method = match it.method.as_deref() {
+            None => Method::Auto,
+            Some(name) => Method::from_name(name).ok_or_else(|| {
+                ctx.err(
+                    "integration.method",
+                    Reason::UnknownMethod {
+                        found: name.to_string(),
+                    },
+                )
+            })?,
+        };
         let integration = Integration {
             t_end_s: it.t_end,
             dt_s: it.dt,
             rtol: it.rtol.unwrap_or(DEFAULT_RTOL),
             atol: it.atol.unwrap_or(DEFAULT_ATOL),
+            method,
         };
         integration.validate().map_err(|e| {
             ctx.err(

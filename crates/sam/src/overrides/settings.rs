@@ -1,4 +1,5 @@
-//! Integration settings given on the command line (`--t-end`, `--dt`, `--rtol`, `--atol`),
+//! Integration settings given on the command line (`--t-end`, `--dt`, `--rtol`, `--atol`,
+//! `--method`),
 //! each overriding the file's `[integration]` value, checked once more after the change.
 //!
 //! An error is blamed on what the user gave: the option when it was given, the file's key
@@ -12,7 +13,7 @@
 //! assert_eq!(err.to_string(), "f.toml: --dt must be a positive number, found -1");
 //! ```
 
-use crate::integrate::{Setting, SettingsError};
+use crate::integrate::{Method, Setting, SettingsError};
 use crate::model::System;
 use std::fmt;
 use std::path::Path;
@@ -28,6 +29,8 @@ pub struct SettingsOverrides {
     pub rtol: Option<f64>,
     /// `--atol`.
     pub atol: Option<f64>,
+    /// `--method`.
+    pub method: Option<Method>,
 }
 
 impl SettingsOverrides {
@@ -53,6 +56,9 @@ impl SettingsOverrides {
             if let Some(v) = given {
                 *slot = v;
             }
+        }
+        if let Some(m) = self.method {
+            settings.method = m;
         }
         let file = system.source().to_string();
         system

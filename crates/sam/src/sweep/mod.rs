@@ -108,7 +108,7 @@ impl SweepPlan {
         mut self,
         tolerances: &crate::overrides::SettingsOverrides,
     ) -> Result<SweepPlan, SweepError> {
-        if tolerances.rtol.is_none() && tolerances.atol.is_none() {
+        if tolerances.rtol.is_none() && tolerances.atol.is_none() && tolerances.method.is_none() {
             return Ok(self);
         }
         let system = crate::model::System::from_raw(&self.base, &self.system_file)?;
@@ -118,12 +118,18 @@ impl SweepPlan {
         let settings = checked.integration();
         self.base.integration.rtol = Some(settings.rtol);
         self.base.integration.atol = Some(settings.atol);
+        self.base.integration.method = Some(settings.method.name().to_string());
         use sha2::{Digest, Sha256};
         let mut hasher = Sha256::new();
         hasher.update(self.hash.as_bytes());
         hasher.update(format!(
-            "\0rtol={:e}\0atol={:e}",
-            settings.rtol, settings.atol
+            "\0rtol={:e}\0atol={:e}{}",
+            settings.rtol,
+            settings.atol,
+            match tolerances.method {
+                Some(m) => format!("\0method={m}"),
+                None => String::new(),
+            }
         ));
         self.hash = format!("sha256:{:x}", hasher.finalize());
         Ok(self)

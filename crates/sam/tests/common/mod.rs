@@ -40,6 +40,7 @@ pub fn settings(t_end_s: f64, dt_s: f64, rtol: f64, atol: f64) -> sam::integrate
         dt_s,
         rtol,
         atol,
+        method: sam::integrate::Method::Auto,
     }
 }
 

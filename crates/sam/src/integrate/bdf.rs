@@ -1,0 +1,189 @@
+//! The BDF driver: variable-order (1–5), variable-step backward differentiation formulas
+//! (Byrne & Hindmarsh's quasi-constant-step form, as in CVODE and SciPy's BDF) of the
+//! `diffsol` crate, with Newton iterations on the implicit stage equations.
+//!
+//! An explicit method such as DOP853 must keep h·λ_fast inside its small stability domain
+//! ([`crate::time_scales`]), so a stiff boom forces it into steps far shorter than the
+//! output can show; BDF is stable far out along the negative real axis and takes the steps
+//! that accuracy needs. The price is a linear solve per Newton iteration with the iteration
+//! matrix I − hγJ, refactored only when the step or order change enough or Newton
+//! converges slowly.
+//!
+//! - Jacobian: J = ∂f/∂y by dual numbers through sam's own right-hand side
+//!   ([`Engine::jacobian_times`], forward-mode AD, exact to round-off): diffsol assembles
+//!   the dense J from `dim` such products, as seldom as its update heuristics allow.
+//! - Linear algebra: dense faer matrices and faer's partial-pivoting LU.
+//! - Error control: the same rtol and atol as DOP853 on every component, weighted RMS norm
+//!   of BDF's local error estimate.
+//! - Output: each step's interpolating polynomial (BDF's Nordsieck history) gives the state
+//!   at the grid times t_k = k·dt inside the step; the run stops exactly on the last row
+//!   (`set_stop_time`), so the last row is a step end, not an extrapolation.
+//!
+//! The run honours [`Control`]: progress after every step, `stop` polled after every step,
+//! and the step budget `max_steps` (accepted + rejected steps, rejected = error-test and
+//! Newton failures), with the same projection as DOP853's
+//! ([`IntegrationFailure::StepsTooSmall`]).
+
+use super::{Control, Flow, Integration, OnGrid, Stats};
+use crate::engine::Engine;
+use crate::error::{IntegrationFailure, Result, SamError};
+use diffsol::error::{DiffsolError, OdeSolverError};
+use diffsol::{
+    FaerLU, FaerMat, FaerVec, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Op,
+    Vector,
+};
+use std::cell::Cell;
+
+/// The dense matrix type of the BDF iteration.
+type Mat = FaerMat<f64>;
+
+/// BDF's tolerances are the asked ones times this (see [`tolerances`]).
+pub(crate) const TOLERANCE_FACTOR: f64 = 1e-3;
+
+/// The tolerances diffsol is given for the rtol and atol asked for: both times
+/// [`TOLERANCE_FACTOR`], rtol no lower than [`super::RTOL_MIN`].
+///
+/// Both methods control the local error of each step against rtol and atol, but not
+/// equally tightly: DOP853's estimate is conservative (its grid values on the paper's
+/// example over 2000 s are off by 3·10⁻³ rtol·max α), BDF's is not, and BDF's lower order
+/// accumulates phase error over many periods (off by 800 rtol·max α at the same rtol). With
+/// the tolerances a thousand times tighter BDF is off by about 2 rtol·max α there (at
+/// rtol 1e-6; 4.5 at 1e-8), the same contract in practice: the values on the grid meet the
+/// tolerance asked for to within a small factor (`val_bdf`).
+pub(crate) fn tolerances(settings: &Integration) -> (f64, f64) {
+    (
+        (settings.rtol * TOLERANCE_FACTOR).max(super::RTOL_MIN),
+        settings.atol * TOLERANCE_FACTOR,
+    )
+}
+
+/// The BDF driver (see [`super::drive`] for the contract).
+pub(crate) fn drive<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_grid: &mut OnGrid<'_>,
+) -> Result<Stats> {
+    let dt = settings.dt_s;
+    let last = super::dop853::last_row(settings);
+    let y0 = engine.initial_state();
+    let dim = y0.len();
+    let evaluations = Cell::new(0_u64);
+    let mut stats = Stats::default();
+
+    // Row 0 is the initial state itself.
+    stats.rows = 1;
+    if on_grid(0, 0.0, &y0)? == Flow::Stop || last == 0 {
+        return Ok(stats);
+    }
+
+    let (rtol, atol) = tolerances(settings);
+    let problem = OdeBuilder::<Mat>::new()
+        .rtol(rtol)
+        .atol([atol])
+        .rhs_implicit(
+            |y: &[f64], _p: &[f64], _t: f64, dy: &mut [f64]| {
+                evaluations.set(evaluations.get() + 1);
+                engine.rhs(y, dy);
+            },
+            |y: &[f64], _p: &[f64], _t: f64, v: &[f64], jv: &mut [f64]| {
+                engine.jacobian_times(y, v, jv);
+            },
+        )
+        .init(
+            |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&y0),
+            dim,
+        )
+        .build()
+        .map_err(|e| failure(0.0, &e))?;
+    let mut solver = problem.bdf::<FaerLU<f64>>().map_err(|e| failure(0.0, &e))?;
+    // sam's own budget (Control::max_steps) bounds the run, not diffsol's default of 5000.
+    solver.config_mut().maximum_number_timesteps = usize::MAX;
+    let t_last = last as f64 * dt;
+    solver.set_stop_time(t_last).map_err(|e| failure(0.0, &e))?;
+
+    let mut y_k = FaerVec::zeros(dim, Default::default());
+    let mut buffer = vec![0.0; dim];
+    let mut k = 1_usize;
+    let counts = |solver: &diffsol::Bdf<'_, _, FaerLU<f64>>, stats: &mut Stats| {
+        let s = solver.get_statistics();
+        stats.accepted_steps = s.number_of_steps as u64;
+        stats.rejected_steps =
+            (s.number_of_error_test_failures + s.number_of_nonlinear_solver_fails) as u64;
+        stats.evaluations = evaluations.get();
+        stats.jacobian_evaluations = problem.eqn.rhs().statistics().number_of_matrix_evals as u64;
+    };
+    loop {
+        let t_before = solver.state().t;
+        let reason = solver.step().map_err(|e| failure(t_before, &e))?;
+        counts(&solver, &mut stats);
+        let t = solver.state().t;
+        // Every grid time reached by this step, from its interpolating polynomial.
+        while k <= last
+            && (k as f64 * dt <= t || matches!(reason, OdeSolverStopReason::TstopReached))
+        {
+            let t_k = k as f64 * dt;
+            solver
+                .interpolate_inplace(t_k.min(t), &mut y_k)
+                .map_err(|e| failure(t, &e))?;
+            for (i, b) in buffer.iter_mut().enumerate() {
+                *b = y_k[i];
+            }
+            if !buffer.iter().all(|x| x.is_finite()) {
+                return Err(plain(t_k, IntegrationFailure::NotFinite));
+            }
+            stats.rows += 1;
+            if on_grid(k, t_k, &buffer)? == Flow::Stop {
+                return Ok(stats);
+            }
+            k += 1;
+        }
+        if k > last {
+            return Ok(stats);
+        }
+        (control.progress)(t);
+        if (control.stop)() {
+            stats.stopped_at_s = Some((k - 1) as f64 * dt);
+            return Ok(stats);
+        }
+        let steps = stats.accepted_steps + stats.rejected_steps;
+        if steps >= control.max_steps {
+            return Err(plain(
+                t,
+                IntegrationFailure::StepBudgetSpent {
+                    steps,
+                    dt_s: dt,
+                    mean_step_s: t / steps as f64,
+                },
+            ));
+        }
+        if let Some(f) = super::dop853::too_small(steps, t, settings, control.max_steps) {
+            return Err(plain(t, f));
+        }
+    }
+}
+
+/// A failure of the BDF solver at `t_s`, in sam's terms where there are some.
+fn failure(t_s: f64, e: &DiffsolError) -> SamError {
+    match e {
+        DiffsolError::OdeSolverError(OdeSolverError::StepSizeTooSmall { time }) => {
+            plain(*time, IntegrationFailure::StepSizeUnderflow)
+        }
+        DiffsolError::OdeSolverError(OdeSolverError::TooManyNonlinearSolverFailures {
+            time,
+            ..
+        }) => plain(*time, IntegrationFailure::NewtonFailed),
+        DiffsolError::OdeSolverError(OdeSolverError::TooManyErrorTestFailures { time, .. }) => {
+            plain(*time, IntegrationFailure::ErrorTestFailed)
+        }
+        other => plain(t_s, IntegrationFailure::ImplicitSolver).with_advice(&other.to_string()),
+    }
+}
+
+fn plain(t_s: f64, reason: IntegrationFailure) -> SamError {
+    SamError::Integration {
+        t_s: t_s.max(0.0),
+        reason,
+        advice: String::new(),
+    }
+}

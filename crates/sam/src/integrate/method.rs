@@ -1,0 +1,106 @@
+//! Which integration method a run uses: `integration.method = "auto" | "dop853" | "bdf"`,
+//! and the rule by which "auto" chooses.
+//!
+//! "auto" picks BDF when the model is stiff at the output interval asked for: when
+//! DOP853's stability limit h ≤ 3.5 / λ_fast forces more than 100 steps into each output
+//! interval dt ([`crate::time_scales`], where the rule and its reasoning are stated), and
+//! DOP853 otherwise. Every shipped example but the large booms is far below that line
+//! (the paper's example: 0.6 stability-forced steps per interval; the 10-element spinning
+//! booms: 24), so "auto" changes nothing for them.
+
+use super::Integration;
+use crate::time_scales::TimeScales;
+use std::fmt;
+
+/// An integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// DOP853 unless the model is stiff at the output interval, then BDF.
+    #[default]
+    Auto,
+    /// Dormand–Prince 8(5,3), explicit ([`super::dop853`]).
+    Dop853,
+    /// Backward differentiation formulas of orders 1–5, implicit (diffsol).
+    Bdf,
+}
+
+impl Method {
+    /// Every method, in the order the documentation lists them.
+    pub const ALL: [Method; 3] = [Method::Auto, Method::Dop853, Method::Bdf];
+
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Dop853 => "dop853",
+            Method::Bdf => "bdf",
+        }
+    }
+
+    /// The method named `name` (as in [`Method::name`]), if any.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The allowed names as a message lists them: `"auto", "dop853" or "bdf"`.
+    pub fn allowed() -> String {
+        let names: Vec<String> = Method::ALL
+            .iter()
+            .map(|m| format!("\"{}\"", m.name()))
+            .collect();
+        match names.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => names.concat(),
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The method a run uses, and why (one line).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    /// [`Method::Dop853`] or [`Method::Bdf`], never [`Method::Auto`].
+    pub method: Method,
+    /// Why, e.g. "auto: fastest rate 846 rad/s (…): DOP853 is stable only for steps below
+    /// 0.00414 s, 24.2 per 0.1 s output interval (stiff above 100)".
+    pub reason: String,
+}
+
+impl fmt::Display for Choice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({})", self.method, self.reason)
+    }
+}
+
+/// The method of `settings` for a model with time scales `scales`: "auto" resolved by the
+/// stiffness rule at the output interval.
+pub fn choose(settings: &Integration, scales: &TimeScales) -> Choice {
+    let dt_s = settings.dt_s;
+    match settings.method {
+        Method::Auto => {
+            let method = if scales.is_stiff(dt_s) {
+                Method::Bdf
+            } else {
+                Method::Dop853
+            };
+            let verdict = if method == Method::Bdf {
+                "stiff"
+            } else {
+                "not stiff"
+            };
+            Choice {
+                method,
+                reason: format!("auto, {verdict}: {}", scales.reason(dt_s)),
+            }
+        }
+        m => Choice {
+            method: m,
+            reason: format!("asked for; {}", scales.reason(dt_s)),
+        },
+    }
+}
