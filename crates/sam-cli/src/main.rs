@@ -127,7 +127,10 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         println!();
     }
     print!("{}", c.render(names, &units));
-    let method = sam::integrate::choose(system.integration(), &exact_engine.time_scales());
+    let method = sam::integrate::choose(
+        system.integration(),
+        &sam::time_scales::TimeScales::of(&system),
+    );
     println!("{}", sam::summary::method_line(&method));
     if let Some(p) = &args.plot {
         let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names, &units);

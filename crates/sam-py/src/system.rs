@@ -181,6 +181,10 @@ impl System {
     /// ``"dop853"`` or ``"bdf"``) its ``integration.method``. The GIL is released while
     /// integrating.
     #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None, method = None))]
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one argument per Python keyword, as the signature shows"
+    )]
     fn run(
         &self,
         py: Python<'_>,
@@ -215,6 +219,10 @@ impl System {
     /// untrustworthy (default 0.2°, the paper's figure). Functions form only. The settings
     /// keywords are those of ``run()``.
     #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None))]
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one argument per Python keyword, as the signature shows"
+    )]
     fn compare(
         &self,
         py: Python<'_>,

@@ -175,18 +175,27 @@ fn val_boom_rate_grows_like_elements_squared() {
 /// An unknown method is refused, naming the field and the allowed values.
 #[test]
 fn err_unknown_method_names_the_field_and_the_choices() {
-    let text = example_text("nutation_damper.toml")
-        .replace("atol = 1e-9", "atol = 1e-9\nmethod = \"rk4\"");
-    let err = System::from_toml_str(&text, "nd.toml").expect_err("refused");
+    let with_method = |name: &str| {
+        example_text("nutation_damper.toml").replace(
+            "[integration]\n",
+            &format!("[integration]\nmethod = \"{name}\"\n"),
+        )
+    };
+    let err = System::from_toml_str(&with_method("rk4"), "nd.toml").expect_err("refused");
     let msg = err.to_string();
     assert!(msg.contains("integration.method"), "{msg}");
     assert!(
         msg.contains("must be \"auto\", \"dop853\" or \"bdf\", found \"rk4\""),
         "{msg}"
     );
-    let ok = example_text("nutation_damper.toml")
-        .replace("atol = 1e-9", "atol = 1e-9\nmethod = \"bdf\"");
-    assert_eq!(system(&ok).integration().method, Method::Bdf);
+    assert_eq!(
+        system(&with_method("bdf")).integration().method,
+        Method::Bdf
+    );
+    assert_eq!(
+        system(&with_method("dop853")).integration().method,
+        Method::Dop853
+    );
 }
 
 /// `spinning_booms.toml` made stiff: 4 elements per boom (n = 16), EI = 10⁹ N m² and

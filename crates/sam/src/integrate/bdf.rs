@@ -69,10 +69,11 @@ pub(crate) fn drive<E: Engine + ?Sized>(
     let y0 = engine.initial_state();
     let dim = y0.len();
     let evaluations = Cell::new(0_u64);
-    let mut stats = Stats::default();
-
     // Row 0 is the initial state itself.
-    stats.rows = 1;
+    let mut stats = Stats {
+        rows: 1,
+        ..Stats::default()
+    };
     if on_grid(0, 0.0, &y0)? == Flow::Stop || last == 0 {
         return Ok(stats);
     }
