@@ -28,6 +28,16 @@ def test_system_attributes_and_repr():
     assert "S*" in system.describe() or "I" in system.describe()
 
 
+def test_method_keyword_reaches_the_integrator():
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    assert system.integration["method"] == "auto"
+    dop = system.run(t_end=50.0, method="dop853")
+    bdf = system.run(t_end=50.0, method="bdf")
+    # Different integrators (their step counts differ), the same motion.
+    assert dop.accepted_steps != bdf.accepted_steps
+    assert abs(dop.alpha_final_deg - bdf.alpha_final_deg) < 1e-5
+
+
 def test_describe_is_sam_check(sam_bin):
     done = run_cli(sam_bin, "check", str(PAPER_EXAMPLE))
     described = sam.System.from_file(PAPER_EXAMPLE).describe()

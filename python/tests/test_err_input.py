@@ -91,6 +91,7 @@ def test_err_exact_model_of_constants_form(sam_bin):
         ({"atol": -1e-9}, "atol"),
         ({"dt": 5000.0}, "dt"),
         ({"t_end": 0.5}, "integration.dt (from the file)"),
+        ({"method": "rk4"}, "method"),
     ],
 )
 def test_err_bad_run_arguments(kwargs, field):
