@@ -56,8 +56,8 @@ pub struct Overrides {
     #[command(flatten)]
     pub tolerances: Tolerances,
     /// Run even if the work estimate finds the run absurd (more than 2·10⁷ rows, or more
-    /// than 10⁸ steps forced by the fastest time scale); also lifts the step budget and
-    /// DOP853's stiffness test (docs/output.md, "Bounded work").
+    /// than 10⁸ steps forced by the fastest time scale); also lifts the step budget
+    /// (docs/output.md, "Bounded work").
     #[arg(long)]
     pub force: bool,
     /// Print only the summary (no input echo, no progress bar).

@@ -6,7 +6,7 @@
 //! Policy (docs/output.md): a run is refused before any work when it would write more
 //! than [`MAX_ROWS`] rows, or when stability alone would force DOP853 into more than
 //! [`MAX_STEPS`] steps (the step budget, [`crate::integrate::DEFAULT_MAX_STEPS`]). With
-//! `--force` both limits, the step budget and DOP853's stiffness test are lifted. The
+//! `--force` both limits and the step budget are lifted. The
 //! settings' own hard limit, [`crate::integrate::MAX_GRID_ROWS`], holds even then.
 
 use crate::integrate::{Integration, DEFAULT_MAX_STEPS};

@@ -132,3 +132,18 @@ fn val_spinning_booms_nodal_tolerances() {
     let (system, text) = example("spinning_booms.toml");
     check(&LinearModel::new(&system), &system, &text, "linear");
 }
+
+#[test]
+fn regress_exact_nodal_booms_are_not_stopped_as_stiff() {
+    // The exact model of the nodal booms takes about 24 stability-limited steps per output
+    // interval: moderately stiff, cheap enough; DOP853's own stiffness test stopped it at
+    // t = 6.4 s.
+    let (system, _) = example("spinning_booms.toml");
+    let settings = Integration {
+        t_end_s: 8.0,
+        ..*system.integration()
+    };
+    let engine = ExactModel::new(&system).expect("functions form");
+    let traj = integrate(&engine, &settings, &mut |_| {}).expect("runs to its end");
+    assert_eq!(traj.rows.len(), 81);
+}

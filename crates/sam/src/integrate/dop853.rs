@@ -14,9 +14,9 @@
 //!
 //! The run is bounded: [`super::Control::max_steps`] caps the steps, a run whose steps are
 //! so small that it would need more than that is stopped early
-//! ([`IntegrationFailure::StepsTooSmall`], projected from the steps taken so far), DOP853's
-//! own stiffness test is on (unless the budget is unlimited), and a state that is no longer
-//! finite ends the run ([`IntegrationFailure::NotFinite`]).
+//! ([`IntegrationFailure::StepsTooSmall`], projected from the steps taken so far), and a
+//! state that is no longer finite ends the run ([`IntegrationFailure::NotFinite`]). DOP853's
+//! own stiffness test is off: a stability-limited run that is cheap enough is not stopped.
 
 use super::{Control, Flow, Integration, OnGrid, Stats};
 use crate::engine::Engine;
@@ -39,9 +39,6 @@ pub const WINDOW_ROWS: usize = 65_536;
 ///
 /// [`StepsTooSmall`]: IntegrationFailure::StepsTooSmall
 pub const PROJECTION_MIN_STEPS: u64 = 20_000;
-
-/// DOP853's stiffness test runs every this many accepted steps (Hairer's default).
-const STIFFNESS_TEST_INTERVAL: u32 = 1000;
 
 /// Rows per window for a state of `dim` components: about 8 MB of solver output, between
 /// 1000 and [`WINDOW_ROWS`] rows.
@@ -144,12 +141,13 @@ where
     let last = last_row(settings);
     let window = window_rows(y0.len());
     let budget = control.max_steps;
-    // An unlimited budget (the user insisted) also lets a stiff run go on, however slowly.
-    let n_stiff = if budget == u64::MAX {
-        u32::MAX
-    } else {
-        STIFFNESS_TEST_INTERVAL
-    };
+    // DOP853's own stiffness test is off: it stops any run whose steps are limited by
+    // stability rather than accuracy, however cheap the whole run (the exact model of
+    // examples/spinning_booms.toml, 24 stability-limited steps per output interval, was
+    // stopped at t = 6.4 s of 100 s). What bounds a run is the work estimate before it
+    // starts (`crate::work`, from the fastest time scale) and the projected step count
+    // against the budget while it runs ([`too_small`]).
+    let n_stiff = u32::MAX;
     let counts = Counts {
         evaluations: Cell::new(0),
         accepted: Cell::new(0),

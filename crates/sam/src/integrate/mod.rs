@@ -210,7 +210,7 @@ fn never() -> bool {
 /// Limits and controls of one run.
 pub struct Control<'a> {
     /// Most integrator steps (accepted + rejected) before the run fails with a clear
-    /// message; `u64::MAX` is no limit (and turns DOP853's stiffness test off).
+    /// message; `u64::MAX` is no limit.
     pub max_steps: u64,
     /// Polled after every step; `true` stops the run after the last whole row.
     pub stop: &'a (dyn Fn() -> bool + Sync),
