@@ -320,10 +320,16 @@ fn val_good_targets_are_written_and_output_folders_created() {
     ] {
         assert!(p.join(f).is_file(), "{f} missing");
     }
-    // No probe file is left behind.
-    let probes = snapshot(p)
+    // No probe file (`sam-write-test-PID-K.delete-me`) nor anything hidden is left behind.
+    let left: Vec<String> = snapshot(p)
         .into_iter()
-        .filter(|(name, _)| name.contains(".sam-probe"))
-        .count();
-    assert_eq!(probes, 0);
+        .map(|(name, _)| name)
+        .filter(|name| {
+            name.contains("sam-write-test")
+                || Path::new(name)
+                    .file_name()
+                    .is_some_and(|f| f.to_string_lossy().starts_with('.'))
+        })
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }

@@ -9,8 +9,9 @@
 //! ancestor, which must be a folder that can be written to; the files the command writes
 //! inside it are checked as target files.
 //!
-//! Writability is proven, not guessed from permission bits: a probe file is created in the
-//! folder and removed at once. (Run as root, a folder without write permission can still
+//! Writability is proven, not guessed from permission bits: a probe file, visibly named
+//! `sam-write-test-PID-K.delete-me`, is created in the folder and removed at once (never a
+//! hidden file: one left by a SIGKILL in between says what it is). (Run as root, a folder without write permission can still
 //! be written to, and the check says so truthfully by passing.)
 //!
 //! ```
@@ -87,16 +88,38 @@ fn folder_of(path: &Path) -> &Path {
     }
 }
 
+/// The probe's name: visible and self-explaining, so that one left behind by a killed sam
+/// (SIGKILL in the instant between creating and removing it) says what it is.
+fn probe_name(attempt: u32) -> String {
+    format!("sam-write-test-{}-{attempt}.delete-me", std::process::id())
+}
+
 /// Creates and removes a file in `folder`: the one sure test that it can be written to.
+/// A file of the probe's name that already exists (left by an earlier, killed sam of the
+/// same process id) is not touched; the next name is tried.
 fn probe(folder: &Path) -> Result<(), Problem> {
-    tempfile::Builder::new()
-        .prefix(".sam-probe-")
-        .tempfile_in(folder)
-        .map(drop)
-        .map_err(|io| Problem::FolderNotWritable {
-            folder: folder.to_path_buf(),
-            io,
-        })
+    let not_writable = |io| Problem::FolderNotWritable {
+        folder: folder.to_path_buf(),
+        io,
+    };
+    let mut attempt = 0;
+    loop {
+        let path = folder.join(probe_name(attempt));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+        {
+            Ok(file) => {
+                drop(file);
+                return std::fs::remove_file(&path).map_err(not_writable);
+            }
+            Err(io) if io.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
+                attempt += 1;
+            }
+            Err(io) => return Err(not_writable(io)),
+        }
+    }
 }
 
 /// Checks that `folder` exists, is a folder and can be written to.
@@ -219,4 +242,26 @@ pub fn check_folder(
         file_itself(&path, inputs).map_err(|p| error(&path, p))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{probe, probe_name};
+
+    #[test]
+    fn regress_probe_leaves_nothing_and_spares_a_leftover_of_its_name() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let leftover = dir.path().join(probe_name(0));
+        std::fs::write(&leftover, "left by a killed sam").expect("write");
+        probe(dir.path()).expect("writable");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        assert_eq!(names, [leftover.file_name().expect("name").to_owned()]);
+        assert_eq!(
+            std::fs::read_to_string(&leftover).expect("read"),
+            "left by a killed sam"
+        );
+    }
 }
