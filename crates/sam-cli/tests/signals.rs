@@ -64,8 +64,20 @@ fn check_partial(dir: &Path) -> usize {
         ["s.csv.partial"],
         "only the partial table, nothing hidden"
     );
-    let text = std::fs::read_to_string(dir.join("s.csv.partial")).expect("partial table");
-    assert!(text.ends_with('\n'), "the last row is whole");
+    let mut text = std::fs::read_to_string(dir.join("s.csv.partial")).expect("partial table");
+    if !text.ends_with('\n') {
+        // sam writes whole rows, about a page per write(2); a SIGKILL landing while the
+        // kernel copies such a write can cut it, but only where a page of the file ends
+        // (Linux checks for a fatal signal between pages). Then, and only then, the last
+        // line is incomplete: the file's length is a multiple of the page size.
+        assert_eq!(
+            text.len() % 4096,
+            0,
+            "a partial last row not at a page boundary"
+        );
+        let whole = text.rfind('\n').expect("the header is whole") + 1;
+        text.truncate(whole);
+    }
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
     assert_eq!(header[..2], ["t", "alpha_deg"]);
