@@ -1,0 +1,182 @@
+//! Typed errors of the library. Each names the input at fault: file, field and reason.
+//!
+//! A wrong value in a system file is a [`SamError::Input`]: the file, the field's path
+//! (1-based and naming the item, like the paper's q_1…q_n: `coordinates[1] (x).dissipation`,
+//! `bodies[2] (P).position[2]`) and a [`Reason`] that carries the values at fault, so a
+//! program (or a test) can match on what is wrong rather than on the text.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// Everything that can go wrong between a system file and a written table.
+#[derive(Debug, thiserror::Error)]
+pub enum SamError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the file: {io}")]
+    Read {
+        /// The file.
+        file: String,
+        /// The operating system's reason.
+        io: std::io::Error,
+    },
+    /// The file is not valid TOML, or does not have the documented layout.
+    #[error("{file}: {message}")]
+    Syntax {
+        /// The file.
+        file: String,
+        /// The parser's message (with line and column).
+        message: String,
+    },
+    /// A field has a wrong value.
+    #[error("{file}: field `{field}`: {reason}")]
+    Input {
+        /// The file.
+        file: String,
+        /// The field, as a 1-based path such as `bodies[2] (P).position[1]`.
+        field: String,
+        /// What is wrong.
+        reason: Reason,
+    },
+    /// The request cannot be met for this system.
+    #[error("{file}: {reason}")]
+    Unsupported {
+        /// The file.
+        file: String,
+        /// Why.
+        reason: Unsupported,
+    },
+    /// The integrator gave up.
+    #[error("integration stopped at t = {} s: {reason}{advice}", crate::units::num(*t_s, 7))]
+    Integration {
+        /// Time reached, s.
+        t_s: f64,
+        /// The integrator's reason.
+        reason: IntegrationFailure,
+        /// More on the cause, from the caller that knows the model (its time scales), as
+        /// text that follows the reason ("" or ". …"); see [`SamError::with_advice`].
+        advice: String,
+    },
+    /// An output could not be written.
+    #[error("{}: cannot write: {io}", path.display())]
+    Write {
+        /// The output path.
+        path: PathBuf,
+        /// The operating system's reason.
+        io: std::io::Error,
+    },
+    /// Integration settings given on the command line do not fit (named by their option).
+    #[error(transparent)]
+    Settings(Box<crate::overrides::SettingsOverrideError>),
+    /// The caller's stop flag ([`crate::integrate::Control::stop`], set by SIGINT or
+    /// SIGTERM in the CLI) ended a run before its outputs were complete; nothing was written.
+    #[error("stopped on request at t = {} s of the {model} model's run", crate::units::num(*t_s, 7))]
+    Stopped {
+        /// The model being integrated when the stop came.
+        model: crate::engine::Model,
+        /// Time of its last whole row, s.
+        t_s: f64,
+    },
+    /// A plot was asked for in a format sam cannot draw (by the file's extension).
+    #[error("{}: a plot file must end in .png or .svg", path.display())]
+    PlotFormat {
+        /// The requested output path.
+        path: PathBuf,
+    },
+}
+
+impl SamError {
+    /// An integration error with `advice` (a sentence) added after its reason; other errors
+    /// unchanged.
+    pub fn with_advice(self, advice: &str) -> SamError {
+        match self {
+            SamError::Integration {
+                t_s,
+                reason,
+                advice: old,
+            } => SamError::Integration {
+                t_s,
+                reason,
+                advice: format!("{old}. {advice}"),
+            },
+            other => other,
+        }
+    }
+}
+
+impl SamError {
+    /// A file that could not be read.
+    pub fn read(file: &str, io: std::io::Error) -> SamError {
+        SamError::Read {
+            file: file.to_string(),
+            io,
+        }
+    }
+
+    /// A TOML file (system, sweep, sidecar) that does not parse or does not have the
+    /// documented layout, in the words of the input file.
+    pub fn syntax(file: &str, e: &toml::de::Error) -> SamError {
+        SamError::Syntax {
+            file: file.to_string(),
+            message: plain_syntax_message(&e.to_string()),
+        }
+    }
+}
+
+/// The TOML parser's message in the words of the input file: no Rust type names (`f64`,
+/// `struct RawIntegration`, `as i128`), and each line (the parser quotes the offending
+/// line of the file) cut to a readable length.
+fn plain_syntax_message(message: &str) -> String {
+    let mut m = message
+        .trim_end()
+        .replace(" as i128", "")
+        .replace(" as u128", "");
+    for (rust, plain) in [
+        ("expected f64", "expected a number"),
+        ("expected i64", "expected an integer"),
+        ("expected u64", "expected an integer"),
+        ("expected a sequence", "expected a list [...]"),
+        ("invalid type: sequence", "invalid type: list"),
+        ("expected a map", "expected a table"),
+        ("invalid type: map", "invalid type: table"),
+    ] {
+        m = m.replace(rust, plain);
+    }
+    while let Some(at) = m.find("struct Raw") {
+        let end = m[at + 7..]
+            .find(|c: char| !c.is_ascii_alphanumeric())
+            .map_or(m.len(), |k| at + 7 + k);
+        m.replace_range(at..end, "a table");
+    }
+    m.lines()
+        .map(|l| crate::expr::one_line(l, 160))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Result with [`SamError`].
+pub type Result<T, E = SamError> = std::result::Result<T, E>;
+
+/// A request a system cannot meet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unsupported {
+    /// The exact model of a constants-form file.
+    ExactNeedsFunctions,
+}
+
+impl fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Unsupported::ExactNeedsFunctions => write!(
+                f,
+                "the exact model needs the functions form: a constants-form file holds the \
+                 geometry only at q = 0 (values and derivatives there), not at the \
+                 configurations the exact equations visit"
+            ),
+        }
+    }
+}
+
+pub use crate::integrate::failure::IntegrationFailure;
+
+mod reason;
+pub use reason::{MasslessCombination, Reason};
