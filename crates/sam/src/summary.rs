@@ -173,7 +173,8 @@ impl Summary {
     /// `names` and `units` are the coordinates' (see [`crate::units::coordinate_units`]).
     pub fn render(&self, names: &[String], units: &[Unit]) -> String {
         let mut out = String::new();
-        let mut line = |label: &str, value: String| out.push_str(&format!("{label:<17}{value}\n"));
+        // A label of 16 characters or more (a long coordinate name) still gets its space.
+        let mut line = |label: &str, value: String| out.push_str(&format!("{label:<16} {value}\n"));
         let h = if self.model == Model::Linear {
             "H_lin"
         } else {
