@@ -46,6 +46,8 @@ pub struct Run {
     traj: Trajectory,
     summary: Summary,
     columns: Columns,
+    /// `sam run`'s `method` line, for a run made by `System.run`.
+    pub method_line: Option<String>,
 }
 
 impl Run {
@@ -59,6 +61,7 @@ impl Run {
             traj,
             summary,
             columns,
+            method_line: None,
         })
     }
 }
@@ -202,13 +205,18 @@ impl Run {
 
     /// The summary as ``sam run`` prints it.
     fn summary(&self) -> String {
+        let method = self
+            .method_line
+            .as_ref()
+            .map_or(String::new(), |l| format!("{l}\n"));
         format!(
-            "{}steps            {} accepted, {} rejected, {} evaluations\n",
+            "{}{method}steps            {} accepted, {} rejected, {} evaluations, {} Jacobians\n",
             self.summary
                 .render(self.system.coordinates(), &coordinate_units(&self.system)),
             self.traj.accepted_steps,
             self.traj.rejected_steps,
-            self.traj.evaluations
+            self.traj.evaluations,
+            self.traj.jacobian_evaluations
         )
     }
 

@@ -197,20 +197,30 @@ impl System {
     ) -> PyResult<Run> {
         let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol, method)?);
         let s = *system.integration();
-        let traj = match model {
-            "linear" => py.detach(|| integrate(&LinearModel::new(&system), &s, &mut |_| {})),
+        // The method line of `sam run`'s summary: which method, and why.
+        let method_line = |engine: &dyn sam::engine::Engine| {
+            sam::summary::method_line(&sam::integrate::choose(&s, &engine.time_scales()))
+        };
+        let (traj, method) = match model {
+            "linear" => {
+                let engine = LinearModel::new(&system);
+                let line = method_line(&engine);
+                (py.detach(|| integrate(&engine, &s, &mut |_| {})), line)
+            }
             "exact" => {
                 let engine = ExactModel::new(&system).map_err(to_py)?;
-                py.detach(|| integrate(&engine, &s, &mut |_| {}))
+                let line = method_line(&engine);
+                (py.detach(|| integrate(&engine, &s, &mut |_| {})), line)
             }
             other => {
                 return Err(PyValueError::new_err(format!(
                     "model must be \"linear\" or \"exact\", not {other:?}"
                 )))
             }
-        }
-        .map_err(to_py)?;
-        Run::new(py, system, traj)
+        };
+        let mut run = Run::new(py, system, traj.map_err(to_py)?)?;
+        run.method_line = Some(method);
+        Ok(run)
     }
 
     /// Integrates both models on the same grid and compares them (``sam compare``).
