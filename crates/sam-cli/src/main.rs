@@ -151,7 +151,7 @@ fn interrupted(signal: &str, run: &sam::integrate::Trajectory) -> String {
     format!(
         "interrupted by {signal} at t = {} s of the {} model: nothing was written (compare \
          writes its tables and plot only once both models are complete)",
-        run.rows.last().map_or(0.0, |r| r.t_s),
+        sam::units::num(run.rows.last().map_or(0.0, |r| r.t_s), 10),
         run.model
     )
 }
@@ -199,8 +199,9 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         Err(sam::SamError::Stopped { model, t_s }) => {
             signals.check(|signal| {
                 format!(
-                    "interrupted by {signal} at t = {t_s} s of the {model} model: nothing was \
-                     written (report writes its page and tables only once every run is complete)"
+                    "interrupted by {signal} at t = {} s of the {model} model: nothing was \
+                     written (report writes its page and tables only once every run is complete)",
+                    sam::units::num(t_s, 10)
                 )
             })?;
             anyhow::bail!("stopped at t = {t_s} s of the {model} model")

@@ -67,7 +67,7 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
             message: format!(
                 "interrupted by {signal} at t = {} s: the {} rows computed are kept in {}; {} \
                  was not written",
-                run.summary.t_end_s,
+                sam::units::num(run.summary.t_end_s, 10),
                 run.stats.rows,
                 run.table.display(),
                 out.display()

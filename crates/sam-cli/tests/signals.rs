@@ -119,6 +119,13 @@ fn interrupted(signal: libc::c_int, name: &str, code: i32) {
             && err.contains("s.csv was not written"),
         "{err}"
     );
+    // The time reads as a person would write it (no 0.06291456000000001).
+    let t = err
+        .split("at t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .unwrap_or("");
+    assert!(t.parse::<f64>().is_ok() && t.len() <= 12, "{err}");
 }
 
 #[test]

@@ -63,8 +63,12 @@ pub fn to_table(
             let rows = table.rows();
             let partial = table.keep_partial()?;
             let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
+            let rows = match rows {
+                1 => "The 1 row".to_string(),
+                k => format!("The {k} rows"),
+            };
             return Err(e.with_advice(&format!(
-                "{advice}. The {rows} rows computed are kept in {}",
+                "{advice}. {rows} computed are kept in {}",
                 partial.display()
             )));
         }
