@@ -134,6 +134,18 @@ fn err_initial_names_a_coordinate_the_system_lacks() {
         Reason::SetInCoordinates { field } => assert_eq!(field, "coordinates[1] (x).initial_rate"),
         r => panic!("{r:?}"),
     }
+    // Without appendages the message says so instead of listing "none".
+    let rigid = released("q = { y = 0.01 }");
+    let start = rigid.find("[[appendages]]").expect("appendage");
+    let end = rigid.find("[initial]").expect("initial");
+    let rigid = format!("{}{}", &rigid[..start], &rigid[end..]);
+    let err = System::from_toml_str(&rigid, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("initial.q.y") && err.contains("it has no appendages"),
+        "{err}"
+    );
 }
 
 #[test]

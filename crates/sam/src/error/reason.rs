@@ -279,6 +279,11 @@ impl fmt::Display for Reason {
                 "`{}` is already the name of bodies[{first}]; each body needs its own name",
                 crate::expr::one_line(name, 60)
             ),
+            NoSuchCoordinate { known } if known.is_empty() => write!(
+                f,
+                "is not a coordinate of this system: it has no appendages, and a \
+                 [[coordinates]] entry takes its own `initial`"
+            ),
             NoSuchCoordinate { known } => {
                 write!(
                     f,

@@ -191,7 +191,7 @@ pub(crate) fn initial_by_name(
                 None => {
                     let made = &names[own..];
                     let known = match made.len() {
-                        0 => "none".to_string(),
+                        0 => String::new(),
                         1..=6 => made.join(", "),
                         k => format!("{}, …, {} ({k} in all)", made[..3].join(", "), made[k - 1]),
                     };
