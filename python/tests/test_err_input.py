@@ -55,7 +55,7 @@ def test_err_from_toml_uses_given_name():
 
 def test_err_syntax_has_no_field(sam_bin, tmp_path):
     path = tmp_path / "syntax.toml"
-    path.write_text("title = 1\n")
+    path.write_text("title = = 1\n")
     with pytest.raises(sam.InputError) as info:
         sam.System.from_file(path)
     assert str(info.value) == cli_error(sam_bin, "check", str(path))

@@ -59,11 +59,20 @@ fn run() -> Result<()> {
     }
 }
 
-/// A plot's path checked before any work: its format (by extension), then as a target.
-pub(crate) fn check_plot(plot: Option<&Path>, inputs: &[&Path]) -> Result<()> {
+/// A plot's path checked before any work: its format (by extension), then as a target,
+/// then against the command's other outputs `others` (option, path), which it must not
+/// replace.
+pub(crate) fn check_plot(
+    plot: Option<&Path>,
+    inputs: &[&Path],
+    others: &[(&str, &Path)],
+) -> Result<()> {
     if let Some(p) = plot {
         sam::plot::Format::of(p)?;
         check_file("--plot", p, inputs)?;
+        let mut all = others.to_vec();
+        all.push(("--plot", p));
+        sam::target::check_distinct(&all)?;
     }
     Ok(())
 }
@@ -98,7 +107,7 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         &["linear.csv", "exact.csv"],
         &[&args.file],
     )?;
-    check_plot(args.plot.as_deref(), &[&args.file])?;
+    check_plot(args.plot.as_deref(), &[&args.file], &[])?;
     let quiet = args.overrides.quiet;
     // Fail before echoing or integrating if the exact model is not available.
     let exact_engine = ExactModel::new(&system)?;

@@ -31,7 +31,7 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
     let system = load(&args.file, &args.overrides.settings())?;
     let out = args.output_path();
     check_file("-o", &out, &[&args.file])?;
-    crate::check_plot(args.plot.as_deref(), &[&args.file])?;
+    crate::check_plot(args.plot.as_deref(), &[&args.file], &[("-o", &out)])?;
     // Built before echoing, so that a constants file asked for the exact model fails first.
     let engine: Box<dyn Engine> = match args.model {
         Model::Linear => Box::new(LinearModel::new(&system)),

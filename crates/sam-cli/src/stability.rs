@@ -47,7 +47,7 @@ fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) 
         .as_ref()
         .context("a design chart (--vary) needs -o CHART.csv for its table")?;
     sam::target::check_file("-o", out, &[&args.file])?;
-    crate::check_plot(args.plot.as_deref(), &[&args.file])?;
+    crate::check_plot(args.plot.as_deref(), &[&args.file], &[("-o", out)])?;
     let (raw, file) = read_raw(&args.file)?;
     let c = chart(&raw, &file, &ranges, options.axis, options.spin_rad_s)?;
     c.write_csv(out)?;

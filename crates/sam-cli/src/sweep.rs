@@ -35,6 +35,9 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         sam::target::check_folder("--tables", dir, &[], &inputs)?;
     }
     check_plot_args(&plan, args, &inputs)?;
+    if let Some(p) = &args.plot {
+        sam::target::check_distinct(&[("-o", &out), ("--plot", p)])?;
+    }
     let range = shard.range(plan.len());
     println!("sweep            {} ({})", file.display(), describe(&plan));
     if shard != Shard::ALL {
@@ -94,7 +97,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
 }
 
 fn check_plot_args(plan: &SweepPlan, args: &SweepArgs, inputs: &[&Path]) -> Result<()> {
-    crate::check_plot(args.plot.as_deref(), inputs)?;
+    crate::check_plot(args.plot.as_deref(), inputs, &[])?;
     let metrics = sam::sweep::plot::numeric_metrics(plan);
     ensure!(
         metrics.contains(&args.metric),
@@ -158,6 +161,9 @@ fn merge(args: &SweepArgs) -> Result<()> {
             let plan = SweepPlan::from_file(&side.sweep)
                 .with_context(|| format!("reading {} to draw the plot", side.sweep))?;
             check_plot_args(&plan, args, &inputs)?;
+            if let Some(p) = &args.plot {
+                sam::target::check_distinct(&[("-o", out), ("--plot", p)])?;
+            }
             Some(plan)
         }
         None => None,

@@ -333,3 +333,47 @@ fn val_good_targets_are_written_and_output_folders_created() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn err_two_outputs_naming_one_file_are_refused_before_work() {
+    let dir = setup();
+    let p = dir.path();
+    let same = "is also the path given to -o; each output needs its own file";
+    let cases: Vec<(Vec<&str>, String)> = vec![
+        (
+            vec!["run", "sys.toml", "-q", "-o", "f.svg", "--plot", "f.svg"],
+            format!("--plot f.svg: {same}"),
+        ),
+        (
+            vec![
+                "run",
+                "sys.toml",
+                "-q",
+                "-o",
+                "d/f.png",
+                "--plot",
+                "d/../d/f.png",
+            ],
+            format!("--plot d/../d/f.png: {same}"),
+        ),
+        (
+            vec!["sweep", "sweep.toml", "-o", "s.svg", "--plot", "./s.svg"],
+            format!("--plot ./s.svg: {same}"),
+        ),
+        (
+            vec![
+                "stability",
+                "sys.toml",
+                "--vary",
+                "mu=10..100:3",
+                "-o",
+                "c.png",
+            ]
+            .into_iter()
+            .chain(["--plot", "c.png"])
+            .collect(),
+            format!("--plot c.png: {same}"),
+        ),
+    ];
+    refused_everywhere(p, &cases);
+}

@@ -66,6 +66,12 @@ pub enum Problem {
         /// The input it names.
         input: PathBuf,
     },
+    /// Another output of the same command names the same file.
+    #[error("is also the path given to {other}; each output needs its own file")]
+    SameAsOther {
+        /// The other option.
+        other: String,
+    },
 }
 
 /// An output target that must not be written, with the option that named it.
@@ -163,6 +169,40 @@ fn same_file(a: &Path, b: &Path) -> bool {
 }
 
 /// The checks of a file in a folder already known to be writable (or to be created).
+/// Whether `a` and `b` name the same file, whether or not it exists yet: the same
+/// existing file (also through links), or the same name in the same folder.
+fn same_target(a: &Path, b: &Path) -> bool {
+    if same_file(a, b) {
+        return true;
+    }
+    let resolved = |p: &Path| {
+        let folder = folder_of(p).canonicalize().ok()?;
+        Some(folder.join(p.file_name()?))
+    };
+    match (resolved(a), resolved(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Refuses two outputs of one command that name the same file (`-o f.svg --plot f.svg`:
+/// the plot would replace the table). `outputs` are (option, path) pairs; call it after
+/// [`check_file`] has checked each.
+pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), TargetError> {
+    for (k, (option, path)) in outputs.iter().enumerate() {
+        if let Some((other, _)) = outputs[..k].iter().find(|(_, p)| same_target(p, path)) {
+            return Err(TargetError {
+                option: option.to_string(),
+                path: path.to_path_buf(),
+                problem: Problem::SameAsOther {
+                    other: other.to_string(),
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
 fn file_itself(path: &Path, inputs: &[&Path]) -> Result<(), Problem> {
     let Ok(meta) = std::fs::metadata(path) else {
         return Ok(()); // absent: it will be created

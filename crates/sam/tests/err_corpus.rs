@@ -4,15 +4,26 @@
 //! expected part, stays short, and uses no Rust or serde vocabulary.
 //!
 //! Inputs too large to commit are generated here: a 20,000-parameter chain (resolution is
-//! linear), a 5 MB expression and a 5 MB line of TOML (echoes are capped to a line).
+//! linear), a 5 MB line of TOML and a 200 kB expression (refused by the documented caps,
+//! before parsing), and a 99 kB expression (under the cap: its echo is capped to a line).
 
 use sam::model::System;
 use std::path::Path;
 
-/// Words of the implementation that no message may show a user.
-const FORBIDDEN: &[&str] = &[
-    "struct", "Raw", "i128", "u128", "i64", "u64", "f64", "usize", "sequence", "Some(", "None",
-];
+/// Words of the implementation that no message may show a user: the library's own list
+/// and a few more of serde's and toml's.
+fn forbidden() -> impl Iterator<Item = &'static str> {
+    sam::error::RUST_WORDS.iter().copied().chain([
+        "struct",
+        "Raw",
+        "wanted",
+        "expected a map",
+        "invalid length",
+        "a borrowed",
+        "Map {",
+        "Seq {",
+    ])
+}
 
 fn check_message<S: AsRef<str>>(name: &str, msg: &str, expects: &[S]) {
     assert!(
@@ -23,9 +34,13 @@ fn check_message<S: AsRef<str>>(name: &str, msg: &str, expects: &[S]) {
         let e = e.as_ref();
         assert!(msg.contains(e), "{name}: `{e}` missing from: {msg}");
     }
-    for w in FORBIDDEN {
+    for w in forbidden() {
         assert!(!msg.contains(w), "{name}: `{w}` in: {msg}");
     }
+    assert!(
+        !msg.chars().any(|c| c.is_control() && c != '\n'),
+        "{name}: raw control character in: {msg}"
+    );
     assert!(msg.len() < 1200, "{name}: {} bytes of message", msg.len());
     assert!(
         msg.lines().all(|l| l.chars().count() <= 400),
@@ -99,7 +114,11 @@ fn err_long_parameter_chain_resolves_in_linear_time() {
 }
 
 #[test]
-fn err_huge_values_echo_one_short_line() {
+fn err_huge_values_refused_by_the_caps() {
+    use sam::expr::MAX_EXPRESSION_CHARS;
+    use sam::input::read::MAX_LINE_CHARS;
+    // A 5 MB expression: its line is over the line cap, refused before TOML parsing and
+    // named by its field.
     let huge = "x+".repeat(2_500_000) + "?";
     let text = BASE.replace("\"sigma*x^2/2\"", &format!("\"{huge}\""));
     let msg = System::from_toml_str(&text, "huge.toml")
@@ -108,11 +127,46 @@ fn err_huge_values_echo_one_short_line() {
     check_message(
         "huge.toml",
         &msg,
-        &["forces.potential", "unexpected character `?`"],
+        &[
+            "field `forces.potential`: line 45 is 5000028 characters long".to_string(),
+            format!("lines of at most {MAX_LINE_CHARS} characters"),
+        ],
     );
+    // A 5 MB title, likewise.
     let text = BASE.replace("title = \"", &format!("title = {huge}\""));
     let msg = System::from_toml_str(&text, "huge.toml")
         .unwrap_err()
         .to_string();
-    check_message("huge.toml", &msg, &["line 12"]);
+    check_message("huge.toml", &msg, &["field `title`: line 12 is"]);
+    // An expression over the expression cap but under the line cap (one line, and in a
+    // multi-line string): refused before it is tokenized.
+    let long = "x+".repeat(MAX_EXPRESSION_CHARS) + "x";
+    for quoted in [format!("\"{long}\""), format!("\"\"\"\n{long}\n\"\"\"")] {
+        let text = BASE.replace("\"sigma*x^2/2\"", &quoted);
+        let msg = System::from_toml_str(&text, "long.toml")
+            .unwrap_err()
+            .to_string();
+        check_message(
+            "long.toml",
+            &msg,
+            &[
+                "field `forces.potential`".to_string(),
+                format!("characters long; sam reads expressions of at most {MAX_EXPRESSION_CHARS}"),
+            ],
+        );
+    }
+}
+
+#[test]
+fn err_long_expression_under_the_cap_echoes_one_short_line() {
+    let long = "x+".repeat(sam::expr::MAX_EXPRESSION_CHARS / 2 - 10) + "?";
+    let text = BASE.replace("\"sigma*x^2/2\"", &format!("\"{long}\""));
+    let msg = System::from_toml_str(&text, "long.toml")
+        .unwrap_err()
+        .to_string();
+    check_message(
+        "long.toml",
+        &msg,
+        &["forces.potential", "unexpected character `?`"],
+    );
 }

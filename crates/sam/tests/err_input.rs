@@ -3,7 +3,7 @@
 
 mod common;
 use common::with_line;
-use sam::error::{Reason, SamError};
+use sam::error::{LayoutProblem, Reason, SamError};
 use sam::expr::ExprErrorKind;
 use sam::input::Form;
 use sam::model::System;
@@ -25,7 +25,7 @@ fn input_error(text: &str) -> (String, Reason) {
     }
 }
 
-/// The parser's message for a file that is not valid TOML or not the documented layout.
+/// The parser's message for a file that is not valid TOML.
 fn syntax_error(text: &str) -> String {
     match System::from_toml_str(text, "bad.toml") {
         Err(SamError::Syntax { file, message }) => {
@@ -61,21 +61,53 @@ fn assert_undefined(text: &str, field: &str, name: &str) {
 }
 
 #[test]
+fn err_not_toml_is_a_syntax_error_with_its_line() {
+    let msg = syntax_error(&F.replace("dt = 1.0", "dt = = 1.0"));
+    assert!(msg.contains("line 56"), "{msg}");
+    assert!(msg.contains("dt = = 1.0"), "{msg}");
+}
+
+#[test]
 fn err_unknown_field() {
     let text = F.replace("name = \"P\"", "name = \"P\"\ncolour = \"red\"");
-    let msg = syntax_error(&text);
-    assert!(
-        msg.contains("unknown field `colour`") && msg.contains("line"),
-        "{msg}"
-    );
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "bodies[2] (P).colour");
+    match reason {
+        Reason::Layout(layout) => {
+            assert!(
+                matches!(&layout.problem, LayoutProblem::UnknownField { allowed, sweep_file: false }
+                    if allowed.iter().any(|f| f == "position")),
+                "{layout:?}"
+            );
+            assert!(layout.line.is_some());
+        }
+        other => panic!("not a layout error: {other:?}"),
+    }
+}
+
+/// The layout problem of a file whose TOML does not have the documented layout.
+fn layout_error(text: &str) -> (String, LayoutProblem) {
+    match input_error(text) {
+        (field, Reason::Layout(layout)) => (field, layout.problem),
+        (_, other) => panic!("not a layout error: {other:?}"),
+    }
 }
 
 #[test]
 fn err_missing_field() {
+    let missing = |name: &str| LayoutProblem::Missing {
+        name: name.to_string(),
+    };
     let text = F.replace("mass = \"m_P\"\n", "");
-    assert!(syntax_error(&text).contains("missing field `mass`"));
+    assert_eq!(
+        layout_error(&text),
+        ("bodies[2] (P).mass".to_string(), missing("mass"))
+    );
     let text = F.replace("t_end = 2000.0", "");
-    assert!(syntax_error(&text).contains("missing field `t_end`"));
+    assert_eq!(
+        layout_error(&text),
+        ("integration.t_end".to_string(), missing("t_end"))
+    );
     let text = F.replace("position = [\"x\", \"a\", 0]", "");
     let (field, reason) = input_error(&text);
     assert_eq!(field, "bodies[2] (P).position");
@@ -390,9 +422,15 @@ fn err_bad_values_elsewhere() {
             })
         )
     );
-    assert!(
-        syntax_error(&F.replace("form = \"functions\"", "form = \"tabular\""))
-            .contains("unknown variant `tabular`")
+    assert_eq!(
+        layout_error(&F.replace("form = \"functions\"", "form = \"tabular\"")),
+        (
+            "form".to_string(),
+            LayoutProblem::WrongType {
+                expected: "\"functions\" or \"constants\"".to_string(),
+                found: "\"tabular\"".to_string()
+            }
+        )
     );
     let text = F.replace(
         "position = [\"x\", \"a\", 0]",

@@ -123,11 +123,10 @@ impl SamError {
 }
 
 /// The TOML parser's message in the words of the input file: no Rust type names (`f64`,
-/// `struct RawIntegration`, `as i128`), and each line (the parser quotes the offending
-/// line of the file) cut to a readable length.
-fn plain_syntax_message(message: &str) -> String {
-    let mut m = message
-        .trim_end()
+/// `struct RawIntegration`, `as i128`), no raw control characters (escaped), and each
+/// line (the parser quotes the offending line of the file) cut to a readable length.
+pub(crate) fn plain_syntax_message(message: &str) -> String {
+    let mut m = escape_controls(message.trim_end())
         .replace(" as i128", "")
         .replace(" as u128", "");
     for (rust, plain) in [
@@ -178,5 +177,7 @@ impl fmt::Display for Unsupported {
 
 pub use crate::integrate::failure::IntegrationFailure;
 
+mod layout;
 mod reason;
+pub use layout::{escape_controls, has_rust_words, Layout, LayoutProblem, RUST_WORDS};
 pub use reason::{MasslessCombination, Reason};

@@ -81,6 +81,13 @@ pub enum Reason {
         /// The name.
         name: String,
     },
+    /// A parameter is named `NAME_dot`, the rate of the coordinate `NAME`.
+    RateIsParameter {
+        /// The coordinate's name.
+        name: String,
+        /// The coordinate's path, e.g. `coordinates[1] (x)`.
+        coordinate: String,
+    },
     /// The file has no bodies.
     NoBodies,
     /// A required field is absent.
@@ -236,6 +243,17 @@ pub enum Reason {
         /// What is wrong.
         message: String,
     },
+    /// The TOML value is not of the documented kind ([`crate::input::read`]).
+    Layout(Box<super::Layout>),
+    /// A line of the file is longer than sam reads.
+    LineTooLong {
+        /// Its 1-based number.
+        line: usize,
+        /// Its length, characters.
+        chars: usize,
+        /// The most sam reads ([`crate::input::read::MAX_LINE_CHARS`]).
+        max: usize,
+    },
 }
 
 /// Coordinates whose combination moves no mass of its own (U of (49) singular).
@@ -261,6 +279,13 @@ impl fmt::Display for Reason {
                 )
             }
             Appendage { message } => write!(f, "{message}"),
+            Layout(layout) => write!(f, "{layout}"),
+            LineTooLong { line, chars, max } => write!(
+                f,
+                "line {line} is {chars} characters long; sam reads lines of at most {max} \
+                 characters and expressions of at most {} (docs/input.md, \"Limits\")",
+                crate::expr::MAX_EXPRESSION_CHARS
+            ),
             DependsOnCoordinates => write!(f, "must not depend on the coordinates"),
             SingularAtZero { what, value } => write!(
                 f,
@@ -331,6 +356,11 @@ impl fmt::Display for Reason {
             UnusableName { name } => write!(f, "`{name}` is not a usable name"),
             UsedTwice { name } => write!(f, "`{name}` is used twice"),
             AlsoParameter { name } => write!(f, "`{name}` is also a parameter"),
+            RateIsParameter { name, coordinate } => write!(
+                f,
+                "`{name}_dot` is the rate of the coordinate `{name}` ({coordinate}), which \
+                 dissipation functions use; give the parameter another name"
+            ),
             NoBodies => write!(f, "the system needs at least one body"),
             Missing { what } => write!(f, "is missing ({what})"),
             BothGiven { first, second } => write!(f, "give either {first} or {second}, not both"),

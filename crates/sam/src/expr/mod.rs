@@ -22,9 +22,12 @@
 //! Functions: `sin cos tan asin acos atan atan2 sinh cosh tanh sqrt exp ln log10 abs`.
 //! Constant: `pi`.
 //!
-//! There is no limit on length or nesting depth: the parser ([`parse`](self) module, an
+//! There is no limit on nesting depth: the parser ([`parse`](self) module, an
 //! operator-precedence parser with its own heap stack) emits a flat postfix program, and
 //! folding, evaluation and drop are loops over it, so no input can overflow the stack.
+//! An expression is at most [`MAX_EXPRESSION_CHARS`] characters long, checked before it
+//! is tokenized, so an absurd value is refused at once and in little memory
+//! (docs/input.md, "Limits").
 //!
 //! ```
 //! use sam::expr::{Expr, Scope};
@@ -40,6 +43,11 @@ use std::collections::{BTreeSet, HashMap};
 mod parse;
 use std::fmt;
 
+/// Longest expression text sam parses, in characters (docs/input.md, "Limits"). Longer
+/// texts are refused before tokenizing: parsing costs about 60 bytes of memory per
+/// character, so a 50 MB text would need gigabytes before its first error.
+pub const MAX_EXPRESSION_CHARS: usize = 100_000;
+
 /// Names an expression may use: parameters (folded to constants) and variables (slots).
 pub struct Scope<'a> {
     /// Named parameters and their values.
@@ -49,14 +57,25 @@ pub struct Scope<'a> {
 }
 
 /// Why a text is not a valid expression: what ([`ExprErrorKind`]) and where.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{kind} (at character {})", .position + 1)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ExprError {
     /// Byte offset in the text where the problem was found.
     pub position: usize,
     /// What is wrong.
     pub kind: ExprErrorKind,
 }
+
+impl fmt::Display for ExprError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.kind {
+            // The whole text is at fault, not a character of it.
+            ExprErrorKind::TooLong { .. } => write!(f, "{}", self.kind),
+            _ => write!(f, "{} (at character {})", self.kind, self.position + 1),
+        }
+    }
+}
+
+impl std::error::Error for ExprError {}
 
 /// What is wrong with an expression. Names and numbers quoted back are cut to 40
 /// characters (with `…`), so a huge value never floods a message.
@@ -98,6 +117,15 @@ pub enum ExprErrorKind {
     /// `atan2` called with one argument.
     #[error("expected `,`, found `)` (atan2 takes two arguments)")]
     Atan2NeedsTwoArguments,
+    /// A text longer than [`MAX_EXPRESSION_CHARS`].
+    #[error(
+        "the expression is {chars} characters long; sam reads expressions of at most \
+         {MAX_EXPRESSION_CHARS} characters"
+    )]
+    TooLong {
+        /// Its length, characters.
+        chars: usize,
+    },
     /// A name that is no variable, parameter or constant of the file.
     #[error("undefined name `{name}`")]
     UndefinedName {
@@ -230,8 +258,9 @@ const SMALL_STACK: usize = 16;
 /// A parsed expression, ready to evaluate over `f64` or dual numbers.
 ///
 /// It is stored as a flat postfix program, not a tree: parsing, folding, evaluation and
-/// dropping are all loops, so an expression of any length or nesting depth is safe (sam
-/// sets no depth limit; the only cost of a deep expression is its length).
+/// dropping are all loops, so an expression of any nesting depth is safe (sam sets no
+/// depth limit; the only cost of a deep expression is its length, which is capped at
+/// [`MAX_EXPRESSION_CHARS`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expr {
     ops: Vec<Op>,

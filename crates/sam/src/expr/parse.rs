@@ -6,7 +6,7 @@
 //! folding constant sub-expressions as it goes (a constant operand is always a single
 //! [`Op::Const`] at the end of the program, so folding looks at the last one or two ops).
 
-use super::{Expr, ExprError, ExprErrorKind as Kind, Found, Func, Op, Scope};
+use super::{Expr, ExprError, ExprErrorKind as Kind, Found, Func, Op, Scope, MAX_EXPRESSION_CHARS};
 
 /// Longest name or number quoted back in a message, in characters.
 const QUOTE_MAX_CHARS: usize = 40;
@@ -47,6 +47,13 @@ struct Tok {
 }
 
 fn tokenize(text: &str) -> Result<Vec<Tok>, ExprError> {
+    // The cap comes first, before any token is made: a huge text costs one length check.
+    if text.len() > MAX_EXPRESSION_CHARS {
+        let chars = text.chars().count();
+        if chars > MAX_EXPRESSION_CHARS {
+            return Err(error(0, Kind::TooLong { chars }));
+        }
+    }
     let bytes = text.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;

@@ -90,11 +90,12 @@ fn functions_evaluate() {
     assert!((e.as_constant().unwrap() - 6.0).abs() < 1e-14);
 }
 
-/// Nesting far beyond any recursion limit, in every form the grammar allows: parses,
-/// folds, evaluates and drops without touching the call stack.
+/// Nesting far beyond any recursion limit (as deep as the length cap allows), in every
+/// form the grammar allows: parses, folds, evaluates and drops without touching the call
+/// stack.
 #[test]
 fn deep_nesting_is_safe() {
-    let n = 200_000;
+    let n = 19_000;
     let parens = format!("{}x{}", "(".repeat(n), ")".repeat(n));
     assert_eq!(parse(&parens, &[], &["x"]).unwrap().eval(&[2.0_f64]), 2.0);
     let minus = format!("{}x", "-".repeat(n + 1));
@@ -206,4 +207,37 @@ fn excerpts_are_short_and_centred() {
     assert_eq!(excerpt("ab\ncd", 0), "ab cd");
     assert_eq!(names_in("a*sin(x_dot) + 1e5"), vec!["a", "sin", "x_dot"]);
     assert!(names_in("a $ b").is_empty());
+}
+
+/// The length cap: a text over MAX_EXPRESSION_CHARS characters is refused before it is
+/// tokenized, as a whole (no position); one at the cap parses; names_in sees nothing.
+#[test]
+fn over_long_texts_are_refused_whole() {
+    use super::{ExprErrorKind, MAX_EXPRESSION_CHARS};
+    let at_cap = format!("x{}", "+x".repeat((MAX_EXPRESSION_CHARS - 1) / 2));
+    assert!(at_cap.len() <= MAX_EXPRESSION_CHARS);
+    assert!(parse(&at_cap, &[], &["x"]).is_ok());
+    let over = format!("{at_cap}+x+x");
+    let e = parse(&over, &[], &["x"]).unwrap_err();
+    assert_eq!(
+        e.kind,
+        ExprErrorKind::TooLong {
+            chars: over.chars().count()
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "the expression is {} characters long; sam reads expressions of at most \
+             {MAX_EXPRESSION_CHARS} characters",
+            over.len()
+        )
+    );
+    assert!(names_in(&over).is_empty());
+    // Counted in characters, not bytes: 60,000 two-byte letters are under the cap.
+    let wide = "é".repeat(60_000);
+    assert!(!matches!(
+        parse(&wide, &[], &[]).unwrap_err().kind,
+        ExprErrorKind::TooLong { .. }
+    ));
 }

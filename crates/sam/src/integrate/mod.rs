@@ -104,8 +104,9 @@ pub enum SettingsError {
     },
     /// The table would have more rows than sam will write.
     #[error(
-        "gives more than 10¹² output rows, beyond what double precision resolves on the grid \
-         t = k·dt; use a longer interval"
+        "with t_end gives {rows:.1e} output rows (t_end / dt), more than 10¹², beyond what \
+         double precision resolves on the grid t = k·dt; use a longer interval or a shorter \
+         t_end"
     )]
     TooManyRows {
         /// t_end / dt.

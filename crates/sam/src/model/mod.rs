@@ -90,7 +90,7 @@ impl System {
 
     /// Checks a system given as TOML text; `file` names it in messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<System> {
-        let raw: RawSystem = toml::from_str(text).map_err(|e| SamError::syntax(file, &e))?;
+        let raw = RawSystem::from_toml(text, file)?;
         System::from_raw(&raw, file)
     }
 

@@ -142,8 +142,18 @@ pub(crate) fn check_coordinates(ctx: &Ctx<'_>, raw: &RawSystem) -> Result<Coordi
         if names.contains(&c.name) || names.iter().any(|x| format!("{x}_dot") == c.name) {
             return Err(ctx.err(field, Reason::UsedTwice { name }));
         }
-        if ctx.params.contains_key(&c.name) || ctx.params.contains_key(&format!("{}_dot", c.name)) {
+        if ctx.params.contains_key(&c.name) {
             return Err(ctx.err(field, Reason::AlsoParameter { name }));
+        }
+        let rate = format!("{}_dot", c.name);
+        if ctx.params.contains_key(&rate) {
+            return Err(ctx.err(
+                format!("parameters.{rate}"),
+                Reason::RateIsParameter {
+                    coordinate: item("coordinates", r, &c.name),
+                    name,
+                },
+            ));
         }
         names.push(c.name.clone());
     }

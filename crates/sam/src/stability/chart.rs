@@ -198,10 +198,7 @@ pub fn read_raw(path: &std::path::Path) -> crate::Result<(RawSystem, String)> {
 
 /// Parses a system's TOML text as written (for [`chart`]); `file` names it in messages.
 pub fn parse_raw(text: &str, file: &str) -> crate::Result<RawSystem> {
-    toml::from_str(text).map_err(|e| SamError::Syntax {
-        file: file.to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })
+    RawSystem::from_toml(text, file)
 }
 
 /// Analyses the spin about `axis` (default: the principal axis nearest ω(0)) at every

@@ -56,7 +56,7 @@ const GRID_KEYS: [&str; 4] = ["from", "to", "n", "log"];
 const DRAW_KEYS: [&str; 2] = ["normal", "uniform"];
 
 fn parse(text: &str, file: &str) -> Result<RawSweep, SweepError> {
-    toml::from_str(text).map_err(|e| SamError::syntax(file, &e).into())
+    crate::input::read::parse(text, file).map_err(SweepError::from)
 }
 
 fn peek_system(text: &str, file: &str) -> Result<String, SweepError> {
@@ -94,8 +94,7 @@ impl SweepPlan {
             field: field.to_string(),
             reason,
         };
-        let mut base: RawSystem =
-            toml::from_str(system_text).map_err(|e| SamError::syntax(system_file, &e))?;
+        let mut base = RawSystem::from_toml(system_text, system_file)?;
         for (name, value) in [("t_end", raw.t_end), ("dt", raw.dt)] {
             if let Some(v) = value {
                 if !(v.is_finite() && v > 0.0) {

@@ -3,12 +3,15 @@
 //! These types mirror the TOML layout documented in `docs/input.md` field by field. They
 //! are deliberately loose (optional fields, numbers or expression strings); turning them
 //! into a [`crate::model::System`] is the job of [`crate::model`], which checks everything
-//! once, at this boundary. Physics code never sees these types.
+//! once, at this boundary. Physics code never sees these types. [`read`] turns a file's
+//! text into them, with messages in the file's terms.
 
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt;
+
+pub mod read;
 
 /// A number, or a math expression over parameters (and, where allowed, coordinates).
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +36,14 @@ impl<'de> Deserialize<'de> for RawExpr {
             fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawExpr, E> {
                 Ok(RawExpr::Number(v as f64))
             }
+            // TOML integers beyond 64 bits: numbers like any other (the checks that follow
+            // judge their size).
+            fn visit_i128<E: de::Error>(self, v: i128) -> Result<RawExpr, E> {
+                Ok(RawExpr::Number(v as f64))
+            }
+            fn visit_u128<E: de::Error>(self, v: u128) -> Result<RawExpr, E> {
+                Ok(RawExpr::Number(v as f64))
+            }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawExpr, E> {
                 Ok(RawExpr::Number(v))
             }
@@ -45,13 +56,48 @@ impl<'de> Deserialize<'de> for RawExpr {
 }
 
 /// Which of the two ways of describing the geometry the file uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Form {
     /// Geometry, potential and dissipation as functions of q; sam differentiates.
     Functions,
     /// The tilde values and derivatives of the paper's Table 1, given by the user.
     Constants,
+}
+
+impl<'de> Deserialize<'de> for Form {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Form;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("\"functions\" or \"constants\"")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Form, E> {
+                match v {
+                    "functions" => Ok(Form::Functions),
+                    "constants" => Ok(Form::Constants),
+                    other => Err(E::unknown_variant(other, &["functions", "constants"])),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// A plain number: any TOML integer (even beyond 64 bits) or float.
+fn number<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    match RawExpr::deserialize(d)? {
+        RawExpr::Number(x) => Ok(x),
+        RawExpr::Text(t) => Err(de::Error::invalid_type(
+            de::Unexpected::Str(&t),
+            &"a number",
+        )),
+    }
+}
+
+/// An optional plain number (see [`number`]).
+fn some_number<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    number(d).map(Some)
 }
 
 /// The whole file.
@@ -87,6 +133,14 @@ pub struct RawSystem {
     pub initial: RawInitial,
     /// End time, output interval, tolerances.
     pub integration: RawIntegration,
+}
+
+impl RawSystem {
+    /// Reads a system file's text (`file` names it in messages): syntax and layout only;
+    /// [`crate::model::System::from_raw`] checks the values.
+    pub fn from_toml(text: &str, file: &str) -> Result<RawSystem, crate::SamError> {
+        read::parse(text, file)
+    }
 }
 
 /// One internal coordinate.
@@ -251,14 +305,16 @@ pub struct RawInitial {
 #[serde(deny_unknown_fields)]
 pub struct RawIntegration {
     /// End time t_end in s (start is t = 0).
+    #[serde(deserialize_with = "number")]
     pub t_end: f64,
     /// Output interval in s.
+    #[serde(deserialize_with = "number")]
     pub dt: f64,
     /// Relative tolerance of the error-controlled integrator.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "some_number")]
     pub rtol: Option<f64>,
     /// Absolute tolerance.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "some_number")]
     pub atol: Option<f64>,
     /// `"auto"` (default), `"dop853"` or `"bdf"`.
     #[serde(default)]
