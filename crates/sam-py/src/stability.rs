@@ -21,6 +21,13 @@ pub fn stability_error(file: &str, err: StabilityError) -> PyErr {
             "axis",
             &format!("must be 1, 2 or 3 (b1, b2, b3), found {}", k + 1),
         ),
+        StabilityError::TooLarge { file, .. } => {
+            let reason = message
+                .strip_prefix(&format!("{file}: "))
+                .unwrap_or(&message)
+                .to_string();
+            input_error(file, None, &reason, message.clone())
+        }
     }
 }
 

@@ -37,6 +37,7 @@
 //! These quadratic terms of the node positions are SAM's g̃_{,rs}: with the centrifugal
 //! load they give the geometric (centrifugal) stiffening of a spinning beam.
 
+use crate::linear::banded::{BandCholesky, SymBand};
 use nalgebra::{DMatrix, DVector, Matrix4};
 
 /// Analytic β_n L of a uniform cantilever, the roots of cos βL cosh βL = −1 (modes 1..5).
@@ -64,8 +65,6 @@ pub struct Condensed {
     pub stiffness_per_ei: DMatrix<f64>,
     /// S, N×N, 1/m: slopes θ = S v of the free nodes.
     pub slopes: DMatrix<f64>,
-    /// F_i, i = 1..N (N×N each, 1/m): node i moves inward by ½ vᵀ F_i v.
-    pub foreshortening: Vec<DMatrix<f64>>,
 }
 
 /// Cantilever modes of one plane: K φ = ω² M φ.
@@ -168,8 +167,28 @@ impl BeamMesh {
         (nodes, 0.5 * m)
     }
 
-    /// Static condensation of the slopes and the foreshortening matrices (module doc).
-    /// `None` if K_θθ is singular, which a mesh with positive length never makes.
+    /// The assembled stiffness for unit EI as a band matrix (half-width 3) over the same
+    /// free degrees of freedom as [`BeamMesh::stiffness_per_ei`]: O(N) memory.
+    pub(crate) fn stiffness_band_per_ei(&self) -> SymBand {
+        let n = self.elements;
+        let k = element_stiffness(self.element_length_m());
+        let mut out = SymBand::zeros(2 * n, 3);
+        for e in 0..n {
+            for a in 0..4 {
+                for b in 0..4 {
+                    let (na, nb) = (e + a / 2, e + b / 2);
+                    if na == 0 || nb == 0 {
+                        continue;
+                    }
+                    out.add(2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2, k[(a, b)]);
+                }
+            }
+        }
+        out
+    }
+
+    /// Static condensation of the slopes (module doc). `None` if K_θθ is singular, which a
+    /// mesh with positive length never makes.
     pub fn condense(&self) -> Option<Condensed> {
         let n = self.elements;
         let k = self.stiffness_per_ei();
@@ -185,27 +204,16 @@ impl BeamMesh {
         let slopes = -k_tt.cholesky()?.solve(&k_tv);
         let stiffness_per_ei = &k_vv + &k_vt * &slopes;
         let stiffness_per_ei = 0.5 * (&stiffness_per_ei + stiffness_per_ei.transpose());
-        let g = element_foreshortening(self.element_length_m());
-        let mut foreshortening = Vec::with_capacity(n);
-        let mut running = DMatrix::<f64>::zeros(n, n);
-        for e in 0..n {
-            // T_e: rows d_e = (v_e, θ_e, v_{e+1}, θ_{e+1}) in terms of v (node e = 0 is the root).
-            let mut t = DMatrix::<f64>::zeros(4, n);
-            if e > 0 {
-                t[(0, e - 1)] = 1.0;
-                t.row_mut(1).copy_from(&slopes.row(e - 1));
-            }
-            t[(2, e)] = 1.0;
-            t.row_mut(3).copy_from(&slopes.row(e));
-            let g_dyn = DMatrix::from_fn(4, 4, |a, b| g[(a, b)]);
-            running += t.transpose() * g_dyn * &t;
-            foreshortening.push(running.clone());
-        }
         Some(Condensed {
             stiffness_per_ei,
             slopes,
-            foreshortening,
         })
+    }
+
+    /// The band Cholesky factor of K_θθ / EI (tridiagonal: each slope couples its
+    /// neighbours), for θ = S v = −K_θθ⁻¹ K_θv v by banded solves; None if singular.
+    pub(crate) fn slope_factor(&self, k: &SymBand) -> Option<BandCholesky> {
+        BandCholesky::from_fn(self.elements, 1, |i, j| k.get(2 * i + 1, 2 * j + 1))
     }
 }
 
@@ -253,17 +261,21 @@ pub enum MassModel {
 }
 
 /// A mass point of one plane's model: where it sits and how it moves with the plane's
-/// degrees of freedom x (deflection v = ψ·x, inward motion ½ xᵀ F x).
+/// degrees of freedom x (deflection v = ψ·x, inward motion ½ xᵀ F x, with F the
+/// foreshortening of every element before `element` and of `element` up to the point).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanePoint {
     /// Arc length from the root, m.
     pub s_m: f64,
     /// Mass, kg.
     pub mass_kg: f64,
-    /// ψ: v(s) = ψ·x.
-    pub shape: DVector<f64>,
-    /// F: the point moves inward along the beam by ½ xᵀ F x (one plane's share).
-    pub foreshortening: DMatrix<f64>,
+    /// ψ: v(s) = ψ·x, as its non-zero entries (index in x, value).
+    pub shape: Vec<(usize, f64)>,
+    /// The element the point lies in (0-based from the root): the elements before it
+    /// foreshorten the point whole, this one only up to the point.
+    pub element: usize,
+    /// g_e(x) = ∫₀ˣ N'ᵀN' dx of that element up to the point (all of g_e at its outer end).
+    pub partial: Matrix4<f64>,
 }
 
 /// One bending plane of a cantilever: stiffness, mass and mass points over its degrees of
@@ -272,8 +284,15 @@ pub struct PlanePoint {
 pub struct PlaneModel {
     /// Which mass model.
     pub mass_model: MassModel,
-    /// K / EI, 1/m³.
+    /// K / EI over x, 1/m³ (lumped: condensed, dense).
     pub stiffness_per_ei: DMatrix<f64>,
+    /// K / EI over the full degrees of freedom d = (v_1, θ_1, …, v_N, θ_N), band form.
+    pub(crate) stiffness_band_per_ei: SymBand,
+    /// Lumped: the factor of K_θθ / EI, so that d = (v, S v) with S v = −K_θθ⁻¹ K_θv v;
+    /// consistent: None (x = d).
+    pub(crate) slope_factor: Option<BandCholesky>,
+    /// g_e, the foreshortening matrix of every element (the mesh is uniform).
+    pub element_foreshortening: Matrix4<f64>,
     /// M = Σ_p m_p ψ_p ψ_pᵀ, kg (root mass excluded: it does not move).
     pub mass_kg: DMatrix<f64>,
     /// The moving mass points (tip mass included).
@@ -344,25 +363,28 @@ impl PlaneModel {
             return None;
         }
         let h = mesh.element_length_m();
+        let g = element_foreshortening(h);
+        let band = mesh.stiffness_band_per_ei();
         match mass_model {
             MassModel::Lumped => {
                 let c = mesh.condense()?;
+                let slope_factor = Some(mesh.slope_factor(&band)?);
                 let (masses, root) = mesh.lumped_masses_kg(mass_per_length_kg_m, tip_mass_kg);
                 let points = (0..ne)
-                    .map(|i| {
-                        let mut shape = DVector::zeros(ne);
-                        shape[i] = 1.0;
-                        PlanePoint {
-                            s_m: mesh.node_s_m(i + 1),
-                            mass_kg: masses[i],
-                            shape,
-                            foreshortening: c.foreshortening[i].clone(),
-                        }
+                    .map(|i| PlanePoint {
+                        s_m: mesh.node_s_m(i + 1),
+                        mass_kg: masses[i],
+                        shape: vec![(i, 1.0)],
+                        element: i,
+                        partial: g,
                     })
                     .collect();
                 Some(PlaneModel {
                     mass_model,
                     stiffness_per_ei: c.stiffness_per_ei,
+                    stiffness_band_per_ei: band,
+                    slope_factor,
+                    element_foreshortening: g,
                     mass_kg: DMatrix::from_diagonal(&DVector::from_vec(masses)),
                     points,
                     root_mass_kg: root,
@@ -372,62 +394,54 @@ impl PlaneModel {
             }
             MassModel::Consistent => {
                 let dim = 2 * ne;
-                let g = element_foreshortening(h);
-                let mut before = DMatrix::<f64>::zeros(dim, dim);
                 let mut points = Vec::with_capacity(4 * ne + 1);
                 // Global index of element e's local DOF a (None: clamped root).
                 let index = |e: usize, a: usize| -> Option<usize> {
                     let node = e + a / 2;
                     (node > 0).then(|| 2 * (node - 1) + a % 2)
                 };
-                let spread = |e: usize, m4: &Matrix4<f64>, out: &mut DMatrix<f64>| {
-                    for a in 0..4 {
-                        for b in 0..4 {
-                            if let (Some(i), Some(j)) = (index(e, a), index(e, b)) {
-                                out[(i, j)] += m4[(a, b)];
-                            }
-                        }
-                    }
-                };
                 for e in 0..ne {
                     for (xi, w) in GAUSS4 {
                         let x = 0.5 * h * (xi + 1.0);
                         let (n, _) = hermite(x, h);
-                        let mut shape = DVector::zeros(dim);
-                        for (a, na) in n.iter().enumerate() {
-                            if let Some(i) = index(e, a) {
-                                shape[i] += na;
-                            }
-                        }
-                        let mut f = before.clone();
-                        spread(e, &partial_foreshortening(x, h), &mut f);
+                        let shape = n
+                            .iter()
+                            .enumerate()
+                            .filter_map(|(a, na)| index(e, a).map(|i| (i, *na)))
+                            .collect();
                         points.push(PlanePoint {
                             s_m: e as f64 * h + x,
                             mass_kg: mass_per_length_kg_m * 0.5 * h * w,
                             shape,
-                            foreshortening: f,
+                            element: e,
+                            partial: partial_foreshortening(x, h),
                         });
                     }
-                    spread(e, &g, &mut before);
                 }
                 if tip_mass_kg > 0.0 {
-                    let mut shape = DVector::zeros(dim);
-                    shape[dim - 2] = 1.0;
                     points.push(PlanePoint {
                         s_m: mesh.length_m,
                         mass_kg: tip_mass_kg,
-                        shape,
-                        foreshortening: before.clone(),
+                        shape: vec![(dim - 2, 1.0)],
+                        element: ne - 1,
+                        partial: g,
                     });
                 }
                 let mut mass = DMatrix::zeros(dim, dim);
                 for p in &points {
-                    mass += p.mass_kg * &p.shape * p.shape.transpose();
+                    for &(i, a) in &p.shape {
+                        for &(j, b) in &p.shape {
+                            mass[(i, j)] += p.mass_kg * a * b;
+                        }
+                    }
                 }
                 let translation = DVector::from_fn(dim, |i, _| if i % 2 == 0 { 1.0 } else { 0.0 });
                 Some(PlaneModel {
                     mass_model,
                     stiffness_per_ei: mesh.stiffness_per_ei(),
+                    stiffness_band_per_ei: band,
+                    slope_factor: None,
+                    element_foreshortening: g,
                     mass_kg: mass,
                     points,
                     root_mass_kg: 0.0,

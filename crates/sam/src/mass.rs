@@ -15,7 +15,8 @@
 //! in Σ m_R p^R vanish), and they keep each body's sum over the few coordinates it depends
 //! on. The derivatives follow by the product rule; the code below writes each one out.
 
-use crate::jet::{BodyJet, Mat3};
+use crate::appendage::Appendage;
+use crate::jet::{BodyJet, Mat3, Vec3};
 use crate::scalar::Real;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -327,4 +328,56 @@ fn centroid_jet<T: Real>(n: usize, bodies: &[(f64, Mat3, BodyJet<T>)]) -> BodyJe
         }
     }
     c
+}
+
+impl MassProperties<f64> {
+    /// Adds the beam appendages' foreshortening parts of h_{u,r} and I_{,ur} at q = 0 to
+    /// properties summed from the jets at rest ([`crate::appendage::PolynomialGeometry::
+    /// jet_at_rest`], which leave g_{,rs} out), in B rotated by `rotation` if given.
+    ///
+    /// A beam point p at g_p = root + s_p d with g_{p,rs} = −d Q_p, and S* (mass m,
+    /// g*_{,rs} = −d Σ_p m_p Q_p / m), contribute through (62) and (67)
+    ///
+    /// ```text
+    /// h_{u,r} += −(ρ × d) W0_ur                       (62)
+    /// I_{,ur} += W0_ur A0 + W1_ur A1                   (67)
+    /// A0 = −2 (ρ·d) E + d ρᵀ + ρ dᵀ,  A1 = −2 (d·d) E + 2 d dᵀ,  ρ = root − g*
+    /// ```
+    ///
+    /// with W0 = Σ_p m_p Q_p and W1 = Σ_p m_p s_p Q_p, which the beam forms as band
+    /// matrices ([`crate::appendage::BeamForms::foreshortening`]). Dense here, for the
+    /// tilde quantities; the structured engine applies them in O(n) instead.
+    pub fn add_beam_foreshortening(&mut self, appendages: &[Appendage], rotation: Option<&Mat3>) {
+        let rt = rotation.map(|r| r.transpose());
+        let rot = |v: Vec3| match &rt {
+            Some(r) => r * v,
+            None => v,
+        };
+        let eye = Mat3::identity();
+        for a in appendages {
+            let f = &a.forms;
+            let m: Vec<f64> = f.points().iter().map(|p| p.mass_kg).collect();
+            let ms: Vec<f64> = f.points().iter().map(|p| p.mass_kg * p.s_m).collect();
+            let (w0, w1) = (f.foreshortening(&m), f.foreshortening(&ms));
+            let d = rot(a.spec.direction);
+            let rho = rot(a.spec.root_m) - self.mass_centre_m;
+            let h_coef = -rho.cross(&d); // (62)
+            let a0 = eye * (-2.0 * rho.dot(&d)) + d * rho.transpose() + rho * d.transpose();
+            let a1 = eye * (-2.0 * d.dot(&d)) + d * d.transpose() * 2.0; // (67)
+            for (plane, pc) in f.planes().iter().enumerate() {
+                let dense = f.dense(&[&w0, &w1], plane);
+                for (i, &ci) in pc.coords.iter().enumerate() {
+                    let u = a.offset + ci;
+                    for (j, &cj) in pc.coords.iter().enumerate() {
+                        let r = a.offset + cj;
+                        let (x0, x1) = (dense[0][(i, j)], dense[1][(i, j)]);
+                        self.h_ur[u][r] += h_coef * x0; // (62)
+                        if !self.inertia_rs.is_empty() {
+                            self.inertia_rs[u][r] += a0 * x0 + a1 * x1; // (67)
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

@@ -40,7 +40,7 @@ impl Unit {
 pub fn coordinate_units(system: &System) -> Vec<Unit> {
     let n = system.n();
     let mut turns = vec![false; n];
-    for (_, _, jet) in system.jets(&vec![0.0; n]) {
+    for (_, _, jet) in system.jets_at_rest() {
         for (a, &r) in jet.deps.iter().enumerate() {
             // ω_{,r} is rad per unit of q_r: 1 for a rotation angle, 0 for a translation.
             if jet.omega_r.get(a).is_some_and(|w| w.norm() > 1e-12) {

@@ -53,7 +53,7 @@ fn err_appendage_fields() {
         (
             "elements = 20",
             "elements = 1000",
-            vec![".elements", "at most 100"],
+            vec![".elements", "at most 500"],
         ),
         (
             "tip_mass = 0.5",

@@ -257,6 +257,10 @@ fn seeds() -> Vec<(String, String)> {
             .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            // large_boom (n = 1000) is spinning_booms' structure at 50 times the size:
+            // every valid mutation would build a 1000-coordinate model and evaluate its
+            // exact model (O(n³) per evaluation), without reaching any new input path.
+            .filter(|p| !p.ends_with("large_boom.toml"))
             .collect();
         files.sort();
         for f in files {

@@ -58,7 +58,10 @@ fn val_engines_agree_on_every_shipped_example() {
         let Ok(system) = System::from_file(&path) else {
             continue;
         };
-        if system.n() == 0 {
+        // The dense engine of large_boom (n = 1000) premultiplies 14 n² coefficients by
+        // U⁻¹ (seconds); the same boom is compared below at n = 400 (`val_engines_agree_
+        // on_a_lumped_boom_of_200_elements`).
+        if system.n() == 0 || system.n() > 400 {
             continue;
         }
         let worst = worst_relative(&system);
@@ -96,6 +99,23 @@ fn val_engines_agree_on_generated_booms_and_chains() {
             "{}: engines differ by {worst:e}",
             system.title()
         );
+    }
+}
+
+#[test]
+fn val_engines_agree_on_a_lumped_boom_of_200_elements() {
+    // n = 400: the structured engine applies the condensed stiffness, the condensed
+    // foreshortening (centrifugal stiffening) and Rayleigh damping through band solves,
+    // the dense engine through the materialized n × n tensors.
+    for damping in ["damping_ratio = 0.01", "rayleigh = [0.01, 1e-4]"] {
+        let text = boom(200, "lumped", damping, 1.0, 0.1);
+        let system = System::from_toml_str(&text, "boom.toml").expect("valid");
+        assert_eq!(system.n(), 400);
+        let worst = worst_relative(&system);
+        eprintln!("lumped boom n = 400 ({damping}): largest difference {worst:.1e}");
+        assert!(worst < 1e-12, "{damping}: engines differ by {worst:e}");
+        let choice = LinearModel::new(&system).engine_choice();
+        assert_eq!(choice.kind, EngineKind::Structured, "{choice}");
     }
 }
 

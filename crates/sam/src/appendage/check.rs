@@ -13,8 +13,11 @@ pub type NumberFn<'a> = dyn Fn(&RawExpr, &str) -> Result<f64> + 'a;
 /// Builds an input error from a field path and a reason.
 pub type ErrFn<'a> = dyn Fn(&str, String) -> SamError + 'a;
 
-/// Most elements accepted per appendage: the dense per-point jets grow like N³.
-pub const MAX_ELEMENTS: usize = 100;
+/// Most elements accepted per appendage. The beam's own forms are band matrices (O(N)), but
+/// its set-up still finds the cantilever modes by a dense eigendecomposition (O(N³) for
+/// the reported frequencies and modal damping) and the tilde quantities at q = 0 are
+/// dense n × n tensors: at 500 elements a lumped boom (n = 1000) loads in about a second.
+pub const MAX_ELEMENTS: usize = 500;
 
 fn vec3(raw: &[RawExpr], field: &str, number: &NumberFn<'_>, err: &ErrFn<'_>) -> Result<Vec3> {
     if raw.len() != 3 {
@@ -142,8 +145,9 @@ pub fn check(
         return Err(err(
             &format!("{f}.elements"),
             format!(
-                "at most {MAX_ELEMENTS} elements per appendage (found {elements}): every mass point \
-                 carries its foreshortening over all coordinates, which grows like N³"
+                "at most {MAX_ELEMENTS} elements per appendage (found {elements}): the set-up's \
+                 cantilever modes cost O(N³) and the quantities at q = 0 are dense in n; for \
+                 finer meshes keep a few modes (`modes`)"
             ),
         ));
     }

@@ -21,13 +21,19 @@
 //! per mode, `NAME_m{k}` (tip deflection of mode k, m), in ascending frequency.
 
 pub mod check;
+pub mod forms;
 pub mod report;
+
+pub use forms::BeamForms;
 
 use crate::beam::{BeamMesh, MassModel, Modes, PlaneModel};
 use crate::forces::Quadratic;
 use crate::jet::{BodyJet, Vec3};
+use crate::linear::banded::SymBand;
 use crate::scalar::Real;
-use nalgebra::{DMatrix, DVector};
+use forms::FormPoint;
+use nalgebra::DMatrix;
+use std::sync::Arc;
 
 /// How the appendage dissipates energy.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,47 +75,92 @@ pub struct BeamSpec {
     pub modes: Option<usize>,
 }
 
-/// A mass point whose position is a polynomial of degree two in q, fixed orientation.
+/// A mass point whose position is a polynomial of degree two in q, fixed orientation:
+/// g(q) = g0 + Σ_r g_r q_r + `quadratic_direction` ½ qᵀ Q q, with Q the point's
+/// foreshortening form, kept by its beam ([`BeamForms`]) rather than per point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolynomialGeometry {
-    /// Global indices of the coordinates the point depends on, sorted.
-    pub deps: Vec<usize>,
+    /// The linear part: (global index of q_r, ∂g/∂q_r at q = 0), sorted by index, non-zero.
+    pub linear: Vec<(usize, Vec3)>,
     /// Position at q = 0, m.
     pub g0: Vec3,
-    /// ∂g/∂q_r at q = 0, one per entry of `deps`.
-    pub linear: Vec<Vec3>,
-    /// g_{,ab} = `quadratic_direction` × `quadratic[(a, b)]`, constant.
-    pub quadratic: DMatrix<f64>,
     /// The direction of the quadratic part (−d for foreshortening).
     pub quadratic_direction: Vec3,
+    /// The quadratic part: the beam's forms, this point's index among their points, and
+    /// the beam's first coordinate in q. None: the point does not move (a root share).
+    pub quadratic: Option<(Arc<BeamForms>, usize, usize)>,
 }
 
 impl PolynomialGeometry {
+    /// The jet at q = 0 with its linear part only (g_{,rs} left out), for the quantities
+    /// at rest that need no second derivative in g: deps are the linear part's.
+    pub fn jet_at_rest(&self) -> BodyJet {
+        let mut jet = BodyJet::zero(self.linear.iter().map(|x| x.0).collect());
+        jet.g = self.g0;
+        for (a, (_, v)) in self.linear.iter().enumerate() {
+            jet.g_r[a] = *v;
+        }
+        jet
+    }
+
     /// The jet at q (global coordinates), over `f64` or a dual number: exact, since the
-    /// position is a quadratic.
+    /// position is a quadratic. Its deps are the linear part's and the coordinates its
+    /// foreshortening uses (for a lumped beam, all of the beam's: O(n²) per point, which
+    /// only the exact model asks for).
     pub fn jet<T: Real>(&self, q: &[T]) -> BodyJet<T> {
-        let k = self.deps.len();
-        let x: Vec<T> = self.deps.iter().map(|&r| q[r]).collect();
-        let mut jet = BodyJet::zero(self.deps.clone());
         let lift = |v: &Vec3| v.map(T::from);
+        let Some((forms, k, offset)) = &self.quadratic else {
+            let mut jet = BodyJet::zero(self.linear.iter().map(|x| x.0).collect());
+            jet.g = lift(&self.g0);
+            for (a, (r, v)) in self.linear.iter().enumerate() {
+                jet.g += lift(v) * q[*r];
+                jet.g_r[a] = lift(v);
+            }
+            return jet;
+        };
+        let form = forms.point_form(*k);
+        let nc = form.nrows();
+        let mut used = vec![false; nc];
+        for (c, u) in used.iter_mut().enumerate() {
+            *u = form.row(c).iter().any(|x| *x != 0.0);
+        }
+        for (r, _) in &self.linear {
+            used[r - offset] = true;
+        }
+        let local: Vec<usize> = (0..nc).filter(|&c| used[c]).collect();
+        let mut jet = BodyJet::zero(local.iter().map(|c| c + offset).collect());
+        let mut lin = vec![Vec3::zeros(); nc];
+        for (r, v) in &self.linear {
+            lin[r - offset] = *v;
+        }
+        let x: Vec<T> = local.iter().map(|&c| q[c + offset]).collect();
         let dir = lift(&self.quadratic_direction);
         let mut quad = T::from(0.0);
         jet.g = lift(&self.g0);
-        for a in 0..k {
+        for (a, &ca) in local.iter().enumerate() {
             let mut qa = T::from(0.0);
-            for b in 0..k {
-                qa += x[b] * self.quadratic[(a, b)];
+            for (b, &cb) in local.iter().enumerate() {
+                qa += x[b] * form[(ca, cb)];
             }
             quad += x[a] * qa * 0.5;
-            jet.g += lift(&self.linear[a]) * x[a];
-            jet.g_r[a] = lift(&self.linear[a]) + dir * qa;
-            for b in 0..k {
-                jet.g_rs[a][b] = dir * T::from(self.quadratic[(a, b)]);
+            jet.g += lift(&lin[ca]) * x[a];
+            jet.g_r[a] = lift(&lin[ca]) + dir * qa;
+            for (b, &cb) in local.iter().enumerate() {
+                jet.g_rs[a][b] = dir * T::from(form[(ca, cb)]);
             }
         }
         jet.g += dir * quad;
         jet
     }
+}
+
+/// One bending plane's coordinates within an appendage and their shapes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaneCoordinates {
+    /// Indices (within the appendage's coordinates) of the plane's coordinates, ascending.
+    pub coords: Vec<usize>,
+    /// Φ: the plane's degrees of freedom x = Φ q_p (modal), or None when x = q_p (nodal).
+    pub phi: Option<DMatrix<f64>>,
 }
 
 /// A cantilever mode as the appendage reports it.
@@ -149,6 +200,9 @@ pub struct Appendage {
     pub kept: Option<usize>,
     /// Total mass, kg.
     pub mass_kg: f64,
+    /// Its quadratic forms kept structured (foreshortening, stiffness, mass), for the
+    /// O(n) engine and the points' jets.
+    pub forms: Arc<BeamForms>,
 }
 
 /// Tip-normalized shapes (unit tip deflection) with modal masses.
@@ -183,22 +237,25 @@ impl Appendage {
         )
         .ok_or("the finite-element mesh is degenerate")?;
         let dim = plane.dim();
+        // The shapes do not depend on EI; ω scales as √EI (one eigenproblem for both planes).
+        let unit = plane
+            .modes(1.0)
+            .ok_or("the beam's mass matrix is not positive definite")?;
         let modes: Vec<Modes> = spec
             .ei_nm2
             .iter()
-            .map(|&ei| {
-                plane
-                    .modes(ei)
-                    .ok_or("the beam's mass matrix is not positive definite")
+            .map(|&ei| Modes {
+                omega_rad_s: unit.omega_rad_s.iter().map(|w| w * ei.sqrt()).collect(),
+                shapes: unit.shapes.clone(),
             })
-            .collect::<Result<_, _>>()?;
+            .collect();
+        let m_translation = &plane.mass_kg * &plane.translation;
         let mut info = Vec::with_capacity(2 * dim);
         let mut shapes = Vec::with_capacity(2);
         for (p, m) in modes.iter().enumerate() {
             let (s, masses) = tip_normalized(m, &plane);
             for k in 0..dim {
-                let phi = s.column(k);
-                let l = phi.dot(&(&plane.mass_kg * &plane.translation));
+                let l = s.column(k).dot(&m_translation);
                 info.push((
                     k,
                     ModeInfo {
@@ -217,8 +274,8 @@ impl Appendage {
                 .total_cmp(&b.1.omega_rad_s)
                 .then(a.1.plane.cmp(&b.1.plane))
         });
-        // Each coordinate c: its plane and its vector Φ_c in that plane's x.
-        let mut coords: Vec<(usize, DVector<f64>)> = Vec::new();
+        // Each coordinate c: its plane and (modal) its column of the plane's shapes.
+        let mut coords: Vec<(usize, Option<usize>)> = Vec::new();
         let mut names = Vec::new();
         let mut angles = Vec::new();
         match spec.modes {
@@ -230,7 +287,7 @@ impl Appendage {
                     ));
                 }
                 for (j, (col, mi)) in info.iter().take(k).enumerate() {
-                    coords.push((mi.plane, shapes[mi.plane].column(*col).into_owned()));
+                    coords.push((mi.plane, Some(*col)));
                     names.push(format!("{}_m{}", spec.name, j + 1));
                     angles.push(false);
                 }
@@ -241,41 +298,45 @@ impl Appendage {
                 } else {
                     2
                 };
+                for _node in 0..spec.elements {
+                    for stride in 0..per_node {
+                        for p in 0..2 {
+                            coords.push((p, None));
+                            angles.push(stride == 1);
+                        }
+                    }
+                }
                 for node in 0..spec.elements {
-                    for (kind, stride) in [("", 0), ("d", 1)].iter().take(per_node) {
-                        for (p, axis) in ["u", "w"].iter().enumerate() {
-                            let mut e = DVector::zeros(dim);
-                            e[per_node * node + stride] = 1.0;
-                            coords.push((p, e));
+                    for kind in ["", "d"].iter().take(per_node) {
+                        for axis in ["u", "w"] {
                             names.push(format!("{}_{kind}{axis}{}", spec.name, node + 1));
-                            angles.push(*stride == 1);
                         }
                     }
                 }
             }
         }
         let nc = coords.len();
-        // Per plane: its coordinates and Φ_p (dim × n_p), so that every projection is one
-        // product Φ_pᵀ A Φ_p, or none when Φ_p is the identity (nodal coordinates).
-        let planes: [Vec<usize>; 2] =
-            [0, 1].map(|p| (0..nc).filter(|&c| coords[c].0 == p).collect());
-        let phi: Vec<Option<DMatrix<f64>>> = planes
-            .iter()
-            .map(|idx| {
-                let m = DMatrix::from_fn(dim, idx.len(), |i, j| coords[idx[j]].1[i]);
-                let identity = idx.len() == dim && m == DMatrix::identity(dim, dim);
-                (!identity).then_some(m)
-            })
-            .collect();
-        let project = |a: &DMatrix<f64>, p: usize| match &phi[p] {
+        // Per plane: its coordinates and Φ_p (dim × n_p), None when Φ_p is the identity
+        // (nodal coordinates: the plane's c-th coordinate is its x_c).
+        let planes: [PlaneCoordinates; 2] = [0, 1].map(|p| {
+            let idx: Vec<usize> = (0..nc).filter(|&c| coords[c].0 == p).collect();
+            let phi = spec.modes.map(|_| {
+                DMatrix::from_fn(dim, idx.len(), |i, j| match coords[idx[j]].1 {
+                    Some(col) => shapes[p][(i, col)],
+                    None => 0.0,
+                })
+            });
+            PlaneCoordinates { coords: idx, phi }
+        });
+        let project = |a: &DMatrix<f64>, p: usize| match &planes[p].phi {
             Some(f) => f.transpose() * a * f,
             None => a.clone(),
         };
         let place = |blocks: [DMatrix<f64>; 2]| {
             let mut out = DMatrix::zeros(nc, nc);
             for (p, block) in blocks.iter().enumerate() {
-                for (i, &ci) in planes[p].iter().enumerate() {
-                    for (j, &cj) in planes[p].iter().enumerate() {
+                for (i, &ci) in planes[p].coords.iter().enumerate() {
+                    for (j, &cj) in planes[p].coords.iter().enumerate() {
                         out[(ci, cj)] = block[(i, j)];
                     }
                 }
@@ -288,73 +349,96 @@ impl Appendage {
             Damping::None => DMatrix::zeros(nc, nc),
             Damping::Rayleigh(a, b) => a * &mass + b * &stiffness,
             Damping::Ratio(zeta) => {
-                // Per plane: C_x = M Φ diag(2ζω) Φᵀ M (mass-normalized Φ), then projected.
+                // Per plane: C_x = M Φ diag(2ζω) Φᵀ M (mass-normalized Φ), then projected:
+                // dense by nature, formed once (O(N³) set-up, O(N²) per product).
                 let c_x: Vec<DMatrix<f64>> = modes
                     .iter()
                     .map(|m| {
-                        let d = DMatrix::from_diagonal(&DVector::from_iterator(
-                            dim,
-                            m.omega_rad_s.iter().map(|w| 2.0 * zeta * w),
-                        ));
-                        let mphi = &plane.mass_kg * &m.shapes;
-                        &mphi * d * mphi.transpose()
+                        let mut mphi = &plane.mass_kg * &m.shapes;
+                        let mphi_t = mphi.transpose();
+                        for (k, w) in m.omega_rad_s.iter().enumerate() {
+                            mphi.column_mut(k).scale_mut(2.0 * zeta * w);
+                        }
+                        mphi * mphi_t
                     })
                     .collect();
                 place([0, 1].map(|p| project(&c_x[p], p)))
             }
         };
+        // x-index of the plane's dofs → index in d (lumped x = v: v_i is d_{2i}).
+        let to_d = |i: usize| match plane.mass_model {
+            MassModel::Lumped => 2 * i,
+            MassModel::Consistent => i,
+        };
+        let mut mass_band = SymBand::zeros(2 * spec.elements, 3);
+        for pt in &plane.points {
+            for &(i, a) in &pt.shape {
+                for &(j, b) in &pt.shape {
+                    mass_band.add(to_d(i), to_d(j), pt.mass_kg * a * b);
+                }
+            }
+        }
+        let forms = Arc::new(BeamForms::new(
+            spec.elements,
+            plane.stiffness_band_per_ei.clone(),
+            mass_band,
+            plane.slope_factor.clone(),
+            plane.element_foreshortening,
+            plane
+                .points
+                .iter()
+                .map(|pt| FormPoint {
+                    mass_kg: pt.mass_kg,
+                    s_m: pt.s_m,
+                    element: pt.element,
+                    partial: pt.partial,
+                })
+                .collect(),
+            planes.clone(),
+        ));
         let d = spec.direction;
         let mut points = Vec::with_capacity(plane.points.len() + 1);
         if plane.root_mass_kg > 0.0 {
             points.push((
                 plane.root_mass_kg,
                 PolynomialGeometry {
-                    deps: Vec::new(),
-                    g0: spec.root_m,
                     linear: Vec::new(),
-                    quadratic: DMatrix::zeros(0, 0),
+                    g0: spec.root_m,
                     quadratic_direction: -d,
+                    quadratic: None,
                 },
             ));
         }
-        for pt in &plane.points {
-            // Linear part ψ·Φ_c along the plane's direction; quadratic Φ_cᵀ F Φ_c'.
-            let lin_p = [0, 1].map(|p| match &phi[p] {
-                Some(f) => f.transpose() * &pt.shape,
-                None => pt.shape.clone(),
-            });
-            let q_p = [0, 1].map(|p| project(&pt.foreshortening, p));
-            let mut lin = vec![0.0; nc];
-            let mut local = vec![(0, 0); nc];
-            let mut used = vec![false; nc];
-            for p in 0..2 {
-                for (i, &c) in planes[p].iter().enumerate() {
-                    lin[c] = lin_p[p][i];
-                    local[c] = (p, i);
-                    used[c] = lin[c] != 0.0 || q_p[p].row(i).iter().any(|x| *x != 0.0);
+        for (k, pt) in plane.points.iter().enumerate() {
+            // Linear part ψ·Φ_c along the plane's bending direction.
+            let mut linear = Vec::new();
+            for (p, pc) in planes.iter().enumerate() {
+                match &pc.phi {
+                    None => {
+                        for &(i, a) in &pt.shape {
+                            if a != 0.0 {
+                                linear.push((offset + pc.coords[i], spec.bending[p] * a));
+                            }
+                        }
+                    }
+                    Some(f) => {
+                        for (j, &c) in pc.coords.iter().enumerate() {
+                            let v: f64 = pt.shape.iter().map(|&(i, a)| a * f[(i, j)]).sum();
+                            if v != 0.0 {
+                                linear.push((offset + c, spec.bending[p] * v));
+                            }
+                        }
+                    }
                 }
             }
-            let deps_local: Vec<usize> = (0..nc).filter(|&c| used[c]).collect();
-            let k = deps_local.len();
-            let quadratic = DMatrix::from_fn(k, k, |a, b| {
-                let ((pa, ia), (pb, ib)) = (local[deps_local[a]], local[deps_local[b]]);
-                if pa == pb {
-                    q_p[pa][(ia, ib)]
-                } else {
-                    0.0
-                }
-            });
+            linear.sort_by_key(|x| x.0);
             points.push((
                 pt.mass_kg,
                 PolynomialGeometry {
-                    deps: deps_local.iter().map(|c| offset + c).collect(),
+                    linear,
                     g0: spec.root_m + d * pt.s_m,
-                    linear: deps_local
-                        .iter()
-                        .map(|&c| spec.bending[coords[c].0] * lin[c])
-                        .collect(),
-                    quadratic,
                     quadratic_direction: -d,
+                    quadratic: Some((forms.clone(), k, offset)),
                 },
             ));
         }
@@ -369,6 +453,7 @@ impl Appendage {
             cantilever_modes: info.into_iter().map(|x| x.1).collect(),
             kept: spec.modes,
             mass_kg: spec.mass_per_length_kg_m * spec.length_m + spec.tip_mass_kg,
+            forms,
         })
     }
 

@@ -101,7 +101,7 @@ pub fn describe(a: &Appendage) -> String {
     let moving_kg: f64 = a
         .points
         .iter()
-        .filter(|(_, g)| !g.deps.is_empty())
+        .filter(|(_, g)| g.quadratic.is_some())
         .map(|(m, _)| m)
         .sum();
     match a.kept {

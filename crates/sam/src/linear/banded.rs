@@ -16,8 +16,8 @@ use crate::scalar::Real;
 use nalgebra::{DMatrix, SMatrix};
 
 /// L of M = L Lᵀ for a band matrix, row i holding L_{i, i−b..=i}.
-#[derive(Debug, Clone)]
-pub(super) struct BandCholesky {
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct BandCholesky {
     n: usize,
     b: usize,
     /// Row-major, n × (b + 1); entry (i, k) is L_{i, i − b + k}.
@@ -41,13 +41,19 @@ pub(super) fn half_bandwidth(m: &DMatrix<f64>) -> usize {
 impl BandCholesky {
     /// Factors the band of `m` (half-width `b`); None if it is not positive definite.
     pub(super) fn new(m: &DMatrix<f64>, b: usize) -> Option<Self> {
-        let n = m.nrows();
+        Self::from_fn(m.nrows(), b, |i, j| m[(i, j)])
+    }
+
+    /// Factors the n × n symmetric band matrix whose entry (i, j), j ≤ i ≤ j + b, is
+    /// `entry(i, j)` (nothing outside the band is asked for: O(n b) memory, O(n b²)
+    /// operations); None if it is not positive definite.
+    pub(crate) fn from_fn(n: usize, b: usize, entry: impl Fn(usize, usize) -> f64) -> Option<Self> {
         let w = b + 1;
         let mut l = vec![0.0; n * w];
         for i in 0..n {
             let j0 = i.saturating_sub(b);
             for j in j0..=i {
-                let mut s = m[(i, j)];
+                let mut s = entry(i, j);
                 let k0 = j0.max(j.saturating_sub(b));
                 for k in k0..j {
                     s -= l[i * w + (k + b - i)] * l[j * w + (k + b - j)];
@@ -66,7 +72,7 @@ impl BandCholesky {
     }
 
     /// x ← M⁻¹ x, over `f64` or a dual number.
-    pub(super) fn solve_in_place<T: Real>(&self, x: &mut [T]) {
+    pub(crate) fn solve_in_place<T: Real>(&self, x: &mut [T]) {
         let (n, b, w) = (self.n, self.b, self.b + 1);
         for i in 0..n {
             let mut s = x[i];
@@ -143,6 +149,58 @@ impl Woodbury {
             for (xi, &yi) in x.iter_mut().zip(self.y.column(k).iter()) {
                 *xi += s * yi;
             }
+        }
+    }
+}
+
+/// A symmetric n × n band matrix of half-width b, stored by rows over the whole band
+/// (entry (i, j), |i − j| ≤ b, at i (2b + 1) + (j + b − i)): O(n b) memory, products in
+/// O(n b).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SymBand {
+    n: usize,
+    b: usize,
+    a: Vec<f64>,
+}
+
+impl SymBand {
+    /// The zero matrix.
+    pub(crate) fn zeros(n: usize, b: usize) -> Self {
+        SymBand {
+            n,
+            b,
+            a: vec![0.0; n * (2 * b + 1)],
+        }
+    }
+
+    /// Entry (i, j); zero outside the band.
+    pub(crate) fn get(&self, i: usize, j: usize) -> f64 {
+        if i.abs_diff(j) > self.b {
+            0.0
+        } else {
+            self.a[i * (2 * self.b + 1) + (j + self.b - i)]
+        }
+    }
+
+    /// Adds v to entry (i, j) only (the caller keeps the matrix symmetric). Panics outside
+    /// the band (a programming error: every caller assembles element blocks that fit).
+    pub(crate) fn add(&mut self, i: usize, j: usize, v: f64) {
+        assert!(i.abs_diff(j) <= self.b, "({i}, {j}) outside the band");
+        self.a[i * (2 * self.b + 1) + (j + self.b - i)] += v;
+    }
+
+    /// y += A x, over `f64` or a dual number.
+    pub(crate) fn mul_add<T: Real>(&self, x: &[T], y: &mut [T]) {
+        let (n, b, w) = (self.n, self.b, 2 * self.b + 1);
+        for i in 0..n {
+            let j0 = i.saturating_sub(b);
+            let j1 = (i + b).min(n - 1);
+            let row = &self.a[i * w..(i + 1) * w];
+            let mut s = T::from(0.0);
+            for j in j0..=j1 {
+                s += x[j] * row[j + b - i];
+            }
+            y[i] += s;
         }
     }
 }

@@ -33,7 +33,7 @@ use crate::scalar::Real;
 use crate::time_scales::TimeScales;
 use nalgebra::Vector3;
 
-mod banded;
+pub(crate) mod banded;
 mod dense;
 mod structured;
 

@@ -262,7 +262,7 @@ fn centre_partials(system: &System) -> Vec<Vec3> {
                 (j.deps, j.g_r)
             }
             Geometry::Constants(j) => (j.deps.clone(), j.g_r.clone()),
-            Geometry::Polynomial(p) => (p.deps.clone(), p.linear.clone()),
+            Geometry::Polynomial(p) => p.linear.iter().copied().unzip(),
         };
         let w = b.mass_kg / total;
         for (&r, g) in deps.iter().zip(&g_r) {

@@ -184,6 +184,7 @@ impl System {
             n,
             &bodies,
             &forces,
+            &appendages,
             raw.align_b_to_principal_axes,
             &names,
         )?;
@@ -308,6 +309,13 @@ impl System {
         body_jets(&self.bodies, self.b_rotation.as_ref(), q)
     }
 
+    /// Each body's mass, inertia and jet at q = 0 with the appendages' mass points'
+    /// g_{,rs} left out (their foreshortening is dense and kept by their beams,
+    /// [`crate::appendage::BeamForms`]): for what needs g, β and first derivatives only.
+    pub fn jets_at_rest(&self) -> Vec<(f64, Mat3, BodyJet)> {
+        jets_at_rest(&self.bodies, self.b_rotation.as_ref(), self.n())
+    }
+
     /// Mass properties of S at configuration `q`.
     pub fn mass_properties(&self, q: &[f64], needs: Needs) -> MassProperties {
         MassProperties::from_jets(self.n(), &self.jets(q), needs)
@@ -316,9 +324,8 @@ impl System {
     /// The same system with every internal coordinate locked at q = 0: a rigid body
     /// (n = 0) with the same inertia and initial ω. Fig. 2's "rigid body motion".
     pub fn locked(&self) -> System {
-        let zero = vec![0.0; self.n()];
         let bodies: Vec<Body> = self
-            .jets(&zero)
+            .jets_at_rest()
             .into_iter()
             .zip(&self.bodies)
             .map(|((m, i, jet), b)| Body {
@@ -340,7 +347,7 @@ impl System {
             d_rsdot: DMatrix::zeros(0, 0),
         });
         // The locked body has the unlocked system's Ĩ, already principal: no re-check.
-        let tilde = Tilde::of(0, &bodies, None, &forces);
+        let tilde = Tilde::of(0, &bodies, &[], None, &forces);
         System {
             source: self.source.clone(),
             title: format!("{} (locked: rigid body)", self.title),
@@ -357,6 +364,26 @@ impl System {
             appendages: Vec::new(),
         }
     }
+}
+
+/// Each body's jet at q = 0, appendage points without g_{,rs} ([`System::jets_at_rest`]).
+fn jets_at_rest(bodies: &[Body], rotation: Option<&Mat3>, n: usize) -> Vec<(f64, Mat3, BodyJet)> {
+    let zero = vec![0.0; n];
+    bodies
+        .iter()
+        .map(|b| {
+            let jet = match &b.geometry {
+                Geometry::Functions(f) => f.jet(&zero),
+                Geometry::Constants(j) => j.clone(),
+                Geometry::Polynomial(p) => p.jet_at_rest(),
+            };
+            let jet = match rotation {
+                Some(r) => jet.rotated(r),
+                None => jet,
+            };
+            (b.mass_kg, b.inertia_kgm2, jet)
+        })
+        .collect()
 }
 
 /// Each body's mass, inertia and jet at `q`, in B rotated by `rotation` if given.

@@ -3,7 +3,8 @@
 //! condition (23).
 
 use super::fields::{item, Ctx};
-use super::{axes, body_jets, Body};
+use super::{axes, jets_at_rest, Body};
+use crate::appendage::Appendage;
 use crate::error::{MasslessCombination, Reason, Result};
 use crate::forces::{ForceTildes, Forces};
 use crate::jet::Mat3;
@@ -24,12 +25,21 @@ pub struct Tilde {
 
 impl Tilde {
     /// The quantities at q = 0 of `bodies` (in B rotated by `rotation`, if given), unchecked.
-    pub(super) fn of(n: usize, bodies: &[Body], rotation: Option<&Mat3>, forces: &Forces) -> Tilde {
+    /// The appendages' mass points are among `bodies`; their foreshortening is added from
+    /// their beams' forms ([`MassProperties::add_beam_foreshortening`]).
+    pub(super) fn of(
+        n: usize,
+        bodies: &[Body],
+        appendages: &[Appendage],
+        rotation: Option<&Mat3>,
+        forces: &Forces,
+    ) -> Tilde {
         let needs = Needs {
             inertia_rs: true,
             m_s: false,
         };
-        let mass = MassProperties::from_jets(n, &body_jets(bodies, rotation, &vec![0.0; n]), needs);
+        let mut mass = MassProperties::from_jets(n, &jets_at_rest(bodies, rotation, n), needs);
+        mass.add_beam_foreshortening(appendages, rotation);
         // Ĩ is diagonal (principal axes): Ĩ⁻¹ = diag(1/I_1, 1/I_2, 1/I_3).
         let i_inv = Mat3::from_diagonal(&mass.inertia.diagonal().map(|x| 1.0 / x));
         let u = mass.u_matrix(&i_inv); // (49)
@@ -152,10 +162,11 @@ pub(super) fn derive(
     n: usize,
     bodies: &[Body],
     forces: &Forces,
+    appendages: &[Appendage],
     align: bool,
     names: &[String],
 ) -> Result<(Option<Mat3>, Tilde)> {
-    let mut tilde = Tilde::of(n, bodies, None, forces);
+    let mut tilde = Tilde::of(n, bodies, appendages, None, forces);
     let scale = tilde
         .mass
         .inertia
@@ -165,7 +176,7 @@ pub(super) fn derive(
         .max(f64::MIN_POSITIVE);
     let rotation = axes::alignment(ctx, &tilde.mass.inertia, align)?;
     if rotation.is_some() {
-        tilde = Tilde::of(n, bodies, rotation.as_ref(), forces);
+        tilde = Tilde::of(n, bodies, appendages, rotation.as_ref(), forces);
     }
     let d = tilde.mass.inertia.diagonal();
     if d.iter().any(|&x| x <= 1e-12 * scale) {
@@ -191,8 +202,13 @@ pub const U_RELATIVE_TOLERANCE: f64 = 1e-9;
 
 /// U of (49) must be positive definite, tested without units: with D = diag(M̃_rr), the
 /// eigenvalues of D^(-1/2) U D^(-1/2) lie in (0, 1] for a usable system, and one below
-/// [`U_RELATIVE_TOLERANCE`] means the combination of coordinates along its eigenvector
+/// [`U_RELATIVE_TOLERANCE`] = τ means the combination of coordinates along its eigenvector
 /// moves no mass of its own (it only turns S, or moves what another coordinate moves).
+///
+/// The test is a Cholesky factorization of D^(-1/2) U D^(-1/2) − τ E, which exists exactly
+/// when every eigenvalue exceeds τ (Sylvester's law of inertia): O(n³/3), no
+/// eigendecomposition. Only when it fails are the eigenvalues formed, to name the
+/// combination.
 fn check_u(ctx: &Ctx<'_>, u: &DMatrix<f64>, m: &DMatrix<f64>, names: &[String]) -> Result<()> {
     let n = names.len();
     if let Some(r) = (0..n).find(|&r| !(m[(r, r)] > 0.0 && m[(r, r)].is_finite())) {
@@ -210,6 +226,10 @@ fn check_u(ctx: &Ctx<'_>, u: &DMatrix<f64>, m: &DMatrix<f64>, names: &[String]) 
         |r, s| if r == s { 1.0 / m[(r, r)].sqrt() } else { 0.0 },
     );
     let scaled = &d * u * &d;
+    let shifted = &scaled - DMatrix::identity(n, n) * U_RELATIVE_TOLERANCE;
+    if shifted.iter().all(|x| x.is_finite()) && shifted.cholesky().is_some() {
+        return Ok(());
+    }
     let eig = SymmetricEigen::new(scaled);
     let (k, &lambda) = eig
         .eigenvalues

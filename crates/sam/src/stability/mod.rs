@@ -87,7 +87,24 @@ pub enum StabilityError {
     /// The axis is not 0, 1 or 2.
     #[error("the axis must be 1, 2 or 3 (b1, b2, b3), found {0}")]
     Axis(usize),
+    /// Too many coordinates for the dense eigenanalysis.
+    #[error(
+        "{file}: n = {n} coordinates is too many: the analysis takes the dense eigenvalues of \
+         2n + 3 variables (and linearizes the exact model), and is limited to n ≤ {max}"
+    )]
+    TooLarge {
+        /// The system file.
+        file: String,
+        /// n.
+        n: usize,
+        /// [`MAX_N`].
+        max: usize,
+    },
 }
+
+/// Most coordinates the analysis takes on (the dense eigenvalue problems cost O(n³); the
+/// exact model's linearization of a lumped boom O(n⁴)).
+pub const MAX_N: usize = 400;
 
 /// The verdict on one spin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -245,6 +262,13 @@ pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, St
             "|omega(0)| of the file".to_string(),
         ),
     };
+    if system.n() > MAX_N {
+        return Err(StabilityError::TooLarge {
+            file: system.source().to_string(),
+            n: system.n(),
+            max: MAX_N,
+        });
+    }
     if !(omega.is_finite() && omega > 0.0) {
         return Err(StabilityError::SpinRate {
             file: system.source().to_string(),
