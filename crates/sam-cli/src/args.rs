@@ -257,6 +257,11 @@ pub struct SweepArgs {
     pub merge: bool,
     #[command(flatten)]
     pub tolerances: Tolerances,
+    /// Run even if the work estimate finds the sweep absurd (more than 10⁶ cases, a case
+    /// of more than 2·10⁷ rows or 10⁸ stability-forced steps, more than 10¹⁰ rows or steps
+    /// in all); also lifts each case's step budget (docs/sweep.md, "Bounded work").
+    #[arg(long)]
+    pub force: bool,
     /// Print only the summary (no progress bar).
     #[arg(long, short)]
     pub quiet: bool,

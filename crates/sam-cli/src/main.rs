@@ -5,17 +5,15 @@
 use anyhow::{Context, Result};
 use args::{Cli, Command, CompareArgs, PlotArgs, ReportArgs};
 use clap::Parser;
-use sam::engine::Engine;
 use sam::exact::ExactModel;
 use sam::linear::LinearModel;
 use sam::model::System;
 use sam::overrides::load;
-use sam::summary::Summary;
 use sam::target::{check_file, check_folder};
 use sam::units::coordinate_units as units;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use terminal::{intro, simulate, Progress};
+use terminal::{intro, Progress};
 
 mod args;
 mod run;
@@ -114,27 +112,52 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     intro(&system, quiet);
     let force = args.overrides.force;
     run::check_work(&args.file, &system, force)?;
-    let max_steps = sam::work::Estimate::max_steps(force);
-    let mut runs = Vec::with_capacity(2);
-    let signals = signals::Signals::install()?;
-    let stop = || signals.stop();
-    for engine in [&LinearModel::new(&system) as &dyn Engine, &exact_engine] {
-        let run = simulate(engine, &system, quiet, max_steps, &stop)?;
-        signals.check(|signal| interrupted(signal, &run))?;
-        runs.push(run);
-    }
-    let [linear, exact] = <[_; 2]>::try_from(runs).map_err(|_| anyhow::anyhow!("two runs"))?;
-    let c = sam::compare::Comparison::of(linear, exact, args.threshold);
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating the output folder {}", args.output.display()))?;
+    let tables = [
+        args.output.join("linear.csv"),
+        args.output.join("exact.csv"),
+    ];
+    let signals = signals::Signals::install()?;
+    let stop = || signals.stop();
+    let progress = Progress::new(&system, quiet);
+    let mut tell = |t: f64| progress.update(sam::engine::Model::Exact, t);
+    let mut control = sam::integrate::Control {
+        max_steps: sam::work::Estimate::max_steps(force),
+        stop: &stop,
+        progress: &mut tell,
+    };
+    let pair = sam::compare::to_tables(
+        &system,
+        &exact_engine,
+        system.integration(),
+        [&tables[0], &tables[1]],
+        args.threshold,
+        &mut control,
+        args.plot.is_some(),
+    );
+    drop(progress);
+    let pair = pair?;
+    if !pair.complete {
+        signals.check(|signal| {
+            format!(
+                "interrupted by {signal} at t = {} s: {}; {} and {} were not written, nor the \
+                 plot or the verdict",
+                sam::units::num(pair.summaries[0].t_end_s, 10),
+                kept_partial(pair.rows, &pair.tables),
+                tables[0].display(),
+                tables[1].display()
+            )
+        })?;
+        anyhow::bail!("compare stopped before t_end");
+    }
     let names = system.coordinates();
-    sam::output::write_table(&args.output.join("linear.csv"), &c.linear.rows, names)?;
-    sam::output::write_table(&args.output.join("exact.csv"), &c.exact.rows, names)?;
     let units = units(&system);
-    for traj in [&c.linear, &c.exact] {
-        print!("{}", Summary::of(traj).render(names, &units));
+    for summary in &pair.summaries {
+        print!("{}", summary.render(names, &units));
         println!();
     }
+    let c = &pair.differences;
     print!("{}", c.render(names, &units));
     let method = sam::integrate::choose(
         system.integration(),
@@ -142,26 +165,32 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     );
     println!("{}", sam::summary::method_line(&method));
     if let Some(p) = &args.plot {
-        let fig = sam::plot::compare_figure(system.title(), system.date(), &c, names, &units);
+        let (linear, exact) = (pair.kept_rows(0), pair.kept_rows(1));
+        let overlay = sam::plot::Overlay {
+            linear: &linear,
+            exact: &exact,
+            threshold_deg: c.threshold_deg,
+        };
+        let fig = sam::plot::compare_figure(system.title(), system.date(), overlay, names, &units);
         sam::plot::write_figure(&fig, p)?;
         println!("plot             {}", p.display());
     }
     println!(
         "tables           {} and {}",
-        args.output.join("linear.csv").display(),
-        args.output.join("exact.csv").display()
+        tables[0].display(),
+        tables[1].display()
     );
     println!("{}", sam::summary::wrap(&c.verdict(), 80, 9));
     Ok(())
 }
 
-/// What `sam compare` says when a signal stopped `run`.
-fn interrupted(signal: &str, run: &sam::integrate::Trajectory) -> String {
+/// "the 12 rows computed of each model are kept in A.partial and B.partial".
+fn kept_partial(rows: u64, partial: &[PathBuf]) -> String {
+    let kept: Vec<String> = partial.iter().map(|p| p.display().to_string()).collect();
     format!(
-        "interrupted by {signal} at t = {} s of the {} model: nothing was written (compare \
-         writes its tables and plot only once both models are complete)",
-        sam::units::num(run.rows.last().map_or(0.0, |r| r.t_s), 10),
-        run.model
+        "{} computed of each model are kept in {}",
+        sam::compare::lockstep::rows_phrase(rows).to_lowercase(),
+        kept.join(" and ")
     )
 }
 
@@ -200,24 +229,35 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
     run::check_work(&args.file, &system, args.overrides.force)?;
     let signals = signals::Signals::install()?;
     let progress = Progress::new(&system, args.overrides.quiet);
-    let report = sam::report::Report::build(&system, &options, &|| signals.stop(), &mut |m, t| {
-        progress.update(m, t)
-    });
+    let report = sam::report::Report::write(
+        &system,
+        &options,
+        &args.output,
+        &|| signals.stop(),
+        &mut |m, t| progress.update(m, t),
+    );
     drop(progress);
-    let report = match report {
-        Err(sam::SamError::Stopped { model, t_s }) => {
-            signals.check(|signal| {
-                format!(
-                    "interrupted by {signal} at t = {} s of the {model} model: nothing was \
-                     written (report writes its page and tables only once every run is complete)",
-                    sam::units::num(t_s, 10)
-                )
-            })?;
-            anyhow::bail!("stopped at t = {t_s} s of the {model} model")
-        }
-        other => other?,
+    let report = report?;
+    let Ok(page) = report.page() else {
+        signals.check(|signal| match report.stopped {
+            Some((_, t_s)) if !report.tables_complete => format!(
+                "interrupted by {signal} at t = {} s: {}; the report page was not written",
+                sam::units::num(t_s, 10),
+                kept_partial(report.rows, &report.tables)
+            ),
+            _ => format!(
+                "interrupted by {signal}: the tables are complete ({}); the report page was \
+                 not written",
+                report
+                    .tables
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        })?;
+        anyhow::bail!("the report stopped before its page was written");
     };
-    let page = report.write(&args.output)?;
     println!("report           {}", page.display());
     println!("{}", sam::summary::wrap(&report.verdict(), 80, 9));
     Ok(())

@@ -1,7 +1,8 @@
 //! `sam sweep`: runs a design sweep or Monte Carlo on every core, one shard of it, or
 //! merges shard tables. The work is in [`sam::sweep`]; this parses, reports and draws.
 
-use crate::args::SweepArgs;
+use crate::args::{self, SweepArgs};
+use crate::signals::Signals;
 use anyhow::{bail, ensure, Context, Result};
 use sam::sweep::{store, table, Shard, SweepPlan};
 use sam::target::check_file;
@@ -39,6 +40,10 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         sam::target::check_distinct(&[("-o", &out), ("--plot", p)])?;
     }
     let range = shard.range(plan.len());
+    let estimate = plan.estimate(shard);
+    estimate
+        .check(args.force)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
     println!("sweep            {} ({})", file.display(), describe(&plan));
     if shard != Shard::ALL {
         println!(
@@ -48,6 +53,8 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
             range.len()
         );
     }
+    println!("work             {}", work_line(&estimate));
+    let signals = Signals::install()?;
     let bar = crate::terminal::cases_bar(range.len() as u64, args.quiet);
     let started = std::time::Instant::now();
     let options = sam::sweep::RunOptions {
@@ -55,8 +62,9 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         shard,
         threads: args.threads,
         tables: args.tables.clone(),
+        force: args.force,
     };
-    let report = sam::sweep::run(&plan, &options, &|done, _| {
+    let report = sam::sweep::run(&plan, &options, &|| signals.stop(), &|done, _| {
         if let Some(b) = &bar {
             b.set_position(done as u64);
         }
@@ -66,13 +74,29 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     }
     let report = report?;
     let seconds = started.elapsed().as_secs_f64();
-    let ran = report.cases - report.resumed;
+    let ran = report.done - report.resumed;
     if report.resumed > 0 {
         println!(
             "resumed          {} cases already in {}",
             report.resumed,
-            out.display()
+            report.resumed_from.display()
         );
+    }
+    if report.stopped {
+        let partial = store::partial_path(&out);
+        signals.check(|signal| {
+            format!(
+                "interrupted by {signal}: {} of {} cases are done and kept in {} ({ran} run now; \
+                 the cases running were stopped and will run again); {} was not written. To \
+                 resume, run the same command again: {}",
+                report.done,
+                report.cases,
+                partial.display(),
+                out.display(),
+                args::command_line()
+            )
+        })?;
+        bail!("the sweep stopped before every case was done");
     }
     println!(
         "ran              {ran} cases in {seconds:.2} s on {} thread{} ({:.1} cases/s)",
@@ -106,6 +130,22 @@ fn check_plot_args(plan: &SweepPlan, args: &SweepArgs, inputs: &[&Path]) -> Resu
         metrics.join(", ")
     );
     Ok(())
+}
+
+/// "2001 rows a case, at least 24 stability-forced steps (stiffest of 16 sampled: case
+/// 12); 4.002e+06 rows in all".
+fn work_line(e: &sam::work::SweepEstimate) -> String {
+    let models = if e.models == 2 { " and model" } else { "" };
+    let stiffest = match &e.stiffest {
+        Some((case, _)) => format!(" (stiffest of {} sampled: case {case})", e.sampled),
+        None => String::new(),
+    };
+    format!(
+        "{} rows a case{models}, at least {} stability-forced steps{stiffest}; {} rows in all",
+        e.rows_per_case,
+        sam::units::num(e.min_steps_per_case.ceil(), 3),
+        sam::units::num(e.total_rows(), 3)
+    )
 }
 
 fn describe(plan: &SweepPlan) -> String {
@@ -148,6 +188,7 @@ fn merge(args: &SweepArgs) -> Result<()> {
         ("--shard", args.shard.is_some()),
         ("--tables", args.tables.is_some()),
         ("--threads", args.threads.is_some()),
+        ("--force", args.force),
         ("--rtol", args.tolerances.rtol.is_some()),
         ("--atol", args.tolerances.atol.is_some()),
     ] {

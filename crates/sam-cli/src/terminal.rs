@@ -3,8 +3,7 @@
 //! nothing of it when output is piped or with --quiet.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use sam::engine::{Engine, Model};
-use sam::integrate::Trajectory;
+use sam::engine::Model;
 use sam::model::System;
 use std::cell::RefCell;
 use std::io::IsTerminal;
@@ -76,26 +75,6 @@ impl Drop for Progress {
             bar.finish_and_clear();
         }
     }
-}
-
-/// Integrates with a progress bar on a terminal, silently otherwise, within `max_steps`
-/// steps ([`sam::work::Estimate::max_steps`]), until the end or until `stop` is true
-/// (the rows up to then are returned).
-pub fn simulate(
-    engine: &dyn Engine,
-    system: &System,
-    quiet: bool,
-    max_steps: u64,
-    stop: &(dyn Fn() -> bool + Sync),
-) -> sam::Result<Trajectory> {
-    let progress = Progress::new(system, quiet);
-    let mut tell = |t| progress.update(engine.model(), t);
-    let mut control = sam::integrate::Control {
-        max_steps,
-        stop,
-        progress: &mut tell,
-    };
-    sam::integrate::integrate_with(engine, system.integration(), &mut control)
 }
 
 /// A bar over the `len` cases of a sweep, on a terminal and without --quiet.

@@ -1,4 +1,5 @@
-//! Interrupted runs: SIGINT, SIGTERM and SIGKILL really sent to a child `sam run` midway.
+//! Interrupted runs: SIGINT, SIGTERM and SIGKILL really sent to a child `sam run` midway
+//! (and SIGINT/SIGTERM to `sam compare` and `sam report`, which keep both partial tables).
 //! The partial table `OUT.csv.partial` must hold the header and whole rows only (every
 //! field a number, t on the grid and increasing), `OUT.csv` must not exist, nothing hidden
 //! may be left, and the exit code must be 130 (SIGINT), 143 (SIGTERM) or death by SIGKILL.
@@ -198,43 +199,78 @@ fn long_two_model_run(dir: &Path, command: &str) -> Child {
 }
 
 /// Sends `signal` to a long `sam compare` or `sam report` midway: it must exit with `code`,
-/// say what happened, and leave `dir` as it found it (no folder, table, page, nothing hidden).
+/// say what happened, and keep both models' partial tables (the same whole rows in each)
+/// and nothing else: no complete table, plot or page, nothing hidden.
 fn two_model_run_interrupted(command: &str, signal: libc::c_int, name: &str, code: i32) {
     let dir = tempfile::tempdir().expect("tempdir");
     let child = long_two_model_run(dir.path(), command);
-    std::thread::sleep(Duration::from_millis(1500));
+    let out_dir = dir.path().join("out");
+    wait_for(&out_dir.join("exact.csv.partial"), 100_000);
     send(&child, signal);
     let out = child.wait_with_output().expect("sam ends");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(code), "{err}");
+    let listing = |d: &Path| {
+        let mut names: Vec<String> = std::fs::read_dir(d)
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(listing(dir.path()), ["out"], "{command}");
+    assert_eq!(
+        listing(&out_dir),
+        ["exact.csv.partial", "linear.csv.partial"],
+        "{command} keeps the partial tables only"
+    );
+    let rows: Vec<usize> = ["linear.csv.partial", "exact.csv.partial"]
+        .iter()
+        .map(|name| {
+            let text = std::fs::read_to_string(out_dir.join(name)).expect("table");
+            assert!(text.ends_with('\n'), "{name} ends in a whole row");
+            let mut lines = text.lines();
+            let width = lines.next().expect("header").split(',').count();
+            for (k, line) in lines.clone().enumerate() {
+                let fields: Vec<f64> = line
+                    .split(',')
+                    .map(|c| c.parse().expect("number"))
+                    .collect();
+                assert_eq!(fields.len(), width, "{name} row {k} is whole");
+                assert_eq!(fields[0], k as f64, "{name} row {k}: t on the grid");
+            }
+            lines.count()
+        })
+        .collect();
+    assert_eq!(rows[0], rows[1], "both tables hold the same rows");
+    assert!(rows[0] > 10, "{rows:?}");
     assert!(
         err.contains(&format!("interrupted by {name} at t = "))
-            && err.contains("model: nothing was written"),
+            && err.contains(&format!(
+                "the {} rows computed of each model are kept in out/linear.csv.partial and \
+                 out/exact.csv.partial",
+                rows[0]
+            )),
         "{err}"
     );
-    let left: Vec<_> = std::fs::read_dir(dir.path())
-        .expect("dir")
-        .map(|e| e.expect("entry").file_name())
-        .collect();
-    assert!(left.is_empty(), "{command} left {left:?}");
 }
 
 #[test]
-fn regress_sigint_stops_compare_writes_nothing_exits_130() {
+fn regress_sigint_stops_compare_keeps_partial_tables_exits_130() {
     two_model_run_interrupted("compare", libc::SIGINT, "SIGINT", 130);
 }
 
 #[test]
-fn regress_sigterm_stops_compare_writes_nothing_exits_143() {
+fn regress_sigterm_stops_compare_keeps_partial_tables_exits_143() {
     two_model_run_interrupted("compare", libc::SIGTERM, "SIGTERM", 143);
 }
 
 #[test]
-fn regress_sigint_stops_report_writes_nothing_exits_130() {
+fn regress_sigint_stops_report_keeps_partial_tables_exits_130() {
     two_model_run_interrupted("report", libc::SIGINT, "SIGINT", 130);
 }
 
 #[test]
-fn regress_sigterm_stops_report_writes_nothing_exits_143() {
+fn regress_sigterm_stops_report_keeps_partial_tables_exits_143() {
     two_model_run_interrupted("report", libc::SIGTERM, "SIGTERM", 143);
 }

@@ -349,8 +349,9 @@ impl System {
             max_steps: sam::integrate::DEFAULT_MAX_STEPS,
         };
         py.detach(|| {
-            let report = sam::report::Report::build(&system, &options, &|| false, &mut |_, _| {})?;
-            report.write(&output)
+            let report =
+                sam::report::Report::write(&system, &options, &output, &|| false, &mut |_, _| {})?;
+            report.page().map(std::path::Path::to_path_buf)
         })
         .map_err(to_py)
     }

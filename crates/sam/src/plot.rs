@@ -274,17 +274,40 @@ pub fn run_figure(
     }
 }
 
+/// The rows a comparison's figure draws: the two models' rows at the same times (all of
+/// them, or the pairs a streamed comparison kept) and the threshold on |Δα|, deg.
+#[derive(Debug, Clone, Copy)]
+pub struct Overlay<'a> {
+    /// The linear model's rows.
+    pub linear: &'a [Row],
+    /// The exact model's rows, at the same times.
+    pub exact: &'a [Row],
+    /// The threshold on |Δα|, deg.
+    pub threshold_deg: f64,
+}
+
+impl<'a> From<&'a Comparison> for Overlay<'a> {
+    fn from(c: &'a Comparison) -> Self {
+        Overlay {
+            linear: &c.linear.rows,
+            exact: &c.exact.rows,
+            threshold_deg: c.threshold_deg,
+        }
+    }
+}
+
 /// The figure of `sam compare`: α of both models overlaid, their difference with the
 /// threshold it is judged by, q_r of both, and the drift of the invariants of both. A
 /// quantity's linear and exact curves share a colour: solid linear, dashed exact.
-pub fn compare_figure(
+pub fn compare_figure<'a>(
     title: &str,
     date: Option<&str>,
-    c: &Comparison,
+    c: impl Into<Overlay<'a>>,
     names: &[String],
     units: &[Unit],
 ) -> Figure {
-    let (lin, ex) = (&c.linear.rows, &c.exact.rows);
+    let c = c.into();
+    let (lin, ex) = (c.linear, c.exact);
     let dalpha: Vec<(f64, f64)> = lin
         .iter()
         .zip(ex)

@@ -106,88 +106,111 @@ pub fn rigid_body_kept(system: &System, control: &mut Control<'_>) -> Result<Vec
     Ok(thinning.finish())
 }
 
-/// Rows kept for a plot out of a run of `rows` rows: all of them up to
-/// [`PLOT_BUCKETS`] rows, else per bucket of consecutive rows its first row and the
-/// rows of smallest and largest α and q_r (in time order, each once), and the last row.
+/// Items kept for a plot out of a run of `rows` rows (rows, or pairs of rows of two
+/// models): all of them up to [`PLOT_BUCKETS`] rows, else per bucket of consecutive items
+/// its first and those of smallest and largest value of each tracked quantity (in time
+/// order, each once), and the last item.
 #[derive(Debug, Clone)]
-pub struct Thinning {
+pub struct Thinning<T = Row> {
     on: bool,
     stride: u64,
     n: u64,
-    /// Candidates of the current bucket: first, α min, α max, then q_r min and max.
-    bucket: Vec<Option<(u64, f64, Row)>>,
-    kept: Vec<Row>,
-    last: Option<(u64, Row)>,
+    /// Candidates of the current bucket: first, then the smallest and largest of each value.
+    bucket: Vec<Option<(u64, f64, T)>>,
+    kept: Vec<T>,
+    /// Index of the last item kept.
+    last_kept: Option<u64>,
+    last: Option<(u64, T)>,
 }
 
-impl Thinning {
-    /// Thinning of a run of `rows` rows with `coordinates` q_r; keeps nothing unless `on`.
+impl Thinning<Row> {
+    /// Thinning of a run of `rows` rows with `coordinates` q_r (tracking α and each q_r);
+    /// keeps nothing unless `on`.
     pub fn new(rows: u64, coordinates: usize, on: bool) -> Self {
-        Thinning {
-            on,
-            stride: rows.div_ceil(PLOT_BUCKETS).max(1),
-            n: 0,
-            bucket: vec![None; 3 + 2 * coordinates],
-            kept: Vec::new(),
-            last: None,
-        }
+        Thinning::tracking(rows, 1 + coordinates, on)
     }
 
     /// Takes the next row.
     pub fn push(&mut self, row: Row) {
+        self.push_with(row, |row, i| match i {
+            0 => row.alpha_deg,
+            i => row.q.get(i - 1).copied().unwrap_or(0.0),
+        });
+    }
+}
+
+impl<T: Clone> Thinning<T> {
+    /// Thinning of a run of `rows` items tracking `values` quantities of each; keeps
+    /// nothing unless `on`.
+    pub fn tracking(rows: u64, values: usize, on: bool) -> Self {
+        Thinning {
+            on,
+            stride: rows.div_ceil(PLOT_BUCKETS).max(1),
+            n: 0,
+            bucket: vec![None; 1 + 2 * values],
+            kept: Vec::new(),
+            last_kept: None,
+            last: None,
+        }
+    }
+
+    /// Takes the next item; `value(item, i)` is its tracked quantity i.
+    pub fn push_with(&mut self, item: T, value: impl Fn(&T, usize) -> f64) {
         if !self.on {
             return;
         }
         let k = self.n;
         self.n += 1;
         if self.stride == 1 {
-            self.kept.push(row);
+            self.kept.push(item);
             return;
         }
         for (slot, entry) in self.bucket.iter_mut().enumerate() {
-            // Slot 0 keeps the first row; slot 2i+1 (2i+2) the smallest (largest) of value i,
-            // α for i = 0 and q_i for i ≥ 1.
-            let value = match slot {
-                0 => 0.0,
-                s if s <= 2 => row.alpha_deg,
-                s => row.q.get((s - 3) / 2).copied().unwrap_or(0.0),
+            // Slot 0 keeps the first item; slot 2i+1 (2i+2) the smallest (largest) value i.
+            let v = if slot == 0 {
+                0.0
+            } else {
+                value(&item, (slot - 1) / 2)
             };
             let better = match (slot, entry.as_ref()) {
                 (_, None) => true,
                 (0, Some(_)) => false,
-                (s, Some((_, old, _))) if s % 2 == 0 => value > *old,
-                (_, Some((_, old, _))) => value < *old,
+                (s, Some((_, old, _))) if s % 2 == 0 => v > *old,
+                (_, Some((_, old, _))) => v < *old,
             };
             if better {
-                *entry = Some((k, value, row.clone()));
+                *entry = Some((k, v, item.clone()));
             }
         }
-        self.last = Some((k, row));
+        self.last = Some((k, item));
         if self.n.is_multiple_of(self.stride) {
             self.close_bucket();
         }
     }
 
     fn close_bucket(&mut self) {
-        let mut rows: Vec<(u64, Row)> = self
+        let mut items: Vec<(u64, T)> = self
             .bucket
             .iter_mut()
             .filter_map(Option::take)
             .map(|(k, _, r)| (k, r))
             .collect();
-        rows.sort_by_key(|(k, _)| *k);
-        rows.dedup_by_key(|(k, _)| *k);
-        self.kept.extend(rows.into_iter().map(|(_, r)| r));
+        items.sort_by_key(|(k, _)| *k);
+        items.dedup_by_key(|(k, _)| *k);
+        if let Some((k, _)) = items.last() {
+            self.last_kept = Some(*k);
+        }
+        self.kept.extend(items.into_iter().map(|(_, r)| r));
     }
 
-    /// The rows kept, in time order.
-    pub fn finish(mut self) -> Vec<Row> {
+    /// The items kept, in time order.
+    pub fn finish(mut self) -> Vec<T> {
         if self.stride > 1 {
             let last = self.last.take();
             self.close_bucket();
-            if let Some((_, row)) = last {
-                if self.kept.last().is_none_or(|r| r.t_s < row.t_s) {
-                    self.kept.push(row);
+            if let Some((k, item)) = last {
+                if self.last_kept.is_none_or(|j| j < k) {
+                    self.kept.push(item);
                 }
             }
         }

@@ -8,6 +8,12 @@
 //! [`MAX_STEPS`] steps (the step budget, [`crate::integrate::DEFAULT_MAX_STEPS`]). With
 //! `--force` both limits and the step budget are lifted. The
 //! settings' own hard limit, [`crate::integrate::MAX_GRID_ROWS`], holds even then.
+//!
+//! A sweep ([`SweepEstimate`]) is refused before any case runs when one case would be
+//! refused as a run (its rows, or the steps of the stiffest case sampled), when its shard
+//! has more than [`MAX_SWEEP_CASES`] cases, or when the whole shard would integrate more
+//! than [`MAX_SWEEP_ROWS`] rows or take more than [`MAX_SWEEP_STEPS`] steps; `--force`
+//! lifts these too. Each case also checks its own estimate when it starts.
 
 use crate::integrate::{Integration, DEFAULT_MAX_STEPS};
 use crate::model::System;
@@ -18,6 +24,16 @@ pub const MAX_ROWS: u64 = 20_000_000;
 
 /// Most stability-forced DOP853 steps accepted without `--force`: the step budget.
 pub const MAX_STEPS: u64 = DEFAULT_MAX_STEPS;
+
+/// Most cases in one sweep shard without `--force`: the finished table is sorted in
+/// memory (about 1 kB a case at most), so this keeps a sweep under about 1 GB.
+pub const MAX_SWEEP_CASES: u64 = 1_000_000;
+
+/// Most rows a sweep shard integrates over all its cases (and models) without `--force`.
+pub const MAX_SWEEP_ROWS: f64 = 1e10;
+
+/// Most stability-forced steps a sweep shard takes over all its cases without `--force`.
+pub const MAX_SWEEP_STEPS: f64 = 1e10;
 
 /// Bytes per number in a table, about (shortest round-trip form and a comma).
 const BYTES_PER_NUMBER: f64 = 20.0;
@@ -63,6 +79,130 @@ pub enum WorkError {
         /// The time scale that forces them.
         reason: String,
     },
+    /// A sweep shard with too many cases.
+    #[error(
+        "the sweep has {cases} cases, more than {MAX_SWEEP_CASES} (its finished table is \
+         sorted in memory); split it with --shard K/N, or insist with --force"
+    )]
+    TooManyCases {
+        /// Cases in the shard.
+        cases: u64,
+    },
+    /// Each case of a sweep would write too many rows.
+    #[error(
+        "each case would integrate {rows} rows (t_end / dt), a table of about {gb:.1} GB; more \
+         than {MAX_ROWS} rows a case needs --force (or lengthen dt, shorten t_end)",
+        gb = table_bytes / 1e9
+    )]
+    CaseTooManyRows {
+        /// Rows of one case.
+        rows: u64,
+        /// Table size of one case, bytes.
+        table_bytes: f64,
+    },
+    /// A case of a sweep would take too many steps.
+    #[error(
+        "case {case} would take at least {min_steps:.2e} integrator steps, more than the budget \
+         of {budget:.0e}: {reason}. A larger dt does not help; narrow the sweep, shorten t_end, \
+         or insist with --force",
+        budget = MAX_STEPS as f64
+    )]
+    CaseTooManySteps {
+        /// The stiffest case sampled.
+        case: usize,
+        /// Its fewest steps.
+        min_steps: f64,
+        /// The time scale that forces them.
+        reason: String,
+    },
+    /// The whole sweep would take too long.
+    #[error(
+        "the sweep would integrate {rows:.2e} rows and take up to {steps:.2e} integrator steps \
+         over its {cases} cases ({rows_per_case} rows and up to {steps_per_case:.2e} steps a \
+         case and model), more than {max_rows:.0e} rows or {max_steps:.0e} steps; split it with \
+         --shard K/N, lengthen dt, shorten t_end, or insist with --force",
+        max_rows = MAX_SWEEP_ROWS,
+        max_steps = MAX_SWEEP_STEPS
+    )]
+    SweepTooLarge {
+        /// Cases in the shard.
+        cases: u64,
+        /// Rows over the shard.
+        rows: f64,
+        /// Steps over the shard (if every case were as stiff as the stiffest sampled).
+        steps: f64,
+        /// Rows a case.
+        rows_per_case: u64,
+        /// Steps of the stiffest case sampled.
+        steps_per_case: f64,
+    },
+}
+
+/// What a sweep shard is expected to cost, from its cases' grid and a sample of its cases.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepEstimate {
+    /// Cases in the shard.
+    pub cases: u64,
+    /// Models each case integrates (2 for `model = "both"`).
+    pub models: u64,
+    /// Rows of each case's table (the same for every case: t_end and dt are the sweep's).
+    pub rows_per_case: u64,
+    /// Table size of one case, bytes (about; written only with `--tables`).
+    pub table_bytes_per_case: f64,
+    /// The most stability-forced steps of one model among the cases sampled.
+    pub min_steps_per_case: f64,
+    /// The sampled case with that many steps, and the time scale that forces them.
+    pub stiffest: Option<(usize, String)>,
+    /// Cases sampled (evenly over the shard, its first and last among them).
+    pub sampled: usize,
+}
+
+impl SweepEstimate {
+    /// Rows integrated over the shard (every case, every model).
+    pub fn total_rows(&self) -> f64 {
+        self.cases as f64 * self.models as f64 * self.rows_per_case as f64
+    }
+
+    /// Steps over the shard if every case were as stiff as the stiffest sampled.
+    pub fn total_steps(&self) -> f64 {
+        self.cases as f64 * self.models as f64 * self.min_steps_per_case
+    }
+
+    /// Refuses the sweep (unless `force`) if it is absurd; see the module's policy.
+    pub fn check(&self, force: bool) -> Result<(), WorkError> {
+        if force {
+            return Ok(());
+        }
+        if self.cases > MAX_SWEEP_CASES {
+            return Err(WorkError::TooManyCases { cases: self.cases });
+        }
+        if self.rows_per_case > MAX_ROWS {
+            return Err(WorkError::CaseTooManyRows {
+                rows: self.rows_per_case,
+                table_bytes: self.table_bytes_per_case,
+            });
+        }
+        if let (true, Some((case, reason))) = (
+            self.min_steps_per_case > MAX_STEPS as f64,
+            self.stiffest.as_ref(),
+        ) {
+            return Err(WorkError::CaseTooManySteps {
+                case: *case,
+                min_steps: self.min_steps_per_case,
+                reason: reason.clone(),
+            });
+        }
+        if self.total_rows() > MAX_SWEEP_ROWS || self.total_steps() > MAX_SWEEP_STEPS {
+            return Err(WorkError::SweepTooLarge {
+                cases: self.cases,
+                rows: self.total_rows(),
+                steps: self.total_steps(),
+                rows_per_case: self.rows_per_case,
+                steps_per_case: self.min_steps_per_case,
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Estimate {

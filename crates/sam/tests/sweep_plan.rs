@@ -70,8 +70,9 @@ fn regress_chunks_on_rebuilt_plans_assemble_into_the_table() {
         shard: Shard::ALL,
         threads: Some(2),
         tables: None,
+        force: false,
     };
-    let report = run(&p, &options, &|_, _| {}).unwrap();
+    let report = run(&p, &options, &|| false, &|_, _| {}).unwrap();
     assert_eq!(report.table, std::fs::read(&options.out).unwrap());
     // Two "workers", each rebuilding the plan from the texts it was sent.
     let worker = |range| {

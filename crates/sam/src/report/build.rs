@@ -1,22 +1,25 @@
 //! Assembling `sam report`: run the linear model (and, for a functions-form file, the
-//! exact one), the rigid-body reference, and gather the echo, the derived quantities, the
-//! summaries, the verdict and the figures into one page, headed by its provenance (sam's
-//! version, the date, the command line) and closed by the input file itself.
+//! exact one beside it, [`crate::compare::to_tables`]), the rigid-body reference, and
+//! gather the echo, the derived quantities, the summaries, the verdict and the figures
+//! into one page, headed by its provenance (sam's version, the date, the command line)
+//! and closed by the input file itself.
 //!
-//! Every run is made within [`Options::max_steps`] and polls the caller's stop flag: a
-//! stop (SIGINT or SIGTERM in the CLI) ends the report with [`SamError::Stopped`] at a
-//! whole row, before anything is written.
+//! The tables stream to `DIR/linear.csv` and `DIR/exact.csv` through `.partial` files as
+//! the runs go, as `sam run`'s do, and the figures are drawn from thinned rows, so memory
+//! does not grow with the number of rows. Every run is made within [`Options::max_steps`]
+//! and polls the caller's stop flag: a stop (SIGINT or SIGTERM in the CLI) ends the report
+//! at a whole row, keeps the partial tables and writes no page ([`Report::page`]).
 
 use super::html::{html_page, Section};
 use super::{derived, echo};
-use crate::compare::Comparison;
-use crate::engine::{Engine, Model};
+use crate::compare::{to_tables, Differences};
+use crate::engine::{Model, Row};
 use crate::exact::ExactModel;
-use crate::integrate::{integrate_with, Control, Trajectory};
+use crate::integrate::Control;
 use crate::linear::LinearModel;
 use crate::model::System;
-use crate::output::{write_atomic, write_table};
-use crate::plot::{compare_figure, run_figure, to_svg};
+use crate::output::write_atomic;
+use crate::plot::{compare_figure, run_figure, to_svg, Overlay};
 use crate::summary::{wrap, Summary};
 use crate::units::coordinate_units;
 use crate::{Result, SamError};
@@ -38,54 +41,87 @@ pub struct Options {
     pub max_steps: u64,
 }
 
-/// A finished report: the page and the runs it shows.
+/// A report written, or stopped on request before its page.
 #[derive(Debug, Clone)]
 pub struct Report {
-    /// The HTML page (self-contained).
+    /// The page written, `DIR/report.html`; `None` if a stop came first.
+    page: Option<PathBuf>,
+    /// The tables: complete, or their `.partial` files if a stop came during the runs.
+    pub tables: Vec<PathBuf>,
+    /// Rows in each table.
+    pub rows: u64,
+    /// Whether the tables are complete (renamed into place): false if a stop came during
+    /// the runs.
+    pub tables_complete: bool,
+    /// Set if a stop ended the report: the model being integrated and the time of its
+    /// last whole row, s.
+    pub stopped: Option<(Model, f64)>,
+    /// The differences between the models (functions form, complete runs).
+    pub differences: Option<Differences>,
+    /// The HTML page (self-contained; empty if stopped).
     pub html: String,
-    /// The runs shown.
-    runs: Runs,
-    /// The coordinates' names, for the tables.
-    names: Vec<String>,
 }
 
-/// The linear model's run alone (constants form), or both models' and their comparison.
-#[derive(Debug, Clone)]
-enum Runs {
-    Linear(Trajectory),
-    Both(Comparison),
+/// The motion of the linear model alone (constants form) or of both, streamed to disk.
+struct Motion {
+    summaries: Vec<Summary>,
+    differences: Option<Differences>,
+    kept: [Vec<Row>; 2],
+    tables: Vec<PathBuf>,
+    rows: u64,
+    complete: bool,
 }
 
 impl Report {
-    /// Runs `system` and assembles its report; `progress` is told (model, t reached);
-    /// `stop` is polled after every step and, once true, ends the build with
-    /// [`SamError::Stopped`].
-    pub fn build(
+    /// Runs `system` into `dir` (created if needed): the tables `linear.csv` and (functions
+    /// form) `exact.csv`, then the page `report.html`, each through its `.partial` file.
+    /// `progress` is told (model, t reached); `stop` is polled after every step and, once
+    /// true, ends the report at a whole row (see [`Report::page`]).
+    pub fn write(
         system: &System,
         options: &Options,
+        dir: &Path,
         stop: &(dyn Fn() -> bool + Sync),
         progress: &mut dyn FnMut(Model, f64),
     ) -> Result<Report> {
+        std::fs::create_dir_all(dir).map_err(|io| SamError::Write {
+            path: dir.to_path_buf(),
+            io,
+        })?;
         let names = system.coordinates();
         let units = coordinate_units(system);
-        let mut motion = |engine: &dyn Engine, on: &System, model: Model| {
-            let mut tell = |t: f64| progress(model, t);
-            let mut control = Control {
-                max_steps: options.max_steps,
-                stop,
-                progress: &mut tell,
-            };
-            let trajectory = integrate_with(engine, on.integration(), &mut control)?;
-            if stop() {
-                let t_s = trajectory.rows.last().map_or(0.0, |r| r.t_s);
-                return Err(SamError::Stopped { model, t_s });
-            }
-            Ok(trajectory)
+        let motion = motion(system, options, dir, stop, progress)?;
+        let mut report = Report {
+            page: None,
+            tables: motion.tables.clone(),
+            rows: motion.rows,
+            tables_complete: motion.complete,
+            stopped: None,
+            differences: motion.differences.clone(),
+            html: String::new(),
         };
-        let linear = motion(&LinearModel::new(system), system, Model::Linear)?;
+        let model = if system.has_functions() {
+            Model::Exact
+        } else {
+            Model::Linear
+        };
+        if !motion.complete {
+            let t_s = motion.summaries[0].t_end_s;
+            report.stopped = Some((model, t_s));
+            return Ok(report);
+        }
         // The paper's Fig. 2 rigid-body line (see [`crate::compare::rigid_body`]).
-        let locked = system.locked();
-        let rigid = motion(&LinearModel::new(&locked), &locked, Model::Linear)?;
+        let mut quiet = |_: f64| {};
+        let mut control = Control {
+            max_steps: options.max_steps,
+            stop,
+            progress: &mut quiet,
+        };
+        let rigid = crate::run::rigid_body_kept(system, &mut control)?;
+        if stop() {
+            report.stopped = Some((Model::Linear, rigid.last().map_or(0.0, |r| r.t_s)));
+            return Ok(report);
+        }
         let mut sections = vec![
             Section::Text("About this report".into(), provenance(options)),
             Section::Text("Input as sam read it".into(), echo(system)),
@@ -96,95 +132,142 @@ impl Report {
             ),
             Section::Text(
                 "Summary: linear model (SAM)".into(),
-                Summary::of(&linear).render(names, &units),
+                motion.summaries[0].render(names, &units),
             ),
         ];
         let run = run_figure(
             system.title(),
             system.date(),
-            &linear.rows,
+            &motion.kept[0],
             names,
             &units,
             Model::Linear,
-            Some(&rigid.rows),
+            Some(&rigid),
         );
         let mut figures = vec![Section::Figure(
             "Figure: motion of the linear model, with the rigid-body line".into(),
             to_svg(&run)?,
         )];
-        let runs = if system.has_functions() {
-            let engine = ExactModel::new(system)?;
-            let exact = motion(&engine, system, Model::Exact)?;
-            let c = Comparison::of(linear, exact, options.threshold_deg);
-            sections.push(Section::Text(
-                "Summary: exact model".into(),
-                Summary::of(&c.exact).render(names, &units),
-            ));
-            sections.push(Section::Text(
-                "Linear versus exact: differences and verdict".into(),
-                format!("{}{}\n", c.render(names, &units), wrap(&c.verdict(), 80, 9)),
-            ));
-            let fig = compare_figure(system.title(), system.date(), &c, names, &units);
-            figures.push(Section::Figure(
-                "Figure: linear and exact models overlaid, and their difference".into(),
-                to_svg(&fig)?,
-            ));
-            Runs::Both(c)
-        } else {
-            sections.push(Section::Text(
+        match (&motion.differences, motion.summaries.get(1)) {
+            (Some(d), Some(exact)) => {
+                sections.push(Section::Text(
+                    "Summary: exact model".into(),
+                    exact.render(names, &units),
+                ));
+                sections.push(Section::Text(
+                    "Linear versus exact: differences and verdict".into(),
+                    format!("{}{}\n", d.render(names, &units), wrap(&d.verdict(), 80, 9)),
+                ));
+                let overlay = Overlay {
+                    linear: &motion.kept[0],
+                    exact: &motion.kept[1],
+                    threshold_deg: d.threshold_deg,
+                };
+                let fig = compare_figure(system.title(), system.date(), overlay, names, &units);
+                figures.push(Section::Figure(
+                    "Figure: linear and exact models overlaid, and their difference".into(),
+                    to_svg(&fig)?,
+                ));
+            }
+            _ => sections.push(Section::Text(
                 "Linear versus exact: differences and verdict".into(),
                 format!("{NOT_AVAILABLE}\n"),
-            ));
-            Runs::Linear(linear)
-        };
+            )),
+        }
         sections.extend(figures);
         sections.push(Section::Text(
             format!("Input file: {}", options.input_name),
             options.input_text.clone(),
         ));
-        Ok(Report {
-            html: html_page(system.title(), &sections),
-            runs,
-            names: names.to_vec(),
-        })
+        report.html = html_page(system.title(), &sections);
+        let page = dir.join("report.html");
+        write_atomic(&page, report.html.as_bytes())?;
+        report.page = Some(page);
+        Ok(report)
     }
 
-    /// The linear model's motion.
-    pub fn linear(&self) -> &Trajectory {
-        match &self.runs {
-            Runs::Linear(t) => t,
-            Runs::Both(c) => &c.linear,
-        }
-    }
-
-    /// The exact model's motion and the comparison (functions form only).
-    pub fn comparison(&self) -> Option<&Comparison> {
-        match &self.runs {
-            Runs::Linear(_) => None,
-            Runs::Both(c) => Some(c),
+    /// The page written, or [`SamError::Stopped`] if a stop came first (the tables, or
+    /// their `.partial` files, are in [`Report::tables`]).
+    pub fn page(&self) -> Result<&Path> {
+        match (&self.page, self.stopped) {
+            (Some(p), _) => Ok(p),
+            (None, Some((model, t_s))) => Err(SamError::Stopped { model, t_s }),
+            (None, None) => Err(SamError::Stopped {
+                model: Model::Linear,
+                t_s: 0.0,
+            }),
         }
     }
 
     /// The verdict on the linearization, one line, or why there is none.
     pub fn verdict(&self) -> String {
-        self.comparison()
-            .map_or_else(|| format!("verdict: {NOT_AVAILABLE}"), Comparison::verdict)
+        self.differences
+            .as_ref()
+            .map_or_else(|| format!("verdict: {NOT_AVAILABLE}"), Differences::verdict)
     }
+}
 
-    /// Writes `report.html`, `linear.csv` and (functions form) `exact.csv` into `dir`,
-    /// creating it if needed, each atomically; returns the page's path.
-    pub fn write(&self, dir: &Path) -> Result<PathBuf> {
-        std::fs::create_dir_all(dir).map_err(|io| SamError::Write {
-            path: dir.to_path_buf(),
-            io,
-        })?;
-        write_table(&dir.join("linear.csv"), &self.linear().rows, &self.names)?;
-        if let Some(c) = self.comparison() {
-            write_table(&dir.join("exact.csv"), &c.exact.rows, &self.names)?;
-        }
-        let page = dir.join("report.html");
-        write_atomic(&page, self.html.as_bytes())?;
-        Ok(page)
+/// The runs of the report, streamed into `dir`.
+fn motion(
+    system: &System,
+    options: &Options,
+    dir: &Path,
+    stop: &(dyn Fn() -> bool + Sync),
+    progress: &mut dyn FnMut(Model, f64),
+) -> Result<Motion> {
+    let settings = system.integration();
+    let linear_csv = dir.join("linear.csv");
+    if system.has_functions() {
+        let engine = ExactModel::new(system)?;
+        let exact_csv = dir.join("exact.csv");
+        let mut tell = |t: f64| progress(Model::Exact, t);
+        let mut control = Control {
+            max_steps: options.max_steps,
+            stop,
+            progress: &mut tell,
+        };
+        let pair = to_tables(
+            system,
+            &engine,
+            settings,
+            [&linear_csv, &exact_csv],
+            options.threshold_deg,
+            &mut control,
+            true,
+        )?;
+        let kept = [pair.kept_rows(0), pair.kept_rows(1)];
+        let [l, e] = pair.summaries;
+        Ok(Motion {
+            summaries: vec![l, e],
+            differences: Some(pair.differences),
+            kept,
+            tables: pair.tables.to_vec(),
+            rows: pair.rows,
+            complete: pair.complete,
+        })
+    } else {
+        let mut tell = |t: f64| progress(Model::Linear, t);
+        let mut control = Control {
+            max_steps: options.max_steps,
+            stop,
+            progress: &mut tell,
+        };
+        let run = crate::run::to_table(
+            &LinearModel::new(system),
+            system,
+            settings,
+            &linear_csv,
+            &mut control,
+            true,
+        )?;
+        Ok(Motion {
+            summaries: vec![run.summary],
+            differences: None,
+            kept: [run.kept, Vec::new()],
+            tables: vec![run.table],
+            rows: run.stats.rows,
+            complete: run.complete,
+        })
     }
 }
 

@@ -13,6 +13,11 @@ use rand_chacha::ChaCha12Rng;
 use rand_distr::{Distribution, Normal, Uniform};
 use std::ops::Range;
 
+/// Most cases a sweep may have, even with `--force` (each finished case's row is held
+/// until the table is sorted, and a range's values are held): checked on the sizes of
+/// the grids and the number of draws before anything is allocated.
+pub const MAX_CASES: usize = 10_000_000;
+
 /// A distribution to draw a variable from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Dist {

@@ -30,6 +30,7 @@
 //! ```
 
 pub mod cases;
+pub mod estimate;
 pub mod metrics;
 pub mod plot;
 pub mod spec;
@@ -37,11 +38,11 @@ pub mod store;
 pub mod table;
 
 pub use cases::{Case, Dist, Shard, Var, VarKind};
-pub use metrics::{run_case, run_case_with_tables, CaseRow, Metrics};
+pub use metrics::{run_case, run_case_with, CaseOptions, CaseRow, Metrics};
 
 use crate::input::RawSystem;
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Mutex;
 
 /// Which equations each case integrates.
@@ -210,6 +211,8 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Also write each case's motion table(s) into this folder.
     pub tables: Option<PathBuf>,
+    /// Run cases whose own work estimate is absurd, without a step budget (`--force`).
+    pub force: bool,
 }
 
 /// What [`run`] did.
@@ -219,27 +222,41 @@ pub struct RunReport {
     pub cases: usize,
     /// Cases already in the table before this run (resumed).
     pub resumed: usize,
-    /// Cases that failed (in the whole table).
+    /// The file they were read from (`OUT.csv.partial`, or `OUT.csv` if it was complete).
+    pub resumed_from: PathBuf,
+    /// Cases in the table now (resumed and run).
+    pub done: usize,
+    /// Cases that failed (in the whole table; 0 if stopped).
     pub failed: usize,
     /// Worker threads used.
     pub threads: usize,
-    /// The finished table's bytes.
+    /// Whether the stop flag ended the run: the finished cases are in `OUT.csv.partial`
+    /// and a rerun resumes them; `OUT.csv` is not written.
+    pub stopped: bool,
+    /// The finished table's bytes (empty if stopped).
     pub table: Vec<u8>,
 }
 
 /// Runs the cases of one shard that are not yet in `options.out`, appending each row as
 /// it finishes; `progress(done, total)` is told after every case. Writes the sorted table.
+///
+/// `stop` is polled after every integrator step: once true, the running cases end at a
+/// whole row without being recorded, no other case starts, and the rows of the finished
+/// cases stay in `OUT.csv.partial` for a rerun to resume ([`RunReport::stopped`]).
+/// Cases are taken from the shard's range as workers free up; nothing the size of the
+/// case list is allocated.
 pub fn run(
     plan: &SweepPlan,
     options: &RunOptions,
+    stop: &(dyn Fn() -> bool + Sync),
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RunReport, SweepError> {
     use rayon::prelude::*;
     let range = options.shard.range(plan.len());
     let sidecar = store::sidecar_for(&plan.file, &plan.hash, options.shard, plan.len());
     let output = store::Output::open(&options.out, table::header_line(plan), &sidecar)?;
-    let todo: Vec<usize> = range.clone().filter(|&i| !output.is_done(i)).collect();
-    let resumed = range.len() - todo.len();
+    let resumed = output.done_count();
+    let resumed_from = output.resumed_from().to_path_buf();
     if let Some(dir) = &options.tables {
         std::fs::create_dir_all(dir).map_err(|io| crate::SamError::Write {
             path: dir.clone(),
@@ -257,20 +274,27 @@ pub fn run(
     let state = Mutex::new((output, resumed, None::<SweepError>));
     let width = plan.len().saturating_sub(1).to_string().len();
     progress(resumed, range.len());
+    let case_options = CaseOptions {
+        force: options.force,
+        stop,
+        tables: options.tables.as_deref().map(|dir| (dir, width)),
+    };
     pool.install(|| {
-        todo.par_iter().for_each(|&index| {
-            if state.lock().map(|s| s.2.is_some()).unwrap_or(true) {
-                return; // an output error stopped the sweep
+        range.clone().into_par_iter().for_each(|index| {
+            let skip = state
+                .lock()
+                .map(|s| s.2.is_some() || s.0.is_done(index))
+                .unwrap_or(true);
+            if skip || stop() {
+                return; // done before, an output error stopped the sweep, or a signal
             }
-            let (row, trajectories) = run_case_with_tables(plan, index);
-            let tables = options
-                .tables
-                .as_deref()
-                .map(|dir| write_tables(plan, dir, index, width, &trajectories))
-                .transpose();
-            let line = table::row_line(plan, &row);
+            let row = match run_case_with(plan, index, &case_options) {
+                Ok(Some(row)) => Ok(row),
+                Ok(None) => return, // stopped mid-case: not recorded
+                Err(e) => Err(SweepError::Sam(e)),
+            };
             if let Ok(mut s) = state.lock() {
-                let result = tables.and_then(|_| s.0.append(index, line));
+                let result = row.and_then(|row| s.0.append(index, table::row_line(plan, &row)));
                 match result {
                     Ok(()) => {
                         s.1 += 1;
@@ -283,15 +307,30 @@ pub fn run(
             }
         })
     });
-    let (output, _, error) = state.into_inner().map_err(|_| SweepError::Resume {
+    let (output, done, error) = state.into_inner().map_err(|_| SweepError::Resume {
         file: options.out.display().to_string(),
         reason: "a worker thread panicked".into(),
     })?;
     if let Some(e) = error {
         return Err(e);
     }
-    let bytes = output.finish()?;
-    let failed = table::SweepTable::parse(&bytes)
+    let mut report = RunReport {
+        cases: range.len(),
+        resumed,
+        resumed_from,
+        done,
+        failed: 0,
+        threads: pool.current_num_threads(),
+        stopped: false,
+        table: Vec::new(),
+    };
+    if done < range.len() {
+        output.keep_partial()?;
+        report.stopped = true;
+        return Ok(report);
+    }
+    report.table = output.finish()?;
+    report.failed = table::SweepTable::parse(&report.table)
         .ok()
         .and_then(|t| {
             let k = t.header.iter().position(|h| h == "status")?;
@@ -303,29 +342,5 @@ pub fn run(
             )
         })
         .unwrap_or(0);
-    Ok(RunReport {
-        cases: range.len(),
-        resumed,
-        failed,
-        threads: pool.current_num_threads(),
-        table: bytes,
-    })
-}
-
-fn write_tables(
-    plan: &SweepPlan,
-    dir: &Path,
-    index: usize,
-    width: usize,
-    trajectories: &[crate::integrate::Trajectory],
-) -> Result<(), SweepError> {
-    for traj in trajectories {
-        let name = if trajectories.len() > 1 {
-            format!("case_{index:0width$}_{}.csv", traj.model)
-        } else {
-            format!("case_{index:0width$}.csv")
-        };
-        crate::output::write_table(&dir.join(name), &traj.rows, &plan.coordinates)?;
-    }
-    Ok(())
+    Ok(report)
 }

@@ -19,9 +19,10 @@
 //! omega3 = { uniform = [-0.01, 0.01] }                   # a draw
 //! ```
 
-use super::cases::{Dist, Var, VarKind};
+use super::cases::{Dist, Var, VarKind, MAX_CASES};
 use super::{ModelChoice, SweepError, SweepPlan};
 use crate::input::RawSystem;
+use crate::integrate::SettingsError;
 use crate::overrides::Target;
 use crate::SamError;
 use serde::Deserialize;
@@ -157,6 +158,12 @@ impl SweepPlan {
             (true, Some(n)) if n < 1 => {
                 return Err(field("cases", format!("must be at least 1, found {n}")))
             }
+            (true, Some(n)) if n as u64 > MAX_CASES as u64 => {
+                return Err(field(
+                    "cases",
+                    format!("= {n} is more cases than a sweep may have ({MAX_CASES})"),
+                ))
+            }
             (true, Some(n)) => {
                 usize::try_from(n).map_err(|_| field("cases", "is too large".into()))?
             }
@@ -185,6 +192,24 @@ impl SweepPlan {
                 (false, None) => None,
             };
 
+        let sizes = vars.iter().filter_map(|v| match &v.kind {
+            VarKind::Grid(values) => Some(values.len()),
+            VarKind::Draw(_) => None,
+        });
+        let total = sizes
+            .chain([cases_per_point])
+            .try_fold(1_usize, |t, k| t.checked_mul(k).filter(|t| *t <= MAX_CASES));
+        if total.is_none() {
+            return Err(field(
+                "vary",
+                format!(
+                    "gives more cases than a sweep may have ({MAX_CASES}: the grids' sizes \
+                     multiplied, times `cases`); split it into several sweeps"
+                ),
+            ));
+        }
+        // The sweep's t_end and dt are checked as the sweep file's fields.
+        blame_settings(&base, &raw, file)?;
         // The unchanged system must pass every check before any case runs.
         let system = crate::model::System::from_raw(&base, system_file)?;
         if model != ModelChoice::Linear {
@@ -210,13 +235,6 @@ impl SweepPlan {
             text: text.to_string(),
             system_text: system_text.to_string(),
         };
-        let total = plan.grid_points().checked_mul(cases_per_point);
-        if total.is_none_or(|t| t > u32::MAX as usize) {
-            return Err(field(
-                "vary",
-                "gives more cases than sam can number (2^32)".into(),
-            ));
-        }
         let header = super::table::header(&plan);
         for v in &plan.vars {
             if header.iter().filter(|h| **h == v.name).count() > 1 {
@@ -228,6 +246,47 @@ impl SweepPlan {
         }
         Ok(plan)
     }
+}
+
+/// The integration settings with the sweep's t_end and dt applied, checked: a fault that
+/// a field of the sweep file causes is reported as that field's (file, field, reason),
+/// not as the system file's.
+fn blame_settings(base: &RawSystem, raw: &RawSweep, file: &str) -> Result<(), SweepError> {
+    if raw.t_end.is_none() && raw.dt.is_none() {
+        return Ok(());
+    }
+    let it = &base.integration;
+    let settings = crate::integrate::Integration {
+        t_end_s: it.t_end,
+        dt_s: it.dt,
+        rtol: it.rtol.unwrap_or(crate::integrate::DEFAULT_RTOL),
+        atol: it.atol.unwrap_or(crate::integrate::DEFAULT_ATOL),
+        method: crate::integrate::Method::Auto,
+    };
+    let Err(e) = settings.validate() else {
+        return Ok(());
+    };
+    let key = match (&e, raw.t_end, raw.dt) {
+        // A value of the system file's own (the sweep's were checked positive above).
+        (SettingsError::NotPositive { .. } | SettingsError::RtolOutOfRange { .. }, _, _) => {
+            return Ok(())
+        }
+        (_, _, Some(_)) => "dt",
+        (_, Some(_), None) => "t_end",
+        (_, None, None) => return Ok(()),
+    };
+    let reason = match e {
+        SettingsError::DtLongerThanEnd { dt_s, t_end_s } => format!(
+            "dt = {dt_s} s is longer than t_end = {t_end_s} s (t_end and dt are the sweep's \
+             where it gives them, else the system file's)"
+        ),
+        other => format!("{} {other}", e.setting().key()),
+    };
+    Err(SweepError::Field {
+        file: file.to_string(),
+        field: key.to_string(),
+        reason,
+    })
 }
 
 fn number(v: &toml::Value) -> Option<f64> {
@@ -334,6 +393,11 @@ fn range(table: &toml::Table) -> Result<Vec<f64>, String> {
         Some(toml::Value::Boolean(b)) => *b,
         Some(_) => return Err("`log` must be true or false".into()),
     };
+    if n > MAX_CASES as i64 {
+        return Err(format!(
+            "n = {n} is more points than a sweep may have cases ({MAX_CASES})"
+        ));
+    }
     if n < 2 {
         return Err(format!(
             "n = {n}: a range needs n >= 2 points (for one value write a list, `[{from}]`)"

@@ -107,6 +107,8 @@ pub struct Output {
     header_line: Vec<u8>,
     done: BTreeMap<usize, Vec<u8>>,
     partial: Option<std::fs::File>,
+    /// The file the finished cases were read from.
+    from: PathBuf,
 }
 
 impl Output {
@@ -151,6 +153,11 @@ impl Output {
             header_line,
             done: BTreeMap::new(),
             partial: None,
+            from: if partial.exists() || !out.exists() {
+                partial.clone()
+            } else {
+                out.to_path_buf()
+            },
         };
         if partial.exists() {
             let bytes = std::fs::read(&partial).map_err(|io| read_err(&partial, io))?;
@@ -194,6 +201,23 @@ impl Output {
     /// Whether case `index` is already in the table.
     pub fn is_done(&self, index: usize) -> bool {
         self.done.contains_key(&index)
+    }
+
+    /// The file the finished cases were read from: `OUT.csv.partial` (also when there
+    /// were none), or `OUT.csv` when it was complete.
+    pub fn resumed_from(&self) -> &Path {
+        &self.from
+    }
+
+    /// The sweep stopped before every case was done: the rows appended so far stay in
+    /// `OUT.csv.partial` (each written whole), for a rerun to resume.
+    pub fn keep_partial(mut self) -> Result<(), SweepError> {
+        let partial = partial_path(&self.out);
+        match self.partial.take() {
+            Some(f) => f.sync_data().map_err(|io| write_err(&partial, io)),
+            // Resumed from a complete OUT.csv and nothing appended: nothing to keep.
+            None => Ok(()),
+        }
     }
 
     /// Number of cases already in the table.

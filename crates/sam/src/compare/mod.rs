@@ -3,14 +3,23 @@
 //! Both models are integrated on the same grid with the same tolerances; the comparison
 //! reports the largest differences in α, q_r and q̇_r and the first time |Δα| exceeds a
 //! threshold (default 0.2°, the paper's figure for its example).
+//!
+//! The differences are accumulated row pair by row pair ([`Differences`]), so they need
+//! none of the rows in memory: [`lockstep`] runs the two models side by side over the
+//! output grid and streams both tables to disk (`sam compare`, `sam report`, sweeps of
+//! `model = "both"`); [`Comparison`] keeps both trajectories in memory as well (Python).
 
-use crate::engine::Model;
+use crate::engine::{Model, Row};
 use crate::exact::ExactModel;
 use crate::integrate::{integrate, Trajectory};
 use crate::linear::LinearModel;
 use crate::model::System;
 use crate::units::{with_unit, Unit};
 use crate::Result;
+
+pub mod lockstep;
+
+pub use lockstep::{lockstep, to_tables, PairRun};
 
 /// The paper's agreement figure for its example, degrees.
 pub const DEFAULT_THRESHOLD_DEG: f64 = 0.2;
@@ -27,13 +36,10 @@ pub fn rigid_body(system: &System) -> Result<Trajectory> {
     )
 }
 
-/// Differences between the two models over a run.
-#[derive(Debug, Clone)]
-pub struct Comparison {
-    /// The linear model's motion.
-    pub linear: Trajectory,
-    /// The exact model's motion.
-    pub exact: Trajectory,
+/// The largest differences between the two models over a run, accumulated pair of rows
+/// by pair of rows ([`Differences::push`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Differences {
     /// max |α_lin − α_exact|, deg.
     pub max_dalpha_deg: f64,
     /// Time of that maximum, s.
@@ -46,6 +52,119 @@ pub struct Comparison {
     pub threshold_deg: f64,
     /// First time |Δα| exceeded the threshold, if it did.
     pub first_exceed_s: Option<f64>,
+    /// Time of the last pair of rows, s.
+    pub t_end_s: f64,
+}
+
+impl Differences {
+    /// No rows yet, for `coordinates` coordinates, judged by `threshold_deg`.
+    pub fn new(threshold_deg: f64, coordinates: usize) -> Self {
+        Differences {
+            max_dalpha_deg: 0.0,
+            max_dalpha_time_s: 0.0,
+            max_dq: vec![0.0; coordinates],
+            max_dq_dot: vec![0.0; coordinates],
+            threshold_deg,
+            first_exceed_s: None,
+            t_end_s: 0.0,
+        }
+    }
+
+    /// Takes the next pair of rows (the linear model's `a`, the exact model's `b`, at the
+    /// same time).
+    pub fn push(&mut self, a: &Row, b: &Row) {
+        let d = (a.alpha_deg - b.alpha_deg).abs();
+        if d > self.max_dalpha_deg {
+            self.max_dalpha_deg = d;
+            self.max_dalpha_time_s = a.t_s;
+        }
+        if d > self.threshold_deg && self.first_exceed_s.is_none() {
+            self.first_exceed_s = Some(a.t_s);
+        }
+        for (r, (m, m_dot)) in self.max_dq.iter_mut().zip(&mut self.max_dq_dot).enumerate() {
+            *m = m.max((a.q[r] - b.q[r]).abs());
+            *m_dot = m_dot.max((a.q_dot[r] - b.q_dot[r]).abs());
+        }
+        self.t_end_s = a.t_s;
+    }
+
+    /// The differences as the terminal shows them (without the verdict), with units, one
+    /// figure a line, within 80 columns for coordinate names of up to 10 characters;
+    /// `units` are the coordinates' (see [`crate::units::coordinate_units`]).
+    pub fn render(&self, names: &[String], units: &[Unit]) -> String {
+        let mut out = String::new();
+        let mut line = |label: &str, value: String| out.push_str(&format!("{label:<20} {value}\n"));
+        line(
+            "max |delta alpha|",
+            format!(
+                "{} at t = {}",
+                with_unit(self.max_dalpha_deg, "deg"),
+                with_unit(self.max_dalpha_time_s, "s")
+            ),
+        );
+        for (r, name) in names.iter().enumerate() {
+            let (u, u_dot) = units
+                .get(r)
+                .map_or(("", ""), |u| (u.symbol(), u.rate_symbol()));
+            let (dq, dq_dot) = (
+                self.max_dq.get(r).copied().unwrap_or(0.0),
+                self.max_dq_dot.get(r).copied().unwrap_or(0.0),
+            );
+            line(&format!("max |delta {name}|"), with_unit(dq, u));
+            line(&format!("max |delta {name}_dot|"), with_unit(dq_dot, u_dot));
+        }
+        let threshold = format!("|delta alpha| > {}", with_unit(self.threshold_deg, "deg"));
+        match self.first_exceed_s {
+            Some(t) => line(&threshold, format!("first at t = {}", with_unit(t, "s"))),
+            None => line(&threshold, "never".into()),
+        }
+        out
+    }
+
+    /// The one-sentence verdict (one line; [`crate::summary::wrap`] folds it for a terminal).
+    pub fn verdict(&self) -> String {
+        let deg = |x: f64| with_unit(x, "deg");
+        let s = |x: f64| with_unit(x, "s");
+        match self.first_exceed_s {
+            None => format!(
+                "verdict: the linearized model is trustworthy for this motion: its alpha stays \
+                 within {} of the exact equations' (threshold {}) over 0..{}.",
+                deg(self.max_dalpha_deg),
+                deg(self.threshold_deg),
+                s(self.t_end_s)
+            ),
+            Some(t) => format!(
+                "verdict: the linearized model is NOT trustworthy beyond t = {}: |delta alpha| \
+                 exceeds {} there (max {} at t = {}); use the exact model or a smaller \
+                 disturbance.",
+                s(t),
+                deg(self.threshold_deg),
+                deg(self.max_dalpha_deg),
+                s(self.max_dalpha_time_s)
+            ),
+        }
+    }
+}
+
+/// Both runs held in memory, and their [`Differences`] (which a comparison dereferences
+/// to: `c.max_dalpha_deg`, `c.verdict()`). For callers that want the rows (Python); the
+/// CLI streams instead ([`to_tables`]).
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// The linear model's motion.
+    pub linear: Trajectory,
+    /// The exact model's motion.
+    pub exact: Trajectory,
+    /// Their differences.
+    pub differences: Differences,
+}
+
+impl std::ops::Deref for Comparison {
+    type Target = Differences;
+
+    fn deref(&self) -> &Differences {
+        &self.differences
+    }
 }
 
 impl Comparison {
@@ -68,87 +187,14 @@ impl Comparison {
     /// Compares two trajectories on the same grid.
     pub fn of(linear: Trajectory, exact: Trajectory, threshold_deg: f64) -> Self {
         let n = linear.rows.first().map_or(0, |r| r.q.len());
-        let mut c = Comparison {
-            max_dalpha_deg: 0.0,
-            max_dalpha_time_s: 0.0,
-            max_dq: vec![0.0; n],
-            max_dq_dot: vec![0.0; n],
-            threshold_deg,
-            first_exceed_s: None,
+        let mut differences = Differences::new(threshold_deg, n);
+        for (a, b) in linear.rows.iter().zip(&exact.rows) {
+            differences.push(a, b);
+        }
+        Comparison {
             linear,
             exact,
-        };
-        for (a, b) in c.linear.rows.iter().zip(&c.exact.rows) {
-            let d = (a.alpha_deg - b.alpha_deg).abs();
-            if d > c.max_dalpha_deg {
-                c.max_dalpha_deg = d;
-                c.max_dalpha_time_s = a.t_s;
-            }
-            if d > threshold_deg && c.first_exceed_s.is_none() {
-                c.first_exceed_s = Some(a.t_s);
-            }
-            for r in 0..n {
-                c.max_dq[r] = c.max_dq[r].max((a.q[r] - b.q[r]).abs());
-                c.max_dq_dot[r] = c.max_dq_dot[r].max((a.q_dot[r] - b.q_dot[r]).abs());
-            }
-        }
-        c
-    }
-
-    /// The differences as the terminal shows them (without the verdict), with units, one
-    /// figure a line, within 80 columns for coordinate names of up to 10 characters;
-    /// `units` are the coordinates' (see [`crate::units::coordinate_units`]).
-    pub fn render(&self, names: &[String], units: &[Unit]) -> String {
-        let mut out = String::new();
-        let mut line = |label: &str, value: String| out.push_str(&format!("{label:<20} {value}\n"));
-        line(
-            "max |delta alpha|",
-            format!(
-                "{} at t = {}",
-                with_unit(self.max_dalpha_deg, "deg"),
-                with_unit(self.max_dalpha_time_s, "s")
-            ),
-        );
-        for (r, name) in names.iter().enumerate() {
-            let (u, u_dot) = units
-                .get(r)
-                .map_or(("", ""), |u| (u.symbol(), u.rate_symbol()));
-            line(&format!("max |delta {name}|"), with_unit(self.max_dq[r], u));
-            line(
-                &format!("max |delta {name}_dot|"),
-                with_unit(self.max_dq_dot[r], u_dot),
-            );
-        }
-        let threshold = format!("|delta alpha| > {}", with_unit(self.threshold_deg, "deg"));
-        match self.first_exceed_s {
-            Some(t) => line(&threshold, format!("first at t = {}", with_unit(t, "s"))),
-            None => line(&threshold, "never".into()),
-        }
-        out
-    }
-
-    /// The one-sentence verdict (one line; [`crate::summary::wrap`] folds it for a terminal).
-    pub fn verdict(&self) -> String {
-        let t_end = self.linear.rows.last().map_or(0.0, |r| r.t_s);
-        let deg = |x: f64| with_unit(x, "deg");
-        let s = |x: f64| with_unit(x, "s");
-        match self.first_exceed_s {
-            None => format!(
-                "verdict: the linearized model is trustworthy for this motion: its alpha stays \
-                 within {} of the exact equations' (threshold {}) over 0..{}.",
-                deg(self.max_dalpha_deg),
-                deg(self.threshold_deg),
-                s(t_end)
-            ),
-            Some(t) => format!(
-                "verdict: the linearized model is NOT trustworthy beyond t = {}: |delta alpha| \
-                 exceeds {} there (max {} at t = {}); use the exact model or a smaller \
-                 disturbance.",
-                s(t),
-                deg(self.threshold_deg),
-                deg(self.max_dalpha_deg),
-                s(self.max_dalpha_time_s)
-            ),
+            differences,
         }
     }
 }

@@ -1,0 +1,144 @@
+//! `sam sweep`'s bounds, checked before any case runs: the work estimate (rows and
+//! stability-forced steps per case and in all, the number of cases) refused with its
+//! numbers unless `--force`, the hard limit on the number of cases (before anything the
+//! size of the case list is allocated), and a bad t_end or dt blamed on the sweep file.
+
+mod common;
+
+use common::{copy_example, sam, sam_ok, text};
+use std::path::Path;
+
+/// A folder holding the paper's example as `system.toml` and `sweep` as `sweep.toml`.
+fn setup(sweep: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("tempdir");
+    copy_example("nutation_damper.toml", dir.path(), "system.toml");
+    std::fs::write(dir.path().join("sweep.toml"), sweep).expect("sweep file");
+    dir
+}
+
+/// Runs `sam sweep sweep.toml -o out.csv EXTRA` expecting a refusal; returns stderr, and
+/// checks that nothing was written.
+fn refused(d: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["sweep", "sweep.toml", "-o", "out.csv"];
+    args.extend(extra);
+    let out = sam(&args, d);
+    let err = text(&out.stderr);
+    assert!(!out.status.success(), "accepted: {args:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    for f in ["out.csv", "out.csv.partial", "out.csv.sweep"] {
+        assert!(!d.join(f).exists(), "{f} written");
+    }
+    err
+}
+
+#[test]
+fn err_a_sweep_of_absurd_cases_is_refused_with_its_numbers_unless_forced() {
+    // One case of 10⁸ rows (it reached 7.9 GB when its rows were held).
+    let dir = setup("system = \"system.toml\"\nt_end = 1.0\ndt = 1e-8\n[vary]\nmu = [50.0]\n");
+    let err = refused(dir.path(), &[]);
+    assert!(
+        err.contains("sweep.toml: each case would integrate 100000001 rows (t_end / dt)")
+            && err.contains("needs --force"),
+        "{err}"
+    );
+    // A stiff spring: the steps, with the case and the time scale that forces them.
+    let dir = setup("system = \"system.toml\"\nt_end = 2000.0\n[vary]\nsigma = [50.0, 5e16]\n");
+    let err = refused(dir.path(), &[]);
+    assert!(
+        err.contains("sweep.toml: case 1 would take at least") && err.contains("--force"),
+        "{err}"
+    );
+    // Too many cases for one table.
+    let dir = setup(
+        "system = \"system.toml\"\nt_end = 10.0\n[vary]\nmu = { from = 1.0, to = 2.0, n = 1001 }\n\
+         sigma = { from = 1.0, to = 2.0, n = 1000 }\n",
+    );
+    let err = refused(dir.path(), &[]);
+    assert!(
+        err.contains("the sweep has 1001000 cases, more than 1000000")
+            && err.contains("--shard K/N"),
+        "{err}"
+    );
+    // So many rows in all.
+    let dir = setup(
+        "system = \"system.toml\"\nt_end = 2000.0\ndt = 0.001\n[vary]\nmu = { from = 1.0, to = \
+         2.0, n = 6000 }\n",
+    );
+    let err = refused(dir.path(), &[]);
+    assert!(
+        err.contains("the sweep would integrate 1.20e10 rows"),
+        "{err}"
+    );
+}
+
+#[test]
+fn regress_force_is_an_option_of_sweep_and_an_ordinary_sweep_states_its_work() {
+    let dir = setup("system = \"system.toml\"\nt_end = 20.0\n[vary]\nmu = [50.0, 100.0]\n");
+    let d = dir.path();
+    let out = sam_ok(&["sweep", "sweep.toml", "-o", "out.csv", "--force"], d);
+    assert!(
+        out.contains("work             21 rows a case, at least")
+            && out.contains("(stiffest of 2 sampled: case")
+            && out.contains("42 rows in all"),
+        "{out}"
+    );
+    assert!(d.join("out.csv").exists());
+}
+
+#[test]
+fn err_more_cases_than_a_sweep_may_have_are_refused_before_allocating() {
+    // 10⁹ cases (it reached 627 MB before anything ran): refused at once, even forced.
+    let dir = setup(
+        "system = \"system.toml\"\n[vary]\nmu = { from = 1.0, to = 2.0, n = 31623 }\nsigma = { \
+         from = 1.0, to = 2.0, n = 31623 }\n",
+    );
+    let err = refused(dir.path(), &["--force"]);
+    assert!(
+        err.contains("sweep.toml: field `vary`: gives more cases than a sweep may have (10000000"),
+        "{err}"
+    );
+    let dir =
+        setup("system = \"system.toml\"\n[vary]\nmu = { from = 1.0, to = 2.0, n = 1000000000 }\n");
+    let err = refused(dir.path(), &["--force"]);
+    assert!(
+        err.contains("field `vary.mu`: n = 1000000000 is more points than a sweep may have"),
+        "{err}"
+    );
+    let dir = setup(
+        "system = \"system.toml\"\ncases = 1000000000\nseed = 1\n[vary]\nmu = { normal = [1.0, 0.1] }\n",
+    );
+    let err = refused(dir.path(), &["--force"]);
+    assert!(
+        err.contains("field `cases`: = 1000000000 is more cases"),
+        "{err}"
+    );
+}
+
+#[test]
+fn err_a_bad_t_end_or_dt_of_the_sweep_is_blamed_on_the_sweep_file() {
+    for (body, expected) in [
+        (
+            "dt = 5.0\nt_end = 2.0\n",
+            "sweep.toml: field `dt`: dt = 5 s is longer than t_end = 2 s",
+        ),
+        (
+            // The system file's dt is 1 s.
+            "t_end = 0.5\n",
+            "sweep.toml: field `t_end`: dt = 1 s is longer than t_end = 0.5 s",
+        ),
+        (
+            "dt = 1e-300\n",
+            "sweep.toml: field `dt`: dt with t_end gives 2.0e303 output rows",
+        ),
+    ] {
+        let dir = setup(&format!(
+            "system = \"system.toml\"\n{body}[vary]\nmu = [50.0]\n"
+        ));
+        let err = refused(dir.path(), &["--force"]);
+        assert!(err.contains(expected), "{body}\n---\n{err}");
+        assert!(
+            !err.contains("system.toml"),
+            "blames the system file: {err}"
+        );
+    }
+}

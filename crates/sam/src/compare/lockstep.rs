@@ -1,0 +1,205 @@
+//! The two models run side by side over the output grid, so that a comparison needs no
+//! rows in memory: [`lockstep`] integrates the first engine on a second thread and hands
+//! its rows through a bounded channel ([`CHANNEL_ROWS`]) to the integration of the second
+//! on the caller's thread, pairing the rows of equal time. [`to_tables`] streams both
+//! tables to disk (`DIR/linear.csv.partial`, renamed when complete, as `sam run` does),
+//! accumulating both summaries and the [`Differences`] pair by pair and keeping a thinned
+//! set of pairs for the plots, so memory stays bounded whatever the number of rows.
+//!
+//! Each model's integration is exactly the one it would get alone (the drivers are
+//! deterministic), so the figures equal those of two runs one after the other.
+
+use super::Differences;
+use crate::engine::{Engine, Model, Row};
+use crate::error::Result;
+use crate::integrate::{stream, Control, Flow, Integration, Stats};
+use crate::model::System;
+use crate::run::Thinning;
+use crate::summary::{Accumulator, Summary};
+use crate::table_file::TableFile;
+use std::path::{Path, PathBuf};
+
+/// Rows the first model may run ahead of the second (the channel between them).
+pub const CHANNEL_ROWS: usize = 256;
+
+/// What [`lockstep`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lockstep {
+    /// Pairs of rows handed on.
+    pub pairs: u64,
+    /// Each model's integrator statistics (first, second).
+    pub stats: [Stats; 2],
+}
+
+/// Integrates `first` (on a thread of its own) and `second` (on this one) with the same
+/// `settings`, calling `on_pair(row_first, row_second)` for every grid row in order.
+///
+/// Both runs poll `control.stop` and get `control.max_steps` each; `control.progress` is
+/// told the second's time. The pairing ends at the first row either run does not produce
+/// (a stop, or `on_pair` saying [`Flow::Stop`]): compare [`Lockstep::pairs`] with
+/// [`Integration::rows`] to see whether the run is complete. An integration failure of
+/// either model is returned (the second's first, as it is the one on this thread).
+pub fn lockstep(
+    first: &(dyn Engine + Sync),
+    second: &dyn Engine,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_pair: &mut dyn FnMut(Row, Row) -> Result<Flow>,
+) -> Result<Lockstep> {
+    let (stop, max_steps) = (control.stop, control.max_steps);
+    std::thread::scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Row>(CHANNEL_ROWS);
+        let producer = scope.spawn(move || {
+            let mut quiet = |_: f64| {};
+            let mut own = Control {
+                max_steps,
+                stop,
+                progress: &mut quiet,
+            };
+            // A closed channel (the second run ended) ends this run too.
+            stream(first, settings, &mut own, &mut |row| {
+                Ok(match tx.send(row) {
+                    Ok(()) => Flow::Continue,
+                    Err(_) => Flow::Stop,
+                })
+            })
+        });
+        let mut pairs = 0_u64;
+        let second_stats = stream(second, settings, control, &mut |row| match rx.recv() {
+            Ok(a) => {
+                pairs += 1;
+                on_pair(a, row)
+            }
+            Err(_) => Ok(Flow::Stop),
+        });
+        drop(rx);
+        let first_stats = match producer.join() {
+            Ok(s) => s,
+            Err(panic) => std::panic::resume_unwind(panic),
+        };
+        Ok(Lockstep {
+            pairs,
+            stats: [first_stats?, second_stats?],
+        })
+    })
+}
+
+/// What [`to_tables`] did.
+#[derive(Debug, Clone)]
+pub struct PairRun {
+    /// The summaries of the rows written (linear, exact).
+    pub summaries: [Summary; 2],
+    /// The differences over the rows written.
+    pub differences: Differences,
+    /// Each model's integrator statistics (linear, exact).
+    pub stats: [Stats; 2],
+    /// Rows in each table.
+    pub rows: u64,
+    /// The tables: as asked for if complete, else their `.partial` files.
+    pub tables: [PathBuf; 2],
+    /// Whether both runs reached t_end (and the tables were renamed into place).
+    pub complete: bool,
+    /// Pairs of rows of equal time kept for plots ([`Thinning`], tracking α of both, Δα
+    /// and each q_r of both); empty unless asked for.
+    pub kept: Vec<(Row, Row)>,
+}
+
+impl PairRun {
+    /// The kept rows of one model (0 linear, 1 exact), for a figure.
+    pub fn kept_rows(&self, model: usize) -> Vec<Row> {
+        self.kept
+            .iter()
+            .map(|(a, b)| if model == 0 { a.clone() } else { b.clone() })
+            .collect()
+    }
+}
+
+/// Integrates the linear model of `system` and the exact model `exact` in lockstep with
+/// `settings`, streaming their tables to `tables` (linear, exact) through `.partial`
+/// files, judged by `threshold_deg`, keeping pairs for plots if `keep`.
+///
+/// A stop ([`Control::stop`]) keeps both partial tables (`complete` false); an
+/// integration failure keeps them too and says so in the error.
+pub fn to_tables(
+    system: &System,
+    exact: &(dyn Engine + Sync),
+    settings: &Integration,
+    tables: [&Path; 2],
+    threshold_deg: f64,
+    control: &mut Control<'_>,
+    keep: bool,
+) -> Result<PairRun> {
+    let linear = crate::linear::LinearModel::new(system);
+    let names = system.coordinates();
+    let n = names.len();
+    let mut files = [
+        TableFile::create(tables[0], names, false)?,
+        TableFile::create(tables[1], names, true)?,
+    ];
+    let mut summaries = [
+        Accumulator::new(Model::Linear),
+        Accumulator::new(Model::Exact),
+    ];
+    let mut differences = Differences::new(threshold_deg, n);
+    let mut thinning = Thinning::tracking(settings.rows(), 3 + 2 * n, keep);
+    let result = lockstep(&linear, exact, settings, control, &mut |a, b| {
+        files[0].write_row(&a)?;
+        files[1].write_row(&b)?;
+        summaries[0].push(&a);
+        summaries[1].push(&b);
+        differences.push(&a, &b);
+        thinning.push_with((a, b), pair_value);
+        Ok(Flow::Continue)
+    });
+    let [linear_file, exact_file] = files;
+    let rows = linear_file.rows();
+    let step = match result {
+        Ok(step) => step,
+        Err(e) => {
+            let kept = [linear_file.keep_partial()?, exact_file.keep_partial()?];
+            let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
+            return Err(e.with_advice(&format!(
+                "{advice}. {} computed of each model are kept in {} and {}",
+                rows_phrase(rows),
+                kept[0].display(),
+                kept[1].display()
+            )));
+        }
+    };
+    let complete = step.pairs == settings.rows();
+    let tables = if complete {
+        [linear_file.finish()?, exact_file.finish()?]
+    } else {
+        [linear_file.keep_partial()?, exact_file.keep_partial()?]
+    };
+    let [l, e] = summaries;
+    Ok(PairRun {
+        summaries: [l.finish(), e.finish()],
+        differences,
+        stats: step.stats,
+        rows,
+        tables,
+        complete,
+        kept: thinning.finish(),
+    })
+}
+
+/// "The 1 row", "The 12 rows".
+pub fn rows_phrase(rows: u64) -> String {
+    match rows {
+        1 => "The 1 row".to_string(),
+        k => format!("The {k} rows"),
+    }
+}
+
+/// The quantities a pair's thinning tracks: α of both, Δα, then q_r of both.
+fn pair_value((a, b): &(Row, Row), i: usize) -> f64 {
+    let n = a.q.len();
+    match i {
+        0 => a.alpha_deg,
+        1 => b.alpha_deg,
+        2 => a.alpha_deg - b.alpha_deg,
+        i if i < 3 + n => a.q[i - 3],
+        i => b.q.get(i - 3 - n).copied().unwrap_or(0.0),
+    }
+}
