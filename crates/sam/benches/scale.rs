@@ -106,6 +106,12 @@ fn family(label: &str, sizes: &[(usize, String)], batches: usize) -> Vec<(usize,
 
 /// The exact model's cost per evaluation on spring chains; prints `exact slope: X`.
 fn exact_family(batches: usize) {
+    let paper = System::from_toml_str(sam::problems::NUTATION_DAMPER, "nd.toml").expect("valid");
+    let engine = ExactModel::new(&paper).expect("functions form");
+    println!(
+        "exact model, paper example (n = 1): {:.3} µs per RHS",
+        per_rhs_s(&engine, 1, batches) * 1e6
+    );
     println!("exact model, spring chains (one coordinate per particle)");
     let mut points = Vec::new();
     for n in [12usize, 25, 50, 100] {

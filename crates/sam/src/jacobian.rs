@@ -9,13 +9,13 @@
 //! The same equations as [`Engine::rhs`](crate::engine::Engine::rhs):
 //!
 //! - linear ([`LinearModel`]): η = Cᵀ(ε) H (47), ω from (46), q̈ from (54), ε̇ from (48);
-//! - exact ([`ExactModel`]): q̈ and ω̇ from (16) and (19), ε̇ from (48), Ẇ = D_r q̇_r.
+//! - exact ([`ExactModel`]): η = Cᵀ(ε) H (47), ω from (16), q̈ from (19), ε̇ from (48),
+//!   Ẇ = D_r q̇_r.
 
 use crate::attitude::{direction_cosines, euler_parameter_rates};
 use crate::exact::ExactModel;
 use crate::linear::LinearModel;
 use crate::scalar::Real;
-use nalgebra::Vector3;
 use num_dual::Dual64;
 
 /// The dual state y + ε v.
@@ -50,18 +50,20 @@ pub(crate) fn linear_times(model: &LinearModel, y: &[f64], v: &[f64], jv: &mut [
     derivatives(&f, jv);
 }
 
-/// J(y)·v for the exact model, state (ε, q, q̇, ω, W).
+/// J(y)·v for the exact model, state (ε, q, q̇, W).
 pub(crate) fn exact_times(model: &ExactModel, y: &[f64], v: &[f64], jv: &mut [f64]) {
-    let n = (y.len() - 8) / 2;
+    let n = (y.len() - 5) / 2;
     let yd = seeded(y, v);
-    let w = Vector3::new(yd[4 + 2 * n], yd[5 + 2 * n], yd[6 + 2 * n]);
-    let p = model.point_at(&yd[4..4 + n], &yd[4 + n..4 + 2 * n], &w); // (16), (19)
+    let e = eps(&yd);
+    let h_n = model.angular_momentum_n().map(Dual64::from);
+    let eta = direction_cosines(&e).transpose() * h_n; // η = Cᵀ H, (47)
+    let mut ws = model.dual_workspace();
+    model.evaluate(&mut ws, &yd[4..4 + n], &yd[4 + n..4 + 2 * n], &eta); // (16), (19)
     let mut f = vec![Dual64::from(0.0); y.len()];
-    f[..4].copy_from_slice(&euler_parameter_rates(&eps(&yd), &w)); // (48)
+    f[..4].copy_from_slice(&euler_parameter_rates(&e, &ws.omega)); // (48)
     f[4..4 + n].copy_from_slice(&yd[4 + n..4 + 2 * n]);
-    f[4 + n..4 + 2 * n].copy_from_slice(p.q_ddot.as_slice());
-    f[4 + 2 * n..7 + 2 * n].copy_from_slice(p.omega_dot.as_slice());
-    f[7 + 2 * n] = p.power_w;
+    f[4 + n..4 + 2 * n].copy_from_slice(&ws.q_ddot);
+    f[4 + 2 * n] = ws.power_w;
     derivatives(&f, jv);
 }
 

@@ -132,42 +132,67 @@ impl FunctionGeometry {
     /// ∂/∂q_a, ∂/∂q_b and ∂²/∂q_a∂q_b. With `T` a dual number (q itself carrying a
     /// derivative), the hyper-dual numbers nest over it: the jet's own derivative follows.
     pub fn jet<T: Real>(&self, q: &[T]) -> BodyJet<T> {
-        let k = self.deps.len();
         let mut jet = BodyJet::zero(self.deps.clone());
-        for (i, e) in self.position.iter().enumerate() {
-            jet.g[i] = e.eval(q);
+        let mut hyper: Vec<HyperDual<T>> = q.iter().map(|&x| HyperDual::from_re(x)).collect();
+        self.jet_into(q, &mut hyper, &mut jet);
+        jet
+    }
+
+    /// [`FunctionGeometry::jet`] into `jet`, allocating nothing: `jet` must have been made
+    /// for this geometry (`BodyJet::zero(self.deps.clone())`, or an earlier call), and
+    /// `hyper` must hold q as hyper-dual numbers with zero derivative parts (each body sets
+    /// and clears only its own seeds, so one `hyper` serves every body of an evaluation).
+    pub fn jet_into<T: Real>(&self, q: &[T], hyper: &mut [HyperDual<T>], jet: &mut BodyJet<T>) {
+        let k = self.deps.len();
+        let rotates = !matches!(self.orientation, Orientation::Fixed);
+        if k == 0 || !rotates {
+            let beta = self.orientation.eval(q);
+            jet.beta = Matrix3::from_fn(|i, j| beta[i][j]);
         }
-        let beta = self.orientation.eval(q);
-        jet.beta = Matrix3::from_fn(|i, j| beta[i][j]);
-        let mut qd: Vec<HyperDual<T>> = q.iter().map(|&x| HyperDual::from_re(x)).collect();
+        if k == 0 {
+            for (i, e) in self.position.iter().enumerate() {
+                jet.g[i] = e.eval(q);
+            }
+        }
         let (zero, one) = (T::from(0.0), T::from(1.0));
         for a in 0..k {
             for b in a..k {
                 let (ga, gb) = (self.deps[a], self.deps[b]);
-                qd[ga].eps1 = one;
-                qd[gb].eps2 = one;
+                hyper[ga].eps1 = one;
+                hyper[gb].eps2 = one;
+                let first = a == 0 && b == 0; // the values ride along the first evaluation
                 for (i, e) in self.position.iter().enumerate() {
-                    let v = e.eval(&qd);
+                    let v = e.eval(hyper);
+                    if first {
+                        jet.g[i] = v.re;
+                    }
                     jet.g_r[a][i] = v.eps1;
                     jet.g_r[b][i] = v.eps2;
                     jet.g_rs[a][b][i] = v.eps1eps2;
                     jet.g_rs[b][a][i] = v.eps1eps2;
                 }
-                let m = self.orientation.eval(&qd);
-                for i in 0..3 {
-                    for j in 0..3 {
-                        jet.beta_r[a][(i, j)] = m[i][j].eps1;
-                        jet.beta_r[b][(i, j)] = m[i][j].eps2;
-                        jet.beta_rs[a][b][(i, j)] = m[i][j].eps1eps2;
-                        jet.beta_rs[b][a][(i, j)] = m[i][j].eps1eps2;
+                if rotates {
+                    let m = self.orientation.eval(hyper);
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            if first {
+                                jet.beta[(i, j)] = m[i][j].re;
+                            }
+                            jet.beta_r[a][(i, j)] = m[i][j].eps1;
+                            jet.beta_r[b][(i, j)] = m[i][j].eps2;
+                            jet.beta_rs[a][b][(i, j)] = m[i][j].eps1eps2;
+                            jet.beta_rs[b][a][(i, j)] = m[i][j].eps1eps2;
+                        }
                     }
                 }
-                qd[ga].eps1 = zero;
-                qd[gb].eps2 = zero;
+                hyper[ga].eps1 = zero;
+                hyper[gb].eps2 = zero;
             }
         }
-        jet.derive_omega();
-        jet
+        // A body fixed in B keeps zero β_{,r}, β_{,rs}, ω_{,r}, ω_{,rs} (as made).
+        if rotates && k > 0 {
+            jet.derive_omega();
+        }
     }
 }
 
@@ -207,31 +232,27 @@ impl<T: Real> BodyJet<T> {
     /// The same body described in a rotated frame B' whose axes are the columns of `r`
     /// (given in B): every vector v becomes rᵀv and β becomes rᵀβ.
     pub fn rotated(&self, r: &Mat3) -> Self {
+        let mut jet = self.clone();
+        jet.rotate(r);
+        jet
+    }
+
+    /// [`BodyJet::rotated`] in place.
+    pub fn rotate(&mut self, r: &Mat3) {
         let rt: Matrix3<T> = r.transpose().map(T::from);
-        let v = |x: &Vector3<T>| rt * x;
-        let m = |x: &Matrix3<T>| rt * x;
-        BodyJet {
-            deps: self.deps.clone(),
-            g: v(&self.g),
-            g_r: self.g_r.iter().map(v).collect(),
-            g_rs: self
-                .g_rs
-                .iter()
-                .map(|row| row.iter().map(v).collect())
-                .collect(),
-            beta: m(&self.beta),
-            beta_r: self.beta_r.iter().map(m).collect(),
-            beta_rs: self
-                .beta_rs
-                .iter()
-                .map(|row| row.iter().map(m).collect())
-                .collect(),
-            omega_r: self.omega_r.iter().map(v).collect(),
-            omega_rs: self
-                .omega_rs
-                .iter()
-                .map(|row| row.iter().map(v).collect())
-                .collect(),
+        let vectors = std::iter::once(&mut self.g)
+            .chain(self.g_r.iter_mut())
+            .chain(self.g_rs.iter_mut().flatten())
+            .chain(self.omega_r.iter_mut())
+            .chain(self.omega_rs.iter_mut().flatten());
+        for v in vectors {
+            *v = rt * *v;
+        }
+        let matrices = std::iter::once(&mut self.beta)
+            .chain(self.beta_r.iter_mut())
+            .chain(self.beta_rs.iter_mut().flatten());
+        for m in matrices {
+            *m = rt * *m;
         }
     }
 }

@@ -302,7 +302,11 @@ impl Expr {
     /// If `vars` is shorter than the scope the expression was parsed in; the checked model
     /// always passes full slices.
     pub fn eval<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T]) -> T {
-        if self.max_stack <= SMALL_STACK {
+        // Most expressions need a few slots: a short stack costs less to set up.
+        if self.max_stack <= 4 {
+            let mut stack = [T::from(0.0); 4];
+            run(&self.ops, vars, &mut stack)
+        } else if self.max_stack <= SMALL_STACK {
             let mut stack = [T::from(0.0); SMALL_STACK];
             run(&self.ops, vars, &mut stack)
         } else {

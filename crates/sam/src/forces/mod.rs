@@ -51,14 +51,18 @@ impl Quadratic {
     /// Adds V_{,u} = (K x)_u to `v_u` and D_u = −(C ẋ)_u to `d_u` (both indexed like q),
     /// over `f64` or a dual number.
     pub fn add_generalized<T: Real>(&self, q: &[T], q_dot: &[T], v_u: &mut [T], d_u: &mut [T]) {
-        let m = self.stiffness.nrows();
-        let mut kx = vec![T::from(0.0); m];
-        let mut cx = vec![T::from(0.0); m];
-        T::gemv(&mut kx, &self.stiffness, self.block(q), false);
-        T::gemv(&mut cx, &self.damping, self.block(q_dot), false);
-        for a in 0..m {
-            v_u[self.offset + a] += kx[a];
-            d_u[self.offset + a] -= cx[a];
+        let (x, xd) = (self.block(q), self.block(q_dot));
+        for (a, (v, d)) in v_u[self.offset..]
+            .iter_mut()
+            .zip(&mut d_u[self.offset..])
+            .take(x.len())
+            .enumerate()
+        {
+            // K is symmetric: its column a (contiguous) is its row a.
+            for (b, (&xb, &xdb)) in x.iter().zip(xd).enumerate() {
+                *v += xb * self.stiffness[(b, a)];
+                *d -= xdb * self.damping[(a, b)];
+            }
         }
     }
 }
@@ -141,23 +145,75 @@ impl Forces {
     /// or a dual number.
     pub fn generalized<T: Real>(&self, q: &[T], q_dot: &[T]) -> (Vec<T>, Vec<T>) {
         let n = q.len();
-        match self {
-            Forces::Functions {
-                potential,
-                dissipation,
-                quadratic,
-            } => {
-                let x = [q, q_dot].concat();
-                let mut d_u: Vec<T> = dissipation.iter().map(|d| d.eval(&x)).collect();
-                let mut v_u = gradient(potential, &x, n, 0);
-                for b in quadratic {
-                    b.add_generalized(q, q_dot, &mut v_u, &mut d_u);
-                }
-                (v_u, d_u)
+        let mut scratch = self.scratch(n);
+        let (mut v_u, mut d_u) = (vec![T::from(0.0); n], vec![T::from(0.0); n]);
+        self.generalized_into(q, q_dot, &mut scratch, &mut v_u, &mut d_u);
+        (v_u, d_u)
+    }
+
+    /// Buffers for [`Forces::generalized_into`] over n coordinates.
+    pub fn scratch<T: Real>(&self, n: usize) -> ForceScratch<T> {
+        let used = match self {
+            Forces::Functions { potential, .. } => {
+                potential.vars_used().into_iter().filter(|&s| s < n).collect()
             }
-            Forces::Constants(_) => (vec![T::from(0.0); n], vec![T::from(0.0); n]),
+            Forces::Constants(_) => Vec::new(),
+        };
+        ForceScratch {
+            x: vec![T::from(0.0); 2 * n],
+            xd: vec![Dual::from_re(T::from(0.0)); 2 * n],
+            used,
         }
     }
+
+    /// [`Forces::generalized`] into `v_u` and `d_u` (length n, overwritten), allocating
+    /// nothing: `scratch` is [`Forces::scratch`]'s, made for the same n.
+    pub fn generalized_into<T: Real>(
+        &self,
+        q: &[T],
+        q_dot: &[T],
+        scratch: &mut ForceScratch<T>,
+        v_u: &mut [T],
+        d_u: &mut [T],
+    ) {
+        let n = q.len();
+        v_u.fill(T::from(0.0));
+        d_u.fill(T::from(0.0));
+        let Forces::Functions {
+            potential,
+            dissipation,
+            quadratic,
+        } = self
+        else {
+            return;
+        };
+        let ForceScratch { x, xd, used } = scratch;
+        x[..n].copy_from_slice(q);
+        x[n..].copy_from_slice(q_dot);
+        for (d, e) in d_u.iter_mut().zip(dissipation) {
+            *d = e.eval(x);
+        }
+        for (xd, &v) in xd.iter_mut().zip(x.iter()) {
+            *xd = Dual::from_re(v);
+        }
+        for &s in used.iter() {
+            xd[s].eps = T::from(1.0);
+            v_u[s] = potential.eval(xd).eps;
+            xd[s].eps = T::from(0.0);
+        }
+        for b in quadratic {
+            b.add_generalized(q, q_dot, v_u, d_u);
+        }
+    }
+}
+
+/// Reused buffers of [`Forces::generalized_into`]: the 2n slots (q, q̇) as values and as
+/// dual numbers, and the coordinates V uses.
+#[derive(Debug, Clone)]
+pub struct ForceScratch<T> {
+    x: Vec<T>,
+    xd: Vec<Dual<T>>,
+    used: Vec<usize>,
 }
 
 /// ∂e/∂x_{offset+s}, s = 0..n, at `x`, by forward dual numbers (skipping unused slots).

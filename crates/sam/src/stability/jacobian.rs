@@ -61,34 +61,36 @@ pub(super) fn linear(model: &LinearModel, system: &System, k: usize, omega: f64)
     }
 }
 
-/// The exact model in x = (q, q̇, ω) about q = q̇ = 0, ω = Ω b_k: f = (q̇, q̈, ω̇) from (16)
-/// and (19) ([`ExactModel`]'s own point evaluation); c from its η = I ω + h_r q̇_r, (14).
+/// The exact model in x = (η, q, q̇) about η = Ĩ_k Ω b_k, q = q̇ = 0, as the linear one:
+/// f = (η × ω, q̇, q̈), with ω from (16) and q̈ from (19) ([`ExactModel`]'s own evaluation).
 pub(super) fn exact(model: &ExactModel, system: &System, k: usize, omega: f64) -> Linearization {
     let n = system.n();
-    let dim = 2 * n + 3;
+    let dim = 3 + 2 * n;
     let mut x = vec![0.0; dim];
-    x[2 * n + k] = omega;
-    let eta_star = system.tilde().mass.inertia[(k, k)] * omega;
+    x[k] = system.tilde().mass.inertia[(k, k)] * omega;
     let mut j = DMatrix::zeros(dim, dim);
-    let mut c = DVector::zeros(dim);
+    let mut ws = model.dual_workspace();
     for col in 0..dim {
         let xd = seeded(&x, col);
-        let w = Vector3::new(xd[2 * n], xd[2 * n + 1], xd[2 * n + 2]);
-        let p = model.point_at(&xd[..n], &xd[n..2 * n], &w);
-        let f = xd[n..2 * n]
+        let eta = Vector3::new(xd[0], xd[1], xd[2]);
+        model.evaluate(&mut ws, &xd[3..3 + n], &xd[3 + n..3 + 2 * n], &eta);
+        let eta_dot = eta.cross(&ws.omega);
+        let f = eta_dot
             .iter()
-            .chain(p.q_ddot.iter())
-            .chain(p.omega_dot.iter());
+            .chain(&xd[3 + n..3 + 2 * n])
+            .chain(&ws.q_ddot);
         for (row, v) in f.enumerate() {
             j[(row, col)] = v.eps;
         }
-        c[col] = eta_star * p.eta[k].eps; // η*·∂η/∂x_col, η* = Ĩ_k Ω b_k
     }
+    // ½|η|²: its gradient is η itself.
+    let mut c = DVector::zeros(dim);
+    c[k] = x[k];
     Linearization {
         residual: residual(&j, &c),
         j,
         c,
-        spin_index: 2 * n + k,
+        spin_index: k,
     }
 }
 
