@@ -210,7 +210,8 @@ impl System {
             "exact" => {
                 let engine = ExactModel::new(&system).map_err(to_py)?;
                 let line = method_line(&engine);
-                (py.detach(|| integrate(&engine, &s, &mut |_| {})), line)
+                // Moved in: the engine keeps per-evaluation buffers, so it is Send, not Sync.
+                (py.detach(move || integrate(&engine, &s, &mut |_| {})), line)
             }
             other => {
                 return Err(PyValueError::new_err(format!(

@@ -2,6 +2,7 @@
 
 mod common;
 use common::*;
+use nalgebra::{Matrix3, Vector3};
 use sam::model::System;
 use sam::problems::{rigid_body, NUTATION_DAMPER};
 use sam::summary::Summary;
@@ -25,8 +26,73 @@ fn val_exact_rigid_body_matches_euler_equations() {
     assert!(sum.h_vector_drift < 1e-9 && sum.eps_norm_drift < 1e-9);
 }
 
+/// C = n_i·b_j from a quaternion (ε4 the scalar part), in the textbook form
+/// (ε4² − e·e) U + 2 e eᵀ + 2 ε4 [e]×, written here apart from sam's (47).
+fn rotation(eps: &[f64; 4]) -> Matrix3<f64> {
+    let e = Vector3::new(eps[0], eps[1], eps[2]);
+    Matrix3::identity() * (eps[3] * eps[3] - e.dot(&e))
+        + e * e.transpose() * 2.0
+        + e.cross_matrix() * (2.0 * eps[3])
+}
+
+/// Largest |H_N(t) − H_N(0)| / |H_N(0)| over the rows, H_N = C (I(q) ω + h_r(q) q̇_r)
+/// recomputed from each row's ε, ω, q and q̇ with `inertia_and_h`.
+fn h_drift_from_rows(
+    rows: &[sam::engine::Row],
+    inertia_and_h: impl Fn(&[f64]) -> (Matrix3<f64>, Vec<Vector3<f64>>),
+) -> f64 {
+    let h_of = |row: &sam::engine::Row| {
+        let (i, h) = inertia_and_h(&row.q);
+        let mut h_b = i * row.omega;
+        for (h_r, qd) in h.iter().zip(&row.q_dot) {
+            h_b += h_r * *qd;
+        }
+        rotation(&row.eps) * h_b
+    };
+    let h0 = h_of(&rows[0]);
+    rows.iter()
+        .map(|r| (h_of(r) - h0).norm() / h0.norm())
+        .fold(0.0, f64::max)
+}
+
+/// The exact model takes ω from the constant H; H recomputed from its output (ε, ω, x, ẋ)
+/// through the paper example's mass properties in closed form stays constant, and equals
+/// I(0) ω(0) at t = 0. Closed form: W's central inertia plus the reduced mass
+/// μ = m_W m_P / (m_W + m_P) at p = (x, a, 0) from W*, and h_x = μ p × p_,x = (0, 0, −μ a).
+#[test]
+fn val_exact_h_recomputed_in_closed_form_is_constant() {
+    let (m_w, m_p, a) = (5274.824, 52.748, 1.0);
+    let (l1, l2, l3) = (2.0, 0.948, 1.008);
+    let mu = m_w * m_p / (m_w + m_p);
+    let inertia_and_h = |q: &[f64]| {
+        let p = Vector3::new(q[0], a, 0.0);
+        let i_w = Matrix3::from_diagonal(&Vector3::new(
+            m_w * (l2 * l2 + l3 * l3) / 12.0,
+            m_w * (l3 * l3 + l1 * l1) / 12.0,
+            m_w * (l1 * l1 + l2 * l2) / 12.0,
+        ));
+        let i = i_w + (Matrix3::identity() * p.dot(&p) - p * p.transpose()) * mu;
+        (i, vec![Vector3::new(0.0, 0.0, -mu * a)])
+    };
+    let s = system(NUTATION_DAMPER);
+    let engine = sam::exact::ExactModel::new(&s).expect("functions form");
+    let (i0, _) = inertia_and_h(&[0.0]);
+    let h0 = i0 * Vector3::new(1.0, 0.1, 0.0);
+    assert!((engine.angular_momentum_n() - h0).norm() < 1e-12 * h0.norm());
+    let traj = run_exact(&s, 400.0, 1.0, 1e-11, 1e-13);
+    let x_max = traj.rows.iter().map(|r| r.q[0].abs()).fold(0.0, f64::max);
+    assert!(x_max > 0.1, "the damper must move: max |x| = {x_max}");
+    let drift = h_drift_from_rows(&traj.rows, inertia_and_h);
+    assert!(
+        drift < 1e-9,
+        "H recomputed from the rows drifts by {drift:e}"
+    );
+}
+
 /// H (a vector in N), the ε-norm and the energy balance T + V − W are conserved to tight
 /// tolerances, while energy is really dissipated (so the balance is not trivially met).
+/// H is recomputed from each row's state through `System::mass_properties` (the product
+/// rule sums of `mass.rs`), not through the exact model's own contracted terms.
 #[test]
 fn val_exact_conserves_momentum_and_balances_energy() {
     for (name, t_end) in [
@@ -42,6 +108,18 @@ fn val_exact_conserves_momentum_and_balances_energy() {
             sum.h_vector_drift < 1e-8,
             "{name}: H drift {}",
             sum.h_vector_drift
+        );
+        let needs = sam::mass::Needs {
+            inertia_rs: false,
+            m_s: false,
+        };
+        let drift = h_drift_from_rows(&traj.rows, |q| {
+            let mp = s.mass_properties(q, needs);
+            (mp.inertia, mp.h)
+        });
+        assert!(
+            drift < 1e-8,
+            "{name}: H recomputed from the rows drifts by {drift:e}"
         );
         assert!(
             sum.eps_norm_drift < 1e-8,

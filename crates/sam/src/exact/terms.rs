@@ -293,8 +293,8 @@ impl<T: Real> Terms<T> {
             i_dot_w += (w * (g.dot(&gd) * 2.0) - gd * gw - g * gd.dot(&w)) * m;
             for (a, &u) in d.iter().enumerate() {
                 let ga = j.g_r[a];
-                self.spin_terms[u] += (g.dot(&ga) * ww - w.dot(&ga) * gw) * m
-                    - w.dot(&gd.cross(&ga)) * (m * 2.0);
+                self.spin_terms[u] +=
+                    (g.dot(&ga) * ww - w.dot(&ga) * gw) * m - w.dot(&gd.cross(&ga)) * (m * 2.0);
             }
             if !body.rotational {
                 continue;
@@ -326,7 +326,13 @@ impl<T: Real> Terms<T> {
 
 impl<T: Real> BodyWork<T> {
     /// The body's jet at q, in B rotated by `rotation` if given.
-    fn jet_at(&mut self, body: &Body, rotation: Option<&Mat3>, q: &[T], hyper: &mut [HyperDual<T>]) {
+    fn jet_at(
+        &mut self,
+        body: &Body,
+        rotation: Option<&Mat3>,
+        q: &[T],
+        hyper: &mut [HyperDual<T>],
+    ) {
         match &body.geometry {
             Geometry::Functions(f) => f.jet_into(q, hyper, &mut self.jet),
             // An appendage's point forms its jet on demand (allocating; appendage/mod.rs).

@@ -26,7 +26,10 @@ fn val_contracted_terms_equal_the_materialized_ones() {
     // A hinged panel with two sliding dampers (rotational terms, ω_{,rs} ≠ 0), lumped booms
     // (g_{,rs} ≠ 0) and a spring chain (many bodies).
     let texts = [
-        ("two_dampers_and_panel.toml", example("two_dampers_and_panel.toml")),
+        (
+            "two_dampers_and_panel.toml",
+            example("two_dampers_and_panel.toml"),
+        ),
         ("spinning_booms.toml", example("spinning_booms.toml")),
         ("hinged_panel.toml", example("hinged_panel.toml")),
         ("chain.toml", crate::problems::spring_chain(6, 1.0, 0.1)),
@@ -55,10 +58,20 @@ fn val_contracted_terms_equal_the_materialized_ones() {
             let (w, s) = worst(pairs.into_iter());
             checks.push((what, w, s));
         };
-        push("I", t.inertia.iter().copied().zip(mp.inertia.iter().copied()).collect());
+        push(
+            "I",
+            t.inertia
+                .iter()
+                .copied()
+                .zip(mp.inertia.iter().copied())
+                .collect(),
+        );
         push(
             "h",
-            (0..n).flat_map(|u| (0..3).map(move |i| (u, i))).map(|(u, i)| (t.h[u][i], mp.h[u][i])).collect(),
+            (0..n)
+                .flat_map(|u| (0..3).map(move |i| (u, i)))
+                .map(|(u, i)| (t.h[u][i], mp.h[u][i]))
+                .collect(),
         );
         push("M", t.m.iter().copied().zip(mp.m.iter().copied()).collect());
         let mut hdot = Vector3::zeros();
@@ -69,7 +82,10 @@ fn val_contracted_terms_equal_the_materialized_ones() {
                 hdot += mp.h_ur[r][s_] * (qd[r] * qd[s_]);
             }
         }
-        push("Σ h_r,s q̇_r q̇_s", (0..3).map(|i| (t.hdot_qd[i], hdot[i])).collect());
+        push(
+            "Σ h_r,s q̇_r q̇_s",
+            (0..3).map(|i| (t.hdot_qd[i], hdot[i])).collect(),
+        );
         let idw = i_dot * w;
         push("İ ω", (0..3).map(|i| (t.i_dot_w[i], idw[i])).collect());
         let kappa: Vec<(f64, f64)> = (0..n)
@@ -96,13 +112,20 @@ fn val_contracted_terms_equal_the_materialized_ones() {
         push("½ω·I_,u ω − ω·(h_u,r − h_r,u) q̇_r", spin);
         for (what, w, scale) in checks {
             let floor = 1e-15 * mp.inertia.amax(); // round-off of terms that cancel to zero
-            assert!(w <= 1e-12 * scale + floor, "{file}: {what} off by {w:e} (scale {scale:e})");
+            assert!(
+                w <= 1e-12 * scale + floor,
+                "{file}: {what} off by {w:e} (scale {scale:e})"
+            );
             if scale > 0.0 {
                 exercised.insert(what);
             }
         }
     }
-    assert_eq!(exercised.len(), 7, "some term is zero on every system: {exercised:?}");
+    assert_eq!(
+        exercised.len(),
+        7,
+        "some term is zero on every system: {exercised:?}"
+    );
 }
 
 #[test]
@@ -115,7 +138,11 @@ fn val_ldl_solve_matches_lu_and_differentiates() {
     let mut a = a0.clone();
     let mut x = rhs.clone();
     assert!(ldl_solve(&mut a, &mut x));
-    let lu = a0.clone().lu().solve(&nalgebra::DVector::from_vec(rhs.clone())).unwrap();
+    let lu = a0
+        .clone()
+        .lu()
+        .solve(&nalgebra::DVector::from_vec(rhs.clone()))
+        .unwrap();
     for i in 0..n {
         assert!((x[i] - lu[i]).abs() < 1e-12 * lu.amax());
     }

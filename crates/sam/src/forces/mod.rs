@@ -154,9 +154,11 @@ impl Forces {
     /// Buffers for [`Forces::generalized_into`] over n coordinates.
     pub fn scratch<T: Real>(&self, n: usize) -> ForceScratch<T> {
         let used = match self {
-            Forces::Functions { potential, .. } => {
-                potential.vars_used().into_iter().filter(|&s| s < n).collect()
-            }
+            Forces::Functions { potential, .. } => potential
+                .vars_used()
+                .into_iter()
+                .filter(|&s| s < n)
+                .collect(),
             Forces::Constants(_) => Vec::new(),
         };
         ForceScratch {
