@@ -76,7 +76,7 @@ pub struct Tolerances {
     /// integration.atol).
     #[arg(long, value_name = "ATOL", allow_hyphen_values = true)]
     pub atol: Option<f64>,
-    /// Integration method (overrides the file's integration.method): auto picks bdf
+    /// Integration method (overrides the file's integration.method): auto picks esdirk34
     /// when the model is stiff at the output interval (docs/integration.md).
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
@@ -85,12 +85,15 @@ pub struct Tolerances {
 /// `--method`: the integration method.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
-    /// DOP853 unless the model is stiff at the output interval, then BDF.
+    /// DOP853 unless the model is stiff at the output interval, then ESDIRK34.
     Auto,
     /// Dormand-Prince 8(5,3), explicit.
     Dop853,
-    /// Backward differentiation formulas (orders 1-5), implicit: for stiff models.
+    /// Backward differentiation formulas (orders 1-5), implicit: for stiff, well-damped
+    /// models.
     Bdf,
+    /// ESDIRK34 (order 3, L-stable), implicit: for stiff models, lightly damped ones too.
+    Esdirk34,
 }
 
 impl MethodArg {
@@ -100,6 +103,7 @@ impl MethodArg {
             MethodArg::Auto => Method::Auto,
             MethodArg::Dop853 => Method::Dop853,
             MethodArg::Bdf => Method::Bdf,
+            MethodArg::Esdirk34 => Method::Esdirk34,
         }
     }
 }

@@ -112,8 +112,13 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
     let method = sam::integrate::choose(&settings, &engine.time_scales());
     println!("{}", sam::summary::method_line(&method));
     println!(
-        "steps            {} accepted, {} rejected, {} evaluations, {} Jacobians",
-        s.accepted_steps, s.rejected_steps, s.evaluations, s.jacobian_evaluations
+        "steps            {} accepted, {} rejected, {} evaluations, {} Jacobians, {} LU \
+         factorizations",
+        s.accepted_steps,
+        s.rejected_steps,
+        s.evaluations,
+        s.jacobian_evaluations,
+        s.lu_factorizations
     );
     println!("table            {} ({} rows)", out.display(), s.rows);
     if let Some(p) = &args.plot {

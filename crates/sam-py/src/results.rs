@@ -210,13 +210,15 @@ impl Run {
             .as_ref()
             .map_or(String::new(), |l| format!("{l}\n"));
         format!(
-            "{}{method}steps            {} accepted, {} rejected, {} evaluations, {} Jacobians\n",
+            "{}{method}steps            {} accepted, {} rejected, {} evaluations, {} Jacobians, \
+             {} LU factorizations\n",
             self.summary
                 .render(self.system.coordinates(), &coordinate_units(&self.system)),
             self.traj.accepted_steps,
             self.traj.rejected_steps,
             self.traj.evaluations,
-            self.traj.jacobian_evaluations
+            self.traj.jacobian_evaluations,
+            self.traj.lu_factorizations
         )
     }
 

@@ -150,7 +150,7 @@ impl System {
     }
 
     /// The file's integration settings: {"t_end": s, "dt": s, "rtol": .., "atol": ..,
-    /// "method": "auto" | "dop853" | "bdf"}.
+    /// "method": "auto" | "dop853" | "bdf" | "esdirk34"}.
     #[getter]
     fn integration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.integration();
@@ -178,7 +178,7 @@ impl System {
     /// ``model`` is ``"linear"`` (SAM's equations, linearized in q) or ``"exact"`` (the
     /// nonlinear equations; functions form only). ``t_end``, ``dt`` (s), ``rtol`` and
     /// ``atol`` override the file's ``[integration]``, and ``method`` (``"auto"``,
-    /// ``"dop853"`` or ``"bdf"``) its ``integration.method``. The GIL is released while
+    /// ``"dop853"``, ``"bdf"`` or ``"esdirk34"``) its ``integration.method``. The GIL is released while
     /// integrating.
     #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None, method = None))]
     #[allow(

@@ -1,4 +1,4 @@
-//! BDF against DOP853 on the paper's example and on a stiff boom, the choice
+//! BDF and ESDIRK34 against DOP853 on the paper's example and on stiff booms, the choice
 //! `integration.method = "auto"` makes and its explanation, and the time scales behind it
 //! (against hand formulas and the finite-element scaling law).
 
@@ -60,7 +60,8 @@ fn assert_meets_contract(what: &str, got: &[f64], reference: &[f64], rtol: f64) 
 }
 
 /// The paper's example over its whole 2000 s (α from 13.9° to 83°, about 300 nutation
-/// periods), linear and exact models: BDF and DOP853 both meet the contract at rtol 1e-7.
+/// periods), linear and exact models: BDF, ESDIRK34 and DOP853 all meet the contract at
+/// rtol 1e-7.
 #[test]
 fn val_bdf_agrees_with_dop853_on_the_paper_example() {
     let s = system(&example_text("nutation_damper.toml"));
@@ -69,11 +70,17 @@ fn val_bdf_agrees_with_dop853_on_the_paper_example() {
     let linear = LinearModel::new(&s);
     let (reference, _) = alpha(&linear, &base, Method::Dop853, 1e-13);
     let (dop, _) = alpha(&linear, &base, Method::Dop853, rtol);
-    let (bdf, stats) = alpha(&linear, &base, Method::Bdf, rtol);
     assert_meets_contract("linear, DOP853", &dop, &reference, rtol);
-    assert_meets_contract("linear, BDF", &bdf, &reference, rtol);
-    assert!(stats.jacobian_evaluations > 0 && stats.evaluations > stats.accepted_steps);
-    assert_eq!(stats.rows, 2001);
+    for method in [Method::Bdf, Method::Esdirk34] {
+        let (got, stats) = alpha(&linear, &base, method, rtol);
+        assert_meets_contract(&format!("linear, {method}"), &got, &reference, rtol);
+        assert!(stats.jacobian_evaluations > 0 && stats.evaluations > stats.accepted_steps);
+        assert!(
+            stats.lu_factorizations >= stats.jacobian_evaluations,
+            "{stats:?}"
+        );
+        assert_eq!(stats.rows, 2001);
+    }
 
     let exact = ExactModel::new(&s).expect("functions form");
     let short = Integration {
@@ -81,8 +88,10 @@ fn val_bdf_agrees_with_dop853_on_the_paper_example() {
         ..base
     };
     let (reference, _) = alpha(&exact, &short, Method::Dop853, 1e-13);
-    let (bdf, _) = alpha(&exact, &short, Method::Bdf, rtol);
-    assert_meets_contract("exact, BDF", &bdf, &reference, rtol);
+    for method in [Method::Bdf, Method::Esdirk34] {
+        let (got, _) = alpha(&exact, &short, method, rtol);
+        assert_meets_contract(&format!("exact, {method}"), &got, &reference, rtol);
+    }
 }
 
 /// "auto" keeps DOP853 for the paper's example and says why, with the numbers.
@@ -185,7 +194,7 @@ fn err_unknown_method_names_the_field_and_the_choices() {
     let msg = err.to_string();
     assert!(msg.contains("integration.method"), "{msg}");
     assert!(
-        msg.contains("must be \"auto\", \"dop853\" or \"bdf\", found \"rk4\""),
+        msg.contains("must be \"auto\", \"dop853\", \"bdf\" or \"esdirk34\", found \"rk4\""),
         "{msg}"
     );
     assert_eq!(
@@ -195,6 +204,10 @@ fn err_unknown_method_names_the_field_and_the_choices() {
     assert_eq!(
         system(&with_method("dop853")).integration().method,
         Method::Dop853
+    );
+    assert_eq!(
+        system(&with_method("esdirk34")).integration().method,
+        Method::Esdirk34
     );
 }
 
@@ -210,16 +223,17 @@ fn stiff_boom() -> System {
     system(&text)
 }
 
-/// On the stiff boom "auto" picks BDF and says why; BDF and DOP853 both meet the contract
-/// against a tight DOP853 reference, and BDF gets there in far fewer steps and
-/// right-hand-side evaluations (Jacobian-vector products counted as evaluations).
+/// On the stiff boom "auto" picks ESDIRK34 and says why; BDF, ESDIRK34 and DOP853 all meet
+/// the contract against a tight DOP853 reference, and both implicit methods get there in
+/// far fewer steps and right-hand-side evaluations (Jacobian-vector products counted as
+/// evaluations).
 #[test]
 fn val_auto_picks_bdf_for_a_stiff_boom_which_agrees_in_far_fewer_steps() {
     let s = stiff_boom();
     let base = *s.integration();
     let engine = LinearModel::new(&s);
     let choice = choose(&base, &engine.time_scales());
-    assert_eq!(choice.method, Method::Bdf, "{}", choice.reason);
+    assert_eq!(choice.method, Method::Esdirk34, "{}", choice.reason);
     assert!(
         choice
             .reason
@@ -236,22 +250,55 @@ fn val_auto_picks_bdf_for_a_stiff_boom_which_agrees_in_far_fewer_steps() {
     let rtol = 1e-6;
     let (reference, _) = alpha(&engine, &base, Method::Dop853, 1e-10);
     let (dop, dop_stats) = alpha(&engine, &base, Method::Dop853, rtol);
-    let (bdf, bdf_stats) = alpha(&engine, &base, Method::Auto, rtol);
     assert_meets_contract("stiff boom, DOP853", &dop, &reference, rtol);
-    assert_meets_contract("stiff boom, BDF", &bdf, &reference, rtol);
-    assert!(
-        bdf_stats.jacobian_evaluations > 0,
-        "auto ran BDF: {bdf_stats:?}"
-    );
-
     let steps = |s: &Stats| s.accepted_steps + s.rejected_steps;
     let work = |s: &Stats| s.evaluations + s.jacobian_evaluations * engine.dim() as u64;
+    for method in [Method::Auto, Method::Bdf] {
+        let (got, stats) = alpha(&engine, &base, method, rtol);
+        assert_meets_contract(&format!("stiff boom, {method}"), &got, &reference, rtol);
+        assert!(
+            stats.jacobian_evaluations > 0,
+            "{method} ran implicitly: {stats:?}"
+        );
+        assert!(
+            2 * steps(&stats) < steps(&dop_stats),
+            "steps: {method} {stats:?}, DOP853 {dop_stats:?}"
+        );
+        assert!(
+            10 * work(&stats) < work(&dop_stats),
+            "evaluations: {method} {stats:?}, DOP853 {dop_stats:?}"
+        );
+    }
+}
+
+/// A lightly damped boom (`sam::problems::boom`: 50 lumped elements, n = 100, damping
+/// ratio 0.01, the boom of `examples/large_boom.toml` at a tenth of its elements) over 2 s:
+/// stiff (fastest rate 5475 rad/s), so "auto" picks ESDIRK34, which meets the contract
+/// against DOP853 at rtol 1e-10 with a fraction of DOP853's steps and evaluations (the gap
+/// grows like the number of elements squared: DOP853's steps are bounded by the fastest
+/// mode, ESDIRK34's by accuracy on the slow ones).
+#[test]
+fn val_esdirk34_on_a_lightly_damped_boom() {
+    let s = system(&sam::problems::boom(
+        50,
+        "lumped",
+        "damping_ratio = 0.01",
+        2.0,
+        0.1,
+    ));
+    let base = *s.integration();
+    let engine = LinearModel::new(&s);
+    let choice = choose(&base, &engine.time_scales());
+    assert_eq!(choice.method, Method::Esdirk34, "{}", choice.reason);
+    let rtol = 1e-6;
+    let (reference, _) = alpha(&engine, &base, Method::Dop853, 1e-10);
+    let (got, stats) = alpha(&engine, &base, Method::Auto, rtol);
+    assert_meets_contract("lightly damped boom, ESDIRK34", &got, &reference, rtol);
+    let (_, dop_stats) = alpha(&engine, &base, Method::Dop853, rtol);
+    let work = |s: &Stats| s.evaluations + s.jacobian_evaluations * engine.dim() as u64;
     assert!(
-        2 * steps(&bdf_stats) < steps(&dop_stats),
-        "steps: BDF {bdf_stats:?}, DOP853 {dop_stats:?}"
-    );
-    assert!(
-        10 * work(&bdf_stats) < work(&dop_stats),
-        "evaluations: BDF {bdf_stats:?}, DOP853 {dop_stats:?}"
+        3 * (stats.accepted_steps + stats.rejected_steps) < 2 * dop_stats.accepted_steps
+            && 3 * work(&stats) < work(&dop_stats),
+        "ESDIRK34 {stats:?}, DOP853 {dop_stats:?}"
     );
 }

@@ -1,22 +1,29 @@
-//! The BDF driver: variable-order (1–5), variable-step backward differentiation formulas
-//! (Byrne & Hindmarsh's quasi-constant-step form, as in CVODE and SciPy's BDF) of the
-//! `diffsol` crate, with Newton iterations on the implicit stage equations.
+//! The implicit drivers, both of the `diffsol` crate with Newton iterations on their
+//! implicit stage equations:
+//!
+//! - BDF: variable-order (1–5), variable-step backward differentiation formulas (Byrne &
+//!   Hindmarsh's quasi-constant-step form, as in CVODE and SciPy's BDF);
+//! - ESDIRK34: a four-stage singly diagonally implicit Runge–Kutta method (explicit first
+//!   stage) of order 3 with an embedded order-4 error estimate, A- and L-stable.
 //!
 //! An explicit method such as DOP853 must keep h·λ_fast inside its small stability domain
 //! ([`crate::time_scales`]), so a stiff boom forces it into steps far shorter than the
-//! output can show; BDF is stable far out along the negative real axis and takes the steps
-//! that accuracy needs. The price is a linear solve per Newton iteration with the iteration
-//! matrix I − hγJ, refactored only when the step or order change enough or Newton
-//! converges slowly.
+//! output can show; the implicit methods take the steps that accuracy needs, BDF as long
+//! as the fast modes are damped well enough to lie in its stability sector (orders 3–5 are
+//! not A-stable), ESDIRK34 whatever their damping ([`super::method`]). The price is a
+//! linear solve per Newton iteration with the iteration matrix I − hγJ, refactored only
+//! when the step changes enough or Newton converges slowly.
 //!
 //! - Jacobian: J = ∂f/∂y by dual numbers through sam's own right-hand side
 //!   ([`Engine::jacobian_times`], forward-mode AD, exact to round-off): diffsol assembles
 //!   the dense J from `dim` such products, as seldom as its update heuristics allow.
-//! - Linear algebra: dense faer matrices and faer's partial-pivoting LU.
+//! - Linear algebra: dense faer matrices; the iteration matrix reduced to the n + 4 (or
+//!   n + 8) unknowns left when q' = q̇ is eliminated, and factored by partial-pivoting LU
+//!   ([`super::newton`]).
 //! - Error control: the same rtol and atol as DOP853 on every component, weighted RMS norm
-//!   of BDF's local error estimate.
-//! - Output: each step's interpolating polynomial (BDF's Nordsieck history) gives the state
-//!   at the grid times t_k = k·dt inside the step; the run stops exactly on the last row
+//!   of the method's local error estimate.
+//! - Output: each step's interpolating polynomial gives the state at the grid times
+//!   t_k = k·dt inside the step; the run stops exactly on the last row
 //!   (`set_stop_time`), so the last row is a step end, not an extrapolation.
 //!
 //! The run honours [`Control`]: progress after every step, `stop` polled after every step,
@@ -24,53 +31,73 @@
 //! Newton failures), with the same projection as DOP853's
 //! ([`IntegrationFailure::StepsTooSmall`]).
 
+use super::newton::SecondOrderLu;
 use super::{Control, Flow, Integration, OnGrid, Stats};
 use crate::engine::Engine;
 use crate::error::{IntegrationFailure, Result, SamError};
 use diffsol::error::{DiffsolError, OdeSolverError};
 use diffsol::{
-    FaerLU, FaerMat, FaerVec, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Op,
-    Vector,
+    FaerMat, FaerVec, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Op, Vector,
 };
 use std::cell::Cell;
 
 /// The dense matrix type of the BDF iteration.
 type Mat = FaerMat<f64>;
 
-/// BDF's tolerances are the asked ones times this (see [`tolerances`]).
-pub(crate) const TOLERANCE_FACTOR: f64 = 1e-3;
-
-/// The tolerances diffsol is given for the rtol and atol asked for: both times
-/// [`TOLERANCE_FACTOR`], rtol no lower than [`super::RTOL_MIN`].
+/// The tolerances diffsol is given for the rtol and atol asked for: both times the
+/// method's factor ([`Implicit::tolerance_factor`]), rtol no lower than
+/// [`super::RTOL_MIN`].
 ///
-/// Both methods control the local error of each step against rtol and atol, but not
+/// All three methods control the local error of each step against rtol and atol, but not
 /// equally tightly: DOP853's estimate is conservative (its grid values on the paper's
-/// example over 2000 s are off by 3·10⁻³ rtol·max α), BDF's is not, and BDF's lower order
-/// accumulates phase error over many periods (off by 800 rtol·max α at the same rtol). With
-/// the tolerances a thousand times tighter BDF is off by about 2 rtol·max α there (at
-/// rtol 1e-6; 4.5 at 1e-8), the same contract in practice: the values on the grid meet the
-/// tolerance asked for to within a small factor (`val_bdf`).
-pub(crate) fn tolerances(settings: &Integration) -> (f64, f64) {
+/// example over 2000 s are off by 3·10⁻³ rtol·max α), BDF's is not, and the implicit
+/// methods' lower orders accumulate phase error over many periods (BDF: off by 800
+/// rtol·max α at the same rtol). With the tolerances a thousand times tighter BDF is off by
+/// about 2 rtol·max α there (at rtol 1e-6; 4.5 at 1e-8); ESDIRK34, of order 3, was off by
+/// 17 rtol·max α at a thousand times (rtol 1e-7) and needs ten thousand. Then both meet the
+/// same contract in practice: the values on the grid meet the tolerance asked for to
+/// within a small factor (`val_bdf`).
+fn tolerances(settings: &Integration, method: Implicit) -> (f64, f64) {
+    let factor = method.tolerance_factor();
     (
-        (settings.rtol * TOLERANCE_FACTOR).max(super::RTOL_MIN),
-        settings.atol * TOLERANCE_FACTOR,
+        (settings.rtol * factor).max(super::RTOL_MIN),
+        settings.atol * factor,
     )
 }
 
-/// The BDF driver (see [`super::drive`] for the contract).
+/// Which implicit method [`drive`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Implicit {
+    /// diffsol's BDF.
+    Bdf,
+    /// diffsol's ESDIRK34.
+    Esdirk34,
+}
+
+impl Implicit {
+    /// How much tighter than asked diffsol's tolerances are ([`tolerances`]).
+    fn tolerance_factor(self) -> f64 {
+        match self {
+            Implicit::Bdf => 1e-3,
+            Implicit::Esdirk34 => 1e-4,
+        }
+    }
+}
+
+/// The implicit driver (see [`super::drive`] for the contract).
 pub(crate) fn drive<E: Engine + ?Sized>(
     engine: &E,
     settings: &Integration,
     control: &mut Control<'_>,
     on_grid: &mut OnGrid<'_>,
+    method: Implicit,
 ) -> Result<Stats> {
-    let dt = settings.dt_s;
     let last = super::dop853::last_row(settings);
     let y0 = engine.initial_state();
     let dim = y0.len();
     let evaluations = Cell::new(0_u64);
     // Row 0 is the initial state itself.
-    let mut stats = Stats {
+    let stats = Stats {
         rows: 1,
         ..Stats::default()
     };
@@ -78,7 +105,7 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         return Ok(stats);
     }
 
-    let (rtol, atol) = tolerances(settings);
+    let (rtol, atol) = tolerances(settings, method);
     let problem = OdeBuilder::<Mat>::new()
         .rtol(rtol)
         .atol([atol])
@@ -97,22 +124,66 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         )
         .build()
         .map_err(|e| failure(0.0, &e))?;
-    let mut solver = problem.bdf::<FaerLU<f64>>().map_err(|e| failure(0.0, &e))?;
-    // sam's own budget (Control::max_steps) bounds the run, not diffsol's default of 5000.
-    solver.config_mut().maximum_number_timesteps = usize::MAX;
+    let jacobians = || problem.eqn.rhs().statistics().number_of_matrix_evals as u64;
+    let count = Counters {
+        evaluations: &evaluations,
+        jacobians: &jacobians,
+    };
+    match method {
+        Implicit::Esdirk34 => {
+            let mut solver = problem
+                .esdirk34::<SecondOrderLu>()
+                .map_err(|e| failure(0.0, &e))?;
+            // sam's own budget (Control::max_steps) bounds the run, not diffsol's.
+            solver.config_mut().maximum_number_timesteps = usize::MAX;
+            step_through(solver, settings, control, on_grid, &count, stats)
+        }
+        Implicit::Bdf => {
+            let mut solver = problem
+                .bdf::<SecondOrderLu>()
+                .map_err(|e| failure(0.0, &e))?;
+            // sam's own budget (Control::max_steps) bounds the run, not diffsol's default of 5000.
+            solver.config_mut().maximum_number_timesteps = usize::MAX;
+            step_through(solver, settings, control, on_grid, &count, stats)
+        }
+    }
+}
+
+/// Where a run's evaluations are counted: right-hand sides by sam, Jacobians by diffsol.
+struct Counters<'c> {
+    evaluations: &'c Cell<u64>,
+    jacobians: &'c dyn Fn() -> u64,
+}
+
+/// Steps `solver` to the last grid row, handing on every row (see [`drive`]).
+fn step_through<'a, Eqn, S>(
+    mut solver: S,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_grid: &mut OnGrid<'_>,
+    count: &Counters<'_>,
+    mut stats: Stats,
+) -> Result<Stats>
+where
+    Eqn: OdeEquations<T = f64, V = FaerVec<f64>, M = Mat, C = diffsol::FaerContext> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let dt = settings.dt_s;
+    let last = super::dop853::last_row(settings);
     let t_last = last as f64 * dt;
     solver.set_stop_time(t_last).map_err(|e| failure(0.0, &e))?;
-
+    let dim = solver.state().y.len();
     let mut y_k = FaerVec::zeros(dim, Default::default());
     let mut buffer = vec![0.0; dim];
     let mut k = 1_usize;
-    let counts = |solver: &diffsol::Bdf<'_, _, FaerLU<f64>>, stats: &mut Stats| {
+    let counts = |solver: &S, stats: &mut Stats| {
         let s = solver.get_statistics();
         stats.accepted_steps = s.number_of_steps as u64;
         stats.rejected_steps =
             (s.number_of_error_test_failures + s.number_of_nonlinear_solver_fails) as u64;
-        stats.evaluations = evaluations.get();
-        stats.jacobian_evaluations = problem.eqn.rhs().statistics().number_of_matrix_evals as u64;
+        stats.evaluations = count.evaluations.get();
+        stats.jacobian_evaluations = (count.jacobians)();
+        stats.lu_factorizations = s.number_of_linear_solver_setups as u64;
     };
     loop {
         let t_before = solver.state().t;
@@ -164,7 +235,7 @@ pub(crate) fn drive<E: Engine + ?Sized>(
     }
 }
 
-/// A failure of the BDF solver at `t_s`, in sam's terms where there are some.
+/// A failure of an implicit solver at `t_s`, in sam's terms where there are some.
 fn failure(t_s: f64, e: &DiffsolError) -> SamError {
     match e {
         DiffsolError::OdeSolverError(OdeSolverError::StepSizeTooSmall { time }) => {

@@ -121,6 +121,7 @@ impl Counts {
             jacobian_evaluations: 0,
             accepted_steps: self.accepted.get(),
             rejected_steps: self.rejected + rejected_now,
+            lu_factorizations: 0,
             stopped_at_s: None,
         }
     }

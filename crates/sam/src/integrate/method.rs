@@ -1,10 +1,15 @@
 //! Which integration method a run uses: `integration.method = "auto" | "dop853" | "bdf"`,
 //! and the rule by which "auto" chooses.
 //!
-//! "auto" picks BDF when the model is stiff at the output interval asked for: when
+//! "auto" picks ESDIRK34 when the model is stiff at the output interval asked for: when
 //! DOP853's stability limit h ≤ 3.5 / λ_fast forces more than 100 steps into each output
 //! interval dt ([`crate::time_scales`], where the rule and its reasoning are stated), and
-//! DOP853 otherwise. Every shipped example but the large booms is far below that line
+//! DOP853 otherwise. Of the two implicit methods ESDIRK34 is the stiff choice because it is
+//! A- and L-stable: a lightly damped structural mode (damping ratio ζ = 0.01 puts its rate
+//! 89.4° from the negative real axis) is damped at any step, while BDF of orders 3–5 is
+//! stable only within 86°, 73° and 52° of that axis, so its steps stay near 1/ω_max as an
+//! explicit method's do (measured on a 50-element boom over 5 s: BDF 47,000 steps,
+//! ESDIRK34 258, the same α to 4·10⁻⁷ relative). Every shipped example but the large booms is far below that line
 //! (the paper's example: 0.6 stability-forced steps per interval; the 10-element spinning
 //! booms: 24), so "auto" changes nothing for them.
 
@@ -15,18 +20,21 @@ use std::fmt;
 /// An integration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
-    /// DOP853 unless the model is stiff at the output interval, then BDF.
+    /// DOP853 unless the model is stiff at the output interval, then ESDIRK34.
     #[default]
     Auto,
     /// Dormand–Prince 8(5,3), explicit ([`super::dop853`]).
     Dop853,
     /// Backward differentiation formulas of orders 1–5, implicit (diffsol).
     Bdf,
+    /// Explicit-first-stage singly diagonally implicit Runge–Kutta of order 3 with an
+    /// embedded order-4 estimate, A- and L-stable (diffsol's ESDIRK34).
+    Esdirk34,
 }
 
 impl Method {
     /// Every method, in the order the documentation lists them.
-    pub const ALL: [Method; 3] = [Method::Auto, Method::Dop853, Method::Bdf];
+    pub const ALL: [Method; 4] = [Method::Auto, Method::Dop853, Method::Bdf, Method::Esdirk34];
 
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
@@ -34,6 +42,7 @@ impl Method {
             Method::Auto => "auto",
             Method::Dop853 => "dop853",
             Method::Bdf => "bdf",
+            Method::Esdirk34 => "esdirk34",
         }
     }
 
@@ -42,7 +51,7 @@ impl Method {
         Method::ALL.into_iter().find(|m| m.name() == name)
     }
 
-    /// The allowed names as a message lists them: `"auto", "dop853" or "bdf"`.
+    /// The allowed names as a message lists them: `"auto", "dop853", "bdf" or "esdirk34"`.
     pub fn allowed() -> String {
         let names: Vec<String> = Method::ALL
             .iter()
@@ -64,9 +73,9 @@ impl fmt::Display for Method {
 /// The method a run uses, and why (one line).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Choice {
-    /// [`Method::Dop853`] or [`Method::Bdf`], never [`Method::Auto`].
+    /// [`Method::Dop853`], [`Method::Bdf`] or [`Method::Esdirk34`], never [`Method::Auto`].
     pub method: Method,
-    /// Why, e.g. "auto: fastest rate 846 rad/s (…): DOP853 is stable only for steps below
+    /// Why, e.g. "auto, not stiff: fastest rate 846 rad/s (…): DOP853 is stable only for steps below
     /// 0.00414 s, 24.2 per 0.1 s output interval (stiff above 100)".
     pub reason: String,
 }
@@ -84,11 +93,11 @@ pub fn choose(settings: &Integration, scales: &TimeScales) -> Choice {
     match settings.method {
         Method::Auto => {
             let method = if scales.is_stiff(dt_s) {
-                Method::Bdf
+                Method::Esdirk34
             } else {
                 Method::Dop853
             };
-            let verdict = if method == Method::Bdf {
+            let verdict = if method == Method::Esdirk34 {
                 "stiff"
             } else {
                 "not stiff"

@@ -4,10 +4,11 @@
 //! A driver calls `on_grid(k, t_k_s, y)` for k = 0, 1, 2, … in order, with t_k = k·dt
 //! exactly, up to t_end, and stops early when `on_grid` says [`Flow::Stop`] or
 //! [`Control::stop`] becomes true (after a whole row). Its memory does not grow with the
-//! number of rows. Two methods implement it ([`Method`]): DOP853 ([`dop853`], explicit,
+//! number of rows. Three methods implement it ([`Method`]): DOP853 ([`dop853`], explicit,
 //! order 8; its grid values meet the requested tolerance, `val_dense_output_meets_tolerance`)
-//! and BDF ([`bdf`], implicit, orders 1–5, for stiff models; it agrees with DOP853 to the
-//! tolerance asked for, `val_bdf`). `integration.method = "auto"` picks one from the model's
+//! and two implicit methods of diffsol for stiff models ([`bdf`]): BDF (orders 1–5) and
+//! ESDIRK34 (order 3, L-stable); both agree with DOP853 to the tolerance asked for
+//! (`val_bdf`). `integration.method = "auto"` picks DOP853 or ESDIRK34 from the model's
 //! fastest time scale ([`crate::time_scales`], [`choose`]).
 //!
 //! Entry points: [`integrate`] collects every row into a [`Trajectory`] (memory grows
@@ -22,6 +23,7 @@ mod bdf;
 pub mod dop853;
 pub mod failure;
 mod method;
+mod newton;
 
 use crate::engine::{Engine, Model, Row};
 #[cfg(doc)]
@@ -185,8 +187,10 @@ pub struct Trajectory {
     pub accepted_steps: u64,
     /// Rejected steps.
     pub rejected_steps: u64,
-    /// Jacobian evaluations (BDF; 0 for DOP853).
+    /// Jacobian evaluations (implicit methods; 0 for DOP853).
     pub jacobian_evaluations: u64,
+    /// LU factorizations of the Newton iteration matrix (implicit methods; 0 for DOP853).
+    pub lu_factorizations: u64,
 }
 
 /// Whether the driver goes on after a grid row.
@@ -243,6 +247,8 @@ pub struct Stats {
     pub accepted_steps: u64,
     /// Rejected steps.
     pub rejected_steps: u64,
+    /// LU factorizations of the Newton iteration matrix (implicit methods; 0 for DOP853).
+    pub lu_factorizations: u64,
     /// Set if [`Control::stop`] ended the run: time of the last row handed on, s.
     pub stopped_at_s: Option<f64>,
 }
@@ -261,7 +267,8 @@ pub fn drive<E: Engine + ?Sized>(
     on_grid: &mut OnGrid<'_>,
 ) -> Result<Stats> {
     match choose(settings, &engine.time_scales()).method {
-        Method::Bdf => bdf::drive(engine, settings, control, on_grid),
+        Method::Bdf => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Bdf),
+        Method::Esdirk34 => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Esdirk34),
         Method::Dop853 | Method::Auto => dop853::drive(engine, settings, control, on_grid),
     }
 }
@@ -308,5 +315,6 @@ pub fn integrate_with<E: Engine + ?Sized>(
         accepted_steps: stats.accepted_steps,
         rejected_steps: stats.rejected_steps,
         jacobian_evaluations: stats.jacobian_evaluations,
+        lu_factorizations: stats.lu_factorizations,
     })
 }

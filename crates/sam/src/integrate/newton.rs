@@ -1,0 +1,296 @@
+//! The linear solver of BDF's Newton iterations: the iteration matrix A = I − cJ (c = hγ)
+//! of a second-order system reduced to half its size, then factored by partial-pivoting LU
+//! (faer).
+//!
+//! sam's states hold q and q̇ side by side, and q' = q̇ exactly, so the rows of q in
+//! A are e_i − c e_σ(i) (σ(i) the index of q̇_i): Newton's correction there is
+//! x_i = b_i + c x_σ(i). Eliminating those unknowns leaves the Schur complement on the
+//! other indices K (ε, q̇ and any extra states), in (K, E) block form with E the rows of q
+//! (A_EE = I, A_EK = −c S):
+//!
+//! ```text
+//! Ã = A_KK − A_KE A_EK,   i.e. Ã_{r,σ(i)} = A_{r,σ(i)} + c A_{r,i}
+//! Ã x_K = b_K − A_KE b_E,   then x_E = b_E + c x_σ(E)
+//! ```
+//!
+//! For n coordinates the factored matrix is n + 4 square instead of 2n + 4: an eighth of
+//! the LU's work and a quarter of each solve's. The rows are found in the matrix itself
+//! (exactly 1 on the diagonal and exactly −c in one other column, which dual-number
+//! Jacobians give bit for bit); a matrix without such rows is factored whole. The
+//! reduction is exact algebra, so the solution is the full system's to round-off
+//! (`reduced_solves_match_the_full_system`).
+
+use diffsol::LaError;
+use diffsol::{FaerContext, FaerMat, FaerVec, LaLinearOp, Matrix, MatrixCommon, Vector};
+use diffsol_la::linear_solver::LinearSolver;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::perm::Perm;
+use faer::{Conj, Mat, Par};
+
+/// The factored, reduced iteration matrix.
+struct Factor {
+    /// c of the eliminated rows (A_{i,σ(i)} = −c).
+    c: f64,
+    /// (i, σ(i)) for each eliminated row i.
+    eliminated: Vec<(usize, usize)>,
+    /// The kept indices K, ascending.
+    kept: Vec<usize>,
+    /// Position of σ(i) in `kept`, for each eliminated row.
+    partner: Vec<usize>,
+    /// A_KE (|K| × |E|).
+    coupling: Mat<f64>,
+    /// LU of Ã, packed (L unit lower, U upper).
+    lu: Mat<f64>,
+    perm: Perm<usize>,
+}
+
+/// BDF's linear solver for second-order systems (module documentation).
+#[derive(Default)]
+pub(crate) struct SecondOrderLu {
+    matrix: Option<FaerMat<f64>>,
+    factor: Option<Factor>,
+}
+
+/// The rows i of `a` equal to e_i − c e_σ(i) for one common c ≠ 0, with σ injective and
+/// no σ(i) itself such a row; and c.
+fn second_order_rows(a: faer::MatRef<'_, f64>) -> (Vec<(usize, usize)>, f64) {
+    let n = a.nrows();
+    // Per row: off-diagonal non-zeros seen, the last one's column and value, the diagonal.
+    let mut count = vec![0_u32; n];
+    let mut column = vec![0_usize; n];
+    let mut value = vec![0.0; n];
+    let mut diagonal = vec![0.0; n];
+    for j in 0..a.ncols() {
+        let col = a.col(j);
+        for i in 0..n {
+            let x = col[i];
+            if i == j {
+                diagonal[i] = x;
+            } else if x != 0.0 {
+                count[i] += 1;
+                column[i] = j;
+                value[i] = x;
+            }
+        }
+    }
+    let candidate = |i: usize| count[i] == 1 && diagonal[i] == 1.0 && value[i] != 0.0;
+    let Some(first) = (0..n).find(|&i| candidate(i)) else {
+        return (Vec::new(), 0.0);
+    };
+    let c = -value[first];
+    let mut taken = vec![false; n];
+    let mut rows = Vec::new();
+    for i in 0..n {
+        let j = column[i];
+        if candidate(i) && value[i] == -c && !candidate(j) && !taken[j] {
+            taken[j] = true;
+            rows.push((i, j));
+        }
+    }
+    (rows, c)
+}
+
+impl Factor {
+    /// Reduces and factors `a`.
+    fn new(a: faer::MatRef<'_, f64>) -> Factor {
+        let n = a.nrows();
+        let (eliminated, c) = second_order_rows(a);
+        let mut is_eliminated = vec![false; n];
+        for &(i, _) in &eliminated {
+            is_eliminated[i] = true;
+        }
+        let kept: Vec<usize> = (0..n).filter(|&i| !is_eliminated[i]).collect();
+        let mut position = vec![usize::MAX; n];
+        for (k, &i) in kept.iter().enumerate() {
+            position[i] = k;
+        }
+        let partner: Vec<usize> = eliminated.iter().map(|&(_, j)| position[j]).collect();
+        let m = kept.len();
+        let coupling = Mat::from_fn(m, eliminated.len(), |r, e| a[(kept[r], eliminated[e].0)]);
+        // Ã_{r,s} = A_{r,s}, plus c A_{r,i} where s = σ(i).
+        let mut reduced = Mat::from_fn(m, m, |r, s| a[(kept[r], kept[s])]);
+        for (e, &s) in partner.iter().enumerate() {
+            for r in 0..m {
+                reduced[(r, s)] += c * coupling[(r, e)];
+            }
+        }
+        let mut fwd = vec![0_usize; m];
+        let mut bwd = vec![0_usize; m];
+        let par = Par::Seq;
+        factor::lu_in_place(
+            reduced.as_mut(),
+            &mut fwd,
+            &mut bwd,
+            par,
+            MemStack::new(&mut MemBuffer::new(
+                factor::lu_in_place_scratch::<usize, f64>(m, m, par, Default::default()),
+            )),
+            Default::default(),
+        );
+        Factor {
+            c,
+            eliminated,
+            kept,
+            partner,
+            coupling,
+            lu: reduced,
+            perm: Perm::new_checked(fwd.into_boxed_slice(), bwd.into_boxed_slice(), m),
+        }
+    }
+
+    /// x ← A⁻¹ x (or A⁻ᵀ x).
+    fn solve(&self, x: &mut [f64], transpose: bool) {
+        let m = self.kept.len();
+        let mut t = Mat::from_fn(m, 1, |r, _| x[self.kept[r]]);
+        let b_e: Vec<f64> = self.eliminated.iter().map(|&(i, _)| x[i]).collect();
+        if transpose {
+            // Ãᵀ y_K = b_K − A_EKᵀ b_E, with (A_EK)_{i,σ(i)} = −c.
+            for (e, &s) in self.partner.iter().enumerate() {
+                t[(s, 0)] += self.c * b_e[e];
+            }
+        } else {
+            // Ã x_K = b_K − A_KE b_E.
+            for (e, &b) in b_e.iter().enumerate() {
+                if b != 0.0 {
+                    for r in 0..m {
+                        t[(r, 0)] -= self.coupling[(r, e)] * b;
+                    }
+                }
+            }
+        }
+        let par = Par::Seq;
+        let scratch = solve::solve_in_place_scratch::<usize, f64>(m, 1, par);
+        let mut buffer = MemBuffer::new(scratch);
+        let stack = MemStack::new(&mut buffer);
+        if transpose {
+            solve::solve_transpose_in_place_with_conj(
+                self.lu.as_ref(),
+                self.lu.as_ref(),
+                self.perm.as_ref(),
+                Conj::No,
+                t.as_mut(),
+                par,
+                stack,
+            );
+        } else {
+            solve::solve_in_place_with_conj(
+                self.lu.as_ref(),
+                self.lu.as_ref(),
+                self.perm.as_ref(),
+                Conj::No,
+                t.as_mut(),
+                par,
+                stack,
+            );
+        }
+        for (r, &i) in self.kept.iter().enumerate() {
+            x[i] = t[(r, 0)];
+        }
+        for (e, &(i, j)) in self.eliminated.iter().enumerate() {
+            x[i] = if transpose {
+                // y_E = b_E − A_KEᵀ y_K.
+                let col = self.coupling.col(e);
+                b_e[e] - (0..m).map(|r| col[r] * t[(r, 0)]).sum::<f64>()
+            } else {
+                b_e[e] + self.c * x[j]
+            };
+        }
+    }
+}
+
+/// Why a solve cannot be done.
+fn not_factored() -> LaError {
+    LaError::Other("BDF's linear solve was asked for before its matrix was factored".into())
+}
+
+impl SecondOrderLu {
+    fn solve_impl(&self, x: &mut FaerVec<f64>, transpose: bool) -> Result<(), LaError> {
+        let f = self.factor.as_ref().ok_or_else(not_factored)?;
+        let mut v: Vec<f64> = (0..x.len()).map(|i| x[i]).collect();
+        f.solve(&mut v, transpose);
+        for (i, vi) in v.into_iter().enumerate() {
+            x[i] = vi;
+        }
+        Ok(())
+    }
+}
+
+impl LinearSolver<FaerMat<f64>> for SecondOrderLu {
+    fn set_linearisation<
+        C: LaLinearOp<T = f64, V = FaerVec<f64>, M = FaerMat<f64>, C = FaerContext>,
+    >(
+        &mut self,
+        op: &C,
+    ) {
+        let matrix = self.matrix.get_or_insert_with(|| {
+            FaerMat::new_from_sparsity(op.nrows(), op.ncols(), None, *op.context())
+        });
+        op.matrix_inplace(matrix);
+        self.factor = Some(Factor::new(matrix.inner().as_ref()));
+    }
+
+    fn set_sparsity<C: LaLinearOp<T = f64, V = FaerVec<f64>, M = FaerMat<f64>, C = FaerContext>>(
+        &mut self,
+        op: &C,
+    ) {
+        self.matrix = Some(FaerMat::new_from_sparsity(
+            op.nrows(),
+            op.ncols(),
+            op.sparsity(),
+            *op.context(),
+        ));
+        self.factor = None;
+    }
+
+    fn solve_in_place(&self, x: &mut FaerVec<f64>) -> Result<(), LaError> {
+        self.solve_impl(x, false)
+    }
+
+    fn solve_transpose_in_place(&self, x: &mut FaerVec<f64>) -> Result<(), LaError> {
+        self.solve_impl(x, true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Factor;
+    use faer::Mat;
+
+    /// A = I − cJ of a second-order system (ε-like head, q, q̇, an extra state), and the
+    /// same matrix with no q rows: both solves (and transposed solves) agree with a dense
+    /// solve of the whole matrix, and the q rows are found.
+    #[test]
+    fn reduced_solves_match_the_full_system() {
+        let (n, c) = (5, 0.37);
+        let dim = 4 + 2 * n + 1;
+        let pseudo = |i: usize, j: usize| ((i * 7 + j * 13) as f64 * 0.731).sin();
+        let a = Mat::from_fn(dim, dim, |i, j| {
+            let q_row = (4..4 + n).contains(&i);
+            if q_row {
+                f64::from(u8::from(i == j)) - if j == i + n { c } else { 0.0 }
+            } else {
+                f64::from(u8::from(i == j)) * 3.0 - c * pseudo(i, j)
+            }
+        });
+        let general = Mat::from_fn(dim, dim, |i, j| a[(i, j)] + 0.01 * pseudo(j, i));
+        for (m, eliminated) in [(&a, n), (&general, 0)] {
+            let f = Factor::new(m.as_ref());
+            assert_eq!(f.eliminated.len(), eliminated);
+            let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.3).cos()).collect();
+            for transpose in [false, true] {
+                let mut x = b.clone();
+                f.solve(&mut x, transpose);
+                let op = if transpose {
+                    m.transpose().to_owned()
+                } else {
+                    m.clone()
+                };
+                for i in 0..dim {
+                    let ax: f64 = (0..dim).map(|j| op[(i, j)] * x[j]).sum();
+                    assert!((ax - b[i]).abs() < 1e-12, "row {i}: {ax} vs {}", b[i]);
+                }
+            }
+        }
+    }
+}
