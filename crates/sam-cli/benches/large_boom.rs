@@ -2,7 +2,8 @@
 //! 500-element lumped-mass beam, output every 0.1 s to 100 s), end to end as a user runs
 //! it: `sam run FILE -q -o table.csv` as a child process, with the method "auto" chooses.
 //! Prints the method line of the run summary, then one line of figures against the goal of
-//! 60 s: wall time, steps (accepted, rejected), right-hand-side evaluations, Jacobian
+//! 60 s: wall time, the child's CPU time (the machine may be shared), steps (accepted,
+//! rejected), right-hand-side evaluations, Jacobian
 //! evaluations, LU factorizations (all from the run summary) and the child's peak resident
 //! memory (getrusage of children, as `tests/memory.rs` measures it; this process starts no
 //! other child).
@@ -90,8 +91,8 @@ fn case(args: &[String], dir: &Path) -> Result<Case, String> {
     Ok(Case { file, label })
 }
 
-/// The child's peak resident memory so far, kB.
-fn children_peak_kb() -> Result<i64, String> {
+/// The children's peak resident memory so far, kB, and their CPU time (user + system), s.
+fn children_usage() -> Result<(i64, f64), String> {
     let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
     // SAFETY: getrusage fills the struct it is given.
     let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, usage.as_mut_ptr()) };
@@ -99,7 +100,12 @@ fn children_peak_kb() -> Result<i64, String> {
         return Err("getrusage failed".into());
     }
     // SAFETY: initialized by the successful call above.
-    Ok(unsafe { usage.assume_init() }.ru_maxrss)
+    let usage = unsafe { usage.assume_init() };
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    Ok((
+        usage.ru_maxrss,
+        seconds(usage.ru_utime) + seconds(usage.ru_stime),
+    ))
 }
 
 /// The figures of the summary's "steps" line: accepted, rejected, evaluations, Jacobians,
@@ -131,7 +137,7 @@ fn run(args: &[String]) -> Result<(), String> {
             String::from_utf8_lossy(&out.stderr)
         ));
     }
-    let peak_kb = children_peak_kb()?;
+    let (peak_kb, cpu_s) = children_usage()?;
     let [accepted, rejected, rhs, jacobians, lus] =
         counts(&summary).ok_or_else(|| format!("no steps line in the summary:\n{summary}"))?;
     let method: Vec<&str> = summary
@@ -142,7 +148,8 @@ fn run(args: &[String]) -> Result<(), String> {
     println!("large boom: {}", case.label);
     println!("{}", method.join("\n"));
     println!(
-        "wall {wall_s:.2} s (goal for the 1000-coordinate run: under {GOAL_S} s), steps \
+        "wall {wall_s:.2} s (goal for the 1000-coordinate run: under {GOAL_S} s), CPU \
+         {cpu_s:.2} s, steps \
          {accepted} accepted + {rejected} rejected, RHS {rhs}, Jacobians {jacobians}, LU \
          factorizations {lus}, peak memory {:.1} MB",
         peak_kb as f64 / 1024.0

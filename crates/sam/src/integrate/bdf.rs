@@ -65,6 +65,18 @@ fn tolerances(settings: &Integration, method: Implicit) -> (f64, f64) {
     )
 }
 
+/// Most steps between Jacobian evaluations (diffsol's default is 50). sam's J changes
+/// slowly: the linear model's q̈ is linear in q and q̇ with coefficients that follow the
+/// attitude, so a Jacobian serves many steps, and Newton's convergence test asks for a new
+/// one when it does not (measured on a 50-element boom over 2 s: 20 Jacobians at 50
+/// steps, 1 at 1000, with 6% more right-hand-side evaluations and the same steps).
+const JACOBIAN_AFTER_STEPS: usize = 1000;
+
+/// Most steps between LU factorizations of the iteration matrix while h changes by less
+/// than diffsol's threshold (30%; diffsol's default is 20 steps): on the same boom 54 LU
+/// factorizations at 20 steps, 9 at 200.
+const LU_AFTER_STEPS: usize = 200;
+
 /// Which implicit method [`drive`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Implicit {
@@ -124,6 +136,9 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         )
         .build()
         .map_err(|e| failure(0.0, &e))?;
+    let mut problem = problem;
+    problem.ode_options.update_rhs_jacobian_after_steps = JACOBIAN_AFTER_STEPS;
+    problem.ode_options.update_jacobian_after_steps = LU_AFTER_STEPS;
     let jacobians = || problem.eqn.rhs().statistics().number_of_matrix_evals as u64;
     let count = Counters {
         evaluations: &evaluations,
