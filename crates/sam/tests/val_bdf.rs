@@ -228,7 +228,7 @@ fn stiff_boom() -> System {
 /// far fewer steps and right-hand-side evaluations (Jacobian-vector products counted as
 /// evaluations).
 #[test]
-fn val_auto_picks_bdf_for_a_stiff_boom_which_agrees_in_far_fewer_steps() {
+fn val_auto_picks_esdirk34_for_a_stiff_boom_and_both_implicit_methods_agree() {
     let s = stiff_boom();
     let base = *s.integration();
     let engine = LinearModel::new(&s);
