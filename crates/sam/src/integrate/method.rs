@@ -8,8 +8,9 @@
 //! A- and L-stable: a lightly damped structural mode (damping ratio ζ = 0.01 puts its rate
 //! 89.4° from the negative real axis) is damped at any step, while BDF of orders 3–5 is
 //! stable only within 86°, 73° and 52° of that axis, so its steps stay near 1/ω_max as an
-//! explicit method's do (measured on a 50-element boom over 5 s: BDF 47,000 steps,
-//! ESDIRK34 258, the same α to 4·10⁻⁷ relative). Every shipped example but the large booms is far below that line
+//! explicit method's do (measured on a 50-element boom over 5 s, diffsol given rtol 1e-7
+//! and atol 1e-9 for both: BDF 47,000 steps, ESDIRK34 258, the same α to 4·10⁻⁷
+//! relative). Every shipped example but the large booms is far below that line
 //! (the paper's example: 0.6 stability-forced steps per interval; the 10-element spinning
 //! booms: 24), so "auto" changes nothing for them.
 
