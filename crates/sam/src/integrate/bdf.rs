@@ -17,8 +17,8 @@
 //! - Jacobian: J = ∂f/∂y by dual numbers through sam's own right-hand side
 //!   ([`Engine::jacobian_times`], forward-mode AD, exact to round-off): diffsol assembles
 //!   the dense J from `dim` such products, as seldom as its update heuristics allow.
-//! - Linear algebra: dense faer matrices; the iteration matrix reduced to the n + 4 (or
-//!   n + 8) unknowns left when q' = q̇ is eliminated, and factored by partial-pivoting LU
+//! - Linear algebra: dense faer matrices; the iteration matrix reduced to the n + 4 (exact
+//!   model: n + 5) unknowns left when q' = q̇ is eliminated, and factored by partial-pivoting LU
 //!   ([`super::newton`]).
 //! - Error control: the same rtol and atol as DOP853 on every component, weighted RMS norm
 //!   of the method's local error estimate.
