@@ -3,11 +3,13 @@
 //! `examples/large_boom.toml`, cut into more and more elements), with the engine
 //! `LinearModel::new` chooses and with the dense engine side by side.
 //!
-//! Two families: lumped-mass booms (two deflections per node, elements = n/2, modal damping
-//! ratio 0.01) and consistent-mass booms (deflections and slopes, elements = n/4, Rayleigh
-//! damping). For each family the log-log slope of the cost per evaluation against n is
-//! printed as `slope: X` (least squares over the sizes run). Set-up times (reading and
-//! checking the file; building the engine) are printed beside.
+//! Three families over n = 10 … 1000: lumped-mass booms (two deflections per node,
+//! elements = n/2) with a modal damping ratio of 0.01 (dense by nature: one dense product
+//! per bending plane) and with Rayleigh damping, and consistent-mass booms (deflections and
+//! slopes, elements = n/4, Rayleigh damping). For each family the log-log slope of the cost
+//! per evaluation against n is printed as `slope: X` (least squares over the sizes run).
+//! Set-up times (reading and checking the file; building the engine) are printed beside,
+//! and the dense engine's cost up to n = 300 (its set-up grows like n³).
 //!
 //! Then the exact model ([`sam::exact::ExactModel`]) on spring chains (`sam::problems::
 //! spring_chain`, n particles each on its own coordinate), printed as `exact slope: X`.
@@ -82,15 +84,18 @@ fn family(label: &str, sizes: &[(usize, String)], batches: usize) -> Vec<(usize,
         let t0 = Instant::now();
         let engine = LinearModel::new(&system);
         let t_build = t0.elapsed().as_secs_f64();
-        let dense = LinearModel::with_engine(&system, EngineKind::Dense).expect("dense");
         let cost = per_rhs_s(&engine, *n, batches);
-        let cost_dense = per_rhs_s(&dense, *n, batches);
+        let dense = if *n <= 300 {
+            let dense = LinearModel::with_engine(&system, EngineKind::Dense).expect("dense");
+            format!("{:>10.2} µs", per_rhs_s(&dense, *n, batches) * 1e6)
+        } else {
+            "(not run)".to_string()
+        };
         println!(
-            "  n = {n:>4}: {:>10.2} µs per RHS ({}), dense {:>10.2} µs; load {:.3} s, \
+            "  n = {n:>4}: {:>10.2} µs per RHS ({}), dense {dense}; load {:.3} s, \
              engine {:.3} s",
             cost * 1e6,
             engine.engine_choice(),
-            cost_dense * 1e6,
             t_load,
             t_build
         );
@@ -132,13 +137,19 @@ fn bench(c: &mut Criterion) {
     let quick = std::env::args().any(|a| a == "--test");
     let batches = if quick { 1 } else { 15 };
     exact_family(batches);
-    // Lumped: n = 2N; the element count is capped (sam::appendage::check::MAX_ELEMENTS).
-    let lumped: Vec<(usize, String)> = [5usize, 15, 50, 100]
+    // Lumped: n = 2N, up to the 500 elements of examples/large_boom.toml
+    // (sam::appendage::check::MAX_ELEMENTS).
+    let lumped_sizes = [5usize, 15, 50, 150, 500];
+    let lumped: Vec<(usize, String)> = lumped_sizes
         .iter()
         .map(|&e| (2 * e, boom(e, "lumped", "damping_ratio = 0.01", 1.0, 0.1)))
         .collect();
+    let lumped_rayleigh: Vec<(usize, String)> = lumped_sizes
+        .iter()
+        .map(|&e| (2 * e, boom(e, "lumped", "rayleigh = [0.0, 1e-4]", 1.0, 0.1)))
+        .collect();
     // Consistent: n = 4N.
-    let consistent: Vec<(usize, String)> = [3usize, 8, 25, 75, 100]
+    let consistent: Vec<(usize, String)> = [3usize, 8, 25, 75, 250]
         .iter()
         .map(|&e| {
             (
@@ -148,6 +159,11 @@ fn bench(c: &mut Criterion) {
         })
         .collect();
     let lumped = family("lumped booms, modal damping (n = 2 N)", &lumped, batches);
+    let lumped_rayleigh = family(
+        "lumped booms, Rayleigh damping (n = 2 N)",
+        &lumped_rayleigh,
+        batches,
+    );
     let consistent = family(
         "consistent booms, Rayleigh damping (n = 4 N)",
         &consistent,
@@ -155,7 +171,11 @@ fn bench(c: &mut Criterion) {
     );
     let mut g = c.benchmark_group("linear_rhs_boom");
     g.sample_size(10);
-    for (label, systems) in [("lumped", &lumped), ("consistent", &consistent)] {
+    for (label, systems) in [
+        ("lumped", &lumped),
+        ("lumped_rayleigh", &lumped_rayleigh),
+        ("consistent", &consistent),
+    ] {
         for (n, system) in systems {
             let engine = LinearModel::new(system);
             let y = state(*n);

@@ -105,6 +105,16 @@ impl BeamForms {
         &self.planes
     }
 
+    /// K / EI over d.
+    pub(crate) fn stiffness_band(&self) -> &SymBand {
+        &self.stiffness
+    }
+
+    /// M over d.
+    pub(crate) fn mass_band(&self) -> &SymBand {
+        &self.mass
+    }
+
     /// Σ_p w_p F_p over d for the weights `w` (one per point), O(N) (module doc).
     pub(crate) fn foreshortening(&self, w: &[f64]) -> SymBand {
         let ne = self.elements;
@@ -157,6 +167,64 @@ impl BeamForms {
             d[2 * i + 1] = -t[i]; // θ = S v
         }
         d
+    }
+
+    /// x = Pᵀ y for y over d (module doc): y_v − K_vθ K_θθ⁻¹ y_θ lumped.
+    fn lower<T: Real>(&self, y: Vec<T>) -> Vec<T> {
+        let Some(f) = &self.slope_factor else {
+            return y;
+        };
+        let ne = self.elements;
+        let zero = T::from(0.0);
+        let mut z: Vec<T> = (0..ne).map(|i| y[2 * i + 1]).collect();
+        f.solve_in_place(&mut z);
+        let mut lz = vec![zero; 2 * ne];
+        for i in 0..ne {
+            lz[2 * i + 1] = z[i];
+        }
+        let mut w = vec![zero; 2 * ne];
+        self.stiffness.mul_add(&lz, &mut w);
+        (0..ne).map(|i| y[2 * i] - w[2 * i]).collect()
+    }
+
+    /// Φᵀ Pᵀ (Σ_j c_j B_j) P Φ x_p for plane p's coordinates x_p and the bands B_j with
+    /// coefficients c_j (over `f64` or a dual number): one lift P, one product per band,
+    /// one Pᵀ; O(N) per band (plus Φ's dense products when modal).
+    pub(crate) fn apply<T: Real>(&self, terms: &[(&SymBand, T)], plane: usize, x: &[T]) -> Vec<T> {
+        let phi = &self.planes[plane].phi;
+        let full: Vec<T> = match phi {
+            Some(f) => {
+                let mut out = vec![T::from(0.0); f.nrows()];
+                T::gemv(&mut out, f, x, false);
+                out
+            }
+            None => x.to_vec(),
+        };
+        let d = self.lift(&full);
+        let mut y = vec![T::from(0.0); d.len()];
+        let mut by = vec![T::from(0.0); d.len()];
+        for (band, c) in terms {
+            by.iter_mut().for_each(|v| *v = T::from(0.0));
+            band.mul_add(&d, &mut by);
+            for (yi, bi) in y.iter_mut().zip(&by) {
+                *yi += *bi * *c;
+            }
+        }
+        let back = self.lower(y);
+        match phi {
+            Some(f) => {
+                let mut out = vec![T::from(0.0); f.ncols()];
+                for (j, o) in out.iter_mut().enumerate() {
+                    let mut s = T::from(0.0);
+                    for (i, b) in back.iter().enumerate() {
+                        s += *b * f[(i, j)];
+                    }
+                    *o = s;
+                }
+                out
+            }
+            None => back,
+        }
     }
 
     /// P Φ of plane p, dense (2N × n_p).

@@ -86,6 +86,16 @@ pub enum Forces {
 impl Forces {
     /// The tilde derivatives at q = q̇ = 0 (by automatic differentiation for functions).
     pub fn tildes(&self, n: usize) -> ForceTildes {
+        self.tildes_with(n, true)
+    }
+
+    /// The tilde derivatives without the appendages' quadratic blocks ([`Quadratic`]), which
+    /// the structured linear engine applies through their beams' band forms instead.
+    pub fn tildes_without_quadratic(&self, n: usize) -> ForceTildes {
+        self.tildes_with(n, false)
+    }
+
+    fn tildes_with(&self, n: usize, with_quadratic: bool) -> ForceTildes {
         match self {
             Forces::Constants(t) => t.clone(),
             Forces::Functions {
@@ -107,7 +117,7 @@ impl Forces {
                     }
                 }
                 let mut v_rs = v_rs;
-                for block in quadratic {
+                for block in quadratic.iter().filter(|_| with_quadratic) {
                     let (o, m) = (block.offset, block.stiffness.nrows());
                     let mut v = v_rs.view_mut((o, o), (m, m));
                     v += &block.stiffness;

@@ -34,6 +34,7 @@ use crate::time_scales::TimeScales;
 use nalgebra::Vector3;
 
 pub(crate) mod banded;
+mod beams;
 mod dense;
 mod structured;
 

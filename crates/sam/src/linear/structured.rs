@@ -15,6 +15,9 @@
 //!   m c_r × c_u, m c_u·c_r, m (2 c_u·c_r E − c_u c_rᵀ − c_r c_uᵀ);
 //! - sparse parts, as lists of non-zero entries: h̄_{u,r}, Ī_{,ur}, D̃_{u,ṙ},
 //!   −Ṽ_{,ur} + D̃_{u,r};
+//! - beam appendages' foreshortening, condensed stiffness and damping, dense as
+//!   matrices, through their band forms ([`super::beams`]), O(N) per beam (modal-ratio
+//!   damping: one dense product per bending plane);
 //! - U = M̄ − W D Wᵀ of (49), solved by Woodbury over M̄'s band Cholesky factor
 //!   ([`super::banded`]), factored once.
 //!
@@ -23,9 +26,12 @@
 //! generated boom, `val_engines`).
 
 use super::banded::{half_bandwidth, Woodbury};
+use super::beams::BeamTerms;
 use super::dense::PAIRS;
+use crate::forces::ForceTildes;
 use crate::jet::BodyJet;
 use crate::jet::{Mat3, Vec3};
+use crate::mass::{MassProperties, Needs};
 use crate::model::{Geometry, System};
 use crate::scalar::Real;
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -45,12 +51,15 @@ pub struct Sparsity {
     pub nnz: usize,
     /// Half-bandwidth of M̄ (the bodies' own M̃, without S*'s rank-3 part).
     pub band: usize,
+    /// Coordinates of beam appendages, whose foreshortening, stiffness and damping are
+    /// applied through band forms (about 60 operations per coordinate).
+    pub beam_coordinates: usize,
 }
 
 impl Sparsity {
     /// Operations per evaluation, roughly, of the structured engine.
     pub fn structured_cost(&self, n: usize) -> usize {
-        3 * self.nnz + n * (4 * self.band + 130)
+        3 * self.nnz + n * (4 * self.band + 130) + 60 * self.beam_coordinates
     }
 }
 
@@ -77,6 +86,8 @@ pub(super) struct Structured {
     d_dot: Vec<Entry<f64>>,
     /// −Ṽ_{,ur} + D̃_{u,r}.
     y0: Vec<Entry<f64>>,
+    /// The beam appendages' dense couplings, through their band forms.
+    beams: Vec<BeamTerms>,
     u_solve: Woodbury,
 }
 
@@ -103,7 +114,27 @@ impl Structured {
     pub(super) fn new(system: &System) -> Option<(Self, Sparsity)> {
         let n = system.n();
         let t = system.tilde();
-        let mp = &t.mass;
+        // With beam appendages: the tensors without their foreshortening and their
+        // stiffness and damping blocks, which `beams` applies instead.
+        let appendages = system.appendages();
+        let (own_mass, own_forces): (Option<MassProperties>, Option<ForceTildes>) =
+            if appendages.is_empty() {
+                (None, None)
+            } else {
+                let needs = Needs {
+                    inertia_rs: true,
+                    m_s: false,
+                };
+                (
+                    Some(MassProperties::from_jets(n, &system.jets_at_rest(), needs)),
+                    Some(system.forces().tildes_without_quadratic(n)),
+                )
+            };
+        let mp = own_mass.as_ref().unwrap_or(&t.mass);
+        let beams: Vec<BeamTerms> = appendages
+            .iter()
+            .map(|a| BeamTerms::new(a, &mp.mass_centre_m, system.b_rotation()))
+            .collect();
         let c = centre_partials(system);
         let m = mp.mass_kg;
         let eye = Mat3::identity();
@@ -143,7 +174,7 @@ impl Structured {
                 m_bar[(u, r)] += m * cu.dot(&cr); // (55): S*'s −m c_u·c_r added back
             }
         }
-        let f = &t.forces;
+        let f = own_forces.as_ref().unwrap_or(&t.forces);
         let d_dot = entries(&f.d_rsdot);
         let y0 = entries(&(-&f.v_rs + &f.d_rs));
         let band = half_bandwidth(&m_bar);
@@ -152,8 +183,13 @@ impl Structured {
         let d = [m, m, m, 1.0 / i_diag[0], 1.0 / i_diag[1], 1.0 / i_diag[2]];
         let u_solve = Woodbury::new(&m_bar, band, w, d)?; // (49)
         let sparsity = Sparsity {
-            nnz: h_ur.len() + i_ur.len() + d_dot.len() + y0.len(),
+            nnz: h_ur.len()
+                + i_ur.len()
+                + d_dot.len()
+                + y0.len()
+                + beams.iter().map(BeamTerms::dense_entries).sum::<usize>(),
             band,
+            beam_coordinates: beams.iter().map(BeamTerms::coordinates).sum(),
         };
         Some((
             Structured {
@@ -168,6 +204,7 @@ impl Structured {
                 i_ur,
                 d_dot,
                 y0,
+                beams,
                 u_solve,
             },
             sparsity,
@@ -240,6 +277,9 @@ impl Structured {
         }
         for Entry { u, r, v } in &self.y0 {
             qdd[*u as usize] += q[*r as usize] * *v; // (51), −Ṽ_{,ur} + D̃_{u,r}
+        }
+        for b in &self.beams {
+            b.add(&w0, &e, q, qd, qdd); // (50), (51): the beams' dense couplings
         }
         self.u_solve.solve_in_place(qdd); // (54)
     }
