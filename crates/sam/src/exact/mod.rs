@@ -36,11 +36,11 @@ use crate::scalar::Real;
 use crate::time_scales::TimeScales;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use num_dual::Dual64;
-use std::cell::{RefCell, RefMut};
+use std::sync::{Mutex, MutexGuard};
 use terms::{ldl_solve, Body, Terms};
 
 /// The exact engine of a functions-form system.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct ExactModel {
     system: System,
     /// Each body's mass, inertia and geometry (functions of q, or an appendage's
@@ -52,10 +52,11 @@ pub struct ExactModel {
     forces: Forces,
     /// H in N-components, kg m²/s: constant.
     h_n: Vec3,
-    /// Buffers of the `f64` evaluations (the integrator's).
-    scratch: RefCell<Workspace<f64>>,
+    /// Buffers of the `f64` evaluations (the integrator's); a mutex, so that the engine
+    /// can be shared with another thread (uncontended: one lock per evaluation).
+    scratch: Mutex<Workspace<f64>>,
     /// Buffers of the dual evaluations (Jacobian-vector products).
-    scratch_dual: RefCell<Workspace<Dual64>>,
+    scratch_dual: Mutex<Workspace<Dual64>>,
 }
 
 /// Everything one evaluation forms, over `f64` or a dual number, kept for the next one.
@@ -94,6 +95,20 @@ impl<T: Real> Workspace<T> {
     }
 }
 
+impl Clone for ExactModel {
+    fn clone(&self) -> Self {
+        ExactModel {
+            system: self.system.clone(),
+            bodies: self.bodies.clone(),
+            total_kg: self.total_kg,
+            forces: self.forces.clone(),
+            h_n: self.h_n,
+            scratch: Mutex::new(self.workspace().clone()),
+            scratch_dual: Mutex::new(self.dual_workspace().clone()),
+        }
+    }
+}
+
 impl ExactModel {
     /// Builds the exact engine; the system must give its geometry as functions of q.
     pub fn new(system: &System) -> Result<Self> {
@@ -122,15 +137,15 @@ impl ExactModel {
         let mut model = ExactModel {
             system: system.clone(),
             total_kg: bodies.iter().map(|b| b.mass_kg).sum(),
-            scratch: RefCell::new(Workspace::new(&bodies, rotation, &forces, n)),
-            scratch_dual: RefCell::new(Workspace::new(&bodies, rotation, &forces, n)),
+            scratch: Mutex::new(Workspace::new(&bodies, rotation, &forces, n)),
+            scratch_dual: Mutex::new(Workspace::new(&bodies, rotation, &forces, n)),
             bodies,
             forces,
             h_n: Vec3::zeros(),
         };
         let (q0, qd0) = (system.q0(), system.q0_dot());
         model.h_n = {
-            let mut ws = model.scratch.borrow_mut();
+            let mut ws = model.workspace();
             let t = &mut ws.terms;
             t.mass_terms(&model.bodies, rotation, model.total_kg, q0, qd0);
             let mut h = t.inertia * system.omega0_rad_s(); // (16) at t = 0, C = identity
@@ -152,8 +167,13 @@ impl ExactModel {
     }
 
     /// The buffers of dual evaluations ([`crate::jacobian`], [`crate::stability`]).
-    pub(crate) fn dual_workspace(&self) -> RefMut<'_, Workspace<Dual64>> {
-        self.scratch_dual.borrow_mut()
+    pub(crate) fn dual_workspace(&self) -> MutexGuard<'_, Workspace<Dual64>> {
+        // A panic elsewhere cannot leave the buffers inconsistent: each use overwrites them.
+        self.scratch_dual.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn workspace(&self) -> MutexGuard<'_, Workspace<f64>> {
+        self.scratch.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// ω, q̈ and D_r q̇_r into `ws` at (q, q̇) and η (the b-components of H), over `f64` or
@@ -256,7 +276,7 @@ impl Engine for ExactModel {
         let n = self.n();
         let eps = eps_of(y);
         let eta = self.eta(&eps);
-        let mut ws = self.scratch.borrow_mut();
+        let mut ws = self.workspace();
         self.evaluate(&mut ws, &y[4..4 + n], &y[4 + n..4 + 2 * n], &eta); // (16), (19)
         dy[..4].copy_from_slice(&euler_parameter_rates(&eps, &ws.omega)); // (48)
         dy[4..4 + n].copy_from_slice(&y[4 + n..4 + 2 * n]);
@@ -278,7 +298,7 @@ impl Engine for ExactModel {
         let q = y[4..4 + n].to_vec();
         let qd = y[4 + n..4 + 2 * n].to_vec();
         let eta = self.eta(&eps);
-        let mut ws = self.scratch.borrow_mut();
+        let mut ws = self.workspace();
         self.evaluate(&mut ws, &q, &qd, &eta);
         // H from the state: C (I ω + h_r q̇_r), (14); equal to C Cᵀ H.
         let mut h_b = ws.terms.inertia * ws.omega;
