@@ -156,10 +156,25 @@ pub(crate) fn plain_syntax_message(message: &str) -> String {
 pub type Result<T, E = SamError> = std::result::Result<T, E>;
 
 /// A request a system cannot meet.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Unsupported {
     /// The exact model of a constants-form file.
     ExactNeedsFunctions,
+    /// The exact model of an appendage too finely meshed for it: each mass point's
+    /// foreshortening couples all of its beam's coordinates, so one evaluation costs
+    /// `entries` (Σ over points of k², k the coordinates a point depends on).
+    ExactTooLarge {
+        /// The appendage's name.
+        appendage: String,
+        /// Its elements.
+        elements: usize,
+        /// Its coordinates.
+        coordinates: usize,
+        /// Σ k² over its mass points.
+        entries: usize,
+        /// The documented limit ([`crate::exact::MAX_JET_ENTRIES`]).
+        limit: usize,
+    },
 }
 
 impl fmt::Display for Unsupported {
@@ -170,6 +185,20 @@ impl fmt::Display for Unsupported {
                 "the exact model needs the functions form: a constants-form file holds the \
                  geometry only at q = 0 (values and derivatives there), not at the \
                  configurations the exact equations visit"
+            ),
+            Unsupported::ExactTooLarge {
+                appendage,
+                elements,
+                coordinates,
+                entries,
+                limit,
+            } => write!(
+                f,
+                "the exact model cannot take appendage `{appendage}` with {elements} elements: \
+                 each of its mass points moves with up to all of its {coordinates} coordinates at second \
+                 order (foreshortening), so one evaluation would handle {entries} \
+                 second-derivative entries (at most {limit}); use the linear model (`sam run`), \
+                 or compare on a coarser mesh (fewer `elements`, or `modes`)"
             ),
         }
     }

@@ -109,9 +109,43 @@ impl Clone for ExactModel {
     }
 }
 
+/// At most this many foreshortening entries in the exact model, counted per appendage as
+/// (moving mass points) × k², k its coordinates: the exact jets hold each point's
+/// foreshortening form densely over its beam's coordinates (8 bytes an entry, and
+/// g_{,rs} beside it). A lumped nodal beam of N elements counts about N·(2N)², a consistent
+/// one N·(4N)², a modal one N·K²: 100 lumped or consistent elements pass (4·10⁶, 1.6·10⁷),
+/// 500 lumped elements (5·10⁸: gigabytes, seconds per evaluation) do not. The linear model
+/// has no such limit.
+pub const MAX_JET_ENTRIES: usize = 20_000_000;
+
+/// Refuses appendages whose exact jets would exceed [`MAX_JET_ENTRIES`], before any
+/// allocation.
+fn check_jet_size(system: &System) -> Result<()> {
+    for a in system.appendages() {
+        let k = a.coordinates.len();
+        let moving = a.points.iter().filter(|(_, g)| !g.linear.is_empty()).count();
+        let entries = moving.saturating_mul(k.saturating_mul(k));
+        if entries > MAX_JET_ENTRIES {
+            return Err(SamError::Unsupported {
+                file: system.source().to_string(),
+                reason: Unsupported::ExactTooLarge {
+                    appendage: a.spec.name.clone(),
+                    elements: a.spec.elements,
+                    coordinates: k,
+                    entries,
+                    limit: MAX_JET_ENTRIES,
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
 impl ExactModel {
-    /// Builds the exact engine; the system must give its geometry as functions of q.
+    /// Builds the exact engine; the system must give its geometry as functions of q, and
+    /// its appendages must be within [`MAX_JET_ENTRIES`] (a typed error otherwise).
     pub fn new(system: &System) -> Result<Self> {
+        check_jet_size(system)?;
         let forces = match system.forces() {
             forces @ Forces::Functions { .. } if system.has_functions() => forces.clone(),
             _ => {
