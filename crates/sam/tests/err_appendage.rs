@@ -150,14 +150,21 @@ fn err_appendage_on_a_moving_body() {
 /// the linear model takes it.
 #[test]
 fn err_exact_model_refuses_a_500_element_boom() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/large_boom.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/large_boom.toml"
+    );
     let system = System::from_file(path).expect("large_boom.toml loads");
     let msg = match sam::exact::ExactModel::new(&system) {
         Ok(_) => panic!("the exact model took a 500-element boom"),
         Err(e) => e.to_string(),
     };
-    assert_mentions(
-        &msg,
-        &["large_boom.toml", "`boom`", "500 elements", "at most 20000000"],
-    );
+    for part in [
+        "large_boom.toml",
+        "`boom`",
+        "500 elements",
+        "at most 20000000",
+    ] {
+        assert!(msg.contains(part), "`{part}` not in: {msg}");
+    }
 }

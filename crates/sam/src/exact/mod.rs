@@ -123,7 +123,11 @@ pub const MAX_JET_ENTRIES: usize = 20_000_000;
 fn check_jet_size(system: &System) -> Result<()> {
     for a in system.appendages() {
         let k = a.coordinates.len();
-        let moving = a.points.iter().filter(|(_, g)| !g.linear.is_empty()).count();
+        let moving = a
+            .points
+            .iter()
+            .filter(|(_, g)| !g.linear.is_empty())
+            .count();
         let entries = moving.saturating_mul(k.saturating_mul(k));
         if entries > MAX_JET_ENTRIES {
             return Err(SamError::Unsupported {
