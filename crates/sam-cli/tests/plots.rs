@@ -133,9 +133,10 @@ fn val_compare_plot_overlays_both_models() {
         "q_r (m)",
         // The threshold the panel names is drawn, with its legend entry.
         "threshold ±0.2 deg",
-        // The drift panel is on a log scale of |drift|, with decade ticks.
+        // The drift panel is on a log scale of |drift|, with decade ticks: the linear
+        // model's H drift (about 6e-5) and the exact model's (about 1e-12, ω from H).
         "|drift| (log scale)",
-        "1e-4",
+        "1e-5",
         "1e-10",
     ] {
         assert!(svg.contains(text), "SVG lacks `{text}`");
