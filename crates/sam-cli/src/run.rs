@@ -112,8 +112,7 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
     let method = sam::integrate::choose(&settings, &engine.time_scales());
     println!("{}", sam::summary::method_line(&method));
     println!(
-        "steps            {} accepted, {} rejected, {} evaluations, {} Jacobians, {} LU \
-         factorizations",
+        "steps            {} accepted, {} rejected, {} evaluations,\n                 {} Jacobians, {} LU factorizations",
         s.accepted_steps,
         s.rejected_steps,
         s.evaluations,

@@ -210,8 +210,8 @@ impl Run {
             .as_ref()
             .map_or(String::new(), |l| format!("{l}\n"));
         format!(
-            "{}{method}steps            {} accepted, {} rejected, {} evaluations, {} Jacobians, \
-             {} LU factorizations\n",
+            "{}{method}steps            {} accepted, {} rejected, {} evaluations,\n                 \
+             {} Jacobians, {} LU factorizations\n",
             self.summary
                 .render(self.system.coordinates(), &coordinate_units(&self.system)),
             self.traj.accepted_steps,
