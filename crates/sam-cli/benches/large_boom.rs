@@ -111,7 +111,9 @@ fn children_usage() -> Result<(i64, f64), String> {
 /// The figures of the summary's "steps" line: accepted, rejected, evaluations, Jacobians,
 /// LU factorizations.
 fn counts(summary: &str) -> Option<[u64; 5]> {
-    let line = summary.lines().find(|l| l.starts_with("steps "))?;
+    // The steps line and its continuation (the Jacobian and LU counts).
+    let mut lines = summary.lines().skip_while(|l| !l.starts_with("steps "));
+    let line = format!("{} {}", lines.next()?, lines.next().unwrap_or(""));
     let numbers: Vec<u64> = line
         .split(|c: char| !c.is_ascii_digit())
         .filter_map(|w| w.parse().ok())
