@@ -28,12 +28,7 @@ fn regress_ten_million_rows_in_bounded_memory() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
-    // SAFETY: getrusage fills the struct it is given.
-    let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, usage.as_mut_ptr()) };
-    assert_eq!(rc, 0);
-    // SAFETY: initialized by the successful call above.
-    let peak_kb = unsafe { usage.assume_init() }.ru_maxrss;
+    let peak_kb = common::children_peak_rss_kb();
     assert!(peak_kb < 100 * 1024, "peak RSS {peak_kb} kB");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("(10000001 rows)"), "{stdout}");

@@ -41,12 +41,7 @@ fn regress_fifty_megabyte_expression_refused_small() {
         "{err}"
     );
     assert!(err.len() < 400, "{err}");
-    let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
-    // SAFETY: getrusage fills the struct it is given.
-    let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, usage.as_mut_ptr()) };
-    assert_eq!(rc, 0);
-    // SAFETY: initialized by the successful call above.
-    let peak_kb = unsafe { usage.assume_init() }.ru_maxrss;
+    let peak_kb = common::children_peak_rss_kb();
     // The file is read whole (50 MB); nothing else may grow with it.
     assert!(peak_kb < 120 * 1024, "peak RSS {peak_kb} kB");
 }

@@ -7,24 +7,8 @@
 
 mod common;
 
-use common::example;
+use common::{example, sam_ok as sam};
 use std::path::Path;
-use std::process::Command;
-
-/// Runs `sam ARGS` in `dir` and returns its stdout.
-fn sam(args: &[&str], dir: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("sam runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 /// Lines of a file (its header and rows).
 fn lines(path: &Path) -> usize {
@@ -65,12 +49,7 @@ fn regress_compare_report_and_sweep_of_a_million_rows_in_bounded_memory() {
     ];
     let stdout = sam(&sweep, dir.path());
     assert!(stdout.contains("1000001 rows a case and model"), "{stdout}");
-    let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
-    // SAFETY: getrusage fills the struct it is given.
-    let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, usage.as_mut_ptr()) };
-    assert_eq!(rc, 0);
-    // SAFETY: initialized by the successful call above.
-    let peak_kb = unsafe { usage.assume_init() }.ru_maxrss;
+    let peak_kb = common::children_peak_rss_kb();
     assert!(peak_kb < 100 * 1024, "peak RSS {peak_kb} kB");
     // Every table is whole: 10⁶ + 1 rows and the header.
     for table in [

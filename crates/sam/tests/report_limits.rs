@@ -9,6 +9,7 @@ mod common;
 use common::system;
 use sam::compare::Comparison;
 use sam::error::IntegrationFailure;
+use sam::model::System;
 use sam::problems::NUTATION_DAMPER;
 use sam::report::{Options, Report};
 use sam::SamError;
@@ -23,6 +24,12 @@ fn options(max_steps: u64) -> Options {
         input_text: NUTATION_DAMPER.into(),
         max_steps,
     }
+}
+
+/// The whole report of `s` into `dir`: no step budget, never stopped.
+fn whole_report(s: &System, dir: &Path) -> Report {
+    Report::write(s, &options(u64::MAX), dir, &|| false, &mut |_, _| {})
+        .expect("no budget, no stop: the whole report")
 }
 
 /// The names in `dir`, sorted.
@@ -67,14 +74,7 @@ fn regress_report_spends_no_more_steps_than_its_budget() {
         listing(dir.path()),
         ["exact.csv.partial", "linear.csv.partial"]
     );
-    let report = Report::write(
-        &s,
-        &options(u64::MAX),
-        dir.path(),
-        &|| false,
-        &mut |_, _| {},
-    )
-    .expect("no budget: the whole report");
+    let report = whole_report(&s, dir.path());
     assert!(report.page().is_ok() && report.differences.is_some());
     assert_eq!(
         listing(dir.path()),
@@ -86,14 +86,7 @@ fn regress_report_spends_no_more_steps_than_its_budget() {
 fn val_streamed_report_equals_the_comparison_of_runs_held_in_memory() {
     let s = system(NUTATION_DAMPER);
     let dir = tempfile::tempdir().expect("tempdir");
-    let report = Report::write(
-        &s,
-        &options(u64::MAX),
-        dir.path(),
-        &|| false,
-        &mut |_, _| {},
-    )
-    .expect("report");
+    let report = whole_report(&s, dir.path());
     let c = Comparison::run(&s, 0.2, &mut |_, _| {}).expect("comparison");
     assert_eq!(report.differences.as_ref(), Some(&c.differences));
     assert_eq!(report.verdict(), c.verdict());

@@ -115,3 +115,15 @@ pub fn no_unreadable_numbers(s: &str) {
         }
     }
 }
+
+/// Peak resident memory of the largest child this process has waited for, kB
+/// (`getrusage(RUSAGE_CHILDREN)`). A memory test keeps one test per binary, so no other
+/// child is counted.
+pub fn children_peak_rss_kb() -> i64 {
+    let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
+    // SAFETY: getrusage fills the struct it is given.
+    let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, usage.as_mut_ptr()) };
+    assert_eq!(rc, 0, "getrusage failed");
+    // SAFETY: initialized by the successful call above.
+    unsafe { usage.assume_init() }.ru_maxrss
+}
