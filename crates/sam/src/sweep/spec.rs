@@ -200,11 +200,21 @@ impl SweepPlan {
             .chain([cases_per_point])
             .try_fold(1_usize, |t, k| t.checked_mul(k).filter(|t| *t <= MAX_CASES));
         if total.is_none() {
+            // The count itself, in floating point (it may not fit a usize).
+            let count: f64 = vars
+                .iter()
+                .filter_map(|v| match &v.kind {
+                    VarKind::Grid(values) => Some(values.len() as f64),
+                    VarKind::Draw(_) => None,
+                })
+                .product::<f64>()
+                * cases_per_point as f64;
             return Err(field(
                 "vary",
                 format!(
-                    "gives more cases than a sweep may have ({MAX_CASES}: the grids' sizes \
-                     multiplied, times `cases`); split it into several sweeps"
+                    "gives more cases than a sweep may have ({MAX_CASES} at most; this one gives \
+                     {count:.0}: the grids' sizes multiplied, times `cases`); split it into \
+                     several sweeps"
                 ),
             ));
         }

@@ -171,11 +171,14 @@ impl Output {
             for (i, line) in rows {
                 o.done.entry(i).or_insert(line);
             }
+            // Append mode: every write lands at the end, after the whole lines kept
+            // (a plain write handle would start at byte 0, over the header and the
+            // cases done before).
             let file = std::fs::OpenOptions::new()
-                .write(true)
+                .append(true)
                 .open(&partial)
                 .map_err(|io| write_err(&partial, io))?;
-            // Drop a torn last line, then append after the whole ones.
+            // Drop a torn last line; the rows that follow go after the whole ones.
             file.set_len(whole as u64)
                 .map_err(|io| write_err(&partial, io))?;
             o.partial = Some(file);
@@ -373,4 +376,59 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
     )?;
     crate::output::write_atomic(out, &bytes)?;
     Ok(total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEADER: &[u8] = b"case,x\n";
+
+    fn row(i: usize) -> Vec<u8> {
+        format!("{i},{}\n", i * 10).into_bytes()
+    }
+
+    /// Opens the store of `out`, appends cases `cases` and stops as an interrupted sweep
+    /// does (the partial table kept).
+    fn run_and_interrupt(out: &Path, sidecar: &Sidecar, cases: std::ops::Range<usize>) {
+        let mut o = Output::open(out, HEADER.to_vec(), sidecar).expect("open");
+        for i in cases {
+            assert!(!o.is_done(i), "case {i} done twice");
+            o.append(i, row(i)).expect("append");
+        }
+        o.keep_partial().expect("keep");
+    }
+
+    #[test]
+    fn regress_a_resumed_sweep_interrupted_again_keeps_every_case_and_its_header() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path().join("out.csv");
+        let sidecar = sidecar_for("sweep.toml", "sha256:0", Shard::ALL, 9);
+        run_and_interrupt(&out, &sidecar, 0..3);
+        // A torn last line, as a crash of the machine leaves it.
+        let partial = partial_path(&out);
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&partial)
+            .expect("partial");
+        f.write_all(b"3,3").expect("torn line");
+        drop(f);
+        run_and_interrupt(&out, &sidecar, 3..6);
+        run_and_interrupt(&out, &sidecar, 6..8);
+        let text = std::fs::read(&partial).expect("partial kept");
+        let mut expected = HEADER.to_vec();
+        (0..8).for_each(|i| expected.extend(row(i)));
+        assert_eq!(
+            String::from_utf8_lossy(&text),
+            String::from_utf8_lossy(&expected)
+        );
+        let mut o = Output::open(&out, HEADER.to_vec(), &sidecar).expect("resume");
+        assert_eq!(o.done_count(), 8);
+        o.append(8, row(8)).expect("append");
+        let mut whole = HEADER.to_vec();
+        (0..9).for_each(|i| whole.extend(row(i)));
+        assert_eq!(o.finish().expect("finish"), whole);
+        assert_eq!(std::fs::read(&out).expect("table"), whole);
+        assert!(!partial.exists());
+    }
 }
