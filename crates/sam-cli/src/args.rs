@@ -244,7 +244,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "DIR")]
     pub tables: Option<PathBuf>,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Run only the K-th of N equal slices of the cases (1 <= K <= N), for job arrays.
     #[arg(long, value_name = "K/N")]
@@ -310,4 +310,16 @@ pub fn command_line() -> String {
         .chain(std::env::args().skip(1).map(quote))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// Reads `--threads`: a whole number of at least 1 (`-1` gets this message, not clap's tip
+/// to write `-- -1`).
+fn thread_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<i64>() {
+        Ok(n) if n >= 1 => usize::try_from(n).map_err(|_| format!("{n} is too many")),
+        Ok(n) => Err(format!("must be at least 1, found {n}")),
+        Err(_) => Err(format!(
+            "must be a whole number of at least 1, found {text:?}"
+        )),
+    }
 }

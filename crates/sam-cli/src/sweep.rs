@@ -77,8 +77,8 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     let ran = report.done - report.resumed;
     if report.resumed > 0 {
         println!(
-            "resumed          {} cases already in {}",
-            report.resumed,
+            "resumed          {} already in {}",
+            cases(report.resumed),
             report.resumed_from.display()
         );
     }
@@ -99,7 +99,8 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         bail!("the sweep stopped before every case was done");
     }
     println!(
-        "ran              {ran} cases in {seconds:.2} s on {} thread{} ({:.1} cases/s)",
+        "ran              {} in {seconds:.2} s on {} thread{} ({:.1} cases/s)",
+        cases(ran),
         report.threads,
         if report.threads == 1 { "" } else { "s" },
         ran as f64 / seconds.max(1e-9)
@@ -113,8 +114,8 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     }
     if report.failed > 0 {
         eprintln!(
-            "warning: {} cases failed; their reasons are in the `error` column",
-            report.failed
+            "warning: {} failed; their reasons are in the `error` column",
+            cases(report.failed)
         );
     }
     Ok(())
@@ -160,8 +161,8 @@ fn describe(plan: &SweepPlan) -> String {
     }
     let names: Vec<&str> = plan.vars.iter().map(|v| v.name.as_str()).collect();
     format!(
-        "{} cases: {} of {}; model {}",
-        plan.len(),
+        "{}: {} of {}; model {}",
+        cases(plan.len()),
         parts.join(" x "),
         names.join(", "),
         plan.model.name()
@@ -223,4 +224,13 @@ fn merge(args: &SweepArgs) -> Result<()> {
         println!("plot             {}", fig.display());
     }
     Ok(())
+}
+
+/// `1 case`, `N cases`.
+fn cases(n: usize) -> String {
+    if n == 1 {
+        "1 case".into()
+    } else {
+        format!("{n} cases")
+    }
 }

@@ -55,6 +55,26 @@ fn err_negative_option_values_are_checked_not_taken_for_flags() {
 }
 
 #[test]
+fn err_thread_counts_below_one_are_named_not_taken_for_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    for (n, expected) in [
+        ("-1", "must be at least 1, found -1"),
+        ("0", "must be at least 1, found 0"),
+        ("two", "must be a whole number of at least 1, found \"two\""),
+    ] {
+        // clap reads the option before the sweep file is opened (exit code 2, usage).
+        let out = sam(&["sweep", "sweep.toml", "--threads", n], dir.path());
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("'--threads <N>'") && err.contains(expected),
+            "{err}"
+        );
+        assert!(!err.contains("tip:"), "{err}");
+    }
+}
+
+#[test]
 fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
     let f = example("nutation_damper.toml");
     let f = f.to_str().unwrap();

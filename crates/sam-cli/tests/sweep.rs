@@ -265,7 +265,7 @@ fn val_a_failing_case_gets_its_error_and_the_others_run() {
     let d = dir.path();
     let out = sam(&["sweep", "sweep.toml", "-o", "out.csv"], d);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(text(&out.stderr).contains("warning: 1 cases failed"));
+    assert!(text(&out.stderr).contains("warning: 1 case failed"));
     let csv = text(&read(d, "out.csv"));
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 4);
