@@ -196,7 +196,7 @@ pub fn summary(plan: &SweepPlan, table: &SweepTable) -> String {
         let Some(v) = table.column(m) else { continue };
         let p = |q: f64| percentile(&v, q).map_or("-".to_string(), |x| crate::units::num(x, 7));
         out.push_str(&format!(
-            "{m:<17}min {}  P50 {}  P99 {}  max {}\n",
+            "{m:<16} min {}  P50 {}  P99 {}  max {}\n",
             p(0.0),
             p(50.0),
             p(99.0),
