@@ -1,8 +1,13 @@
 //! The structured linear engine against the dense one: the same derivatives f(y) to
 //! 1e-12 relative on every shipped example, on generated booms and on a spring chain, at
 //! states away from q = 0 (the engines must agree everywhere, not only at rest); and the
-//! automatic choice picks the structured engine where the couplings are sparse.
+//! automatic choice picks the structured engine where the couplings are sparse. Their
+//! Jacobian-vector products (dual numbers through the same code) agree too, and on
+//! `examples/large_boom.toml` (n = 1000, too large for the dense engine's set-up) the
+//! structured engine equals a direct evaluation of (46) and (50)–(54) from the dense tilde
+//! tensors, summed entry by entry and solved by a dense Cholesky factor of U.
 
+use nalgebra::{DVector, Matrix3, Vector3};
 use sam::engine::Engine;
 use sam::linear::{EngineKind, LinearModel};
 use sam::model::System;
@@ -129,4 +134,102 @@ fn regress_choice_is_structured_for_sparse_couplings_and_dense_for_small_n() {
     let choice = LinearModel::new(&paper).engine_choice();
     assert_eq!(choice.kind, EngineKind::Dense);
     assert!(choice.to_string().contains("n = 1 is small"), "{choice}");
+}
+
+#[test]
+fn val_engines_agree_on_jacobian_products_of_lumped_booms() {
+    // J·v by dual numbers: the structured engine's band, packed and Woodbury kernels over
+    // duals against the dense engine's, with modal and with Rayleigh damping.
+    for damping in ["damping_ratio = 0.01", "rayleigh = [0.01, 1e-4]"] {
+        let text = boom(60, "lumped", damping, 1.0, 0.1);
+        let system = System::from_toml_str(&text, "boom.toml").expect("valid");
+        let n = system.n();
+        let dense = LinearModel::with_engine(&system, EngineKind::Dense).expect("dense");
+        let structured = LinearModel::with_engine(&system, EngineKind::Structured).expect("s");
+        let y = state(n);
+        let v: Vec<f64> = (0..y.len()).map(|i| (0.37 * i as f64).sin()).collect();
+        let (mut jd, mut js) = (vec![0.0; y.len()], vec![0.0; y.len()]);
+        dense.jacobian_times(&y, &v, &mut jd);
+        structured.jacobian_times(&y, &v, &mut js);
+        let scale = jd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = jd
+            .iter()
+            .zip(&js)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+        eprintln!("J·v, lumped boom n = {n} ({damping}): largest difference {worst:.1e}");
+        assert!(worst < 1e-12, "{damping}: J·v differ by {worst:e}");
+    }
+}
+
+/// q̈ from (54) and ω from (46), by direct sums over the dense tilde tensors at ε = 1
+/// (C = E, so η = H), and a dense Cholesky solve of U: independent of both engines.
+fn direct_rhs(
+    system: &System,
+    h_n: Vector3<f64>,
+    q: &[f64],
+    qd: &[f64],
+) -> (Vec<f64>, Vector3<f64>) {
+    let t = system.tilde();
+    let mp = &t.mass;
+    let f = &t.forces;
+    let n = system.n();
+    let i_inv = Matrix3::from_diagonal(&mp.inertia.diagonal().map(|x| 1.0 / x));
+    let eta = h_n;
+    let w0 = i_inv * eta;
+    let mut aq = Matrix3::zeros();
+    let mut hq = Vector3::zeros();
+    for r in 0..n {
+        aq += mp.inertia_r[r] * q[r];
+        hq += mp.h[r] * qd[r];
+    }
+    let w = w0 - i_inv * (aq * w0 + hq); // (46)
+    let e = i_inv * eta.cross(&w); // Ĩ⁻¹η̇
+    let mut rhs = DVector::zeros(n);
+    for u in 0..n {
+        let (au, hu) = (&mp.inertia_r[u], &mp.h[u]);
+        let mut s = -e.dot(hu) + 0.5 * w0.dot(&(au * w0)) - f.v_r[u]; // (52)
+        for r in 0..n {
+            let (ar, hr) = (&mp.inertia_r[r], &mp.h[r]);
+            let x = w0.dot(&(mp.h_ur[r][u] - mp.h_ur[u][r])) + hu.dot(&(i_inv * ar * w0))
+                - w0.dot(&(au * i_inv * hr))
+                + f.d_rsdot[(u, r)]; // (50)
+            let y = e.dot(&(ar * i_inv * hu - mp.h_ur[u][r]))
+                + w0.dot(&((0.5 * mp.inertia_rs[u][r] - au * i_inv * ar) * w0))
+                - f.v_rs[(u, r)]
+                + f.d_rs[(u, r)]; // (51)
+            s += x * qd[r] + y * q[r];
+        }
+        rhs[u] = s;
+    }
+    let chol = t.u.clone().cholesky().expect("U positive definite");
+    (chol.solve(&rhs).iter().copied().collect(), w) // (54)
+}
+
+#[test]
+fn val_structured_engine_equals_direct_sums_on_large_boom() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/large_boom.toml"
+    );
+    let system = System::from_file(std::path::Path::new(path)).expect("large_boom loads");
+    let n = system.n();
+    assert_eq!(n, 1000);
+    let engine = LinearModel::new(&system);
+    assert_eq!(engine.engine_choice().kind, EngineKind::Structured);
+    let mut y = state(n);
+    y[..4].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+    let mut f = vec![0.0; y.len()];
+    engine.rhs(&y, &mut f);
+    let (q, qd) = (&y[4..4 + n], &y[4 + n..]);
+    let (qdd, w) = direct_rhs(&system, engine.angular_momentum_n(), q, qd);
+    let scale = qdd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = qdd
+        .iter()
+        .zip(&f[4 + n..])
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs() / scale));
+    let omega = engine.observe(0.0, &y).omega;
+    let worst_w = (omega - w).norm() / w.norm();
+    eprintln!("large_boom: q̈ differs by {worst:.1e}, ω by {worst_w:.1e} (relative)");
+    assert!(worst < 1e-12, "q̈ differs by {worst:e}");
+    assert!(worst_w < 1e-14, "ω differs by {worst_w:e}");
 }

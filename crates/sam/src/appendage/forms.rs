@@ -19,7 +19,7 @@
 //! dense forms are for the dense engine and the exact model's jets only.
 
 use super::PlaneCoordinates;
-use crate::linear::banded::{BandCholesky, SymBand};
+use crate::linear::banded::{mul_add_sum, BandCholesky, SymBand};
 use crate::scalar::Real;
 use nalgebra::{DMatrix, Matrix4};
 use std::sync::OnceLock;
@@ -35,6 +35,24 @@ pub struct FormPoint {
     pub element: usize,
     /// g_e(x), that element's foreshortening up to the point.
     pub partial: Matrix4<f64>,
+}
+
+/// One group of [`BeamForms::apply_add`]: a vector of a plane's coordinates and the bands,
+/// with their coefficients, that act on it.
+pub(crate) type BandGroup<'a, T> = (&'a [T], &'a [(&'a SymBand, T)]);
+
+/// Buffers of [`BeamForms::apply_add`] (one set per beam and evaluation, reused across
+/// its planes and groups).
+#[derive(Debug, Clone)]
+pub(crate) struct FormsWork<T> {
+    /// A plane's degrees of freedom x = Φ q_p (modal), length 2N or N.
+    x: Vec<T>,
+    /// d = P x, length 2N.
+    d: Vec<T>,
+    /// The sum over d, length 2N.
+    y: Vec<T>,
+    /// Slope-sized scratch, length N.
+    t: Vec<T>,
 }
 
 /// The structured forms of one beam appendage (module doc).
@@ -148,82 +166,105 @@ impl BeamForms {
         out
     }
 
-    /// d = P x (module doc), over `f64` or a dual number.
-    fn lift<T: Real>(&self, x: &[T]) -> Vec<T> {
+    /// d = P x (module doc) into `d` (length 2N lumped, x's length consistent), over
+    /// `f64` or a dual number; `t` (length N) is scratch. Lumped: θ = −K_θθ⁻¹ (K_θv v).
+    fn lift_into<T: Real>(&self, x: &[T], d: &mut [T], t: &mut [T]) {
         let Some(f) = &self.slope_factor else {
-            return x.to_vec();
+            d.copy_from_slice(x);
+            return;
         };
-        let ne = self.elements;
         let zero = T::from(0.0);
-        let mut d = vec![zero; 2 * ne];
-        for i in 0..ne {
-            d[2 * i] = x[i];
+        for (i, di) in d.chunks_exact_mut(2).enumerate() {
+            di[0] = x[i];
+            di[1] = zero;
         }
-        let mut kd = vec![zero; 2 * ne];
-        self.stiffness.mul_add(&d, &mut kd);
-        let mut t: Vec<T> = (0..ne).map(|i| kd[2 * i + 1]).collect();
-        f.solve_in_place(&mut t); // K_θθ⁻¹ K_θv v
-        for i in 0..ne {
-            d[2 * i + 1] = -t[i]; // θ = S v
+        t.fill(zero);
+        let one = [(&self.stiffness, T::from(1.0))];
+        mul_add_sum(&one, d, t, (1..d.len()).step_by(2)); // K_θv v
+        f.solve_in_place(t); // K_θθ⁻¹ K_θv v
+        for (di, ti) in d.chunks_exact_mut(2).zip(t.iter()) {
+            di[1] = -*ti; // θ = S v
         }
-        d
     }
 
-    /// x = Pᵀ y for y over d (module doc): y_v − K_vθ K_θθ⁻¹ y_θ lumped.
-    fn lower<T: Real>(&self, y: Vec<T>) -> Vec<T> {
+    /// x = Pᵀ y for y over d (module doc), added to `out`: y_v − K_vθ K_θθ⁻¹ y_θ lumped.
+    /// `y` is overwritten (scratch); `t` (length N) is scratch.
+    fn lower_add<T: Real>(&self, y: &mut [T], t: &mut [T], out: &mut [T]) {
         let Some(f) = &self.slope_factor else {
-            return y;
+            out.iter_mut().zip(y.iter()).for_each(|(o, v)| *o += *v);
+            return;
         };
-        let ne = self.elements;
         let zero = T::from(0.0);
-        let mut z: Vec<T> = (0..ne).map(|i| y[2 * i + 1]).collect();
-        f.solve_in_place(&mut z);
-        let mut lz = vec![zero; 2 * ne];
-        for i in 0..ne {
-            lz[2 * i + 1] = z[i];
+        for (ti, yi) in t.iter_mut().zip(y.chunks_exact(2)) {
+            *ti = yi[1];
         }
-        let mut w = vec![zero; 2 * ne];
-        self.stiffness.mul_add(&lz, &mut w);
-        (0..ne).map(|i| y[2 * i] - w[2 * i]).collect()
+        f.solve_in_place(t); // K_θθ⁻¹ y_θ
+        for (yi, (ti, oi)) in y.chunks_exact_mut(2).zip(t.iter().zip(out.iter_mut())) {
+            *oi += yi[0];
+            yi[0] = zero;
+            yi[1] = *ti;
+        }
+        let minus = [(&self.stiffness, T::from(-1.0))];
+        mul_add_sum(&minus, y, out, (0..y.len()).step_by(2)); // − K_vθ K_θθ⁻¹ y_θ
     }
 
-    /// Φᵀ Pᵀ (Σ_j c_j B_j) P Φ x_p for plane p's coordinates x_p and the bands B_j with
-    /// coefficients c_j (over `f64` or a dual number): one lift P, one product per band,
-    /// one Pᵀ; O(N) per band (plus Φ's dense products when modal).
-    pub(crate) fn apply<T: Real>(&self, terms: &[(&SymBand, T)], plane: usize, x: &[T]) -> Vec<T> {
+    /// out += Φᵀ Pᵀ Σ_g Σ_j c_gj B_gj P Φ x_g for plane p: each group g is a vector x_g of
+    /// the plane's coordinates and the bands B_gj with coefficients c_gj (over `f64` or a
+    /// dual number). One lift P per group, one fused pass over each group's bands, one Pᵀ
+    /// for all: O(N) per band (plus Φ's dense products when modal); `work` holds the
+    /// buffers, sized by [`BeamForms::work`].
+    pub(crate) fn apply_add<T: Real>(
+        &self,
+        plane: usize,
+        groups: &[BandGroup<'_, T>],
+        work: &mut FormsWork<T>,
+        out: &mut [T],
+    ) {
         let phi = &self.planes[plane].phi;
-        let full: Vec<T> = match phi {
-            Some(f) => {
-                let mut out = vec![T::from(0.0); f.nrows()];
-                T::gemv(&mut out, f, x, false);
-                out
-            }
-            None => x.to_vec(),
-        };
-        let d = self.lift(&full);
-        let mut y = vec![T::from(0.0); d.len()];
-        let mut by = vec![T::from(0.0); d.len()];
-        for (band, c) in terms {
-            by.iter_mut().for_each(|v| *v = T::from(0.0));
-            band.mul_add(&d, &mut by);
-            for (yi, bi) in y.iter_mut().zip(&by) {
-                *yi += *bi * *c;
-            }
+        let zero = T::from(0.0);
+        let FormsWork { x, d, y, t } = work;
+        y.fill(zero);
+        for (xg, bands) in groups {
+            let xs: &[T] = match phi {
+                Some(f) => {
+                    T::gemv(x, f, xg, false);
+                    x
+                }
+                None => xg,
+            };
+            self.lift_into(xs, d, t);
+            mul_add_sum(bands, d, y, (0..d.len()).step_by(1));
         }
-        let back = self.lower(y);
         match phi {
             Some(f) => {
-                let mut out = vec![T::from(0.0); f.ncols()];
+                x.fill(zero);
+                self.lower_add(y, t, x);
                 for (j, o) in out.iter_mut().enumerate() {
-                    let mut s = T::from(0.0);
-                    for (i, b) in back.iter().enumerate() {
+                    let mut s = zero;
+                    for (i, b) in x.iter().enumerate() {
                         s += *b * f[(i, j)];
                     }
-                    *o = s;
+                    *o += s;
                 }
-                out
             }
-            None => back,
+            None => self.lower_add(y, t, out),
+        }
+    }
+
+    /// Buffers for [`BeamForms::apply_add`].
+    pub(crate) fn work<T: Real>(&self) -> FormsWork<T> {
+        let zero = T::from(0.0);
+        let dofs = 2 * self.elements;
+        let plane_dim = if self.slope_factor.is_some() {
+            self.elements
+        } else {
+            dofs
+        };
+        FormsWork {
+            x: vec![zero; plane_dim],
+            d: vec![zero; dofs],
+            y: vec![zero; dofs],
+            t: vec![zero; self.elements],
         }
     }
 
@@ -235,12 +276,13 @@ impl BeamForms {
             None => k,
         };
         let mut out = DMatrix::zeros(2 * self.elements, k);
+        let (mut d, mut t) = (vec![0.0; 2 * self.elements], vec![0.0; self.elements]);
         for j in 0..k {
             let col: Vec<f64> = match &self.planes[plane].phi {
                 Some(f) => f.column(j).iter().copied().collect(),
                 None => (0..dim).map(|i| if i == j { 1.0 } else { 0.0 }).collect(),
             };
-            let d = self.lift(&col);
+            self.lift_into(&col, &mut d, &mut t);
             out.column_mut(j).copy_from_slice(&d);
         }
         out

@@ -95,10 +95,10 @@ impl BandCholesky {
 #[derive(Debug, Clone)]
 pub(super) struct Woodbury {
     m_bar: BandCholesky,
-    /// W, n × 6, column-major.
-    w: DMatrix<f64>,
-    /// Y = M̄⁻¹W, n × 6.
-    y: DMatrix<f64>,
+    /// W by rows, n × 6.
+    w: Vec<[f64; 6]>,
+    /// Y = M̄⁻¹W by rows, n × 6.
+    y: Vec<[f64; 6]>,
     /// G, 6 × 6.
     g: SMatrix<f64, 6, 6>,
 }
@@ -124,31 +124,42 @@ impl Woodbury {
             dinv - wty[(i, j)]
         });
         let g = cap.try_inverse()?;
+        let rows = |m: &DMatrix<f64>| -> Vec<[f64; 6]> {
+            (0..m.nrows())
+                .map(|i| std::array::from_fn(|k| m[(i, k)]))
+                .collect()
+        };
         Some(Woodbury {
             m_bar: chol,
-            w,
-            y,
+            w: rows(&w),
+            y: rows(&y),
             g,
         })
     }
 
-    /// x ← U⁻¹ x, over `f64` or a dual number.
+    /// x ← U⁻¹ x, over `f64` or a dual number: one band substitution, then t = Wᵀx and
+    /// x += Y (G t) in one pass over the rows each.
     pub(super) fn solve_in_place<T: Real>(&self, x: &mut [T]) {
         self.m_bar.solve_in_place(x);
-        let mut t = [T::from(0.0); 6];
-        for (k, tk) in t.iter_mut().enumerate() {
-            for (xi, &wi) in x.iter().zip(self.w.column(k).iter()) {
-                *tk += *xi * wi;
+        let zero = T::from(0.0);
+        let mut t = [zero; 6];
+        for (xi, wi) in x.iter().zip(&self.w) {
+            for k in 0..6 {
+                t[k] += *xi * wi[k];
             }
         }
-        for k in 0..6 {
-            let mut s = T::from(0.0);
-            for l in 0..6 {
-                s += t[l] * self.g[(k, l)];
+        let mut s = [zero; 6];
+        for (k, sk) in s.iter_mut().enumerate() {
+            for (l, tl) in t.iter().enumerate() {
+                *sk += *tl * self.g[(k, l)];
             }
-            for (xi, &yi) in x.iter_mut().zip(self.y.column(k).iter()) {
-                *xi += s * yi;
+        }
+        for (xi, yi) in x.iter_mut().zip(&self.y) {
+            let mut v = zero;
+            for k in 0..6 {
+                v += s[k] * yi[k];
             }
+            *xi += v;
         }
     }
 }
@@ -191,16 +202,66 @@ impl SymBand {
 
     /// y += A x, over `f64` or a dual number.
     pub(crate) fn mul_add<T: Real>(&self, x: &[T], y: &mut [T]) {
-        let (n, b, w) = (self.n, self.b, 2 * self.b + 1);
-        for i in 0..n {
-            let j0 = i.saturating_sub(b);
-            let j1 = (i + b).min(n - 1);
-            let row = &self.a[i * w..(i + 1) * w];
-            let mut s = T::from(0.0);
-            for j in j0..=j1 {
-                s += x[j] * row[j + b - i];
-            }
-            y[i] += s;
-        }
+        mul_add_sum(&[(self, T::from(1.0))], x, y, (0..self.n).step_by(1));
     }
+}
+
+/// y_k += Σ_j c_j (A_j x)_i for the k-th row i of `rows`, the bands A_j of `terms` all of
+/// one size and half-width, over `f64` or a dual number: one pass over x and the bands'
+/// rows, nothing allocated; O(rows · b) per band.
+pub(crate) fn mul_add_sum<T: Real>(
+    terms: &[(&SymBand, T)],
+    x: &[T],
+    y: &mut [T],
+    rows: std::iter::StepBy<std::ops::Range<usize>>,
+) {
+    let Some((first, _)) = terms.first() else {
+        return;
+    };
+    let (n, b) = (first.n, first.b);
+    assert!(
+        terms.iter().all(|(a, _)| a.n == n && a.b == b),
+        "bands of different shapes"
+    );
+    let w = 2 * b + 1;
+    for (yk, i) in y.iter_mut().zip(rows) {
+        let j0 = i.saturating_sub(b);
+        let j1 = (i + b).min(n - 1);
+        let (xs, start) = (&x[j0..=j1], i * w + (j0 + b - i));
+        // Full rows of the beams' bands (b = 3), their length known: unrolled.
+        *yk += match (b, <&[T; 7]>::try_from(xs)) {
+            (3, Ok(x7)) => row_sum_7(terms, x7, start),
+            _ => row_sum(terms, xs, start),
+        };
+    }
+}
+
+/// Σ_j c_j (row of A_j from `start`)·xs.
+fn row_sum<T: Real>(terms: &[(&SymBand, T)], xs: &[T], start: usize) -> T {
+    let mut acc = T::from(0.0);
+    for (band, c) in terms {
+        let row = &band.a[start..start + xs.len()];
+        let mut s = T::from(0.0);
+        for (xj, aj) in xs.iter().zip(row) {
+            s += *xj * *aj;
+        }
+        acc += s * *c;
+    }
+    acc
+}
+
+/// [`row_sum`] for full rows of half-width 3: the same sums in the same order.
+fn row_sum_7<T: Real>(terms: &[(&SymBand, T)], xs: &[T; 7], start: usize) -> T {
+    let mut acc = T::from(0.0);
+    for (band, c) in terms {
+        let Ok(row) = <&[f64; 7]>::try_from(&band.a[start..start + 7]) else {
+            return row_sum(terms, xs, start);
+        };
+        let mut s = T::from(0.0);
+        for k in 0..7 {
+            s += xs[k] * row[k];
+        }
+        acc += s * *c;
+    }
+    acc
 }

@@ -14,9 +14,15 @@
 //! ```
 //!
 //! per bending plane, with K = EI Φᵀ Pᵀ (K_d/EI) P Φ and C Rayleigh (a M + b K, bands) or
-//! modal (C = M Φ diag(2ζω) Φᵀ M over all modes: dense by nature, one dense product per
-//! plane, formed once).
+//! modal (C = M Φ diag(2ζω) Φᵀ M over all modes: dense by nature, formed once and
+//! applied by one pass over its packed upper triangle per plane, [`super::packed`]).
+//!
+//! Per plane, the terms on q and on q̇ are two groups of bands of
+//! [`BeamForms::apply_add`]: (c0 W0 + c1 W1 − EI K) P q and −(a M + b EI K) P q̇, lifted
+//! once each and lowered by Pᵀ once together.
 
+use super::packed::SymPacked;
+use crate::appendage::forms::BandGroup;
 use crate::appendage::{Appendage, BeamForms, Damping};
 use crate::jet::{Mat3, Vec3};
 use crate::linear::banded::SymBand;
@@ -30,8 +36,8 @@ enum BeamDamping {
     None,
     /// C = a M + b K.
     Rayleigh(f64, f64),
-    /// Per plane, C over the plane's coordinates, dense.
-    Dense([DMatrix<f64>; 2]),
+    /// Per plane, −C over the plane's coordinates, dense, packed.
+    Dense([SymPacked; 2]),
 }
 
 /// One beam's terms (module doc).
@@ -70,7 +76,8 @@ impl BeamTerms {
             Damping::Rayleigh(x, y) => BeamDamping::Rayleigh(x, y),
             Damping::Ratio(_) => BeamDamping::Dense([0, 1].map(|p| {
                 let idx = &f.planes()[p].coords;
-                DMatrix::from_fn(idx.len(), idx.len(), |i, j| a.damping[(idx[i], idx[j])])
+                let c = DMatrix::from_fn(idx.len(), idx.len(), |i, j| a.damping[(idx[i], idx[j])]);
+                SymPacked::from_upper(&c, -1.0)
             })),
         };
         BeamTerms {
@@ -86,10 +93,11 @@ impl BeamTerms {
         }
     }
 
-    /// Entries of dense products per evaluation (for the choice of engine).
+    /// Entries of the dense damping read per evaluation (packed: n_p(n_p + 1)/2 per
+    /// plane; for the choice of engine and `sam check`).
     pub(super) fn dense_entries(&self) -> usize {
         match &self.damping {
-            BeamDamping::Dense(c) => c.iter().map(|m| m.len()).sum(),
+            BeamDamping::Dense(c) => c.iter().map(SymPacked::stored).sum(),
             _ => 0,
         }
     }
@@ -112,31 +120,37 @@ impl BeamTerms {
         let c0 = half(&self.a0) + e.dot(&self.rho_x_d.map(T::from)); // (51)
         let c1 = half(&self.a1); // (51)
         let k = self.forms.stiffness_band();
+        let zero = T::from(0.0);
+        let mut work = self.forms.work::<T>();
+        let longest = self.forms.planes().iter().map(|p| p.coords.len()).max();
+        let mut buf = vec![zero; 3 * longest.unwrap_or(0)];
         for (p, pc) in self.forms.planes().iter().enumerate() {
-            let gather =
-                |x: &[T]| -> Vec<T> { pc.coords.iter().map(|&c| x[self.offset + c]).collect() };
-            let qp = gather(q);
-            let ei = T::from(-self.ei_nm2[p]);
-            let mut y = self
-                .forms
-                .apply(&[(&self.w0, c0), (&self.w1, c1), (k, ei)], p, &qp); // (51)
+            let np = pc.coords.len();
+            let (qp, rest) = buf.split_at_mut(np);
+            let (qdp, rest) = rest.split_at_mut(np);
+            let y = &mut rest[..np];
+            for (i, &c) in pc.coords.iter().enumerate() {
+                qp[i] = q[self.offset + c];
+                qdp[i] = qd[self.offset + c];
+            }
+            y.fill(zero);
+            let ei = self.ei_nm2[p];
+            let on_q = [(&self.w0, c0), (&self.w1, c1), (k, T::from(-ei))]; // (51)
             match &self.damping {
-                BeamDamping::None => {}
                 BeamDamping::Rayleigh(a, b) => {
-                    let terms = [
-                        (self.forms.mass_band(), T::from(-a)),
-                        (k, T::from(-b * self.ei_nm2[p])),
-                    ];
-                    let c = self.forms.apply(&terms, p, &gather(qd)); // (50)
-                    y.iter_mut().zip(&c).for_each(|(yi, ci)| *yi += *ci);
+                    let on_qd = [(self.forms.mass_band(), T::from(-a)), (k, T::from(-b * ei))];
+                    let groups: [BandGroup<'_, T>; 2] = [(qp, &on_q), (qdp, &on_qd)];
+                    self.forms.apply_add(p, &groups, &mut work, y); // (50), (51)
                 }
-                BeamDamping::Dense(c) => {
-                    let mut cq = vec![T::from(0.0); y.len()];
-                    T::gemv(&mut cq, &c[p], &gather(qd), false); // (50)
-                    y.iter_mut().zip(&cq).for_each(|(yi, ci)| *yi -= *ci);
+                BeamDamping::None | BeamDamping::Dense(_) => {
+                    let groups: [BandGroup<'_, T>; 1] = [(qp, &on_q)];
+                    self.forms.apply_add(p, &groups, &mut work, y); // (51)
                 }
             }
-            for (&c, v) in pc.coords.iter().zip(&y) {
+            if let BeamDamping::Dense(c) = &self.damping {
+                c[p].mul_add(qdp, y); // (50), −C q̇
+            }
+            for (&c, v) in pc.coords.iter().zip(y.iter()) {
                 out[self.offset + c] += *v;
             }
         }

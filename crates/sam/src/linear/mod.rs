@@ -36,6 +36,7 @@ use nalgebra::Vector3;
 pub(crate) mod banded;
 mod beams;
 mod dense;
+mod packed;
 mod structured;
 
 use dense::Dense;
@@ -71,6 +72,11 @@ impl fmt::Display for EngineChoice {
         let n = self.n;
         // One line of at most 63 characters (after `sam check`'s 17-column head).
         match (self.kind, self.sparsity) {
+            (EngineKind::Structured, Some(s)) if s.dense_damping > 0 => write!(
+                f,
+                "structured, O(n + nnz): {} couplings, O(n²) damping {}",
+                s.nnz, s.dense_damping
+            ),
             (EngineKind::Structured, Some(s)) => write!(
                 f,
                 "structured, O(n + nnz): {} couplings of {} dense",
@@ -80,7 +86,7 @@ impl fmt::Display for EngineChoice {
             (_, Some(s)) => write!(
                 f,
                 "dense, O(n²): too many couplings ({} of {} dense)",
-                s.nnz,
+                s.nnz + s.dense_damping,
                 14 * n * n
             ),
             _ if n < STRUCTURED_MIN_N => write!(

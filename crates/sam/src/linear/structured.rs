@@ -17,7 +17,7 @@
 //!   −Ṽ_{,ur} + D̃_{u,r};
 //! - beam appendages' foreshortening, condensed stiffness and damping, dense as
 //!   matrices, through their band forms ([`super::beams`]), O(N) per beam (modal-ratio
-//!   damping: one dense product per bending plane);
+//!   damping, dense by nature: one pass over a packed triangle per bending plane, O(N²));
 //! - U = M̄ − W D Wᵀ of (49), solved by Woodbury over M̄'s band Cholesky factor
 //!   ([`super::banded`]), factored once.
 //!
@@ -47,8 +47,12 @@ struct Entry<V> {
 /// What the structured engine found in the system, for the choice of engine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Sparsity {
-    /// Non-zero entries in h̄_{u,r}, Ī_{,ur}, D̃_{u,ṙ} and −Ṽ_{,ur} + D̃_{u,r} together.
+    /// Non-zero entries in h̄_{u,r}, Ī_{,ur}, D̃_{u,ṙ} and −Ṽ_{,ur} + D̃_{u,r} together
+    /// (without the beams' couplings, applied through their band forms).
     pub nnz: usize,
+    /// Entries of the beams' modal-ratio damping, dense by nature (packed upper
+    /// triangles, n_p(n_p + 1)/2 per bending plane): O(n²) per evaluation.
+    pub dense_damping: usize,
     /// Half-bandwidth of M̄ (the bodies' own M̃, without S*'s rank-3 part).
     pub band: usize,
     /// Coordinates of beam appendages, whose foreshortening, stiffness and damping are
@@ -59,7 +63,10 @@ pub struct Sparsity {
 impl Sparsity {
     /// Operations per evaluation, roughly, of the structured engine.
     pub fn structured_cost(&self, n: usize) -> usize {
-        3 * self.nnz + n * (4 * self.band + 130) + 60 * self.beam_coordinates
+        3 * self.nnz
+            + 2 * self.dense_damping
+            + n * (4 * self.band + 130)
+            + 60 * self.beam_coordinates
     }
 }
 
@@ -183,11 +190,8 @@ impl Structured {
         let d = [m, m, m, 1.0 / i_diag[0], 1.0 / i_diag[1], 1.0 / i_diag[2]];
         let u_solve = Woodbury::new(&m_bar, band, w, d)?; // (49)
         let sparsity = Sparsity {
-            nnz: h_ur.len()
-                + i_ur.len()
-                + d_dot.len()
-                + y0.len()
-                + beams.iter().map(BeamTerms::dense_entries).sum::<usize>(),
+            nnz: h_ur.len() + i_ur.len() + d_dot.len() + y0.len(),
+            dense_damping: beams.iter().map(BeamTerms::dense_entries).sum(),
             band,
             beam_coordinates: beams.iter().map(BeamTerms::coordinates).sum(),
         };
