@@ -124,6 +124,26 @@ pub fn element_foreshortening(h_m: f64) -> Matrix4<f64> {
     ) / (30.0 * h)
 }
 
+/// Adds element e's 4 × 4 block over (v_e, θ_e, v_{e+1}, θ_{e+1}) into the free degrees
+/// of freedom (v_1, θ_1, …, v_N, θ_N) through `add(i, j, value)`: element e joins node e
+/// and node e + 1, the free index of node j ≥ 1 is 2(j − 1), and the root's entries are
+/// dropped (clamped).
+pub(crate) fn add_element_block(
+    e: usize,
+    block: &Matrix4<f64>,
+    mut add: impl FnMut(usize, usize, f64),
+) {
+    for a in 0..4 {
+        for b in 0..4 {
+            let (na, nb) = (e + a / 2, e + b / 2);
+            if na == 0 || nb == 0 {
+                continue;
+            }
+            add(2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2, block[(a, b)]);
+        }
+    }
+}
+
 impl BeamMesh {
     /// h = L/N, m.
     pub fn element_length_m(&self) -> f64 {
@@ -142,16 +162,7 @@ impl BeamMesh {
         let k = element_stiffness(self.element_length_m());
         let mut out = DMatrix::zeros(2 * n, 2 * n);
         for e in 0..n {
-            // Element e joins node e (a) and node e + 1 (b); free DOF index of node j ≥ 1 is 2(j−1).
-            for a in 0..4 {
-                for b in 0..4 {
-                    let (na, nb) = (e + a / 2, e + b / 2);
-                    if na == 0 || nb == 0 {
-                        continue;
-                    }
-                    out[(2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2)] += k[(a, b)];
-                }
-            }
+            add_element_block(e, &k, |i, j, v| out[(i, j)] += v);
         }
         out
     }
@@ -174,15 +185,7 @@ impl BeamMesh {
         let k = element_stiffness(self.element_length_m());
         let mut out = SymBand::zeros(2 * n, 3);
         for e in 0..n {
-            for a in 0..4 {
-                for b in 0..4 {
-                    let (na, nb) = (e + a / 2, e + b / 2);
-                    if na == 0 || nb == 0 {
-                        continue;
-                    }
-                    out.add(2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2, k[(a, b)]);
-                }
-            }
+            add_element_block(e, &k, |i, j, v| out.add(i, j, v));
         }
         out
     }

@@ -19,6 +19,7 @@
 //! dense forms are for the dense engine and the exact model's jets only.
 
 use super::PlaneCoordinates;
+use crate::beam::add_element_block;
 use crate::linear::banded::{mul_add_sum, BandCholesky, SymBand};
 use crate::scalar::Real;
 use nalgebra::{DMatrix, Matrix4};
@@ -56,7 +57,7 @@ pub(crate) struct FormsWork<T> {
 }
 
 /// The structured forms of one beam appendage (module doc).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BeamForms {
     /// N, elements.
     elements: usize,
@@ -74,19 +75,17 @@ pub struct BeamForms {
     planes: [PlaneCoordinates; 2],
     /// Per point, its foreshortening over the appendage's coordinates, dense (formed on
     /// the first request, for the exact model's jets).
-    dense_points: OnceLock<Vec<DMatrix<f64>>>,
+    dense_points: DensePoints,
 }
 
-impl PartialEq for BeamForms {
-    fn eq(&self, other: &Self) -> bool {
-        // The cache is derived from the rest.
-        self.elements == other.elements
-            && self.stiffness == other.stiffness
-            && self.mass == other.mass
-            && self.slope_factor == other.slope_factor
-            && self.g == other.g
-            && self.points == other.points
-            && self.planes == other.planes
+/// Per point, its foreshortening over the appendage's coordinates, dense, formed on the
+/// first request; derived from the rest of [`BeamForms`], so any two compare equal.
+#[derive(Debug, Clone, Default)]
+struct DensePoints(OnceLock<Vec<DMatrix<f64>>>);
+
+impl PartialEq for DensePoints {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
 }
 
@@ -109,7 +108,7 @@ impl BeamForms {
             g,
             points,
             planes,
-            dense_points: OnceLock::new(),
+            dense_points: DensePoints::default(),
         }
     }
 
@@ -153,15 +152,7 @@ impl BeamForms {
         let mut out = SymBand::zeros(2 * ne, 3);
         for e in 0..ne {
             let block = self.g * beyond[e] + own[e];
-            for a in 0..4 {
-                for b in 0..4 {
-                    let (na, nb) = (e + a / 2, e + b / 2);
-                    if na == 0 || nb == 0 {
-                        continue;
-                    }
-                    out.add(2 * (na - 1) + a % 2, 2 * (nb - 1) + b % 2, block[(a, b)]);
-                }
-            }
+            add_element_block(e, &block, |i, j, v| out.add(i, j, v));
         }
         out
     }
@@ -310,7 +301,7 @@ impl BeamForms {
     /// diagonal), dense: the point moves inward by ½ qᵀ Q_k q. Formed for all points on
     /// the first call (O(points · n²) memory: the exact model's jets need them dense).
     pub fn point_form(&self, k: usize) -> &DMatrix<f64> {
-        let all = self.dense_points.get_or_init(|| {
+        let all = self.dense_points.0.get_or_init(|| {
             let nc = self.planes[0].coords.len() + self.planes[1].coords.len();
             let bases = [self.lifted_basis(0), self.lifted_basis(1)];
             (0..self.points.len())

@@ -142,15 +142,7 @@ impl Dense {
     ) {
         let len = 10 + 14 * N;
         let (q, qd) = (&q[..N], &qd[..N]);
-        let mut cz = [T::from(0.0); 10];
-        for j in 0..3 {
-            cz[j] = eta_dot[j];
-        }
-        for (k, &(j, l)) in PAIRS.iter().enumerate() {
-            cz[3 + k] = eta[j] * eta[l];
-        }
-        cz[9] = T::from(1.0);
-        let cx = [eta[0], eta[1], eta[2], T::from(1.0)];
+        let (cz, cx) = coefficients(eta, eta_dot);
         let data = self.p.as_slice();
         for (u, out) in qdd[..N].iter_mut().enumerate() {
             let row = &data[u * len..u * len + len];
@@ -187,14 +179,8 @@ impl Dense {
         let n = self.n;
         let (cz, rest) = w.split_at_mut(10);
         let (wx, wy) = rest.split_at_mut(4 * n);
-        for j in 0..3 {
-            cz[j] = eta_dot[j];
-        }
-        for (k, &(j, l)) in PAIRS.iter().enumerate() {
-            cz[3 + k] = eta[j] * eta[l];
-        }
-        cz[9] = T::from(1.0);
-        let cx = [eta[0], eta[1], eta[2], T::from(1.0)];
+        let (c10, cx) = coefficients(eta, eta_dot);
+        cz.copy_from_slice(&c10);
         for (k, c) in cx.iter().enumerate() {
             for (o, &v) in wx[k * n..(k + 1) * n].iter_mut().zip(qd) {
                 *o = *c * v;
@@ -215,6 +201,20 @@ impl Dense {
             *out = acc; // (54)
         }
     }
+}
+
+/// The coefficients of (54)'s blocks (module doc): c_z = [η̇ (3), η_j η_l over
+/// [`PAIRS`] (6), 1] and c_x = [η (3), 1].
+fn coefficients<T: Real>(eta: &Vector3<T>, eta_dot: &Vector3<T>) -> ([T; 10], [T; 4]) {
+    let mut cz = [T::from(0.0); 10];
+    for j in 0..3 {
+        cz[j] = eta_dot[j];
+    }
+    for (k, &(j, l)) in PAIRS.iter().enumerate() {
+        cz[3 + k] = eta[j] * eta[l];
+    }
+    cz[9] = T::from(1.0);
+    (cz, [eta[0], eta[1], eta[2], T::from(1.0)])
 }
 
 /// Blocks side by side (all with the same number of rows).
