@@ -4,10 +4,13 @@
 //! `LinearModel::new` chooses and with the dense engine side by side.
 //!
 //! Three families over n = 10 … 1000: lumped-mass booms (two deflections per node,
-//! elements = n/2) with a modal damping ratio of 0.01 (dense by nature: one dense product
-//! per bending plane) and with Rayleigh damping, and consistent-mass booms (deflections and
-//! slopes, elements = n/4, Rayleigh damping). For each family the log-log slope of the cost
-//! per evaluation against n is printed as `slope: X` (least squares over the sizes run).
+//! elements = n/2) with a modal damping ratio of 0.01 and with Rayleigh damping, and
+//! consistent-mass booms (deflections and slopes, elements = n/4, Rayleigh damping). For
+//! each family the log-log slope of the cost per evaluation against n is printed as
+//! `slope: X` (least squares over the sizes run). The Rayleigh families are O(n) per
+//! evaluation (band forms only); the modal-ratio family is not: its damping
+//! C = M Φ diag(2ζω) Φᵀ M is dense by nature, one pass over a packed triangle of
+//! n_p(n_p + 1)/2 entries per bending plane, so its slope tends to 2 as n grows.
 //! Set-up times (reading and checking the file; building the engine) are printed beside,
 //! and the dense engine's cost up to n = 300 (its set-up grows like n³).
 //!
