@@ -95,33 +95,26 @@ pub(super) fn exact(model: &ExactModel, system: &System, k: usize, omega: f64) -
 }
 
 /// J restricted to the invariant hyperplane cᵀδx = 0, in the coordinates other than the
-/// spin component p: J_red = (J B) without row p, B's columns e_i − (c_i / c_p) e_p.
+/// spin component p: J_red = (J B) without row p, B's columns e_i − (c_i / c_p) e_p, so
+/// J_red[r, col] = J[keep_r, keep_col] − J[keep_r, p] c[keep_col] / c_p (O(dim²)).
 pub(super) fn reduce(lin: &Linearization) -> DMatrix<f64> {
     let dim = lin.j.nrows();
     let p = lin.spin_index;
     let cp = lin.c[p];
     let keep: Vec<usize> = (0..dim).filter(|&i| i != p).collect();
-    let b = DMatrix::from_fn(dim, dim - 1, |row, col| {
-        let i = keep[col];
-        if row == i {
-            1.0
-        } else if row == p {
-            -lin.c[i] / cp
-        } else {
-            0.0
-        }
-    });
-    let jb = &lin.j * b;
-    DMatrix::from_fn(dim - 1, dim - 1, |r, col| jb[(keep[r], col)])
+    DMatrix::from_fn(dim - 1, dim - 1, |r, col| {
+        let (i, j) = (keep[r], keep[col]);
+        lin.j[(i, j)] - lin.j[(i, p)] * lin.c[j] / cp
+    })
 }
 
-/// One label per eigenvalue of the reduced linear Jacobian (coordinates: the two η
-/// components across the spin, q, q̇): the part of the eigenvector with the most energy,
-/// nutation Σ|δη_i|²/Ĩ_i against U_rr|δq̇_r|² + |K_rr||δq_r|² for each coordinate r,
-/// with K = −U ∂q̈/∂q.
+/// One label per eigenvector (column of `vectors`) of the reduced linear Jacobian
+/// (coordinates: the two η components across the spin, q, q̇): the part of the
+/// eigenvector with the most energy, nutation Σ|δη_i|²/Ĩ_i against
+/// U_rr|δq̇_r|² + |K_rr||δq_r|² for each coordinate r, with K = −U ∂q̈/∂q.
 pub(super) fn labels(
     j_red: &DMatrix<f64>,
-    eigenvalues: &[Complex<f64>],
+    vectors: &DMatrix<Complex<f64>>,
     system: &System,
     k: usize,
 ) -> Vec<String> {
@@ -135,12 +128,9 @@ pub(super) fn labels(
             s.abs()
         })
         .collect();
-    eigenvalues
-        .iter()
-        .map(|&lambda| {
-            let Some(v) = eigenvector(j_red, lambda) else {
-                return "nutation".to_string();
-            };
+    vectors
+        .column_iter()
+        .map(|v| {
             let nutation: f64 = (0..2).map(|a| v[a].norm_sqr() / inertia[others[a]]).sum();
             let best = (0..n)
                 .map(|r| {
@@ -156,32 +146,4 @@ pub(super) fn labels(
             }
         })
         .collect()
-}
-
-/// The eigenvector of `j` for `lambda`, by two steps of inverse iteration.
-fn eigenvector(j: &DMatrix<f64>, lambda: Complex<f64>) -> Option<DVector<Complex<f64>>> {
-    let dim = j.nrows();
-    let scale = j.norm().max(1e-300);
-    let shift = lambda + Complex::new(1e-9, 1e-9) * scale;
-    let a = DMatrix::from_fn(dim, dim, |r, c| {
-        Complex::new(j[(r, c)], 0.0)
-            - if r == c {
-                shift
-            } else {
-                Complex::new(0.0, 0.0)
-            }
-    });
-    let lu = a.lu();
-    let mut v = DVector::from_fn(dim, |i, _| {
-        Complex::new(1.0 + 0.1 * i as f64, 0.05 * i as f64)
-    });
-    for _ in 0..3 {
-        v = lu.solve(&v)?;
-        let norm = v.norm();
-        if !(norm.is_finite() && norm > 0.0) {
-            return None;
-        }
-        v /= Complex::new(norm, 0.0);
-    }
-    Some(v)
 }

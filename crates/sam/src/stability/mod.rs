@@ -24,14 +24,24 @@
 //! the Jacobian (cᵀJ = 0): its zero eigenvalue belongs to the neighbouring spins at a
 //! slightly different |H|, not to the stability of this one. sam restricts J to the
 //! invariant hyperplane cᵀδx = 0, leaving 2n + 2 eigenvalues: the nutation pair and the
-//! internal modes. Their largest real part decides:
+//! internal modes, found by shift-invert through faer's dense eigendecomposition
+//! (`stability/eigen.rs`: accurate for the slow modes near the imaginary axis even when the fastest
+//! boom modes are 10¹¹ times faster). Each real part is judged against its own tolerance
+//! (zero to working precision: |Re λ| ≤ 1e-9 max(|λ|, Ω), or within the error bound
+//! (E1) of `stability/eigen.rs`, 16 ε |λ|² |J⁻¹|_F, which matters only for the fastest modes):
 //!
 //! - **unstable**: some Re λ > 0;
 //! - **asymptotically stable**: every Re λ < 0 (only possible with dissipation);
-//! - **critical**: max Re λ is zero to working precision while dissipation is present (a
-//!   mode the damper does not feel at linear order): linear theory is inconclusive;
+//! - **critical**: some Re λ is zero to working precision, none positive, while dissipation
+//!   is present (a mode the damper does not feel at linear order): linear theory is
+//!   inconclusive;
 //! - **marginal**: no dissipation, all eigenvalues on the imaginary axis (purely
 //!   oscillatory at linear order).
+//!
+//! # Limits
+//! n ≤ [`MAX_N`] (1000: the issue's 500-element boom, about 20 s and 0.5 GB per axis); the
+//! exact model is linearized beside the linear one only for n ≤ [`MAX_N_EXACT`] (its
+//! Jacobian costs O(n³) dual evaluations of its jets).
 //!
 //! ```
 //! use sam::stability::{analyse, Options, Verdict};
@@ -53,6 +63,7 @@
 //! ```
 
 pub mod chart;
+mod eigen;
 pub mod figure;
 mod jacobian;
 mod render;
@@ -60,6 +71,7 @@ mod render;
 use crate::exact::ExactModel;
 use crate::linear::LinearModel;
 use crate::model::{SimpleSpin, System};
+pub use eigen::{AT_SHIFT, CONDITION_ALLOWANCE, FALLBACK_SHIFT, RELATIVE_TOLERANCE};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// What to analyse.
@@ -90,7 +102,7 @@ pub enum StabilityError {
     /// Too many coordinates for the dense eigenanalysis.
     #[error(
         "{file}: n = {n} coordinates is too many: the analysis takes the dense eigenvalues of \
-         2n + 3 variables (and linearizes the exact model), and is limited to n ≤ {max}"
+         2n + 2 variables (O(n³) time, about 120 n² bytes), and is limited to n ≤ {max}"
     )]
     TooLarge {
         /// The system file.
@@ -100,11 +112,24 @@ pub enum StabilityError {
         /// [`MAX_N`].
         max: usize,
     },
+    /// The dense eigensolver did not converge (faer's QR iteration).
+    #[error("{file}: the eigenvalues of the spin about b{axis} did not converge")]
+    NoConvergence {
+        /// The system file.
+        file: String,
+        /// The axis, 1, 2 or 3.
+        axis: usize,
+    },
 }
 
-/// Most coordinates the analysis takes on (the dense eigenvalue problems cost O(n³); the
-/// exact model's linearization of a lumped boom O(n⁴)).
-pub const MAX_N: usize = 400;
+/// Most coordinates the analysis takes on: the dense shift-invert eigenproblem of order
+/// 2n + 2 costs O(n³) (at n = 1000, the issue's 500-element boom: about 20 s and 0.5 GB
+/// per axis on one core).
+pub const MAX_N: usize = 1000;
+
+/// Most coordinates for which the exact model is linearized too (its Jacobian takes 2n + 3
+/// dual evaluations of its jets; the exact lumped boom's O(n⁴) at n = 400 took minutes).
+pub const MAX_N_EXACT: usize = 400;
 
 /// The verdict on one spin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -164,7 +189,9 @@ pub struct Spectrum {
     pub verdict: Verdict,
     /// |cᵀJ| / (|c| |J|) before the reduction: how exactly |H| is conserved (≈ 1e-16).
     pub conservation_residual: f64,
-    /// Below this |Re λ| (1/s) a real part counts as zero.
+    /// Below this |Re λ| (1/s) the real part of the mode that decided the verdict counts as
+    /// zero (each mode has its own: [`RELATIVE_TOLERANCE`] · max(|λ|, Ω), or the error
+    /// bound of the shift-invert eigensolver if larger, (E1) in `stability/eigen.rs`).
     pub zero_tolerance_per_s: f64,
 }
 
@@ -225,8 +252,10 @@ pub struct StabilityReport {
     pub spin_rad_s: f64,
     /// Whether D̃ has any nonzero derivative (dissipation present at linear order).
     pub dissipation: bool,
-    /// Whether the exact model was also linearized (functions form).
+    /// Whether the exact model was also linearized (functions form, n ≤ [`MAX_N_EXACT`]).
     pub exact_available: bool,
+    /// Why the exact model was not linearized, if it was not.
+    pub exact_absent: Option<String>,
     /// Names of q_1..q_n.
     pub coordinates: Vec<String>,
     /// One entry per axis analysed.
@@ -243,6 +272,14 @@ pub fn summary(system: &System) -> (String, String) {
             format!("not available: {e}\n"),
         ),
     }
+}
+
+/// The linear model's Jacobian about the spin at `spin_rad_s` about `axis` (0, 1, 2),
+/// restricted to constant |H| (order 2n + 2; the matrix whose eigenvalues [`analyse`]
+/// reports), for checking them with another eigensolver. (23) is not checked here.
+pub fn reduced_jacobian(system: &System, axis: usize, spin_rad_s: f64) -> DMatrix<f64> {
+    let linear = LinearModel::new(system);
+    jacobian::reduce(&jacobian::linear(&linear, system, axis.min(2), spin_rad_s))
 }
 
 /// The principal axis nearest ω(0): the k with the largest |ω_k(0)|.
@@ -284,32 +321,50 @@ pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, St
     let f = &system.tilde().forces;
     let dissipation = f.d_rs.iter().chain(f.d_rsdot.iter()).any(|x| *x != 0.0);
     let linear = LinearModel::new(system);
-    let exact = ExactModel::new(system).ok();
+    let (exact, exact_absent) = if system.n() > MAX_N_EXACT {
+        let why = format!(
+            "the exact model is linearized only for n ≤ {MAX_N_EXACT} (n = {})",
+            system.n()
+        );
+        (None, Some(why))
+    } else {
+        match ExactModel::new(system) {
+            Ok(e) => (Some(e), None),
+            // The render's own words for a constants-form file.
+            Err(crate::error::SamError::Unsupported {
+                reason: crate::error::Unsupported::ExactNeedsFunctions,
+                ..
+            }) => (None, None),
+            Err(e) => (None, Some(e.to_string())),
+        }
+    };
     let i = system.tilde().mass.inertia.diagonal();
-    let reports = axes
-        .into_iter()
-        .map(|k| AxisReport {
-            axis: k,
-            moment_kgm2: i[k],
-            kind: axis_kind(&[i[0], i[1], i[2]], k),
-            outcome: match spin_exists(system, k, omega) {
-                Err(reason) => Outcome::NoSpin { reason },
-                Ok(()) => Outcome::Analysed(Box::new(spectrum(
-                    system,
-                    &linear,
-                    exact.as_ref(),
-                    k,
-                    omega,
-                    dissipation,
-                ))),
-            },
-        })
-        .collect();
+    let reports =
+        axes.into_iter()
+            .map(|k| {
+                Ok(AxisReport {
+                    axis: k,
+                    moment_kgm2: i[k],
+                    kind: axis_kind(&[i[0], i[1], i[2]], k),
+                    outcome: match spin_exists(system, k, omega) {
+                        Err(reason) => Outcome::NoSpin { reason },
+                        Ok(()) => Outcome::Analysed(Box::new(
+                            spectrum(system, &linear, exact.as_ref(), k, omega, dissipation)
+                                .map_err(|_| StabilityError::NoConvergence {
+                                    file: system.source().to_string(),
+                                    axis: k + 1,
+                                })?,
+                        )),
+                    },
+                })
+            })
+            .collect::<Result<Vec<_>, StabilityError>>()?;
     Ok(StabilityReport {
         title: system.title().to_string(),
         spin_rad_s: omega,
         dissipation,
         exact_available: exact.is_some(),
+        exact_absent,
         coordinates: system.coordinates().to_vec(),
         axes: reports,
     })
@@ -371,19 +426,23 @@ fn spectrum(
     k: usize,
     omega: f64,
     dissipation: bool,
-) -> Spectrum {
+) -> Result<Spectrum, eigen::NoConvergence> {
     let lin = jacobian::linear(linear, system, k, omega);
     let j_lin = jacobian::reduce(&lin);
-    let ev_lin = sorted(j_lin.clone().complex_eigenvalues().as_slice());
+    let pairs = eigen::eigenpairs(&j_lin, omega, true)?;
+    let ev_lin = &pairs.values;
     let scale = ev_lin.iter().map(|l| l.norm()).fold(omega, f64::max);
-    let tol = 1e-9 * scale;
     let mut residual = lin.residual;
-    let exact_ev = exact.map(|e| {
-        let ex = jacobian::exact(e, system, k, omega);
-        residual = residual.max(ex.residual);
-        let j = jacobian::reduce(&ex);
-        matched(&ev_lin, &j.complex_eigenvalues())
-    });
+    let exact_ev = match exact {
+        Some(e) => {
+            let ex = jacobian::exact(e, system, k, omega);
+            residual = residual.max(ex.residual);
+            let j = jacobian::reduce(&ex);
+            let other = eigen::eigenpairs(&j, omega, false)?;
+            Some(matched(ev_lin, &DVector::from_vec(other.values)))
+        }
+        None => None,
+    };
     let difference = exact_ev.as_ref().map(|ex| {
         ev_lin
             .iter()
@@ -392,7 +451,10 @@ fn spectrum(
             .fold(0.0, f64::max)
             / scale
     });
-    let labels = jacobian::labels(&j_lin, &ev_lin, system, k);
+    let labels = match &pairs.vectors {
+        Some(v) => jacobian::labels(&j_lin, v, system, k),
+        None => vec!["nutation".to_string(); ev_lin.len()],
+    };
     let modes = ev_lin
         .iter()
         .zip(labels)
@@ -403,21 +465,9 @@ fn spectrum(
             label,
         })
         .collect();
-    let max_re = ev_lin
-        .iter()
-        .map(|l| l.re)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let max_re = if ev_lin.is_empty() { 0.0 } else { max_re };
-    let verdict = if max_re > tol {
-        Verdict::Unstable
-    } else if !dissipation {
-        Verdict::Marginal
-    } else if max_re < -tol {
-        Verdict::AsymptoticallyStable
-    } else {
-        Verdict::Critical
-    };
-    Spectrum {
+    let max_re = ev_lin.first().map_or(0.0, |l| l.re);
+    let (verdict, tol) = verdict(ev_lin, &pairs.tolerances, dissipation, omega);
+    Ok(Spectrum {
         modes,
         exact: exact_ev,
         linear_exact_difference: difference,
@@ -425,14 +475,32 @@ fn spectrum(
         verdict,
         conservation_residual: residual,
         zero_tolerance_per_s: tol,
-    }
+    })
 }
 
-/// Eigenvalues by decreasing real part, then increasing imaginary part.
-fn sorted(ev: &[Complex<f64>]) -> Vec<Complex<f64>> {
-    let mut v = ev.to_vec();
-    v.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
-    v
+/// The verdict from eigenvalues (by decreasing real part) and each one's zero tolerance,
+/// and the tolerance of the mode that decided it.
+fn verdict(ev: &[Complex<f64>], tol: &[f64], dissipation: bool, omega: f64) -> (Verdict, f64) {
+    let floor = RELATIVE_TOLERANCE * omega;
+    let growing = ev.iter().zip(tol).find(|(l, t)| l.re > **t);
+    let zero = ev
+        .iter()
+        .zip(tol)
+        .filter(|(l, t)| l.re.abs() <= **t)
+        .map(|(_, t)| *t)
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
+    if let Some((_, t)) = growing {
+        (Verdict::Unstable, *t)
+    } else if !dissipation {
+        (Verdict::Marginal, zero.unwrap_or(floor))
+    } else if let Some(t) = zero {
+        (Verdict::Critical, t)
+    } else {
+        (
+            Verdict::AsymptoticallyStable,
+            tol.first().copied().unwrap_or(floor),
+        )
+    }
 }
 
 /// `other` reordered to pair each of `reference` with its nearest unused eigenvalue.

@@ -7,6 +7,10 @@ use std::fmt::Write;
 /// Width the text is folded at.
 const WIDTH: usize = 80;
 
+/// Most modes listed per axis (those with the largest real parts); the rest are summed up
+/// in one line (all are in [`Spectrum::modes`]).
+pub const MAX_LISTED_MODES: usize = 40;
+
 impl StabilityReport {
     /// The full report: per axis, the eigenvalue table, max Re, e-folding time, the
     /// linear-versus-exact agreement and the verdict.
@@ -26,10 +30,10 @@ impl StabilityReport {
             "variational equations about q = q̇ = 0, ω = Ω b_k: linear model{}, Jacobian by \
              automatic differentiation; removed: the zero eigenvalue of |H| conservation (a \
              neighbouring spin); the attitude ε does not feed back.",
-            if self.exact_available {
-                " and exact model"
-            } else {
-                " (the exact model needs the functions form)"
+            match (&self.exact_absent, self.exact_available) {
+                (_, true) => " and exact model".to_string(),
+                (Some(why), false) => format!(" (not the exact model: {why})"),
+                (None, false) => " (the exact model needs the functions form)".to_string(),
             }
         );
         let _ = writeln!(s, "{}", wrap(&models, WIDTH, 0));
@@ -74,7 +78,7 @@ impl AxisReport {
                     "  {:<12} {:>16} {:>16} {:>14}",
                     "mode", "Re λ (1/s)", "|Im λ| (rad/s)", "damping ratio"
                 );
-                for m in &sp.modes {
+                for m in sp.modes.iter().take(MAX_LISTED_MODES) {
                     let zeta = m
                         .damping_ratio
                         .map_or_else(|| "-".to_string(), |z| format!("{z:+.6e}"));
@@ -84,9 +88,21 @@ impl AxisReport {
                         m.label, m.eigenvalue.re, m.frequency_rad_s, zeta
                     );
                 }
+                if let Some(rest) = sp.modes.get(MAX_LISTED_MODES..).filter(|r| !r.is_empty()) {
+                    let lo = rest
+                        .iter()
+                        .map(|m| m.eigenvalue.re)
+                        .fold(f64::INFINITY, f64::min);
+                    let hi = rest[0].eigenvalue.re;
+                    let _ = writeln!(
+                        s,
+                        "  ... {} more modes, Re λ from {hi:+.3e} to {lo:+.3e} 1/s",
+                        rest.len()
+                    );
+                }
                 if let Some(e) = &sp.exact {
                     let _ = writeln!(s, "  exact model, same modes: Re λ (1/s), Im λ (rad/s)");
-                    for (m, l) in sp.modes.iter().zip(e) {
+                    for (m, l) in sp.modes.iter().zip(e).take(MAX_LISTED_MODES) {
                         let _ = writeln!(s, "  {:<12} {:>+16.9e} {:>+16.9e}", m.label, l.re, l.im);
                     }
                 }
