@@ -21,7 +21,7 @@ pub fn stability_error(file: &str, err: StabilityError) -> PyErr {
             "axis",
             &format!("must be 1, 2 or 3 (b1, b2, b3), found {}", k + 1),
         ),
-        StabilityError::TooLarge { file, .. } => {
+        StabilityError::TooLarge { file, .. } | StabilityError::NoConvergence { file, .. } => {
             let reason = message
                 .strip_prefix(&format!("{file}: "))
                 .unwrap_or(&message)
