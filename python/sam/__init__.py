@@ -20,7 +20,9 @@ joined by springs and dampers once, in a TOML file, then::
 
 All the work is done by the Rust library (the ``sam`` crate); the GIL is released while
 integrating, so threads run cases in parallel. Bad input raises :class:`InputError`
-(a ``ValueError``) naming the file, the field and the problem, exactly as the CLI does.
+(a ``ValueError``) naming the file, the field and the problem, exactly as the CLI does;
+a run the work estimate finds absurd raises :class:`WorkError` (an ``InputError``) before
+any work, unless ``force=True`` (the CLI's ``--force``).
 """
 
 from ._sam import (
@@ -33,6 +35,7 @@ from ._sam import (
     Stability,
     Sweep,
     System,
+    WorkError,
     __version__,
     plot_tables,
 )
@@ -48,6 +51,7 @@ __all__ = [
     "Stability",
     "Sweep",
     "System",
+    "WorkError",
     "__version__",
     "plot_tables",
     "read_table",

@@ -21,6 +21,18 @@ class InputError(ValueError):
     reason: str
     """What is wrong."""
 
+class WorkError(InputError):
+    """A run refused before any work by the work estimate, as the CLI refuses it: more
+    than 2e7 rows, or more than 1e8 steps forced by the fastest time scale. Pass
+    `force=True` to insist (the CLI's `--force`). `field` is None."""
+
+    rows: int
+    """Rows the table would have (t_end / dt + 1)."""
+    table_bytes: float
+    """Its size, bytes (about)."""
+    min_steps: float
+    """Fewest integrator steps the model's fastest time scale allows."""
+
 class IntegrationError(RuntimeError):
     """The integrator gave up."""
 
@@ -61,8 +73,10 @@ class System:
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
         method: Optional[str] = None,
+        force: bool = False,
     ) -> Run:
-        """Integrates `model` ("linear" or "exact"); the GIL is released meanwhile."""
+        """Integrates `model` ("linear" or "exact"); the GIL is released meanwhile. An
+        absurd run raises `WorkError` before any work unless `force`."""
     def compare(
         self,
         threshold: float = 0.2,
@@ -71,8 +85,9 @@ class System:
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
         method: Optional[str] = None,
+        force: bool = False,
     ) -> Comparison:
-        """Both models and their differences, as `sam compare`."""
+        """Both models and their differences, as `sam compare`; `force` as in `run`."""
     def stability(self, axis: Optional[int] = None, spin: Optional[float] = None) -> Stability:
         """Eigenvalues and a verdict per principal axis, as `sam stability`."""
     def stability_chart(
@@ -91,8 +106,11 @@ class System:
         dt: Optional[float] = None,
         rtol: Optional[float] = None,
         atol: Optional[float] = None,
+        method: Optional[str] = None,
+        force: bool = False,
     ) -> "PathLike[str]":
-        """Writes `sam report`'s page and tables into `output`; returns the page's path."""
+        """Writes `sam report`'s page and tables into `output`; returns the page's path.
+        The keywords are `sam report`'s options; `force` as in `run`."""
 
 class Run:
     """The motion of one model: table, summary figures and plots."""

@@ -5,7 +5,10 @@
 //! CLI's error line (without `error: `) and whose attributes `file`, `field` (None when no
 //! single field is at fault) and `reason` carry its parts. A failed integration raises
 //! `sam.IntegrationError` (a `RuntimeError`, attributes `t_s` and `reason`); an output that
-//! cannot be written, `OSError`; a plot file name sam cannot draw to, `ValueError`.
+//! cannot be written, `OSError`; a plot file name sam cannot draw to, `ValueError`. A run
+//! the work estimate finds absurd is refused before any work with `sam.WorkError`, an
+//! `InputError` carrying the estimate's numbers (`rows`, `table_bytes`, `min_steps`); its
+//! message is the CLI's, naming the keyword `force=True` where the CLI names `--force`.
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -26,6 +29,44 @@ pyo3::create_exception!(
     PyRuntimeError,
     "The integrator gave up. Attributes: `t_s` (time reached, s) and `reason` (str)."
 );
+
+pyo3::create_exception!(
+    sam,
+    WorkError,
+    InputError,
+    "A run refused before any work by the work estimate (as the CLI refuses it; docs/output.md,\n\
+     \"Bounded work\"): too many rows, or too many steps forced by the fastest time scale.\n\
+     Pass force=True to insist. Attributes: those of InputError (`field` is None), and the\n\
+     estimate's `rows` (int), `table_bytes` (float, about) and `min_steps` (float)."
+);
+
+/// The work estimate of `system` (its integration settings) checked before any work, as
+/// `sam run`, `compare` and `report` check it: an absurd run raises `WorkError` unless
+/// `force`.
+pub fn check_work(py: Python<'_>, system: &sam::model::System, force: bool) -> PyResult<()> {
+    let settings = system.integration();
+    let estimate = py.detach(|| sam::work::Estimate::of(system, settings));
+    let Err(e) = estimate.check(settings, force) else {
+        return Ok(());
+    };
+    let file = system.source();
+    let reason = e.to_string().replace("--force", "force=True");
+    let err = WorkError::new_err(format!("{file}: {reason}"));
+    let value = err.value(py);
+    let set = || -> PyResult<()> {
+        value.setattr("file", file)?;
+        value.setattr("field", py.None())?;
+        value.setattr("reason", &reason)?;
+        value.setattr("rows", estimate.rows)?;
+        value.setattr("table_bytes", estimate.table_bytes)?;
+        value.setattr("min_steps", estimate.min_steps)?;
+        Ok(())
+    };
+    Err(match set() {
+        Ok(()) => err,
+        Err(e) => e,
+    })
+}
 
 /// An `InputError` with its attributes set.
 pub fn input_error(file: &str, field: Option<&str>, reason: &str, message: String) -> PyErr {

@@ -24,6 +24,7 @@ fn _sam(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
+    m.add("WorkError", py.get_type::<errors::WorkError>())?;
     m.add(
         "IntegrationError",
         py.get_type::<errors::IntegrationError>(),

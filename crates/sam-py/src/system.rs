@@ -1,19 +1,56 @@
 //! `sam.System`: a checked system, and the runs made of it.
 
 use crate::chart::{chart_error, Chart};
-use crate::errors::{argument_error, to_py};
+use crate::errors::{argument_error, check_work, to_py};
 use crate::results::{Comparison, Run};
 use crate::stability::{axis_index, stability_error, Stability};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::exact::ExactModel;
-use sam::integrate::{integrate, Setting};
+use sam::integrate::{integrate_with, Control, Setting};
 use sam::integrate::{Integration, Method};
 use sam::linear::LinearModel;
+use sam::work::Estimate;
 use sam::SamError;
 use std::path::PathBuf;
 use std::sync::Arc;
+
+/// Integrates `engine` under the step budget of `sam run` ([`Estimate::max_steps`]: none
+/// if `force`).
+fn integrate_budgeted(
+    engine: &dyn sam::engine::Engine,
+    settings: &Integration,
+    force: bool,
+) -> sam::Result<sam::integrate::Trajectory> {
+    let mut quiet = |_: f64| {};
+    let mut control = Control {
+        max_steps: Estimate::max_steps(force),
+        stop: &|| false,
+        progress: &mut quiet,
+    };
+    integrate_with(engine, settings, &mut control)
+}
+
+/// `, name=value` for each keyword given, for the report's record of the call.
+fn keywords(given: &[(&str, Option<String>)]) -> String {
+    given
+        .iter()
+        .filter_map(|(name, value)| value.as_ref().map(|v| format!(", {name}={v}")))
+        .collect()
+}
+
+/// A comparison threshold checked as the CLI checks `--threshold`.
+fn check_threshold(file: &str, threshold: f64) -> PyResult<()> {
+    if threshold.is_finite() && threshold > 0.0 {
+        return Ok(());
+    }
+    Err(argument_error(
+        file,
+        "threshold",
+        &format!("must be a positive number of degrees, found {threshold}"),
+    ))
+}
 
 /// `vary`: one range or a list of them.
 #[derive(FromPyObject)]
@@ -180,7 +217,12 @@ impl System {
     /// ``atol`` override the file's ``[integration]``, and ``method`` (``"auto"``,
     /// ``"dop853"``, ``"bdf"`` or ``"esdirk34"``) its ``integration.method``. The GIL is released while
     /// integrating.
-    #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None, method = None))]
+    ///
+    /// Before any work the run's cost is estimated as ``sam run`` estimates it: more than
+    /// 2·10⁷ rows, or more than 10⁸ steps forced by the fastest time scale, raises
+    /// ``sam.WorkError`` with the numbers. ``force=True`` insists (``--force``), and also
+    /// lifts the step budget.
+    #[pyo3(signature = (model = "linear", t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
     #[allow(
         clippy::too_many_arguments,
         reason = "one argument per Python keyword, as the signature shows"
@@ -194,6 +236,7 @@ impl System {
         rtol: Option<f64>,
         atol: Option<f64>,
         method: Option<&str>,
+        force: bool,
     ) -> PyResult<Run> {
         let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol, method)?);
         let s = *system.integration();
@@ -201,24 +244,21 @@ impl System {
         let method_line = |engine: &dyn sam::engine::Engine| {
             sam::summary::method_line(&sam::integrate::choose(&s, &engine.time_scales()))
         };
-        let (traj, method) = match model {
-            "linear" => {
-                let engine = LinearModel::new(&system);
-                let line = method_line(&engine);
-                (py.detach(|| integrate(&engine, &s, &mut |_| {})), line)
-            }
-            "exact" => {
-                let engine = ExactModel::new(&system).map_err(to_py)?;
-                let line = method_line(&engine);
-                // Moved in: the engine keeps per-evaluation buffers, so it is Send, not Sync.
-                (py.detach(move || integrate(&engine, &s, &mut |_| {})), line)
-            }
+        // Built before the work check, so that a constants file asked for the exact model
+        // fails first, as in `sam run`.
+        // Send, not Sync (the exact engine keeps per-evaluation buffers): moved into the run.
+        let engine: Box<dyn sam::engine::Engine + Send> = match model {
+            "linear" => Box::new(LinearModel::new(&system)),
+            "exact" => Box::new(ExactModel::new(&system).map_err(to_py)?),
             other => {
                 return Err(PyValueError::new_err(format!(
                     "model must be \"linear\" or \"exact\", not {other:?}"
                 )))
             }
         };
+        check_work(py, &system, force)?;
+        let method = method_line(engine.as_ref());
+        let traj = py.detach(move || integrate_budgeted(engine.as_ref(), &s, force));
         let mut run = Run::new(py, system, traj.map_err(to_py)?)?;
         run.method_line = Some(method);
         Ok(run)
@@ -228,8 +268,8 @@ impl System {
     ///
     /// ``threshold`` is the |Δα| in degrees beyond which the linearization is judged
     /// untrustworthy (default 0.2°, the paper's figure). Functions form only. The settings
-    /// keywords are those of ``run()``.
-    #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None))]
+    /// keywords, the work estimate and ``force`` are those of ``run()``.
+    #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
     #[allow(
         clippy::too_many_arguments,
         reason = "one argument per Python keyword, as the signature shows"
@@ -243,17 +283,21 @@ impl System {
         rtol: Option<f64>,
         atol: Option<f64>,
         method: Option<&str>,
+        force: bool,
     ) -> PyResult<Comparison> {
         let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol, method)?);
-        if !(threshold.is_finite() && threshold > 0.0) {
-            return Err(argument_error(
-                self.inner.source(),
-                "threshold",
-                &format!("must be a positive number of degrees, found {threshold}"),
-            ));
-        }
+        check_threshold(self.inner.source(), threshold)?;
+        // The exact model first, as in `sam compare`: a constants file fails before work.
+        let exact = ExactModel::new(&system).map_err(to_py)?;
+        check_work(py, &system, force)?;
+        let s = *system.integration();
+        let shared = Arc::clone(&system);
         let c = py
-            .detach(|| sam::compare::Comparison::run(&system, threshold, &mut |_, _| {}))
+            .detach(move || -> sam::Result<_> {
+                let linear = integrate_budgeted(&LinearModel::new(&shared), &s, force)?;
+                let exact = integrate_budgeted(&exact, &s, force)?;
+                Ok(sam::compare::Comparison::of(linear, exact, threshold))
+            })
             .map_err(to_py)?;
         Comparison::new(py, system, c)
     }
@@ -314,8 +358,10 @@ impl System {
     /// Writes the one-page HTML report of ``sam report`` into ``output`` (created if
     /// needed): ``report.html`` with the input, the derived quantities, the summaries, the
     /// plots and (functions form) the linear-versus-exact verdict, beside ``linear.csv``
-    /// and ``exact.csv``. Returns the page's path.
-    #[pyo3(signature = (output = PathBuf::from("report"), threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None))]
+    /// and ``exact.csv``. Returns the page's path. The settings keywords (``method``
+    /// included), the work estimate and ``force`` are those of ``run()``, as ``sam report``
+    /// takes ``--t-end``, ``--dt``, ``--rtol``, ``--atol``, ``--method`` and ``--force``.
+    #[pyo3(signature = (output = PathBuf::from("report"), threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
     #[allow(
         clippy::too_many_arguments,
         reason = "the keyword arguments of sam report's options"
@@ -329,25 +375,30 @@ impl System {
         dt: Option<f64>,
         rtol: Option<f64>,
         atol: Option<f64>,
+        method: Option<&str>,
+        force: bool,
     ) -> PyResult<PathBuf> {
-        let system = with_settings(&self.inner, t_end, dt, rtol, atol, None)?;
-        if !(threshold.is_finite() && threshold > 0.0) {
-            return Err(argument_error(
-                self.inner.source(),
-                "threshold",
-                &format!("must be a positive number of degrees, found {threshold}"),
-            ));
-        }
+        let system = with_settings(&self.inner, t_end, dt, rtol, atol, method)?;
+        check_threshold(self.inner.source(), threshold)?;
+        check_work(py, &system, force)?;
         let options = sam::report::Options {
             threshold_deg: threshold,
             command_line: format!(
-                "python: sam.System({:?}).report({:?}, threshold={threshold})",
+                "python: sam.System({:?}).report({:?}, threshold={threshold}{})",
                 self.inner.source(),
-                output.display().to_string()
+                output.display().to_string(),
+                keywords(&[
+                    ("t_end", t_end.map(|v| v.to_string())),
+                    ("dt", dt.map(|v| v.to_string())),
+                    ("rtol", rtol.map(|v| v.to_string())),
+                    ("atol", atol.map(|v| v.to_string())),
+                    ("method", method.map(|m| format!("{m:?}"))),
+                    ("force", force.then(|| "True".to_string())),
+                ])
             ),
             input_name: self.inner.source().to_string(),
             input_text: self.text.as_ref().clone(),
-            max_steps: sam::integrate::DEFAULT_MAX_STEPS,
+            max_steps: Estimate::max_steps(force),
         };
         py.detach(|| {
             let report =

@@ -1,0 +1,75 @@
+"""The work estimate before any work, as the CLI's: an absurd run, compare or report raises
+sam.WorkError (an InputError) with the CLI's message (naming force=True where the CLI names
+--force) and the estimate's numbers; report() takes the CLI's integration options."""
+
+import pytest
+
+import sam
+from conftest import PAPER_EXAMPLE, run_cli
+
+PAPER_TEXT = PAPER_EXAMPLE.read_text()
+
+
+def cli_error(sam_bin, *args) -> str:
+    done = run_cli(sam_bin, *args, check=False)
+    assert done.returncode == 1, done.stdout
+    assert done.stderr.startswith("error: ")
+    return done.stderr[len("error: ") :].rstrip("\n")
+
+
+def test_err_too_many_rows_as_cli(sam_bin, tmp_path):
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    with pytest.raises(sam.WorkError) as info:
+        system.run(dt=1e-5)
+    e = info.value
+    assert isinstance(e, sam.InputError) and isinstance(e, ValueError)
+    cli = cli_error(sam_bin, "run", str(PAPER_EXAMPLE), "--dt", "1e-5", "-o", str(tmp_path / "t.csv"))
+    assert "--force" in cli
+    assert str(e) == cli.replace("--force", "force=True")
+    assert e.file == str(PAPER_EXAMPLE) and e.field is None
+    assert e.rows == 200_000_000  # as the message says
+    assert 1e9 < e.table_bytes < 1e11
+    assert e.min_steps > 0
+    assert not list(tmp_path.iterdir())
+
+
+def test_err_compare_and_report_refused_as_cli(sam_bin, tmp_path):
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    with pytest.raises(sam.WorkError) as info:
+        system.compare(dt=1e-5)
+    cli = cli_error(sam_bin, "compare", str(PAPER_EXAMPLE), "--dt", "1e-5", "-o", str(tmp_path / "c"))
+    assert str(info.value) == cli.replace("--force", "force=True")
+    with pytest.raises(sam.WorkError) as info:
+        system.report(tmp_path / "r", dt=1e-5, method="bdf")
+    cli = cli_error(
+        sam_bin, "report", str(PAPER_EXAMPLE), "--dt", "1e-5", "--method", "bdf", "-o", str(tmp_path / "r")
+    )
+    assert str(info.value) == cli.replace("--force", "force=True")
+    assert not (tmp_path / "r").exists()
+
+
+def test_err_too_many_steps_as_cli(sam_bin, tmp_path):
+    path = tmp_path / "stiff.toml"
+    path.write_text(PAPER_TEXT.replace("sigma = 52.748 ", "sigma = 5e16 ", 1))
+    system = sam.System.from_file(path)
+    with pytest.raises(sam.WorkError) as info:
+        system.run()
+    cli = cli_error(sam_bin, "run", str(path), "-o", str(tmp_path / "s.csv"))
+    assert str(info.value) == cli.replace("--force", "force=True")
+    assert info.value.min_steps > 1e8
+    assert "insist with force=True" in str(info.value)
+
+
+def test_val_report_takes_method_as_cli(sam_bin, tmp_path):
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    page = system.report(tmp_path / "py", t_end=20.0, method="dop853", force=True)
+    run_cli(
+        sam_bin, "report", str(PAPER_EXAMPLE), "--t-end", "20", "--method", "dop853", "-o", str(tmp_path / "cli")
+    )
+    for table in ["linear.csv", "exact.csv"]:
+        assert (tmp_path / "py" / table).read_bytes() == (tmp_path / "cli" / table).read_bytes()
+    assert 'method="dop853"' in open(page).read()
+    with pytest.raises(sam.InputError) as info:
+        system.report(tmp_path / "bad", method="rk4")
+    assert info.value.field == "method"
+    assert not (tmp_path / "bad").exists()
