@@ -210,9 +210,13 @@ class Sweep:
     def columns(self) -> List[str]: ...
     @property
     def header_line(self) -> str: ...
-    def run_lines(self, start: int, stop: int) -> str:
-        """Table lines of cases start..stop, on this thread, GIL released."""
-    def run_table(self, threads: Optional[int] = None) -> str:
+    def check_work(self, force: bool = False) -> None:
+        """The sweep's work estimate, as `sam sweep` checks it: raises `WorkError` if absurd,
+        unless `force`."""
+    def run_lines(self, start: int, stop: int, force: bool = False) -> str:
+        """Table lines of cases start..stop, on this thread, GIL released; `force` lifts each
+        case's own work estimate and step budget."""
+    def run_table(self, threads: Optional[int] = None, force: bool = False) -> str:
         """The whole table (CSV text, the bytes `sam sweep` writes), on rayon's threads."""
     def __len__(self) -> int: ...
 

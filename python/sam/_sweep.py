@@ -31,9 +31,9 @@ def _plan(spec: SweepSpec) -> Sweep:
     raise TypeError(f"a sweep file's path or a sam.Sweep is needed, not {type(spec).__name__}")
 
 
-def _run_chunk(plan: Sweep, start: int, stop: int) -> str:
+def _run_chunk(plan: Sweep, start: int, stop: int, force: bool = False) -> str:
     """One worker's task: the table lines of cases start..stop."""
-    return plan.run_lines(start, stop)
+    return plan.run_lines(start, stop, force=force)
 
 
 def _chunks(n_cases: int, n_workers: int, chunk_size: Optional[int]) -> list[tuple[int, int]]:
@@ -52,6 +52,7 @@ def sweep_table(
     *,
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
+    force: bool = False,
 ) -> str:
     """The sweep's table as CSV text, exactly the bytes ``sam sweep`` writes.
 
@@ -60,10 +61,15 @@ def sweep_table(
     about four chunks per worker) run as tasks on its workers, each chunk on one worker
     thread with the GIL released; the sweep reaches the workers as its texts, so they need
     the ``sam`` package but not the files.
+
+    Before any case runs, the sweep's work estimate is checked as ``sam sweep`` checks it:
+    an absurd sweep raises :class:`sam.WorkError`. ``force=True`` insists, as ``--force``
+    does, and also lets each case run past its own estimate and step budget.
     """
     plan = _plan(spec)
+    plan.check_work(force=force)
     if client is None:
-        return plan.run_table(threads=threads)
+        return plan.run_table(threads=threads, force=force)
     n_workers = len(client.scheduler_info().get("workers", {}))
     ranges = _chunks(len(plan), n_workers, chunk_size)
     [remote] = client.scatter([plan], broadcast=True)
@@ -72,6 +78,7 @@ def sweep_table(
         [remote] * len(ranges),
         [a for a, _ in ranges],
         [b for _, b in ranges],
+        [force] * len(ranges),
         key=[f"sam-sweep-{plan.hash[7:19]}-{a}-{b}" for a, b in ranges],
     )
     parts = client.gather(futures)
@@ -93,6 +100,7 @@ def sweep(
     *,
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
+    force: bool = False,
 ) -> "pandas.DataFrame":
     """Runs every case of a sweep and returns its table as a pandas DataFrame.
 
@@ -101,6 +109,7 @@ def sweep(
     ``dask.distributed.Client`` they run in chunks on its workers (see
     :func:`sweep_table`). Either way the DataFrame has the columns of the table
     ``sam sweep`` writes, in its order, one row per case in case order, and its numbers
-    read back exactly: the same as :func:`read_table` of the CLI's file.
+    read back exactly: the same as :func:`read_table` of the CLI's file. ``force`` is
+    :func:`sweep_table`'s (``sam sweep --force``).
     """
-    return read_table(sweep_table(spec, client, chunk_size=chunk_size, threads=threads))
+    return read_table(sweep_table(spec, client, chunk_size=chunk_size, threads=threads, force=force))

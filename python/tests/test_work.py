@@ -73,3 +73,47 @@ def test_val_report_takes_method_as_cli(sam_bin, tmp_path):
         system.report(tmp_path / "bad", method="rk4")
     assert info.value.field == "method"
     assert not (tmp_path / "bad").exists()
+
+
+def write_sweep(tmp_path, body: str):
+    (tmp_path / "system.toml").write_text(PAPER_TEXT)
+    path = tmp_path / "sweep.toml"
+    path.write_text('system = "system.toml"\n' + body)
+    return path
+
+
+def test_err_sweep_refused_as_cli_unless_forced(sam_bin, tmp_path):
+    # Too many rows in each case, and too many cases: sam.sweep raises the CLI's message
+    # before any case runs; force=True passes the sweep's own estimate.
+    for body in [
+        "t_end = 1.0\ndt = 1e-8\n[vary]\nmu = [50.0]\n",
+        "t_end = 10.0\n[vary]\nmu = { from = 1.0, to = 2.0, n = 1001 }\nsigma = { from = 1.0, to = 2.0, n = 1000 }\n",
+    ]:
+        path = write_sweep(tmp_path, body)
+        with pytest.raises(sam.WorkError) as info:
+            sam.sweep(path)
+        cli = cli_error(sam_bin, "sweep", str(path), "-o", str(tmp_path / "out.csv"))
+        assert "--force" in cli
+        assert str(info.value) == cli.replace("--force", "force=True")
+        assert info.value.file == str(path) and info.value.field is None
+        plan = sam.Sweep.from_file(path)
+        with pytest.raises(sam.WorkError):
+            plan.check_work()
+        plan.check_work(force=True)
+        assert not (tmp_path / "out.csv").exists()
+    assert info.value.rows == 11  # rows of one case (t_end 10 s, dt 1 s)
+
+
+def test_val_sweep_force_runs_a_case_its_own_estimate_refuses(sam_bin, tmp_path):
+    # A negative spring over 1.5 s (21 e-foldings, more than 20): the case is a failed row
+    # refused before it ran, as in `sam sweep`; force=True runs it, as `--force` does.
+    path = write_sweep(tmp_path, "t_end = 1.5\n[vary]\nsigma = [-10000.0]\n")
+    df = sam.sweep(path)
+    assert list(df["status"]) == ["failed"]
+    assert "refused before it ran" in df["error"][0] and "no minimum at q = 0" in df["error"][0]
+    run_cli(sam_bin, "sweep", str(path), "-o", str(tmp_path / "cli.csv"), "--quiet")
+    assert sam.sweep_table(path) == (tmp_path / "cli.csv").read_text()
+    forced = sam.sweep(path, force=True)
+    assert list(forced["status"]) == ["ok"], forced["error"][0]
+    run_cli(sam_bin, "sweep", str(path), "-o", str(tmp_path / "forced.csv"), "--quiet", "--force")
+    assert sam.sweep_table(path, force=True) == (tmp_path / "forced.csv").read_text()

@@ -49,23 +49,43 @@ pub fn check_work(py: Python<'_>, system: &sam::model::System, force: bool) -> P
     let Err(e) = estimate.check(settings, force) else {
         return Ok(());
     };
-    let file = system.source();
-    let reason = e.to_string().replace("--force", "force=True");
+    Err(work_error(
+        py,
+        system.source(),
+        &e.to_string(),
+        estimate.rows,
+        estimate.table_bytes,
+        estimate.min_steps,
+    ))
+}
+
+/// A `WorkError` for `file` whose message is the CLI's `reason` (with `force=True` for
+/// `--force`), carrying the estimate's rows, table bytes and fewest steps (of one case, for
+/// a sweep).
+pub fn work_error(
+    py: Python<'_>,
+    file: &str,
+    reason: &str,
+    rows: u64,
+    table_bytes: f64,
+    min_steps: f64,
+) -> PyErr {
+    let reason = reason.replace("--force", "force=True");
     let err = WorkError::new_err(format!("{file}: {reason}"));
     let value = err.value(py);
     let set = || -> PyResult<()> {
         value.setattr("file", file)?;
         value.setattr("field", py.None())?;
         value.setattr("reason", &reason)?;
-        value.setattr("rows", estimate.rows)?;
-        value.setattr("table_bytes", estimate.table_bytes)?;
-        value.setattr("min_steps", estimate.min_steps)?;
+        value.setattr("rows", rows)?;
+        value.setattr("table_bytes", table_bytes)?;
+        value.setattr("min_steps", min_steps)?;
         Ok(())
     };
-    Err(match set() {
+    match set() {
         Ok(()) => err,
         Err(e) => e,
-    })
+    }
 }
 
 /// An `InputError` with its attributes set.

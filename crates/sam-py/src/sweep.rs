@@ -7,11 +7,11 @@
 //! the plan carries). The Python function
 //! `sam.sweep` (python/sam/_sweep.py) joins the chunks in case order into the table.
 
-use crate::errors::{input_error, to_py};
+use crate::errors::{input_error, to_py, work_error};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use sam::sweep::{run_case, run_chunk, table, SweepError, SweepPlan};
+use sam::sweep::{run_case_forced, run_chunk_forced, table, Shard, SweepError, SweepPlan};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -120,13 +120,42 @@ impl Sweep {
         String::from_utf8_lossy(&table::header_line(&self.plan)).into_owned()
     }
 
+    /// The work estimate of the whole sweep checked before any case runs, as ``sam sweep``
+    /// checks it (docs/sweep.md): an absurd sweep (too many cases, rows or steps, in one
+    /// case or in all) raises ``sam.WorkError`` with the CLI's message, naming
+    /// ``force=True`` where the CLI names ``--force``; ``force=True`` insists.
+    #[pyo3(signature = (force = false))]
+    fn check_work(&self, py: Python<'_>, force: bool) -> PyResult<()> {
+        let plan = &self.plan;
+        let estimate = py.detach(|| plan.estimate(Shard::ALL));
+        match estimate.check(force) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(work_error(
+                py,
+                &plan.file,
+                &e.to_string(),
+                estimate.rows_per_case,
+                estimate.table_bytes_per_case,
+                estimate.min_steps_per_case,
+            )),
+        }
+    }
+
     /// The table rows of cases ``start..stop`` (CSV lines, in case order), run one after
-    /// the other on this thread with the GIL released: a chunk for one worker.
-    fn run_lines(&self, py: Python<'_>, start: usize, stop: usize) -> PyResult<String> {
+    /// the other on this thread with the GIL released: a chunk for one worker. A case whose
+    /// own work estimate is absurd is a failed row unless ``force`` (``sam sweep --force``).
+    #[pyo3(signature = (start, stop, force = false))]
+    fn run_lines(
+        &self,
+        py: Python<'_>,
+        start: usize,
+        stop: usize,
+        force: bool,
+    ) -> PyResult<String> {
         self.check_range(start, stop)?;
         let plan = &self.plan;
         let bytes = py.detach(|| {
-            let lines = run_chunk(plan, start..stop);
+            let lines = run_chunk_forced(plan, start..stop, force);
             lines
                 .into_iter()
                 .flat_map(|(_, line)| line)
@@ -136,9 +165,10 @@ impl Sweep {
     }
 
     /// The whole table as CSV text, cases run on rayon's threads (``threads``, default
-    /// every core) with the GIL released: the bytes ``sam sweep`` writes.
-    #[pyo3(signature = (threads = None))]
-    fn run_table(&self, py: Python<'_>, threads: Option<usize>) -> PyResult<String> {
+    /// every core) with the GIL released: the bytes ``sam sweep`` writes. ``force`` as in
+    /// ``run_lines``; the sweep's own estimate is :meth:`check_work`'s.
+    #[pyo3(signature = (threads = None, force = false))]
+    fn run_table(&self, py: Python<'_>, threads: Option<usize>, force: bool) -> PyResult<String> {
         use rayon::prelude::*;
         let plan = &self.plan;
         let mut builder = rayon::ThreadPoolBuilder::new();
@@ -155,7 +185,7 @@ impl Sweep {
             let lines: Vec<(usize, Vec<u8>)> = pool.install(|| {
                 (0..plan.len())
                     .into_par_iter()
-                    .map(|i| (i, table::row_line(plan, &run_case(plan, i))))
+                    .map(|i| (i, table::row_line(plan, &run_case_forced(plan, i, force))))
                     .collect()
             });
             table::assemble(&table::header_line(plan), lines)

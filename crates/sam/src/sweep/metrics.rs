@@ -84,7 +84,16 @@ impl CaseOptions<'static> {
 
 /// Runs case `index` of `plan` and returns its row.
 pub fn run_case(plan: &SweepPlan, index: usize) -> CaseRow {
-    match run_case_with(plan, index, &CaseOptions::PLAIN) {
+    run_case_forced(plan, index, false)
+}
+
+/// [`run_case`], with the case's own work estimate and step budget lifted if `force`.
+pub fn run_case_forced(plan: &SweepPlan, index: usize, force: bool) -> CaseRow {
+    let options = CaseOptions {
+        force,
+        ..CaseOptions::PLAIN
+    };
+    match run_case_with(plan, index, &options) {
         Ok(Some(row)) => row,
         // Neither happens without a stop flag or tables; recorded as a failure if it did.
         Ok(None) | Err(_) => CaseRow {

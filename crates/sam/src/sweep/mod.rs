@@ -38,7 +38,7 @@ pub mod store;
 pub mod table;
 
 pub use cases::{Case, Dist, Shard, Var, VarKind};
-pub use metrics::{run_case, run_case_with, CaseOptions, CaseRow, Metrics};
+pub use metrics::{run_case, run_case_forced, run_case_with, CaseOptions, CaseRow, Metrics};
 
 use crate::input::RawSystem;
 use serde::Deserialize;
@@ -195,8 +195,18 @@ pub enum SweepError {
 /// chunks, [`table::assemble`]d under [`table::header_line`], are the table `sam sweep`
 /// writes.
 pub fn run_chunk(plan: &SweepPlan, range: std::ops::Range<usize>) -> Vec<(usize, Vec<u8>)> {
+    run_chunk_forced(plan, range, false)
+}
+
+/// [`run_chunk`], with each case's own work estimate and step budget lifted if `force`
+/// (`sam sweep --force`).
+pub fn run_chunk_forced(
+    plan: &SweepPlan,
+    range: std::ops::Range<usize>,
+    force: bool,
+) -> Vec<(usize, Vec<u8>)> {
     range
-        .map(|i| (i, table::row_line(plan, &run_case(plan, i))))
+        .map(|i| (i, table::row_line(plan, &run_case_forced(plan, i, force))))
         .collect()
 }
 
