@@ -38,11 +38,23 @@ fn main() -> ExitCode {
                 ExitCode::from(stopped.code)
             }
             None => {
-                eprintln!("error: {err:#}");
+                eprintln!("error: {}", plain_chain(&err));
                 ExitCode::FAILURE
             }
         },
     }
+}
+
+/// The error and its causes joined by ": " (as `{:#}` joins them), the operating system's
+/// reasons in plain words ([`sam::error::plain_io`]).
+fn plain_chain(err: &anyhow::Error) -> String {
+    err.chain()
+        .map(|cause| match cause.downcast_ref::<std::io::Error>() {
+            Some(io) => sam::error::plain_io(io),
+            None => cause.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(": ")
 }
 
 fn run() -> Result<()> {
@@ -66,7 +78,7 @@ pub(crate) fn check_plot(
     others: &[(&str, &Path)],
 ) -> Result<()> {
     if let Some(p) = plot {
-        sam::plot::Format::of(p)?;
+        sam::plot::Format::of(p).map_err(|e| anyhow::anyhow!("--plot {e}"))?;
         check_file("--plot", p, inputs)?;
         let mut all = others.to_vec();
         all.push(("--plot", p));
@@ -90,9 +102,34 @@ fn cmd_check(file: &Path) -> Result<()> {
         println!("{head:<17}{line}");
     }
     let scales = sam::time_scales::TimeScales::of(&system);
-    let method = sam::integrate::choose(system.integration(), &scales);
+    let settings = system.integration();
+    let method = sam::integrate::choose(settings, &scales);
     println!("{}", sam::summary::method_line(&method));
-    println!("check            OK: ready to integrate");
+    match sam::equilibrium::Divergence::of(&system) {
+        None => println!("check            OK: ready to integrate"),
+        Some(d) => {
+            let what = format!(
+                "warning: {}: {}",
+                file.display(),
+                d.finding(settings.t_end_s)
+            );
+            eprintln!("{}", sam::summary::wrap(&what, 80, 9));
+            let verdict = if d.is_absurd(settings.t_end_s) {
+                format!(
+                    "NOT READY: q diverges from q = 0 (see the warning); run, compare and \
+                     report refuse it over more than {} e-foldings unless --force. {}",
+                    sam::equilibrium::MAX_E_FOLDINGS,
+                    d.advice()
+                )
+            } else {
+                "ready to integrate, but q diverges from q = 0 (see the warning)".to_string()
+            };
+            for (i, line) in sam::summary::wrap(&verdict, 63, 0).lines().enumerate() {
+                let head = if i == 0 { "check" } else { "" };
+                println!("{head:<17}{line}");
+            }
+        }
+    }
     Ok(())
 }
 
@@ -196,7 +233,7 @@ fn kept_partial(rows: u64, partial: &[PathBuf]) -> String {
 
 fn cmd_plot(args: &PlotArgs) -> Result<()> {
     let output = &args.output;
-    sam::plot::Format::of(output)?;
+    sam::plot::Format::of(output).map_err(|e| anyhow::anyhow!("-o {e}"))?;
     let mut inputs: Vec<&Path> = args.tables.iter().map(PathBuf::as_path).collect();
     inputs.extend(args.system.as_deref());
     check_file("-o", output, &inputs)?;

@@ -18,12 +18,21 @@ use sam::work::Estimate;
 use std::path::Path;
 
 /// The work estimate of `system` (read from `file`) checked before any work: an absurd
-/// run is refused with its numbers unless `force` ([`sam::work`]).
+/// run is refused with its numbers unless `force` ([`sam::work`]); a run that diverges
+/// from q = 0, but not absurdly, is warned about on stderr ([`sam::equilibrium`]).
 pub fn check_work(file: &Path, system: &System, force: bool) -> Result<()> {
     let settings = system.integration();
-    Estimate::of(system, settings)
+    let estimate = Estimate::of(system, settings);
+    estimate
         .check(settings, force)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))
+        .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    if let Some(w) = estimate.warning(settings) {
+        eprintln!(
+            "{}",
+            sam::summary::wrap(&format!("warning: {}: {w}", file.display()), 80, 9)
+        );
+    }
+    Ok(())
 }
 
 /// `sam run FILE`.

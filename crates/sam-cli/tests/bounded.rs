@@ -1,7 +1,8 @@
 //! Every run is bounded or explained: the issue's runaway inputs (a spring of 5e16 N/m, a
 //! near-zero mass, t_end = 1e12 s with a coarse dt, 10⁸ rows) are refused before any work
 //! with the numbers that make them absurd and the way to insist (`--force`); a negative
-//! spring, which the estimate cannot see, stops in bounded time with the rows it computed.
+//! spring (V with no minimum at q = 0) is refused with the direction and the rate of its
+//! divergence when t_end holds more than 20 e-foldings, and runs with a warning otherwise.
 
 mod common;
 
@@ -80,8 +81,8 @@ fn err_hundred_million_rows_are_refused_with_the_table_size() {
     variant(dir.path(), "p.toml", "t_end = 2000.0 ", "t_end = 1.0 ");
     let err = refused(dir.path(), "p.toml", &["--dt", "1e-8"]);
     assert!(
-        err.contains("the run would write 100000001 rows (t_end / dt), a table of about")
-            && err.contains("GB; more than 20000000 rows needs --force"),
+        err.contains("the run would write 100000001 rows (t_end / dt), a table of about 26 GB;")
+            && err.contains("more than 20000000 rows needs --force"),
         "{err}"
     );
     // compare and report check the same estimate before any work.
@@ -95,21 +96,100 @@ fn err_hundred_million_rows_are_refused_with_the_table_size() {
     }
 }
 
+/// The paper's example with σ = -10⁴ N/m: V has a maximum at q = 0 along x.
+const NEGATIVE: (&str, &str) = ("sigma = 52.748 ", "sigma = -10000 ");
+
 #[test]
-fn regress_negative_spring_stops_in_bounded_time_keeping_its_rows() {
+fn err_negative_spring_is_refused_before_work_naming_v_the_direction_and_the_rate() {
     let dir = tempfile::tempdir().expect("tempdir");
-    variant(dir.path(), "neg.toml", "sigma = 52.748 ", "sigma = -10000 ");
-    let out = sam(&["run", "neg.toml", "-q", "-o", "out.csv"], dir.path());
+    variant(dir.path(), "neg.toml", NEGATIVE.0, NEGATIVE.1);
+    // λ = σ / U = -10000 / 50.98907 (U of sam check) = -196.1 1/s², rate √|λ| = 14.0 1/s.
+    let err = refused(dir.path(), "neg.toml", &[]);
+    for part in [
+        "error: neg.toml: the potential V has no minimum at q = 0: its stiffness Ṽ_,rs has \
+         the negative eigenvalue λ = -196.1 1/s² (of Ṽ_,rs v = λ U v, U of (49)) along x \
+         (where Ṽ_,rs = -10000 N/m), so q diverges as exp(t / 0.07141 s) (rate 14 1/s), \
+         28009 e-foldings over t_end = 2000 s.\n",
+        "\nBeyond 20 e-foldings",
+        "\nCheck the signs in `potential`",
+        "keep t_end below 1.43 s (20 e-foldings), or insist with --force",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    assert!(!err.contains("integration stopped"), "{err}");
+    for cmd in ["compare", "report"] {
+        let out = sam(&[cmd, "neg.toml", "-q", "-o", "both"], dir.path());
+        let err = text(&out.stderr);
+        assert!(
+            out.status.code() == Some(1)
+                && err.contains("neg.toml: the potential V has no minimum"),
+            "{cmd}: {err}"
+        );
+        assert!(!dir.path().join("both").exists(), "{cmd} wrote nothing");
+    }
+}
+
+#[test]
+fn regress_a_short_divergence_runs_with_a_warning() {
+    // 14 e-foldings over 1 s: a user may want to watch it; it runs, and says what it is.
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(dir.path(), "neg.toml", NEGATIVE.0, NEGATIVE.1);
+    let out = sam(
+        &["run", "neg.toml", "-q", "--t-end", "1", "-o", "out.csv"],
+        dir.path(),
+    );
     let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(out.status.success(), "{err}");
     assert!(
-        err.contains("integration stopped at t = ")
-            && err.contains("would need about")
-            && err.contains("more than the budget")
-            && err.contains("rows computed are kept in out.csv.partial"),
+        err.starts_with("warning: neg.toml: the potential V has no minimum at q = 0")
+            && err.contains("14 e-foldings over t_end = 1 s"),
         "{err}"
     );
-    assert!(!dir.path().join("out.csv").exists());
-    let table = std::fs::read_to_string(dir.path().join("out.csv.partial")).expect("partial");
-    assert!(table.lines().count() >= 2, "header and the row at t = 0");
+    assert!(dir.path().join("out.csv").is_file());
+}
+
+#[test]
+fn err_check_warns_of_a_negative_spring_and_says_whether_run_refuses_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(dir.path(), "neg.toml", NEGATIVE.0, NEGATIVE.1);
+    let out = sam(&["check", "neg.toml"], dir.path());
+    let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stdout.contains("OK: ready"), "{stdout}");
+    assert!(
+        stdout.contains("check            NOT READY: q diverges from q = 0 (see the warning)"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.starts_with("warning: neg.toml: the potential V has no minimum at q = 0"),
+        "{stderr}"
+    );
+    common::fits_80_columns(&stderr);
+    // Over 1 s (14 e-foldings) run would go ahead: check says so, still warning.
+    variant(dir.path(), "short.toml", "t_end = 2000.0 ", "t_end = 1.0 ");
+    let text_of = std::fs::read_to_string(dir.path().join("short.toml")).expect("short");
+    std::fs::write(
+        dir.path().join("short.toml"),
+        text_of.replace(NEGATIVE.0, NEGATIVE.1),
+    )
+    .expect("write");
+    let out = sam(&["check", "short.toml"], dir.path());
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("check            ready to integrate, but q diverges from q = 0"),
+        "{stdout}"
+    );
+    assert!(text(&out.stderr).contains("14 e-foldings"));
+}
+
+#[test]
+fn regress_the_stiff_spring_stays_refused_by_the_step_estimate_not_the_divergence() {
+    // σ = 5e16 N/m is a minimum of V (absurdly stiff, not unstable): the step estimate
+    // refuses it (err_stiff_spring_… above), and check has no divergence warning.
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(dir.path(), "stiff.toml", "sigma = 52.748 ", "sigma = 5e16 ");
+    let out = sam(&["check", "stiff.toml"], dir.path());
+    assert!(out.status.success());
+    assert!(text(&out.stdout).contains("check            OK: ready to integrate"));
+    assert!(!text(&out.stderr).contains("no minimum"));
 }

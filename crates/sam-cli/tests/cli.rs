@@ -172,7 +172,9 @@ fn err_overrides_are_checked() {
     let err = text(&out.stderr);
     assert!(
         err.contains(
-            "--t-end with integration.dt (from the file) gives 1.0e13 output rows, more than 10¹²"
+            "--t-end = 1e13 s with integration.dt (from the file) = 1 s gives 1.0e13 output rows \
+             (t_end / dt), more than 10¹², beyond what double precision resolves on the grid t = \
+             k·dt; shorten --t-end (or lengthen integration.dt)"
         ),
         "{err}"
     );

@@ -128,7 +128,9 @@ fn err_a_bad_t_end_or_dt_of_the_sweep_is_blamed_on_the_sweep_file() {
         ),
         (
             "dt = 1e-300\n",
-            "sweep.toml: field `dt`: dt with t_end gives 2.0e303 output rows",
+            "sweep.toml: field `dt`: t_end = 2000 s with dt = 1e-300 s gives 2.0e303 output \
+             rows (t_end / dt), more than 10¹², beyond what double precision resolves on the \
+             grid t = k·dt; lengthen dt (or shorten t_end) (t_end and dt are the sweep's",
         ),
     ] {
         let dir = setup(&format!(

@@ -211,11 +211,15 @@ fn err_the_input_file_is_never_overwritten() {
             vec![
                 "run", "sys.toml", "-q", "-o", "ok.csv", "--plot", "sys.toml",
             ],
-            "a plot file must end in .png or .svg".into(),
+            "--plot sys.toml: a plot file must end in .png or .svg".into(),
         ),
         (
             vec!["plot", "t.csv", "-o", "t.csv"],
-            "t.csv: a plot file must end in .png or .svg".into(),
+            "-o t.csv: a plot file must end in .png or .svg".into(),
+        ),
+        (
+            vec!["run", "sys.toml", "-q", "-o", "ok.csv", "--plot", "./f.csv"],
+            "--plot ./f.csv: a plot file must end in .png or .svg".into(),
         ),
         (
             vec!["sweep", "sweep.toml", "-q", "-o", "sweep.toml"],
@@ -281,11 +285,32 @@ fn val_a_read_only_folder_is_refused_exactly_when_it_cannot_be_written() {
     } else {
         assert_eq!(out.status.code(), Some(1));
         assert!(
-            err.contains("-o ro/t.csv: the folder ro cannot be written to"),
+            err.contains("-o ro/t.csv: the folder ro cannot be written to: permission denied"),
             "{err}"
         );
+        assert!(!err.contains("os error"), "{err}");
         assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
     }
+}
+
+#[test]
+fn err_a_folder_even_root_cannot_write_is_refused_in_plain_words() {
+    // sysfs refuses new files to root too: the system's reason in words, no error number.
+    if !Path::new("/sys/kernel").is_dir() {
+        return; // no sysfs here
+    }
+    let dir = setup();
+    let out = sam(&["run", "sys.toml", "-q", "-o", "/sys/t.csv"], dir.path());
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("-o /sys/t.csv: the folder /sys cannot be written to: permission denied"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("os error") && !err.contains("Permission"),
+        "{err}"
+    );
 }
 
 #[test]

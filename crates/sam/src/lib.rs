@@ -43,6 +43,7 @@ pub mod attitude;
 pub mod beam;
 pub mod compare;
 pub mod engine;
+pub mod equilibrium;
 pub mod error;
 pub mod exact;
 pub mod expr;

@@ -67,10 +67,12 @@ pub fn to_table(
                 1 => "The 1 row".to_string(),
                 k => format!("The {k} rows"),
             };
-            return Err(e.with_advice(&format!(
-                "{advice}. {rows} computed are kept in {}",
-                partial.display()
-            )));
+            return Err(e
+                .with_advice(&format!(
+                    "The model's {advice}.\n{rows} computed are kept in {}",
+                    partial.display()
+                ))
+                .in_file(system.source()));
         }
     };
     let complete = stats.stopped_at_s.is_none();

@@ -47,7 +47,11 @@ pub enum Problem {
         path: PathBuf,
     },
     /// The folder cannot be written to.
-    #[error("the folder {} cannot be written to: {io}", folder.display())]
+    #[error(
+        "the folder {} cannot be written to: {}",
+        folder.display(),
+        crate::error::plain_io(io)
+    )]
     FolderNotWritable {
         /// The folder.
         folder: PathBuf,

@@ -15,6 +15,7 @@
 //! than [`MAX_SWEEP_ROWS`] rows or take more than [`MAX_SWEEP_STEPS`] steps; `--force`
 //! lifts these too. Each case also checks its own estimate when it starts.
 
+use crate::equilibrium::{Divergence, MAX_E_FOLDINGS};
 use crate::integrate::{Integration, DEFAULT_MAX_STEPS};
 use crate::model::System;
 use crate::time_scales::TimeScales;
@@ -39,7 +40,7 @@ pub const MAX_SWEEP_STEPS: f64 = 1e10;
 const BYTES_PER_NUMBER: f64 = 20.0;
 
 /// What a run is expected to cost.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
     /// Rows of the table.
     pub rows: u64,
@@ -49,6 +50,8 @@ pub struct Estimate {
     pub min_steps: f64,
     /// The model's time scales.
     pub scales: TimeScales,
+    /// How q diverges from q = 0, if V has no minimum there ([`crate::equilibrium`]).
+    pub divergence: Option<Divergence>,
 }
 
 /// Why a run is refused before it starts.
@@ -56,9 +59,9 @@ pub struct Estimate {
 pub enum WorkError {
     /// Too many rows.
     #[error(
-        "the run would write {rows} rows (t_end / dt), a table of about {gb:.1} GB; more than \
+        "the run would write {rows} rows (t_end / dt), a table of about {}; more than \
          {MAX_ROWS} rows needs --force (or lengthen dt, shorten t_end)",
-        gb = table_bytes / 1e9
+        size_text(*table_bytes)
     )]
     TooManyRows {
         /// Rows.
@@ -79,6 +82,18 @@ pub enum WorkError {
         /// The time scale that forces them.
         reason: String,
     },
+    /// V has no minimum at q = 0 and q would diverge absurdly far over t_end.
+    #[error(
+        "{finding}.\nBeyond {MAX_E_FOLDINGS} e-foldings (a growth of 4.9e8 times) q is far \
+         past the small motion the linear model assumes, and the run would only record the \
+         runaway while its steps shrink.\n{advice}, or insist with --force"
+    )]
+    Diverges {
+        /// What V does at q = 0, with the rate and the e-foldings.
+        finding: String,
+        /// What to do.
+        advice: String,
+    },
     /// A sweep shard with too many cases.
     #[error(
         "the sweep has {cases} cases, more than {MAX_SWEEP_CASES} (its finished table is \
@@ -90,9 +105,9 @@ pub enum WorkError {
     },
     /// Each case of a sweep would write too many rows.
     #[error(
-        "each case would integrate {rows} rows (t_end / dt), a table of about {gb:.1} GB; more \
+        "each case would integrate {rows} rows (t_end / dt), a table of about {}; more \
          than {MAX_ROWS} rows a case needs --force (or lengthen dt, shorten t_end)",
-        gb = table_bytes / 1e9
+        size_text(*table_bytes)
     )]
     CaseTooManyRows {
         /// Rows of one case.
@@ -221,6 +236,7 @@ impl Estimate {
                 0.0
             },
             scales,
+            divergence: Divergence::of(system),
         }
     }
 
@@ -228,6 +244,16 @@ impl Estimate {
     pub fn check(&self, settings: &Integration, force: bool) -> Result<(), WorkError> {
         if force {
             return Ok(());
+        }
+        if let Some(d) = self
+            .divergence
+            .as_ref()
+            .filter(|d| d.is_absurd(settings.t_end_s))
+        {
+            return Err(WorkError::Diverges {
+                finding: d.finding(settings.t_end_s),
+                advice: d.advice(),
+            });
         }
         if self.rows > MAX_ROWS {
             return Err(WorkError::TooManyRows {
@@ -244,6 +270,17 @@ impl Estimate {
         Ok(())
     }
 
+    /// The warning for a run that diverges from q = 0 but not absurdly (refused ones are
+    /// [`WorkError::Diverges`]), if any.
+    pub fn warning(&self, settings: &Integration) -> Option<String> {
+        let d = self.divergence.as_ref()?;
+        Some(format!(
+            "{}; the table shows the divergence (check the signs in `potential` if it was not \
+             meant)",
+            d.finding(settings.t_end_s)
+        ))
+    }
+
     /// The step budget of a run: [`DEFAULT_MAX_STEPS`], or none if `force`.
     pub fn max_steps(force: bool) -> u64 {
         if force {
@@ -251,5 +288,36 @@ impl Estimate {
         } else {
             DEFAULT_MAX_STEPS
         }
+    }
+}
+
+/// A size in bytes for people, two significant digits in the largest unit that fits:
+/// "16 GB", "260 TB", "3.1e3 PB" beyond.
+pub fn size_text(bytes: f64) -> String {
+    const UNITS: [(f64, &str); 5] = [
+        (1e15, "PB"),
+        (1e12, "TB"),
+        (1e9, "GB"),
+        (1e6, "MB"),
+        (1e3, "kB"),
+    ];
+    match UNITS.iter().find(|(scale, _)| bytes >= *scale) {
+        Some((scale, unit)) => format!("{} {unit}", crate::units::num(bytes / scale, 2)),
+        None => format!("{} bytes", crate::units::num(bytes, 2)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::size_text;
+
+    #[test]
+    fn regress_sizes_read_in_the_unit_that_fits() {
+        assert_eq!(size_text(2.6e14), "260 TB"); // was "260000.0 GB"
+        assert_eq!(size_text(2.6e10), "26 GB");
+        assert_eq!(size_text(4.0e9), "4 GB");
+        assert_eq!(size_text(1.5e6), "1.5 MB");
+        assert_eq!(size_text(999.0), "999 bytes");
+        assert_eq!(size_text(3.1e18), "3100 PB");
     }
 }

@@ -154,3 +154,53 @@ fn regress_flow_stop_ends_the_run_at_that_row() {
     assert_eq!(stats.stopped_at_s, None);
     assert_eq!(seen, (0..=10).map(|k| (k, k as f64)).collect::<Vec<_>>());
 }
+
+#[test]
+fn err_a_stopped_run_names_its_file_in_short_sentences() {
+    // The budget runs out in `sam::run::to_table`: the message names the input file, then
+    // gives the reason, the model's fastest rate and the rows kept, a sentence a line.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("damper.toml");
+    std::fs::write(&path, NUTATION_DAMPER).expect("write");
+    let s = sam::model::System::from_file(&path).expect("loads");
+    let mut progress = |_| {};
+    let mut control = Control::new(&mut progress);
+    control.max_steps = 3000;
+    let out = dir.path().join("t.csv");
+    let err = match sam::run::to_table(
+        &LinearModel::new(&s),
+        &s,
+        &settings(1e5, 1.0, 1e-12, 1e-14),
+        &out,
+        &mut control,
+        false,
+    ) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("3000 steps cannot reach 1e5 s"),
+    };
+    let file = path.display().to_string();
+    assert!(
+        err.starts_with(&format!("{file}: integration stopped at t = ")),
+        "{err}"
+    );
+    let lines: Vec<&str> = err.lines().collect();
+    assert!(lines.len() >= 4, "{err}");
+    for line in &lines[1..] {
+        assert!(
+            line.starts_with(|c: char| c.is_uppercase()) && line.chars().count() <= 200,
+            "a short sentence starting upper-case: {line}"
+        );
+    }
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("The model's fastest rate")),
+        "{err}"
+    );
+    assert!(
+        lines
+            .last()
+            .is_some_and(|l| l.contains("computed are kept in") && l.contains("t.csv.partial")),
+        "{err}"
+    );
+}

@@ -158,12 +158,14 @@ pub fn to_tables(
         Err(e) => {
             let kept = [linear_file.keep_partial()?, exact_file.keep_partial()?];
             let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
-            return Err(e.with_advice(&format!(
-                "{advice}. {} computed of each model are kept in {} and {}",
-                rows_phrase(rows),
-                kept[0].display(),
-                kept[1].display()
-            )));
+            return Err(e
+                .with_advice(&format!(
+                    "The model's {advice}.\n{} computed of each model are kept in {} and {}",
+                    rows_phrase(rows),
+                    kept[0].display(),
+                    kept[1].display()
+                ))
+                .in_file(system.source()));
         }
     };
     let complete = step.pairs == settings.rows();

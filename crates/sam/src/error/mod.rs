@@ -12,7 +12,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum SamError {
     /// The file could not be read.
-    #[error("{file}: cannot read the file: {io}")]
+    #[error("{file}: cannot read the file: {}", plain_io(io))]
     Read {
         /// The file.
         file: String,
@@ -46,8 +46,15 @@ pub enum SamError {
         reason: Unsupported,
     },
     /// The integrator gave up.
-    #[error("integration stopped at t = {} s: {reason}{advice}", crate::units::num(*t_s, 7))]
+    #[error(
+        "{}integration stopped at t = {} s: {reason}{advice}",
+        file_prefix(file),
+        crate::units::num(*t_s, 7)
+    )]
     Integration {
+        /// The input file whose run stopped ("" until the caller that knows it tells,
+        /// [`SamError::in_file`]).
+        file: String,
         /// Time reached, s.
         t_s: f64,
         /// The integrator's reason.
@@ -57,7 +64,7 @@ pub enum SamError {
         advice: String,
     },
     /// An output could not be written.
-    #[error("{}: cannot write: {io}", path.display())]
+    #[error("{}: cannot write: {}", path.display(), plain_io(io))]
     Write {
         /// The output path.
         path: PathBuf,
@@ -90,13 +97,33 @@ impl SamError {
     pub fn with_advice(self, advice: &str) -> SamError {
         match self {
             SamError::Integration {
+                file,
                 t_s,
                 reason,
                 advice: old,
             } => SamError::Integration {
+                file,
                 t_s,
                 reason,
-                advice: format!("{old}. {advice}"),
+                advice: format!("{old}.\n{advice}"),
+            },
+            other => other,
+        }
+    }
+
+    /// An integration failure of the run of input `file` names it.
+    pub fn in_file(self, file: &str) -> SamError {
+        match self {
+            SamError::Integration {
+                t_s,
+                reason,
+                advice,
+                ..
+            } => SamError::Integration {
+                file: file.to_string(),
+                t_s,
+                reason,
+                advice,
             },
             other => other,
         }
@@ -210,3 +237,71 @@ mod layout;
 mod reason;
 pub use layout::{escape_controls, has_rust_words, Layout, LayoutProblem, RUST_WORDS};
 pub use reason::{MasslessCombination, Reason};
+
+/// "FILE: " before a message, or nothing if the file is not known.
+fn file_prefix(file: &str) -> String {
+    if file.is_empty() {
+        String::new()
+    } else {
+        format!("{file}: ")
+    }
+}
+
+/// The operating system's reason in plain words, without its error number: "permission
+/// denied", not "Permission denied (os error 13)".
+pub fn plain_io(io: &std::io::Error) -> String {
+    use std::io::ErrorKind::*;
+    let words = match io.kind() {
+        PermissionDenied => "permission denied",
+        NotFound => "no such file or folder",
+        AlreadyExists => "it already exists",
+        IsADirectory => "it is a folder",
+        NotADirectory => "a part of the path is not a folder",
+        ReadOnlyFilesystem => "the file system is read-only",
+        StorageFull => "no space left on the device",
+        DirectoryNotEmpty => "the folder is not empty",
+        InvalidFilename => "the name is not a valid file name",
+        _ => "",
+    };
+    if !words.is_empty() {
+        return words.to_string();
+    }
+    // Another reason: the system's text without " (os error N)", starting lower-case.
+    let text = io.to_string();
+    let text = match text.rfind(" (os error ") {
+        Some(k) if text.ends_with(')') => text[..k].to_string(),
+        _ => text,
+    };
+    let mut chars = text.chars();
+    match chars.next() {
+        Some(c) if chars.clone().next().is_some_and(|d| d.is_lowercase()) => {
+            c.to_lowercase().chain(chars).collect()
+        }
+        _ => text,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::plain_io;
+    use std::io::{Error, ErrorKind};
+
+    #[test]
+    fn regress_system_reasons_read_in_plain_words() {
+        assert_eq!(plain_io(&Error::from_raw_os_error(13)), "permission denied");
+        assert_eq!(
+            plain_io(&Error::from_raw_os_error(2)),
+            "no such file or folder"
+        );
+        assert_eq!(
+            plain_io(&Error::from_raw_os_error(28)),
+            "no space left on the device"
+        );
+        let other = plain_io(&Error::from_raw_os_error(5)); // EIO
+        assert!(!other.contains("os error"), "{other}");
+        assert_eq!(
+            plain_io(&Error::new(ErrorKind::Other, "Drawing failed")),
+            "drawing failed"
+        );
+    }
+}

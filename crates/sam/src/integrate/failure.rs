@@ -56,9 +56,9 @@ impl fmt::Display for IntegrationFailure {
             } => write!(
                 f,
                 "the step budget of {steps} steps is spent; the steps average {mean_step_s:.3e} s \
-                 against an output interval of {dt_s} s. Something in the model is fast (a \
+                 against an output interval of {dt_s} s.\nSomething in the model is fast (a \
                  stiff spring, a light body, a strong damper) or the tolerances are tight; a \
-                 larger dt does not help. Shorten t_end, soften the model, loosen rtol, or \
+                 larger dt does not help.\nShorten t_end, soften the model, loosen rtol, or \
                  insist with --force"
             ),
             IntegrationFailure::StepsTooSmall {
@@ -70,10 +70,9 @@ impl fmt::Display for IntegrationFailure {
                 f,
                 "at its mean step so far, {mean_step_s:.3e} s (output interval {dt_s} s), the \
                  run would need about {projected_steps:.3e} steps to reach t_end, more than \
-                 the budget of {budget:.3e}. Steps much shorter than dt mean something in the \
-                 model is fast (a stiff spring, a light body, a strong damper) and a larger dt \
-                 does not help: soften the model; otherwise shorten t_end. Or insist with \
-                 --force",
+                 the budget of {budget:.3e}.\nSteps much shorter than dt mean that something \
+                 in the model is fast (a stiff spring, a light body, a strong damper); a larger \
+                 dt does not help.\nSoften the model or shorten t_end, or insist with --force",
                 budget = *budget as f64
             ),
             IntegrationFailure::StepSizeUnderflow => write!(

@@ -106,13 +106,23 @@ pub enum SettingsError {
     },
     /// The table would have more rows than sam will write.
     #[error(
-        "with t_end gives {rows:.1e} output rows (t_end / dt), more than 10¹², beyond what \
-         double precision resolves on the grid t = k·dt; use a longer interval or a shorter \
-         t_end"
+        "t_end = {} s with dt = {} s gives {rows:.1e} output rows (t_end / dt), more than \
+         10¹², beyond what double precision resolves on the grid t = k·dt; {}",
+        crate::units::num(*t_end_s, 7),
+        crate::units::num(*dt_s, 7),
+        if *t_end_s * *dt_s > 1.0 {
+            "shorten t_end (or lengthen dt)"
+        } else {
+            "lengthen dt (or shorten t_end)"
+        }
     )]
     TooManyRows {
         /// t_end / dt.
         rows: f64,
+        /// t_end, s.
+        t_end_s: f64,
+        /// dt, s.
+        dt_s: f64,
     },
 }
 
@@ -122,9 +132,13 @@ impl SettingsError {
         match self {
             SettingsError::NotPositive { setting, .. } => *setting,
             SettingsError::RtolOutOfRange { .. } => Setting::Rtol,
-            SettingsError::DtLongerThanEnd { .. } | SettingsError::TooManyRows { .. } => {
-                Setting::Dt
+            SettingsError::DtLongerThanEnd { .. } => Setting::Dt,
+            // The one further from 1 s on a log scale: t_end = 1e13 s with dt = 1 s is a
+            // long run, t_end = 2000 s with dt = 1e-10 s a fine grid.
+            SettingsError::TooManyRows { t_end_s, dt_s, .. } if t_end_s * dt_s > 1.0 => {
+                Setting::TEnd
             }
+            SettingsError::TooManyRows { .. } => Setting::Dt,
         }
     }
 }
@@ -168,7 +182,11 @@ impl Integration {
         }
         let rows = self.t_end_s / self.dt_s;
         if rows > MAX_GRID_ROWS {
-            return Err(SettingsError::TooManyRows { rows });
+            return Err(SettingsError::TooManyRows {
+                rows,
+                t_end_s: self.t_end_s,
+                dt_s: self.dt_s,
+            });
         }
         Ok(())
     }

@@ -15,6 +15,7 @@
 
 use crate::integrate::{Method, Setting, SettingsError};
 use crate::model::System;
+use crate::units::num;
 use std::fmt;
 use std::path::Path;
 
@@ -119,11 +120,35 @@ impl fmt::Display for SettingsOverrideError {
             SettingsError::DtLongerThanEnd { dt_s, t_end_s } if end_alone => {
                 write!(f, "{t_end} {t_end_s} s is shorter than {dt}, {dt_s} s")
             }
-            SettingsError::TooManyRows { rows } if self.given.t_end_s.is_some() => write!(
-                f,
-                "{t_end} with {dt} gives {rows:.1e} output rows, more than 10¹²; \
-                 shorten the run or lengthen the interval"
-            ),
+            SettingsError::TooManyRows {
+                rows,
+                t_end_s,
+                dt_s,
+            } => {
+                // Blame the option given (both or neither: the one further from 1 s).
+                let lengthen = match (self.given.t_end_s, self.given.dt_s) {
+                    (Some(_), None) => false,
+                    (None, Some(_)) => true,
+                    _ => t_end_s * dt_s <= 1.0,
+                };
+                let short = |setting: Setting| match self.given.get(setting) {
+                    Some(_) => option(setting).to_string(),
+                    None => format!("integration.{}", setting.key()),
+                };
+                let (end, step) = (short(Setting::TEnd), short(Setting::Dt));
+                let advice = if lengthen {
+                    format!("lengthen {step} (or shorten {end})")
+                } else {
+                    format!("shorten {end} (or lengthen {step})")
+                };
+                let (t_end_s, dt_s) = (num(t_end_s, 7), num(dt_s, 7));
+                write!(
+                    f,
+                    "{t_end} = {t_end_s} s with {dt} = {dt_s} s gives {rows:.1e} output rows \
+                     (t_end / dt), more than 10¹², beyond what double precision resolves on \
+                     the grid t = k·dt; {advice}"
+                )
+            }
             e => write!(f, "{} {e}", self.source_of(e.setting())),
         }
     }

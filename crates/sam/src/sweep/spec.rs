@@ -290,6 +290,9 @@ fn blame_settings(base: &RawSystem, raw: &RawSweep, file: &str) -> Result<(), Sw
             "dt = {dt_s} s is longer than t_end = {t_end_s} s (t_end and dt are the sweep's \
              where it gives them, else the system file's)"
         ),
+        SettingsError::TooManyRows { .. } => format!(
+            "{e} (t_end and dt are the sweep's where it gives them, else the system file's)"
+        ),
         other => format!("{} {other}", e.setting().key()),
     };
     Err(SweepError::Field {
