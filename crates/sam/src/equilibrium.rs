@@ -76,7 +76,7 @@ impl Divergence {
             .enumerate()
             .min_by(|x, y| x.1.total_cmp(y.1))?;
         let scale = eig.eigenvalues.amax().max(scale);
-        if !(lambda < -NEGATIVE_RELATIVE_TOLERANCE * scale) {
+        if lambda.is_nan() || lambda >= -NEGATIVE_RELATIVE_TOLERANCE * scale {
             return None;
         }
         // v = L⁻ᵀ y in the coordinates' own units.

@@ -47,21 +47,18 @@ pub enum SamError {
     },
     /// The integrator gave up.
     #[error(
-        "{}integration stopped at t = {} s: {reason}{advice}",
-        file_prefix(file),
-        crate::units::num(*t_s, 7)
+        "{}integration stopped at t = {} s: {reason}{}",
+        file_prefix(&context.file),
+        crate::units::num(*t_s, 7),
+        context.advice
     )]
     Integration {
-        /// The input file whose run stopped ("" until the caller that knows it tells,
-        /// [`SamError::in_file`]).
-        file: String,
         /// Time reached, s.
         t_s: f64,
         /// The integrator's reason.
         reason: IntegrationFailure,
-        /// More on the cause, from the caller that knows the model (its time scales), as
-        /// text that follows the reason ("" or ". …"); see [`SamError::with_advice`].
-        advice: String,
+        /// The input file and more on the cause (boxed: the error stays small).
+        context: Box<IntegrationContext>,
     },
     /// An output could not be written.
     #[error("{}: cannot write: {}", path.display(), plain_io(io))]
@@ -97,16 +94,17 @@ impl SamError {
     pub fn with_advice(self, advice: &str) -> SamError {
         match self {
             SamError::Integration {
-                file,
                 t_s,
                 reason,
-                advice: old,
-            } => SamError::Integration {
-                file,
-                t_s,
-                reason,
-                advice: format!("{old}.\n{advice}"),
-            },
+                mut context,
+            } => {
+                context.advice = format!("{}.\n{advice}", context.advice);
+                SamError::Integration {
+                    t_s,
+                    reason,
+                    context,
+                }
+            }
             other => other,
         }
     }
@@ -117,17 +115,29 @@ impl SamError {
             SamError::Integration {
                 t_s,
                 reason,
-                advice,
-                ..
-            } => SamError::Integration {
-                file: file.to_string(),
-                t_s,
-                reason,
-                advice,
-            },
+                mut context,
+            } => {
+                context.file = file.to_string();
+                SamError::Integration {
+                    t_s,
+                    reason,
+                    context,
+                }
+            }
             other => other,
         }
     }
+}
+
+/// Where a failed integration came from, and what its caller adds.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct IntegrationContext {
+    /// The input file whose run stopped ("" until the caller that knows it tells,
+    /// [`SamError::in_file`]).
+    pub file: String,
+    /// More on the cause, from the caller that knows the model (its time scales), as text
+    /// that follows the reason ("" or ".\n…"); see [`SamError::with_advice`].
+    pub advice: String,
 }
 
 impl SamError {
@@ -284,7 +294,7 @@ pub fn plain_io(io: &std::io::Error) -> String {
 #[cfg(test)]
 mod tests {
     use super::plain_io;
-    use std::io::{Error, ErrorKind};
+    use std::io::Error;
 
     #[test]
     fn regress_system_reasons_read_in_plain_words() {
@@ -299,9 +309,6 @@ mod tests {
         );
         let other = plain_io(&Error::from_raw_os_error(5)); // EIO
         assert!(!other.contains("os error"), "{other}");
-        assert_eq!(
-            plain_io(&Error::new(ErrorKind::Other, "Drawing failed")),
-            "drawing failed"
-        );
+        assert_eq!(plain_io(&Error::other("Drawing failed")), "drawing failed");
     }
 }

@@ -269,9 +269,8 @@ fn failure(t_s: f64, e: &DiffsolError) -> SamError {
 
 fn plain(t_s: f64, reason: IntegrationFailure) -> SamError {
     SamError::Integration {
-        file: String::new(),
         t_s: t_s.max(0.0),
         reason,
-        advice: String::new(),
+        context: Box::default(),
     }
 }

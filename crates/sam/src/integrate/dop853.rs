@@ -302,9 +302,8 @@ pub(super) fn too_small(
 
 fn failure(t_s: f64, reason: IntegrationFailure) -> SamError {
     SamError::Integration {
-        file: String::new(),
         t_s: t_s.max(0.0),
         reason,
-        advice: String::new(),
+        context: Box::default(),
     }
 }

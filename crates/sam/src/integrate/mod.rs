@@ -106,10 +106,11 @@ pub enum SettingsError {
     },
     /// The table would have more rows than sam will write.
     #[error(
-        "t_end = {} s with dt = {} s gives {rows:.1e} output rows (t_end / dt), more than \
-         10¹², beyond what double precision resolves on the grid t = k·dt; {}",
+        "t_end = {} s with dt = {} s gives {:.1e} output rows (t_end / dt), more than 10¹², \
+         beyond what double precision resolves on the grid t = k·dt; {}",
         crate::units::num(*t_end_s, 7),
         crate::units::num(*dt_s, 7),
+        t_end_s / dt_s,
         if *t_end_s * *dt_s > 1.0 {
             "shorten t_end (or lengthen dt)"
         } else {
@@ -117,9 +118,7 @@ pub enum SettingsError {
         }
     )]
     TooManyRows {
-        /// t_end / dt.
-        rows: f64,
-        /// t_end, s.
+        /// t_end, s (the rows are t_end / dt).
         t_end_s: f64,
         /// dt, s.
         dt_s: f64,
@@ -183,7 +182,6 @@ impl Integration {
         let rows = self.t_end_s / self.dt_s;
         if rows > MAX_GRID_ROWS {
             return Err(SettingsError::TooManyRows {
-                rows,
                 t_end_s: self.t_end_s,
                 dt_s: self.dt_s,
             });

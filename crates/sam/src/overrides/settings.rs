@@ -120,11 +120,8 @@ impl fmt::Display for SettingsOverrideError {
             SettingsError::DtLongerThanEnd { dt_s, t_end_s } if end_alone => {
                 write!(f, "{t_end} {t_end_s} s is shorter than {dt}, {dt_s} s")
             }
-            SettingsError::TooManyRows {
-                rows,
-                t_end_s,
-                dt_s,
-            } => {
+            SettingsError::TooManyRows { t_end_s, dt_s } => {
+                let rows = t_end_s / dt_s;
                 // Blame the option given (both or neither: the one further from 1 s).
                 let lengthen = match (self.given.t_end_s, self.given.dt_s) {
                     (Some(_), None) => false,
