@@ -391,8 +391,8 @@ impl fmt::Display for Reason {
                 f,
                 "β must be a proper rotation (orthonormal, determinant +1){}; β βᵀ differs from \
                  the identity by {deviation:.3e} and det β = {}",
-                num(*determinant, 7),
-                at_q(at)
+                at_q(at),
+                num(*determinant, 7)
             ),
             NotFiniteAt { at } => write!(f, "is not finite{}", at_q(at)),
             BetaRateNotSkew => write!(
