@@ -87,6 +87,9 @@ pub(crate) fn check_plot(
     Ok(())
 }
 
+/// Above this many coordinates `sam check` leaves the stability verdict to `sam stability`.
+const CHECK_STABILITY_MAX_N: usize = 200;
+
 fn cmd_check(file: &Path) -> Result<()> {
     let system = System::from_file(file)?;
     print!("{}", sam::report::echo(&system));
@@ -97,9 +100,21 @@ fn cmd_check(file: &Path) -> Result<()> {
         "linear engine",
         LinearModel::new(&system).engine_choice()
     );
-    for (i, line) in sam::stability::summary(&system).1.lines().enumerate() {
-        let head = if i == 0 { "stability" } else { "" };
-        println!("{head:<17}{line}");
+    if system.n() > CHECK_STABILITY_MAX_N {
+        // The dense eigenproblem of order 2n + 2 per axis takes about half a minute at
+        // n = 1000: `sam check` stays quick and points to the command that takes it.
+        println!(
+            "{:<17}not analysed here (n = {} > {CHECK_STABILITY_MAX_N}): `sam stability` \
+             gives\n{:<17}the verdict (about 30 s an axis at n = 1000)",
+            "stability",
+            system.n(),
+            ""
+        );
+    } else {
+        for (i, line) in sam::stability::summary(&system).1.lines().enumerate() {
+            let head = if i == 0 { "stability" } else { "" };
+            println!("{head:<17}{line}");
+        }
     }
     let scales = sam::time_scales::TimeScales::of(&system);
     let settings = system.integration();

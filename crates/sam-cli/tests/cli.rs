@@ -419,3 +419,24 @@ fn val_nodal_boom_example_checks_runs_and_compares() {
     };
     assert!(!s.lines().any(|l| wide(&l)), "{s}");
 }
+
+#[test]
+fn regress_check_of_the_large_boom_is_quick_and_tells_what_each_model_can_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("large_boom.toml");
+    let out = sam_ok(&["check", f.to_str().unwrap()], dir.path());
+    // The exact model refuses this mesh (`sam compare` says why): check must not say
+    // "available"; the stability verdict of n = 1000 is left to `sam stability`.
+    assert!(
+        out.contains("exact model      not available: appendage `boom` (500 elements)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("stability        not analysed here (n = 1000 > 200): `sam stability`"),
+        "{out}"
+    );
+    assert!(
+        out.contains("check            OK: ready to integrate"),
+        "{out}"
+    );
+}

@@ -251,6 +251,8 @@ fn err_bad_sweep_files_are_refused_before_any_case_runs() {
         assert!(!out.status.success(), "accepted: {body}");
         let err = text(&out.stderr);
         assert!(err.contains(expected), "{body}\n---\n{err}");
+        // Said once (an error chain once printed the reason a second time).
+        assert_eq!(err.matches(expected).count(), 1, "{body}\n---\n{err}");
         assert!(!err.contains("panicked"), "{err}");
         for f in ["out.csv", "out.csv.partial", "out.csv.sweep"] {
             assert!(!d.join(f).exists(), "{f} written for: {body}");

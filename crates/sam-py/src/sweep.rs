@@ -24,11 +24,9 @@ fn sweep_error(err: SweepError) -> PyErr {
             field,
             reason,
         } => input_error(&file, Some(&field), &reason, message),
-        SweepError::Name {
-            file,
-            field,
-            source,
-        } => input_error(&file, Some(&field), &source.to_string(), message),
+        SweepError::Name { file, field, offer } => {
+            input_error(&file, Some(&field), &offer.to_string(), message)
+        }
         SweepError::Sam(e) => to_py(e),
         SweepError::Resume { file, reason } | SweepError::Merge { file, reason } => {
             input_error(&file, None, &reason, message)

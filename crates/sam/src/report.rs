@@ -202,7 +202,30 @@ pub fn derived(system: &System) -> String {
     };
     let _ = writeln!(s, "simple spin (23) {spin}");
     if let Forces::Functions { .. } = system.forces() {
-        let _ = writeln!(s, "exact model      available (functions form)");
+        match crate::exact::check_jet_size(system) {
+            Ok(()) => {
+                let _ = writeln!(s, "exact model      available (functions form)");
+            }
+            Err(crate::SamError::Unsupported {
+                reason:
+                    crate::error::Unsupported::ExactTooLarge {
+                        appendage,
+                        elements,
+                        ..
+                    },
+                ..
+            }) => {
+                let _ = writeln!(
+                    s,
+                    "exact model      not available: appendage `{appendage}` ({elements} \
+                     elements) is too\n                 finely meshed for it (see `sam compare`); \
+                     the linear model runs"
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(s, "exact model      not available: {e}");
+            }
+        }
     } else {
         let _ = writeln!(
             s,

@@ -119,8 +119,8 @@ impl Clone for ExactModel {
 pub const MAX_JET_ENTRIES: usize = 20_000_000;
 
 /// Refuses appendages whose exact jets would exceed [`MAX_JET_ENTRIES`], before any
-/// allocation.
-fn check_jet_size(system: &System) -> Result<()> {
+/// allocation (also what `sam check` asks before it says the exact model is available).
+pub fn check_jet_size(system: &System) -> Result<()> {
     for a in system.appendages() {
         let k = a.coordinates.len();
         let moving = a

@@ -80,7 +80,10 @@ impl Setting {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SettingsError {
     /// A setting is zero, negative or not finite.
-    #[error("must be a positive number, found {value}")]
+    #[error(
+        "must be a {}positive number, found {value}",
+        if value.is_finite() { "" } else { "finite " }
+    )]
     NotPositive {
         /// Which setting.
         setting: Setting,

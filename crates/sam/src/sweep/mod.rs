@@ -151,14 +151,15 @@ pub enum SweepError {
         reason: String,
     },
     /// A varied name is not in the system file.
-    #[error("{file}: field `{field}`: {source}")]
+    #[error("{file}: field `{field}`: {offer}")]
     Name {
         /// The sweep file.
         file: String,
         /// The field.
         field: String,
-        /// What the system file offers instead.
-        source: Box<crate::overrides::OverrideError>,
+        /// What the system file offers instead (displayed, not chained: a field named
+        /// `source` would be printed twice by an error chain).
+        offer: Box<crate::overrides::OverrideError>,
     },
     /// A file (the sweep file, its system file, a sidecar) cannot be read or parsed, the
     /// system file does not pass its checks, or an output cannot be written.

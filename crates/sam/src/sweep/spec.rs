@@ -139,7 +139,7 @@ impl SweepPlan {
                 Target::resolve(&base, system_file, name).map_err(|e| SweepError::Name {
                     file: file.to_string(),
                     field: path.clone(),
-                    source: Box::new(e),
+                    offer: Box::new(e),
                 })?;
             vars.push(Var {
                 name: name.clone(),
