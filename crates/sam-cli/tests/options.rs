@@ -93,7 +93,7 @@ fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
         ),
         (
             vec!["run", f, "--atol", "nan"],
-            "--atol must be a positive number, found NaN",
+            "--atol must be a finite positive number, found NaN",
         ),
     ]);
 }
