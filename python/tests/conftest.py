@@ -44,6 +44,14 @@ def run_cli(sam_bin: Path, *args: str, check: bool = True) -> subprocess.Complet
     return done
 
 
+def cli_error(sam_bin: Path, *args: str) -> str:
+    """The CLI's error message (its stderr line without `error: `); asserts exit code 1."""
+    done = run_cli(sam_bin, *args, check=False)
+    assert done.returncode == 1, done.stdout
+    assert done.stderr.startswith("error: ")
+    return done.stderr[len("error: ") :].rstrip("\n")
+
+
 def read_csv(path: Path) -> tuple[list[str], dict[str, list[float]]]:
     """A CSV table as (header, {column: values}), each cell read by Python's float()."""
     with open(path, newline="") as f:

@@ -4,17 +4,9 @@ whose attributes carry the file, the field and the reason."""
 import pytest
 
 import sam
-from conftest import PAPER_EXAMPLE, PAPER_EXAMPLE_CONSTANTS, run_cli
+from conftest import PAPER_EXAMPLE, PAPER_EXAMPLE_CONSTANTS, cli_error
 
 PAPER_TEXT = PAPER_EXAMPLE.read_text()
-
-
-def cli_error(sam_bin, *args) -> str:
-    """The CLI's error message (its stderr line without `error: `); asserts exit code 1."""
-    done = run_cli(sam_bin, *args, check=False)
-    assert done.returncode == 1, done.stdout
-    assert done.stderr.startswith("error: ")
-    return done.stderr[len("error: ") :].rstrip("\n")
 
 
 def bad_file(tmp_path, old: str, new: str):

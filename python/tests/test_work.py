@@ -5,16 +5,9 @@ sam.WorkError (an InputError) with the CLI's message (naming force=True where th
 import pytest
 
 import sam
-from conftest import PAPER_EXAMPLE, run_cli
+from conftest import PAPER_EXAMPLE, cli_error, run_cli
 
 PAPER_TEXT = PAPER_EXAMPLE.read_text()
-
-
-def cli_error(sam_bin, *args) -> str:
-    done = run_cli(sam_bin, *args, check=False)
-    assert done.returncode == 1, done.stdout
-    assert done.stderr.startswith("error: ")
-    return done.stderr[len("error: ") :].rstrip("\n")
 
 
 def test_err_too_many_rows_as_cli(sam_bin, tmp_path):
