@@ -25,6 +25,15 @@ fn forbidden() -> impl Iterator<Item = &'static str> {
     ])
 }
 
+/// Reads `text` as the file `name`, which must be refused with a message passing
+/// [`check_message`].
+fn check_refusal<S: AsRef<str>>(text: &str, name: &str, expects: &[S]) {
+    match System::from_toml_str(text, name) {
+        Ok(_) => panic!("{name}: accepted, expected a refusal"),
+        Err(e) => check_message(name, &e.to_string(), expects),
+    }
+}
+
 fn check_message<S: AsRef<str>>(name: &str, msg: &str, expects: &[S]) {
     assert!(
         msg.starts_with(name),
@@ -99,12 +108,9 @@ fn err_long_parameter_chain_resolves_in_linear_time() {
     assert!(started.elapsed().as_secs() < 20);
     // A cycle at the end of a long chain is named as the cycle.
     let text = text.replace("p0 = 1.0", &format!("p0 = \"p{}\"", n - 1));
-    let msg = System::from_toml_str(&text, "chain.toml")
-        .unwrap_err()
-        .to_string();
-    check_message(
+    check_refusal(
+        &text,
         "chain.toml",
-        &msg,
         &[
             "is defined through itself: p",
             "p19999 -> p19998",
@@ -121,12 +127,9 @@ fn err_huge_values_refused_by_the_caps() {
     // named by its field.
     let huge = "x+".repeat(2_500_000) + "?";
     let text = BASE.replace("\"sigma*x^2/2\"", &format!("\"{huge}\""));
-    let msg = System::from_toml_str(&text, "huge.toml")
-        .unwrap_err()
-        .to_string();
-    check_message(
+    check_refusal(
+        &text,
         "huge.toml",
-        &msg,
         &[
             "field `forces.potential`: line 45 is 5000028 characters long".to_string(),
             format!("lines of at most {MAX_LINE_CHARS} characters"),
@@ -134,21 +137,15 @@ fn err_huge_values_refused_by_the_caps() {
     );
     // A 5 MB title, likewise.
     let text = BASE.replace("title = \"", &format!("title = {huge}\""));
-    let msg = System::from_toml_str(&text, "huge.toml")
-        .unwrap_err()
-        .to_string();
-    check_message("huge.toml", &msg, &["field `title`: line 12 is"]);
+    check_refusal(&text, "huge.toml", &["field `title`: line 12 is"]);
     // An expression over the expression cap but under the line cap (one line, and in a
     // multi-line string): refused before it is tokenized.
     let long = "x+".repeat(MAX_EXPRESSION_CHARS) + "x";
     for quoted in [format!("\"{long}\""), format!("\"\"\"\n{long}\n\"\"\"")] {
         let text = BASE.replace("\"sigma*x^2/2\"", &quoted);
-        let msg = System::from_toml_str(&text, "long.toml")
-            .unwrap_err()
-            .to_string();
-        check_message(
+        check_refusal(
+            &text,
             "long.toml",
-            &msg,
             &[
                 "field `forces.potential`".to_string(),
                 format!("characters long; sam reads expressions of at most {MAX_EXPRESSION_CHARS}"),
@@ -161,12 +158,9 @@ fn err_huge_values_refused_by_the_caps() {
 fn err_long_expression_under_the_cap_echoes_one_short_line() {
     let long = "x+".repeat(sam::expr::MAX_EXPRESSION_CHARS / 2 - 10) + "?";
     let text = BASE.replace("\"sigma*x^2/2\"", &format!("\"{long}\""));
-    let msg = System::from_toml_str(&text, "long.toml")
-        .unwrap_err()
-        .to_string();
-    check_message(
+    check_refusal(
+        &text,
         "long.toml",
-        &msg,
         &["forces.potential", "unexpected character `?`"],
     );
 }
