@@ -230,6 +230,11 @@ class Stability:
     @property
     def exact_available(self) -> bool: ...
     @property
+    def exact_absent(self) -> Optional[str]:
+        """Why the exact model was not linearized (constants form, or more than 400
+        coordinates), or None if it was."""
+        ...
+    @property
     def axes(self) -> List[Dict[str, Any]]:
         """Per axis: axis (1..3), moment_kgm2, kind, verdict (None: no simple spin, see
         reason), max_re_per_s, e_fold_s, modes (eigenvalue, frequency_rad_s, damping_ratio,

@@ -3,7 +3,7 @@
 import pytest
 
 import sam
-from conftest import PAPER_EXAMPLE, PAPER_EXAMPLE_CONSTANTS, run_cli
+from conftest import PAPER_EXAMPLE, PAPER_EXAMPLE_CONSTANTS, ROOT, run_cli
 
 
 def test_regress_stability_equals_cli(sam_bin):
@@ -33,6 +33,23 @@ def test_val_energy_sink_rule_on_the_paper_example():
     st_c = sam.System.from_file(PAPER_EXAMPLE_CONSTANTS).stability(axis=1)
     assert not st_c.exact_available and st_c.axes[0]["exact_eigenvalues"] is None
     assert st_c.verdicts == {"b1": "unstable"}
+    assert st.exact_absent is None
+    assert st_c.exact_absent == "the exact model needs the functions form"
+
+
+def test_exact_absent_says_why_a_fine_boom_has_the_linear_model_only(sam_bin, tmp_path):
+    """Above MAX_N_EXACT = 400 coordinates only the linear model is linearized; Python
+    gives the reason the CLI prints."""
+    large_boom = ROOT / "examples" / "large_boom.toml"
+    text = large_boom.read_text().replace("elements = 500", "elements = 201")  # n = 402
+    assert "elements = 201" in text
+    path = tmp_path / "boom402.toml"
+    path.write_text(text)
+    st = sam.System.from_file(path).stability(axis=1)
+    assert not st.exact_available
+    assert st.exact_absent == "the exact model is linearized only for n ≤ 400 (n = 402)"
+    cli = run_cli(sam_bin, "stability", str(path), "--axis", "1").stdout
+    assert st.exact_absent in " ".join(cli.split())
 
 
 def test_err_stability_arguments(sam_bin):

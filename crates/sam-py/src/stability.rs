@@ -84,6 +84,18 @@ impl Stability {
         self.report.exact_available
     }
 
+    /// Why the exact model was not linearized, or None if it was: it needs the functions
+    /// form, and the appendages must not be too finely meshed (more than
+    /// `sam::stability::MAX_N_EXACT` coordinates).
+    #[getter]
+    fn exact_absent(&self) -> Option<String> {
+        match (&self.report.exact_absent, self.report.exact_available) {
+            (_, true) => None,
+            (Some(why), false) => Some(why.clone()),
+            (None, false) => Some("the exact model needs the functions form".to_string()),
+        }
+    }
+
     /// One dict per axis analysed (see the class docstring).
     #[getter]
     fn axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
