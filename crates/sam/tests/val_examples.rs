@@ -127,8 +127,9 @@ fn val_spinning_booms_modal_tolerances() {
 
 #[test]
 fn val_spinning_booms_nodal_tolerances() {
-    // The exact model of the nodal booms (n = 40) costs minutes at rtol 1e-12 today; its
-    // accuracy line states the linear model only.
+    // The exact model of the nodal booms (n = 40) costs minutes at rtol 1e-12 (about 90 s
+    // of CPU at the shipped tolerances): its stated figure was measured by
+    // scripts/example_tolerances.py and is not re-measured here.
     let (system, text) = example("spinning_booms.toml");
     check(&LinearModel::new(&system), &system, &text, "linear");
 }
