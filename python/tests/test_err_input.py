@@ -102,3 +102,19 @@ def test_err_bad_model_and_threshold():
     with pytest.raises(sam.InputError) as info:
         system.compare(threshold=0.0)
     assert info.value.field == "threshold"
+
+
+def test_err_integration_error_names_the_file_as_cli(sam_bin, tmp_path):
+    # V = -sigma x^4 from x = 0.5: the exact model's x runs off to infinity in finite time
+    # (its linearization sees no spring at all), so the integrator gives up near t = 2.6 s.
+    path = bad_file(tmp_path, 'potential = "sigma*x^2/2"', 'potential = "-sigma*x^4"')
+    path.write_text(path.read_text().replace("initial = 0.0", "initial = 0.5", 1))
+    system = sam.System.from_file(path)
+    cli = cli_error(sam_bin, "run", str(path), "--model", "exact", "-o", str(tmp_path / "x.csv"))
+    with pytest.raises(sam.IntegrationError) as info:
+        system.run(model="exact")
+    message = str(info.value)
+    assert message.startswith(f"{path}: integration stopped at t = "), message
+    # The run's own sentence is the CLI's first line, word for word.
+    assert message.splitlines()[0] == cli.splitlines()[0]
+    assert 2.0 < info.value.t_s < 3.0

@@ -33,6 +33,11 @@ pub enum Command {
     Check {
         /// The system file (TOML).
         file: PathBuf,
+        /// Print only the verdict line (no input echo, derived quantities or
+        /// stability); warnings and errors still go to stderr, and the exit code says
+        /// whether the file is valid.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Plot tables written by `run` or `compare` (overlaid): alpha, q_r, omega, drift.
     Plot(PlotArgs),
@@ -175,7 +180,8 @@ impl RunArgs {
 pub fn check_threshold(deg: f64) -> anyhow::Result<()> {
     anyhow::ensure!(
         deg.is_finite() && deg > 0.0,
-        "--threshold must be a positive number of degrees, found {deg}"
+        "--threshold must be a positive number of degrees, found {}",
+        sam::units::written(deg)
     );
     Ok(())
 }

@@ -6,8 +6,6 @@ use anyhow::{Context, Result};
 use args::{Cli, Command, CompareArgs, PlotArgs, ReportArgs};
 use clap::Parser;
 use sam::exact::ExactModel;
-use sam::linear::LinearModel;
-use sam::model::System;
 use sam::overrides::load;
 use sam::target::{check_file, check_folder};
 use sam::units::coordinate_units as units;
@@ -16,6 +14,7 @@ use std::process::ExitCode;
 use terminal::{intro, Progress};
 
 mod args;
+mod check;
 mod run;
 mod signals;
 mod stability;
@@ -34,11 +33,12 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => match err.downcast_ref::<signals::Interrupted>() {
             Some(stopped) => {
-                eprintln!("{stopped}");
+                eprintln!("{}", terminal::for_stderr(&stopped.to_string()));
                 ExitCode::from(stopped.code)
             }
             None => {
-                eprintln!("error: {}", plain_chain(&err));
+                let message = format!("error: {}", plain_chain(&err));
+                eprintln!("{}", terminal::for_stderr(&message));
                 ExitCode::FAILURE
             }
         },
@@ -61,7 +61,7 @@ fn run() -> Result<()> {
     match Cli::parse().command {
         Command::Run(args) => run::cmd_run(&args),
         Command::Compare(args) => cmd_compare(&args),
-        Command::Check { file } => cmd_check(&file),
+        Command::Check { file, quiet } => check::cmd_check(&file, quiet),
         Command::Plot(args) => cmd_plot(&args),
         Command::Report(args) => cmd_report(&args),
         Command::Sweep(args) => sweep::cmd_sweep(&args),
@@ -83,67 +83,6 @@ pub(crate) fn check_plot(
         let mut all = others.to_vec();
         all.push(("--plot", p));
         sam::target::check_distinct(&all)?;
-    }
-    Ok(())
-}
-
-/// Above this many coordinates `sam check` leaves the stability verdict to `sam stability`.
-const CHECK_STABILITY_MAX_N: usize = 200;
-
-fn cmd_check(file: &Path) -> Result<()> {
-    let system = System::from_file(file)?;
-    print!("{}", sam::report::echo(&system));
-    println!();
-    print!("{}", sam::report::derived(&system));
-    println!(
-        "{:<17}{}",
-        "linear engine",
-        LinearModel::new(&system).engine_choice()
-    );
-    if system.n() > CHECK_STABILITY_MAX_N {
-        // The dense eigenproblem of order 2n + 2 per axis takes about half a minute at
-        // n = 1000: `sam check` stays quick and points to the command that takes it.
-        println!(
-            "{:<17}not analysed here (n = {} > {CHECK_STABILITY_MAX_N}): `sam stability` \
-             gives\n{:<17}the verdict (about 30 s an axis at n = 1000)",
-            "stability",
-            system.n(),
-            ""
-        );
-    } else {
-        for (i, line) in sam::stability::summary(&system).1.lines().enumerate() {
-            let head = if i == 0 { "stability" } else { "" };
-            println!("{head:<17}{line}");
-        }
-    }
-    let scales = sam::time_scales::TimeScales::of(&system);
-    let settings = system.integration();
-    let method = sam::integrate::choose(settings, &scales);
-    println!("{}", sam::summary::method_line(&method));
-    match sam::equilibrium::Divergence::of(&system) {
-        None => println!("check            OK: ready to integrate"),
-        Some(d) => {
-            let what = format!(
-                "warning: {}: {}",
-                file.display(),
-                d.finding(settings.t_end_s)
-            );
-            eprintln!("{}", sam::summary::wrap(&what, 80, 9));
-            let verdict = if d.is_absurd(settings.t_end_s) {
-                format!(
-                    "NOT READY: q diverges from q = 0 (see the warning); run, compare and \
-                     report refuse it over more than {} e-foldings unless --force. {}",
-                    sam::equilibrium::MAX_E_FOLDINGS,
-                    d.advice()
-                )
-            } else {
-                "ready to integrate, but q diverges from q = 0 (see the warning)".to_string()
-            };
-            for (i, line) in sam::summary::wrap(&verdict, 63, 0).lines().enumerate() {
-                let head = if i == 0 { "check" } else { "" };
-                println!("{head:<17}{line}");
-            }
-        }
     }
     Ok(())
 }
@@ -240,8 +179,9 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
 fn kept_partial(rows: u64, partial: &[PathBuf]) -> String {
     let kept: Vec<String> = partial.iter().map(|p| p.display().to_string()).collect();
     format!(
-        "{} computed of each model are kept in {}",
-        sam::compare::lockstep::rows_phrase(rows).to_lowercase(),
+        "the {} computed of each model {} kept in {}",
+        sam::units::count(rows, "row", "rows"),
+        sam::units::is_are(rows),
         kept.join(" and ")
     )
 }

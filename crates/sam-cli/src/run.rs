@@ -74,10 +74,11 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         return Err(Interrupted {
             code,
             message: format!(
-                "interrupted by {signal} at t = {} s: the {} rows computed are kept in {}; {} \
-                 was not written",
+                "interrupted by {signal} at t = {} s: the {} computed {} kept in {}; {} was \
+                 not written",
                 sam::units::num(run.summary.t_end_s, 10),
-                run.stats.rows,
+                sam::units::count(run.stats.rows, "row", "rows"),
+                sam::units::is_are(run.stats.rows),
                 run.table.display(),
                 out.display()
             ),

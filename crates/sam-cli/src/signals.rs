@@ -2,8 +2,9 @@
 //! polls after every step ([`sam::integrate::Control::stop`]); the run then stops at a
 //! whole row and sam exits with 130 (SIGINT) or 143 (SIGTERM), saying what was kept.
 //! `sam run` keeps its partial table `OUT.csv.partial`; `sam compare` and `sam report`
-//! hold their runs in memory and write nothing (no table, plot or page, nothing hidden).
-//! A second signal of the same kind ends the program at once with the same code.
+//! keep both partial tables and write no plot, verdict or page (nothing hidden). A second
+//! signal of the same kind ends the program at once with the same code. `sam stability`,
+//! which writes nothing until its work is done, ends at the first signal ([`AtOnce`]).
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::flag;
@@ -79,3 +80,49 @@ impl std::fmt::Display for Interrupted {
 }
 
 impl std::error::Error for Interrupted {}
+
+/// For a command that writes nothing until its work is done (`sam stability`): a SIGINT
+/// or SIGTERM ends the program at once with 130 or 143, saying that nothing was written,
+/// unless the command has begun writing its outputs ([`AtOnce::writing`]); a signal that
+/// comes then is let be, so the outputs are written whole. A watcher thread receives the
+/// signals (no work happens in the handler), so a long eigenproblem or a chart point of a
+/// large model need not poll a flag.
+pub struct AtOnce {
+    writing: Arc<std::sync::Mutex<bool>>,
+}
+
+impl AtOnce {
+    /// Installs the handlers and starts the watcher; `stopped` is the message's end,
+    /// after "interrupted by SIGINT: ".
+    pub fn install(stopped: String) -> std::io::Result<AtOnce> {
+        let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+        let writing = Arc::new(std::sync::Mutex::new(false));
+        let seen = Arc::clone(&writing);
+        std::thread::spawn(move || {
+            for signal in signals.forever() {
+                let (name, code) = if signal == SIGINT {
+                    ("SIGINT", 130)
+                } else {
+                    ("SIGTERM", 143)
+                };
+                // Held while exiting, so the command cannot begin writing meanwhile.
+                let writing = seen
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                if !*writing {
+                    eprintln!("interrupted by {name}: {stopped}");
+                    std::process::exit(code);
+                }
+            }
+        });
+        Ok(AtOnce { writing })
+    }
+
+    /// Marks the start of the writing: from here on a signal no longer ends the program.
+    pub fn writing(&self) {
+        *self
+            .writing
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner) = true;
+    }
+}

@@ -2,6 +2,7 @@
 //! (the work is in `sam::stability`).
 
 use crate::args::StabilityArgs;
+use crate::signals::AtOnce;
 use anyhow::{Context, Result};
 use sam::model::System;
 use sam::stability::Verdict;
@@ -24,12 +25,15 @@ pub fn cmd_stability(args: &StabilityArgs) -> Result<()> {
     if !args.vary.is_empty() {
         return cmd_stability_chart(args, &options);
     }
+    // Nothing is written before the analysis ends, so Ctrl-C may end it at once.
+    let signals = AtOnce::install("the analysis was stopped; nothing was written".into())?;
     anyhow::ensure!(
         args.output.is_none() && args.plot.is_none(),
         "-o and --plot belong to a design chart: give --vary NAME=LO..HI:N too"
     );
     let system = System::from_file(&args.file)?;
     let report = sam::stability::analyse(&system, &options)?;
+    signals.writing();
     println!("{}", system.title());
     print!("{}", report.render());
     Ok(())
@@ -48,15 +52,25 @@ fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) 
         .context("a design chart (--vary) needs -o CHART.csv for its table")?;
     sam::target::check_file("-o", out, &[&args.file])?;
     crate::check_plot(args.plot.as_deref(), &[&args.file], &[("-o", out)])?;
+    let signals = AtOnce::install(format!(
+        "the chart was stopped; {} was not written{}",
+        out.display(),
+        if args.plot.is_some() {
+            ", nor the plot"
+        } else {
+            ""
+        }
+    ))?;
     let (raw, file) = read_raw(&args.file)?;
     let c = chart(&raw, &file, &ranges, options.axis, options.spin_rad_s)?;
+    signals.writing();
     c.write_csv(out)?;
     let count = |v: Option<Verdict>| c.points.iter().filter(|p| p.verdict == v).count();
     println!("{}", c.title);
     println!(
-        "chart            spin about b{}, {} points: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} without a simple spin",
+        "chart            spin about b{}, {}: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} without a simple spin",
         c.axis + 1,
-        c.points.len(),
+        sam::units::count(c.points.len() as u64, "point", "points"),
         count(Some(Verdict::Unstable)),
         count(Some(Verdict::AsymptoticallyStable)),
         count(Some(Verdict::Critical)),

@@ -86,3 +86,42 @@ pub fn cases_bar(len: u64, quiet: bool) -> Option<ProgressBar> {
         )
     })
 }
+
+/// A message for stderr: on a terminal each of its lines folded at 80 columns, the folds
+/// indented under the text after `error: ` (7 columns); piped, as it is (a sentence a
+/// line, for logs and grep).
+pub fn for_stderr(message: &str) -> String {
+    if !std::io::stderr().is_terminal() {
+        return message.to_string();
+    }
+    fold(message)
+}
+
+/// Each line of `message` folded at 80 columns with a hanging indent of 7.
+fn fold(message: &str) -> String {
+    message
+        .lines()
+        .map(|line| sam::summary::wrap(line, 80, 7))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_long_message_folds_at_80_columns_keeping_its_words_and_sentences() {
+        let line = "error: huge.toml: the run would take at least 1.79e10 integrator steps, \
+                    more than the budget of 1e8: fastest rate 3.13e7 rad/s (mode 3.13e7 \
+                    rad/s + spin 1.00 rad/s, 2π/rate = 2.01e-7 s)";
+        let message = format!("{line}\nA second sentence.");
+        let folded = super::fold(&message);
+        assert!(folded.lines().all(|l| l.chars().count() <= 80), "{folded}");
+        let first = super::fold(line);
+        assert!(
+            first.lines().count() > 1 && first.lines().skip(1).all(|l| l.starts_with("       "))
+        );
+        let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert_eq!(words(&folded), words(&message));
+        assert!(folded.ends_with("\nA second sentence."), "{folded}");
+    }
+}

@@ -45,7 +45,7 @@ fn err_negative_option_values_are_checked_not_taken_for_flags() {
         ),
         (
             vec!["run", f, "--rtol", "-1e-8"],
-            "--rtol must be a positive number, found -0.00000001",
+            "--rtol must be a positive number, found -1e-8",
         ),
         (
             vec!["stability", f, "--spin", "-1"],
@@ -89,7 +89,15 @@ fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
         ),
         (
             vec!["report", f, "--rtol", "0.5"],
-            "nutation_damper.toml: --rtol must lie between 1e-14 and 1e-2, found 5e-1",
+            "nutation_damper.toml: --rtol must lie between 1e-14 and 1e-2, found 0.5",
+        ),
+        (
+            vec!["run", f, "--atol", "-1e-9"],
+            "nutation_damper.toml: --atol must be a positive number, found -1e-9",
+        ),
+        (
+            vec!["compare", f, "--threshold", "-0.25"],
+            "--threshold must be a positive number of degrees, found -0.25",
         ),
         (
             vec!["run", f, "--atol", "nan"],

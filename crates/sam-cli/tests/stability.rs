@@ -70,6 +70,27 @@ fn val_stability_chart_writes_a_table_and_plots() {
     assert!(lines[400].ends_with(",inf,critical"));
     let png = std::fs::read(dir.path().join("chart.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    assert!(
+        text(&out.stdout).contains("chart            spin about b3, 400 points: "),
+        "{}",
+        text(&out.stdout)
+    );
+    let one = sam(
+        &[
+            "stability",
+            f.to_str().unwrap(),
+            "--vary",
+            "spin=1..1:1",
+            "-o",
+            "one.csv",
+        ],
+        dir.path(),
+    );
+    assert!(
+        text(&one.stdout).contains("spin about b1, 1 point: 1 unstable"),
+        "{}",
+        text(&one.stdout)
+    );
     let line = sam(
         &[
             "stability",
@@ -99,7 +120,20 @@ fn err_stability_bad_requests_fail_before_any_work() {
     let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     let f = f.to_str().unwrap();
-    let cases: [(&[&str], &str); 10] = [
+    let cases: [(&[&str], &str); 12] = [
+        (
+            &[
+                "--vary",
+                "mu=1..10:10000",
+                "--vary",
+                "sigma=1..10:10000",
+                "-o",
+                "c.csv",
+            ],
+            "--vary: a chart has at most 1000000 points, this one 10000 × 10000 = 100000000; \
+             give fewer points",
+        ),
+        (&["--spin", "-1e-9"], "found -1e-9"),
         (
             &["--vary", "mu=1..10:0", "-o", "c.csv"],
             "N must be at least 1",

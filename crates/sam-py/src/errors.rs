@@ -129,9 +129,12 @@ pub fn to_py(err: SamError) -> PyErr {
         SamError::Unsupported { file, reason } => {
             input_error(file, None, &reason.to_string(), message)
         }
-        SamError::Read { file, io } => {
-            input_error(file, None, &format!("cannot read the file: {io}"), message)
-        }
+        SamError::Read { file, io } => input_error(
+            file,
+            None,
+            &format!("cannot read the file: {}", sam::error::plain_io(io)),
+            message,
+        ),
         SamError::Integration { t_s, reason, .. } => Python::attach(|py| {
             let e = IntegrationError::new_err(message);
             let value = e.value(py);

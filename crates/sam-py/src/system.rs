@@ -17,11 +17,12 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Integrates `engine` under the step budget of `sam run` ([`Estimate::max_steps`]: none
-/// if `force`).
+/// if `force`); an integration error names `file`, as `sam run`'s does.
 fn integrate_budgeted(
     engine: &dyn sam::engine::Engine,
     settings: &Integration,
     force: bool,
+    file: &str,
 ) -> sam::Result<sam::integrate::Trajectory> {
     let mut quiet = |_: f64| {};
     let mut control = Control {
@@ -29,7 +30,7 @@ fn integrate_budgeted(
         stop: &|| false,
         progress: &mut quiet,
     };
-    integrate_with(engine, settings, &mut control)
+    integrate_with(engine, settings, &mut control).map_err(|e| e.in_file(file))
 }
 
 /// `, name=value` for each keyword given, for the report's record of the call.
@@ -48,7 +49,10 @@ fn check_threshold(file: &str, threshold: f64) -> PyResult<()> {
     Err(argument_error(
         file,
         "threshold",
-        &format!("must be a positive number of degrees, found {threshold}"),
+        &format!(
+            "must be a positive number of degrees, found {}",
+            sam::units::written(threshold)
+        ),
     ))
 }
 
@@ -258,7 +262,8 @@ impl System {
         };
         check_work(py, &system, force)?;
         let method = method_line(engine.as_ref());
-        let traj = py.detach(move || integrate_budgeted(engine.as_ref(), &s, force));
+        let file = system.source().to_string();
+        let traj = py.detach(move || integrate_budgeted(engine.as_ref(), &s, force, &file));
         let mut run = Run::new(py, system, traj.map_err(to_py)?)?;
         run.method_line = Some(method);
         Ok(run)
@@ -294,8 +299,9 @@ impl System {
         let shared = Arc::clone(&system);
         let c = py
             .detach(move || -> sam::Result<_> {
-                let linear = integrate_budgeted(&LinearModel::new(&shared), &s, force)?;
-                let exact = integrate_budgeted(&exact, &s, force)?;
+                let file = shared.source();
+                let linear = integrate_budgeted(&LinearModel::new(&shared), &s, force, file)?;
+                let exact = integrate_budgeted(&exact, &s, force, file)?;
                 Ok(sam::compare::Comparison::of(linear, exact, threshold))
             })
             .map_err(to_py)?;

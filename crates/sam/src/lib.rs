@@ -53,6 +53,7 @@ pub mod integrate;
 pub mod jacobian;
 pub mod jet;
 pub mod linear;
+pub mod listing;
 pub mod mass;
 pub mod model;
 pub mod output;

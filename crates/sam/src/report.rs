@@ -3,6 +3,7 @@
 //! that gathers them with the summaries, the plots, its provenance and the input file.
 
 use crate::forces::Forces;
+use crate::listing::{gap_line, listed, Listed};
 use crate::model::{Geometry, SimpleSpin, System};
 use crate::units::{coordinate_units, num, with_unit, Unit};
 use std::fmt::Write;
@@ -79,7 +80,28 @@ pub fn echo(system: &System) -> String {
         s.push_str(&crate::appendage::report::describe(a));
     }
     let _ = writeln!(s, "coordinates      {}", system.n());
-    for (r, unit) in units.iter().enumerate() {
+    // Of many coordinates, the first and those starting farthest from rest.
+    let (q0, q0_dot) = (system.q0(), system.q0_dot());
+    let sizes: Vec<f64> = (0..units.len())
+        .map(|r| q0[r].abs().max(q0_dot[r].abs()))
+        .collect();
+    let mut next = 0;
+    for listed in listed(&sizes) {
+        let (r, unit) = match listed {
+            Listed::Item(r) => (r, units[r]),
+            Listed::Gap(k) => {
+                let at_rest = sizes[next..next + k].iter().all(|x| *x == 0.0);
+                let why = if at_rest {
+                    ", all with q(0) = 0 and q_dot(0) = 0"
+                } else {
+                    ", starting nearer rest"
+                };
+                s.push_str(&gap_line(5, k, why));
+                next += k;
+                continue;
+            }
+        };
+        next = r + 1;
         let _ = writeln!(
             s,
             "  {:>2} {:<12} q(0) = {:<14} q_dot(0) = {}",
@@ -166,7 +188,16 @@ pub fn derived(system: &System) -> String {
         "I~ (I1, I2, I3)  {} kg m^2",
         vector(m.inertia.diagonal().as_slice())
     );
-    for (r, unit) in units.iter().enumerate() {
+    let sizes: Vec<f64> = m.h.iter().map(|h| h.norm()).collect();
+    let mut why = Some(", of smaller |h~_r|");
+    for listed in listed(&sizes) {
+        let (r, unit) = match listed {
+            Listed::Item(r) => (r, &units[r]),
+            Listed::Gap(k) => {
+                s.push_str(&gap_line(17, k, why.take().unwrap_or_default()));
+                continue;
+            }
+        };
         let _ = writeln!(
             s,
             "h~_{:<13} {} {}",

@@ -63,13 +63,11 @@ pub fn to_table(
             let rows = table.rows();
             let partial = table.keep_partial()?;
             let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
-            let rows = match rows {
-                1 => "The 1 row".to_string(),
-                k => format!("The {k} rows"),
-            };
             return Err(e
                 .with_advice(&format!(
-                    "The model's {advice}.\n{rows} computed are kept in {}",
+                    "The model's {advice}.\nThe {} computed {} kept in {}",
+                    crate::units::count(rows, "row", "rows"),
+                    crate::units::is_are(rows),
                     partial.display()
                 ))
                 .in_file(system.source()));

@@ -4,6 +4,7 @@
 
 use crate::engine::{Model, Row};
 use crate::integrate::Trajectory;
+use crate::listing::{gap_line, Listed};
 use crate::units::{num, small, with_unit, Unit};
 
 /// Relative drift of |H_lin| above which `sam run` warns that the linearization degrades.
@@ -169,7 +170,8 @@ impl Summary {
     }
 
     /// The summary as the terminal shows it: one `label value` line per figure, each with
-    /// its unit, no line wider than 80 columns (for coordinate names of up to 10 characters).
+    /// its unit, no line wider than 80 columns (for coordinate names of up to 10 characters);
+    /// of many coordinates only the first and the largest |q_r| ([`crate::listing`]).
     /// `names` and `units` are the coordinates' (see [`crate::units::coordinate_units`]).
     pub fn render(&self, names: &[String], units: &[Unit]) -> String {
         let mut out = String::new();
@@ -200,14 +202,26 @@ impl Summary {
                 t(self.alpha_max_time_s)
             ),
         );
-        for (r, name) in names.iter().enumerate() {
+        let mut why = Some(", smaller; all in the table");
+        for listed in crate::listing::listed(&self.q_max_abs) {
+            let r = match listed {
+                Listed::Item(r) => r,
+                Listed::Gap(k) => {
+                    let why = why.take().unwrap_or_default();
+                    line("", gap_line(0, k, why).trim_end().into());
+                    continue;
+                }
+            };
+            let (Some(name), Some(max)) = (names.get(r), self.q_max_abs.get(r)) else {
+                continue;
+            };
             let unit = units.get(r).map_or("", |u| u.symbol());
             line(
                 &format!("max |{name}|"),
                 format!(
                     "{} at t = {}",
-                    with_unit(self.q_max_abs[r], unit),
-                    t(self.q_max_time_s[r])
+                    with_unit(*max, unit),
+                    t(self.q_max_time_s.get(r).copied().unwrap_or(f64::NAN))
                 ),
             );
         }

@@ -115,6 +115,34 @@ pub fn small(x: f64) -> String {
     }
 }
 
+/// `x` as a person writes it, with every digit it carries (the shortest text that reads
+/// back as `x`): plain decimals for 1e-4 ≤ |x| < 1e7 (`0.5`, `-2000`), otherwise a power
+/// of ten (`-1e-9`, `1.5e12`); for echoing a value given on the command line or in a
+/// file, which [`num`] would round.
+pub fn written(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 || (1e-4..1e7).contains(&x.abs()) {
+        return no_negative_zero(x.to_string());
+    }
+    format!("{x:e}")
+}
+
+/// `1 point`, `3 points`: a count and its noun, `one` or `many` as the count asks.
+pub fn count(n: u64, one: &str, many: &str) -> String {
+    match n {
+        1 => format!("1 {one}"),
+        k => format!("{k} {many}"),
+    }
+}
+
+/// `is` for one, `are` for any other count.
+pub fn is_are(n: u64) -> &'static str {
+    if n == 1 {
+        "is"
+    } else {
+        "are"
+    }
+}
+
 fn trim_zeros(s: String) -> String {
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -172,6 +200,20 @@ mod tests {
         );
         let panel = include_str!("../../../examples/hinged_panel.toml");
         assert_eq!(units(panel, "hinged_panel.toml"), [Unit::Radian]);
+    }
+
+    #[test]
+    fn values_echoed_as_written() {
+        assert_eq!(written(0.5), "0.5");
+        assert_eq!(written(-1e-9), "-1e-9");
+        assert_eq!(written(1e-20), "1e-20");
+        assert_eq!(written(-2000.0), "-2000");
+        assert_eq!(written(0.1 + 0.2), "0.30000000000000004");
+        assert_eq!(written(1.5e12), "1.5e12");
+        assert_eq!(written(f64::INFINITY), "inf");
+        assert_eq!(written(-0.0), "0");
+        assert_eq!(count(1, "point", "points"), "1 point");
+        assert_eq!(count(0, "point", "points"), "0 points");
     }
 
     #[test]

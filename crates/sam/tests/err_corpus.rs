@@ -68,7 +68,8 @@ fn err_malformed_corpus() {
     files.sort();
     assert!(files.len() >= 20, "corpus missing: {}", files.len());
     for path in files {
-        let text = std::fs::read_to_string(&path).expect("readable");
+        // Read as bytes: a file of the corpus may be binary after its `# expect:` lines.
+        let text = String::from_utf8_lossy(&std::fs::read(&path).expect("readable")).to_string();
         let expects: Vec<String> = text
             .lines()
             .map_while(|l| l.strip_prefix("# expect: "))

@@ -28,7 +28,7 @@ fn vec3(raw: &[RawExpr], field: &str, number: &NumberFn<'_>, err: &ErrFn<'_>) ->
     }
     let mut v = Vec3::zeros();
     for i in 0..3 {
-        v[i] = number(&raw[i], &format!("{field}[{i}]"))?;
+        v[i] = number(&raw[i], &format!("{field}[{}]", i + 1))?;
     }
     Ok(v)
 }
@@ -130,7 +130,7 @@ pub fn check(
     }
     let mut ei_nm2 = [0.0; 2];
     for (i, e) in raw.ei.iter().enumerate() {
-        let field = format!("{f}.EI[{i}]");
+        let field = format!("{f}.EI[{}]", i + 1);
         ei_nm2[i] = positive(number(e, &field)?, &field, err)?;
     }
     let elements = match &raw.elements {

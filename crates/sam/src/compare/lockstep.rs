@@ -160,8 +160,9 @@ pub fn to_tables(
             let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
             return Err(e
                 .with_advice(&format!(
-                    "The model's {advice}.\n{} computed of each model are kept in {} and {}",
-                    rows_phrase(rows),
+                    "The model's {advice}.\nThe {} computed of each model {} kept in {} and {}",
+                    crate::units::count(rows, "row", "rows"),
+                    crate::units::is_are(rows),
                     kept[0].display(),
                     kept[1].display()
                 ))
@@ -184,14 +185,6 @@ pub fn to_tables(
         complete,
         kept: thinning.finish(),
     })
-}
-
-/// "The 1 row", "The 12 rows".
-pub fn rows_phrase(rows: u64) -> String {
-    match rows {
-        1 => "The 1 row".to_string(),
-        k => format!("The {k} rows"),
-    }
 }
 
 /// The quantities a pair's thinning tracks: α of both, Δα, then q_r of both.

@@ -90,7 +90,8 @@ impl Differences {
 
     /// The differences as the terminal shows them (without the verdict), with units, one
     /// figure a line, within 80 columns for coordinate names of up to 10 characters;
-    /// `units` are the coordinates' (see [`crate::units::coordinate_units`]).
+    /// `units` are the coordinates' (see [`crate::units::coordinate_units`]). Of many
+    /// coordinates only the first and the largest differences ([`crate::listing`]).
     pub fn render(&self, names: &[String], units: &[Unit]) -> String {
         let mut out = String::new();
         let mut line = |label: &str, value: String| out.push_str(&format!("{label:<20} {value}\n"));
@@ -102,7 +103,20 @@ impl Differences {
                 with_unit(self.max_dalpha_time_s, "s")
             ),
         );
-        for (r, name) in names.iter().enumerate() {
+        // Of many coordinates, the first and those of the largest |delta q_r| only.
+        let sizes: Vec<f64> = (0..names.len())
+            .map(|r| self.max_dq.get(r).copied().unwrap_or(0.0))
+            .collect();
+        let mut why = Some(", smaller; all in the tables");
+        for listed in crate::listing::listed(&sizes) {
+            let (r, name) = match listed {
+                crate::listing::Listed::Item(r) => (r, &names[r]),
+                crate::listing::Listed::Gap(k) => {
+                    let why = why.take().unwrap_or_default();
+                    line("", crate::listing::gap_line(0, k, why).trim_end().into());
+                    continue;
+                }
+            };
             let (u, u_dot) = units
                 .get(r)
                 .map_or(("", ""), |u| (u.symbol(), u.rate_symbol()));

@@ -114,8 +114,9 @@ pub fn has_rust_words(text: &str) -> bool {
     RUST_WORDS.iter().any(|w| text.contains(w))
 }
 
-/// `text` with control characters other than newlines shown as escapes (`\u{7}`), so a
-/// message never writes raw bytes of the input to a terminal.
+/// `text` with control characters other than newlines shown by their code point in a
+/// person's notation (`<U+001B>`), so a message never writes raw bytes of the input to a
+/// terminal.
 pub fn escape_controls(text: &str) -> String {
     if !text.chars().any(|c| c.is_control() && c != '\n') {
         return text.to_string();
@@ -123,7 +124,7 @@ pub fn escape_controls(text: &str) -> String {
     text.chars()
         .map(|c| {
             if c.is_control() && c != '\n' {
-                c.escape_default().to_string()
+                format!("<U+{:04X}>", u32::from(c))
             } else {
                 c.to_string()
             }

@@ -271,6 +271,8 @@ pub fn plain_io(io: &std::io::Error) -> String {
         StorageFull => "no space left on the device",
         DirectoryNotEmpty => "the folder is not empty",
         InvalidFilename => "the name is not a valid file name",
+        // What reading a file as text says of bytes that are not UTF-8.
+        InvalidData => "it is not a text file (sam reads TOML, which is UTF-8 text)",
         _ => "",
     };
     if !words.is_empty() {

@@ -339,7 +339,13 @@ impl fmt::Display for Reason {
                 crate::model::tilde::U_RELATIVE_TOLERANCE
             ),
             NotFinite { value } => write!(f, "value {value} is not finite"),
-            NotPositive { value } => write!(f, "must be positive, found {value}"),
+            NotPositive { value } => {
+                write!(
+                    f,
+                    "must be positive, found {}",
+                    crate::units::written(*value)
+                )
+            }
             WrongLength { expected, found } => {
                 write!(f, "needs {expected} components, found {found}")
             }

@@ -81,8 +81,9 @@ impl Setting {
 pub enum SettingsError {
     /// A setting is zero, negative or not finite.
     #[error(
-        "must be a {}positive number, found {value}",
-        if value.is_finite() { "" } else { "finite " }
+        "must be a {}positive number, found {}",
+        if value.is_finite() { "" } else { "finite " },
+        crate::units::written(*value)
     )]
     NotPositive {
         /// Which setting.
@@ -92,8 +93,9 @@ pub enum SettingsError {
     },
     /// The relative tolerance is outside what DOP853 in double precision can honour.
     #[error(
-        "must lie between {RTOL_MIN:.0e} and {RTOL_MAX:.0e}, found {value:e} (below, round-off \
-         makes the steps shrink without end; above, the motion is not worth reading)"
+        "must lie between {RTOL_MIN:.0e} and {RTOL_MAX:.0e}, found {} (below, round-off \
+         makes the steps shrink without end; above, the motion is not worth reading)",
+        crate::units::written(*value)
     )]
     RtolOutOfRange {
         /// The value given.

@@ -224,8 +224,11 @@ pub fn chart(
     }
     let total: usize = ranges.iter().map(|r| r.points).product();
     if total > MAX_POINTS {
+        let sizes: Vec<String> = ranges.iter().map(|r| r.points.to_string()).collect();
         return Err(ChartError::Ranges(format!(
-            "{total} points is more than {MAX_POINTS}"
+            "--vary: a chart has at most {MAX_POINTS} points, this one {} = {total}; give \
+             fewer points (the N of NAME=LO..HI:N), or chart a narrower range in parts",
+            sizes.join(" × ")
         )));
     }
     for r in ranges.iter().filter(|r| r.name != SPIN) {

@@ -87,7 +87,7 @@ pub struct Options {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StabilityError {
     /// The spin rate is zero, negative or not finite.
-    #[error("{file}: the spin rate must be a positive number of rad/s, found {rate} ({origin})")]
+    #[error("{file}: the spin rate must be a positive number of rad/s, found {} ({origin})", crate::units::written(*rate))]
     SpinRate {
         /// The system file.
         file: String,

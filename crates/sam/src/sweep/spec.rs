@@ -101,7 +101,10 @@ impl SweepPlan {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(field(
                         name,
-                        format!("must be a positive number of seconds, found {v}"),
+                        format!(
+                            "must be a positive number of seconds, found {}",
+                            crate::units::written(v)
+                        ),
                     ));
                 }
             }

@@ -1,0 +1,111 @@
+//! The wording of messages a person reads: `sam check -q`, counts of one in the singular,
+//! and long messages folded at 80 columns on a terminal (and left a sentence a line when
+//! piped).
+
+mod common;
+
+use common::{example, sam, sam_fails, text};
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn val_check_quiet_prints_the_verdict_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    for flag in ["-q", "--quiet"] {
+        let out = sam(&["check", f.to_str().unwrap(), flag], dir.path());
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_eq!(
+            text(&out.stdout),
+            "check            OK: ready to integrate\n"
+        );
+    }
+    // A bad file is still an error with its message and exit code 1.
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "title = 3\n").unwrap();
+    let out = sam_fails(&["check", "bad.toml", "-q"], dir.path());
+    assert!(
+        text(&out.stderr).starts_with("error: bad.toml: field `title`"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+/// The paper's example with V = −σx⁴ and x(0) = 0.5: the exact model's x runs off to
+/// infinity near t = 2.6 s, where the integrator gives up.
+fn runaway(dir: &Path) -> String {
+    let text = sam::problems::NUTATION_DAMPER
+        .replace("potential = \"sigma*x^2/2\"", "potential = \"-sigma*x^4\"")
+        .replace("initial = 0.0", "initial = 0.5");
+    std::fs::write(dir.join("runaway.toml"), text).unwrap();
+    "runaway.toml".into()
+}
+
+#[test]
+fn err_one_row_kept_is_said_in_the_singular() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = runaway(dir.path());
+    // With dt = 5 s only the row at t = 0 is written before the run stops.
+    let out = sam_fails(
+        &["run", &f, "--model", "exact", "--dt", "5", "-o", "r.csv"],
+        dir.path(),
+    );
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("runaway.toml: integration stopped at t = 2.")
+            && err.contains("\nThe 1 row computed is kept in r.csv.partial"),
+        "{err}"
+    );
+    let out = sam_fails(&["run", &f, "--model", "exact", "-o", "s.csv"], dir.path());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("\nThe 3 rows computed are kept in s.csv.partial"),
+        "{err}"
+    );
+}
+
+/// A variant of the paper's example with σ = 5e16: refused before work, with the
+/// stiffness of the spring in a long message.
+fn stiff(dir: &Path) {
+    let text = sam::problems::NUTATION_DAMPER.replace("sigma = 52.748 ", "sigma = 5e16 ");
+    std::fs::write(dir.join("stiff.toml"), text).unwrap();
+}
+
+#[test]
+fn regress_long_messages_fold_at_80_columns_on_a_terminal_only() {
+    let dir = tempfile::tempdir().unwrap();
+    stiff(dir.path());
+    let piped = text(&sam_fails(&["run", "stiff.toml", "-q"], dir.path()).stderr);
+    assert!(
+        piped.starts_with("error: stiff.toml: the run would take at least")
+            && piped.lines().count() == 1
+            && piped.len() > 300,
+        "{piped}"
+    );
+    if !Path::new("/usr/bin/script").exists() {
+        eprintln!("no `script` here: skipping the terminal half");
+        return;
+    }
+    let cmd = format!(
+        "stty cols 80 rows 24; {} run stiff.toml -q",
+        env!("CARGO_BIN_EXE_sam")
+    );
+    let out = Command::new("/usr/bin/script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    // (script merges stderr into its stdout, and ends lines with \r\n.)
+    let shown = text(&out.stdout).replace('\r', "");
+    let message = &shown[shown.find("error: ").expect("the error is shown")..];
+    assert!(message.lines().count() > 4, "{message}");
+    for line in message.lines() {
+        assert!(line.chars().count() <= 80, "wider than 80 columns: {line}");
+    }
+    assert!(
+        message.lines().skip(1).all(|l| l.starts_with("       ")),
+        "{message}"
+    );
+    let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert_eq!(words(message), words(&piped));
+}
