@@ -110,11 +110,13 @@ def test_err_integration_error_names_the_file_as_cli(sam_bin, tmp_path):
     path = bad_file(tmp_path, 'potential = "sigma*x^2/2"', 'potential = "-sigma*x^4"')
     path.write_text(path.read_text().replace("initial = 0.0", "initial = 0.5", 1))
     system = sam.System.from_file(path)
-    cli = cli_error(sam_bin, "run", str(path), "--model", "exact", "-o", str(tmp_path / "x.csv"))
+    table = str(tmp_path / "x.csv")
+    cli = cli_error(sam_bin, "run", str(path), "--model", "exact", "-o", table)
     with pytest.raises(sam.IntegrationError) as info:
         system.run(model="exact")
     message = str(info.value)
     assert message.startswith(f"{path}: integration stopped at t = "), message
-    # The run's own sentence is the CLI's first line, word for word.
-    assert message.splitlines()[0] == cli.splitlines()[0]
+    # The run's own sentence is the CLI's first line, word for word (the CLI goes on with
+    # a period and its advice on the model's time scales and the rows kept).
+    assert message.splitlines()[0] == cli.splitlines()[0].rstrip(".")
     assert 2.0 < info.value.t_s < 3.0

@@ -88,6 +88,7 @@ mod tests {
         sizes[500] = f64::NAN;
         sizes[10] = -7.0;
         sizes[998] = 3.0;
+        sizes[12] = 2.0;
         let shown = listed(&sizes);
         let items: Vec<usize> = shown
             .iter()
@@ -96,9 +97,10 @@ mod tests {
                 Listed::Gap(_) => None,
             })
             .collect();
-        // NaN, |-7|, 5 and 3 are the largest; the ties of 1.0 go by the lower index. The
-        // gap of one, 9, is shown.
-        assert_eq!(items, [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 500, 998, 999]);
+        // NaN, |-7|, 5, 3 and 2 are the largest, then three of the ties of 1.0, by the
+        // lower index (4, 5, 6). The gap of one, 11, is shown; 7..9 is a gap.
+        assert_eq!(items, [0, 1, 2, 3, 4, 5, 6, 10, 11, 12, 500, 998, 999]);
+        assert_eq!(shown[7], Listed::Gap(3));
         let left_out: usize = shown
             .iter()
             .map(|l| match l {
