@@ -283,7 +283,7 @@ pub struct StabilityArgs {
     /// The system file (TOML).
     pub file: PathBuf,
     /// Analyse only the spin about this principal axis (1, 2 or 3).
-    #[arg(long, value_name = "1|2|3")]
+    #[arg(long, value_name = "1|2|3", allow_hyphen_values = true, value_parser = axis_number)]
     pub axis: Option<usize>,
     /// Spin rate in rad/s (default: |omega(0)| of the file).
     #[arg(long, value_name = "RATE", allow_hyphen_values = true)]
@@ -320,6 +320,17 @@ pub fn command_line() -> String {
 
 /// Reads `--threads`: a whole number of at least 1 (`-1` gets this message, not clap's tip
 /// to write `-- -1`).
+/// `--axis`: 1, 2 or 3 (clap's own words for a non-number would be "invalid digit found
+/// in string").
+fn axis_number(text: &str) -> Result<usize, String> {
+    match text.trim() {
+        "1" => Ok(1),
+        "2" => Ok(2),
+        "3" => Ok(3),
+        other => Err(format!("must be 1, 2 or 3, found {other:?}")),
+    }
+}
+
 fn thread_count(text: &str) -> Result<usize, String> {
     match text.trim().parse::<i64>() {
         Ok(n) if n >= 1 => usize::try_from(n).map_err(|_| format!("{n} is too many")),

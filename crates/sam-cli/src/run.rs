@@ -121,15 +121,20 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
     let s = run.stats;
     let method = sam::integrate::choose(&settings, &engine.time_scales());
     println!("{}", sam::summary::method_line(&method));
+    let count = sam::units::count;
     println!(
-        "steps            {} accepted, {} rejected, {} evaluations,\n                 {} Jacobians, {} LU factorizations",
+        "steps            {} accepted, {} rejected, {},\n                 {}, {}",
         s.accepted_steps,
         s.rejected_steps,
-        s.evaluations,
-        s.jacobian_evaluations,
-        s.lu_factorizations
+        count(s.evaluations, "evaluation", "evaluations"),
+        count(s.jacobian_evaluations, "Jacobian", "Jacobians"),
+        count(s.lu_factorizations, "LU factorization", "LU factorizations")
     );
-    println!("table            {} ({} rows)", out.display(), s.rows);
+    println!(
+        "table            {} ({})",
+        out.display(),
+        count(s.rows, "row", "rows")
+    );
     if let Some(p) = &args.plot {
         println!("plot             {}", p.display());
     }

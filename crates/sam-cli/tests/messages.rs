@@ -109,3 +109,45 @@ fn regress_long_messages_fold_at_80_columns_on_a_terminal_only() {
     let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
     assert_eq!(words(message), words(&piped));
 }
+
+#[test]
+fn regress_run_counts_agree_with_their_nouns() {
+    // BDF on the paper's example over one second forms one Jacobian (seen 2026-12-15;
+    // whatever it forms, each count must take its noun in the right number).
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    for method in ["bdf", "esdirk34", "dop853"] {
+        let out = common::sam_ok(
+            &[
+                "run",
+                f.to_str().unwrap(),
+                "-q",
+                "--method",
+                method,
+                "--t-end",
+                "1",
+                "--dt",
+                "1",
+                "-o",
+                "n.csv",
+            ],
+            dir.path(),
+        );
+        let start = out.find("\nsteps ").expect("a steps line");
+        let end = out.find("\ntable ").expect("a table line") + 1;
+        let words: Vec<&str> = out[start..end].split([' ', ',', '\n']).collect();
+        for pair in words.windows(2) {
+            if pair[0] == "1" {
+                assert!(
+                    !pair[1].ends_with('s'),
+                    "{method}: `1 {}` in {out}",
+                    pair[1]
+                );
+            }
+        }
+        assert!(
+            out[end..].starts_with("table            n.csv (2 rows)"),
+            "{out}"
+        );
+    }
+}

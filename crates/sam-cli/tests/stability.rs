@@ -120,7 +120,7 @@ fn err_stability_bad_requests_fail_before_any_work() {
     let dir = tempfile::tempdir().unwrap();
     let f = example("nutation_damper.toml");
     let f = f.to_str().unwrap();
-    let cases: [(&[&str], &str); 12] = [
+    let cases: [(&[&str], &str); 14] = [
         (
             &[
                 "--vary",
@@ -160,7 +160,18 @@ fn err_stability_bad_requests_fail_before_any_work() {
             &["--vary", "mu=1..10:5", "-o", "c.csv", "--plot", "c.gif"],
             "c.gif",
         ),
-        (&["--axis", "4"], "--axis must be 1, 2 or 3"),
+        (
+            &["--axis", "4"],
+            "'--axis <1|2|3>': must be 1, 2 or 3, found \"4\"",
+        ),
+        (
+            &["--axis", "x"],
+            "'--axis <1|2|3>': must be 1, 2 or 3, found \"x\"",
+        ),
+        (
+            &["--axis", "-1"],
+            "'--axis <1|2|3>': must be 1, 2 or 3, found \"-1\"",
+        ),
         (&["--spin", "0"], "the spin rate must be a positive number"),
     ];
     for (args, needle) in cases {
