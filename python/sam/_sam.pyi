@@ -61,7 +61,7 @@ class System:
     def has_functions(self) -> bool: ...
     @property
     def integration(self) -> Dict[str, Union[float, str]]:
-        """{"t_end": s, "dt": s, "rtol": ..., "atol": ..., "method": "auto"|"dop853"|"bdf"|"esdirk34"}
+        """{"t_end": s, "dt": s, "rtol": ..., "atol": ..., "method": "auto"|"dop853"|"bdf"|"esdirk34"|"kvaerno5"}
         from the file."""
     def describe(self) -> str:
         """What `sam check` prints."""

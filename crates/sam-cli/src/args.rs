@@ -81,7 +81,7 @@ pub struct Tolerances {
     /// integration.atol).
     #[arg(long, value_name = "ATOL", allow_hyphen_values = true)]
     pub atol: Option<f64>,
-    /// Integration method (overrides the file's integration.method): auto picks esdirk34
+    /// Integration method (overrides the file's integration.method): auto picks kvaerno5
     /// when the model is stiff at the output interval (docs/integration.md).
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
@@ -90,7 +90,7 @@ pub struct Tolerances {
 /// `--method`: the integration method.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
-    /// DOP853 unless the model is stiff at the output interval, then ESDIRK34.
+    /// DOP853 unless the model is stiff at the output interval, then Kvaerno5.
     Auto,
     /// Dormand-Prince 8(5,3), explicit.
     Dop853,
@@ -99,6 +99,9 @@ pub enum MethodArg {
     Bdf,
     /// ESDIRK34 (order 3, L-stable), implicit: for stiff models, lightly damped ones too.
     Esdirk34,
+    /// Kvaerno's ESDIRK 5(4) (order 5, L-stable), implicit: for stiff models at tight
+    /// tolerances.
+    Kvaerno5,
 }
 
 impl MethodArg {
@@ -109,6 +112,7 @@ impl MethodArg {
             MethodArg::Dop853 => Method::Dop853,
             MethodArg::Bdf => Method::Bdf,
             MethodArg::Esdirk34 => Method::Esdirk34,
+            MethodArg::Kvaerno5 => Method::Kvaerno5,
         }
     }
 }

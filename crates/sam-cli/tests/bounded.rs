@@ -36,7 +36,9 @@ fn refused(dir: &Path, name: &str, args: &[&str]) -> String {
 fn err_stiff_spring_is_refused_with_its_mode_period_against_dt() {
     let dir = tempfile::tempdir().expect("tempdir");
     variant(dir.path(), "stiff.toml", "sigma = 52.748 ", "sigma = 5e16 ");
-    let err = refused(dir.path(), "stiff.toml", &[]);
+    // DOP853's steps are bounded by the mode; "auto" would take Kvaerno5, which no mode
+    // bounds (sam::work).
+    let err = refused(dir.path(), "stiff.toml", &["--method", "dop853"]);
     for part in [
         "stiff.toml: the run would take at least 1.79e10 integrator steps",
         "more than the budget of 1e8",
@@ -54,7 +56,7 @@ fn err_stiff_spring_is_refused_with_its_mode_period_against_dt() {
 fn err_near_zero_mass_is_refused_with_its_time_scale() {
     let dir = tempfile::tempdir().expect("tempdir");
     variant(dir.path(), "light.toml", "m_P = 52.748 ", "m_P = 1e-12 ");
-    let err = refused(dir.path(), "light.toml", &[]);
+    let err = refused(dir.path(), "light.toml", &["--method", "dop853"]);
     assert!(
         err.contains("the run would take at least") && err.contains("2π/rate = 5.96e-14 s"),
         "{err}"
@@ -66,10 +68,18 @@ fn err_near_zero_mass_is_refused_with_its_time_scale() {
 fn err_very_long_run_with_coarse_dt_is_refused_with_its_step_count() {
     let dir = tempfile::tempdir().expect("tempdir");
     variant(dir.path(), "p.toml", "t_end = 2000.0 ", "t_end = 1e12 ");
-    let err = refused(dir.path(), "p.toml", &["--dt", "1e6"]);
+    let err = refused(dir.path(), "p.toml", &["--dt", "1e6", "--method", "dop853"]);
     assert!(
         err.contains("the run would take at least 5.91e11 integrator steps")
             && err.contains("per 1000000 s output interval")
+            && err.contains("shorten t_end"),
+        "{err}"
+    );
+    // Stiff at that interval, "auto" takes Kvaerno5: refused for the spin it must follow.
+    let err = refused(dir.path(), "p.toml", &["--dt", "1e6"]);
+    assert!(
+        err.contains("the run would take at least 1.00e12 integrator steps")
+            && err.contains("one step per radian the body turns")
             && err.contains("shorten t_end"),
         "{err}"
     );

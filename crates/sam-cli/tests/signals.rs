@@ -154,15 +154,24 @@ fn regress_sigkill_leaves_whole_rows_only() {
 
 #[test]
 fn regress_forced_stiff_run_is_interruptible() {
-    // A spring of 5e16 N/m: refused without --force; with it the run crawls (steps of
-    // 1e-7 s) until SIGINT stops it at its last whole row.
+    // A spring of 5e16 N/m: DOP853 is refused without --force; with it the run crawls
+    // (steps of 1e-7 s) until SIGINT stops it at its last whole row.
     let dir = tempfile::tempdir().expect("tempdir");
     let text = std::fs::read_to_string(example("nutation_damper.toml"))
         .expect("example")
         .replace("sigma = 52.748 ", "sigma = 5e16 ");
     std::fs::write(dir.path().join("stiff.toml"), text).expect("write");
     let child = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args(["run", "stiff.toml", "-q", "-o", "s.csv", "--force"])
+        .args([
+            "run",
+            "stiff.toml",
+            "-q",
+            "-o",
+            "s.csv",
+            "--force",
+            "--method",
+            "dop853",
+        ])
         .current_dir(dir.path())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

@@ -191,7 +191,7 @@ impl System {
     }
 
     /// The file's integration settings: {"t_end": s, "dt": s, "rtol": .., "atol": ..,
-    /// "method": "auto" | "dop853" | "bdf" | "esdirk34"}.
+    /// "method": "auto" | "dop853" | "bdf" | "esdirk34" | "kvaerno5"}.
     #[getter]
     fn integration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.integration();
@@ -219,7 +219,7 @@ impl System {
     /// ``model`` is ``"linear"`` (SAM's equations, linearized in q) or ``"exact"`` (the
     /// nonlinear equations; functions form only). ``t_end``, ``dt`` (s), ``rtol`` and
     /// ``atol`` override the file's ``[integration]``, and ``method`` (``"auto"``,
-    /// ``"dop853"``, ``"bdf"`` or ``"esdirk34"``) its ``integration.method``. The GIL is released while
+    /// ``"dop853"``, ``"bdf"``, ``"esdirk34"`` or ``"kvaerno5"``) its ``integration.method``. The GIL is released while
     /// integrating.
     ///
     /// Before any work the run's cost is estimated as ``sam run`` estimates it: more than

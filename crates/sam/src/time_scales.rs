@@ -20,7 +20,7 @@
 //! [`STIFF_STEPS_PER_OUTPUT`] = 100 steps into every output interval dt, the steps are
 //! spent keeping a mode stable that the output cannot even show (its period is shorter
 //! than dt/18), and an implicit method, whose step is limited by accuracy only, is the
-//! better choice: `integration.method = "auto"` then picks ESDIRK34.
+//! better choice: `integration.method = "auto"` then picks Kvaerno5.
 //!
 //! ω_max and σ_max come from a Cholesky factor U = L Lᵀ and the symmetric matrices
 //! L⁻¹ K L⁻ᵀ, L⁻¹ C L⁻ᵀ, never formed: their extreme eigenvalues are found by Lanczos

@@ -1,7 +1,13 @@
 //! The work a run will take, estimated before it starts: rows (and the table's size on
-//! disk) from t_end and dt, and the fewest DOP853 steps from the model's fastest time
-//! scale ([`crate::time_scales`]). An absurd run is refused with the numbers unless the
-//! user insists (`--force`).
+//! disk) from t_end and dt, and the fewest steps the method the run uses
+//! ([`crate::integrate::choose`]) can take, from the model's fastest time scale
+//! ([`crate::time_scales`]): DOP853's (and BDF's, whose steps a lightly damped fast mode
+//! bounds as well) from its stability limit; for an L-stable method (ESDIRK34, Kvaerno5),
+//! which no mode limits, one step per radian the body turns (spin · t_end): no method
+//! follows the motion with fewer (Kvaerno5 takes about 30 a radian on
+//! `examples/large_boom.toml`). So a stiff run "auto" hands to Kvaerno5 is not refused for
+//! steps it will not take, while a run of 10¹² s still is. An absurd run is refused with the
+//! numbers unless the user insists (`--force`).
 //!
 //! Policy (docs/output.md): a run is refused before any work when it would write more
 //! than [`MAX_ROWS`] rows, or when stability alone would force DOP853 into more than
@@ -46,7 +52,8 @@ pub struct Estimate {
     pub rows: u64,
     /// Size of the table, bytes (about).
     pub table_bytes: f64,
-    /// Fewest DOP853 steps its stability allows: t_end / (3.5 / λ_fast).
+    /// Fewest steps the run's method can take: t_end / (3.5 / λ_fast) for DOP853 and BDF
+    /// (stability), spin · t_end for an L-stable method (one step per radian turned).
     pub min_steps: f64,
     /// The model's time scales.
     pub scales: TimeScales,
@@ -220,13 +227,24 @@ impl SweepEstimate {
     }
 }
 
+/// Whether the method a run with `settings` uses is L-stable (no mode limits its steps).
+fn l_stable(settings: &Integration, scales: &TimeScales) -> bool {
+    crate::integrate::choose(settings, scales)
+        .method
+        .is_l_stable()
+}
+
 impl Estimate {
     /// The estimate for `system` integrated with `settings`.
     pub fn of(system: &System, settings: &Integration) -> Estimate {
         let scales = TimeScales::of(system);
         let columns = 11 + 2 * system.coordinates().len();
         let rows = settings.rows();
-        let min_steps = settings.t_end_s / scales.explicit_step_limit_s();
+        let min_steps = if l_stable(settings, &scales) {
+            settings.t_end_s * scales.spin_rad_s
+        } else {
+            settings.t_end_s / scales.explicit_step_limit_s()
+        };
         Estimate {
             rows,
             table_bytes: rows as f64 * columns as f64 * BYTES_PER_NUMBER,
@@ -262,9 +280,18 @@ impl Estimate {
             });
         }
         if self.min_steps > MAX_STEPS as f64 {
+            let reason = if l_stable(settings, &self.scales) {
+                format!(
+                    "{} takes at least one step per radian the body turns, at {} rad/s",
+                    crate::integrate::choose(settings, &self.scales).method,
+                    crate::units::num(self.scales.spin_rad_s, 3)
+                )
+            } else {
+                self.scales.reason(settings.dt_s)
+            };
             return Err(WorkError::TooManySteps {
                 min_steps: self.min_steps,
-                reason: self.scales.reason(settings.dt_s),
+                reason,
             });
         }
         Ok(())
@@ -309,7 +336,9 @@ pub fn size_text(bytes: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::size_text;
+    use super::{size_text, Estimate, WorkError};
+    use crate::integrate::{Integration, Method};
+    use crate::model::System;
 
     #[test]
     fn regress_sizes_read_in_the_unit_that_fits() {
@@ -319,5 +348,49 @@ mod tests {
         assert_eq!(size_text(1.5e6), "1.5 MB");
         assert_eq!(size_text(999.0), "999 bytes");
         assert_eq!(size_text(3.1e18), "3100 PB");
+    }
+
+    /// The paper's example with a spring of 5e16 N/m (a mode of 3.1e7 rad/s): DOP853 would
+    /// need 1.8e10 steps for stability and is refused; "auto" takes Kvaerno5, which no mode
+    /// limits, so the estimate is one step per radian of spin (2000 s at √1.01 rad/s) and
+    /// the run is accepted. Over 10¹² s even Kvaerno5 is refused, with its own reason.
+    #[test]
+    fn regress_stiff_run_is_estimated_for_the_method_it_uses() {
+        let text = crate::problems::NUTATION_DAMPER.replace("sigma = 52.748 ", "sigma = 5e16 ");
+        let system = System::from_toml_str(&text, "stiff.toml").expect("valid system");
+        let auto = *system.integration();
+        assert_eq!(auto.method, Method::Auto);
+        let e = Estimate::of(&system, &auto);
+        let turned = 2000.0 * 1.01f64.sqrt();
+        assert!((e.min_steps - turned).abs() < 1e-9 * turned, "{e:?}");
+        assert!(e.check(&auto, false).is_ok());
+
+        let dop = Integration {
+            method: Method::Dop853,
+            ..auto
+        };
+        let e = Estimate::of(&system, &dop);
+        assert!(e.min_steps > 1e10, "{e:?}");
+        assert!(matches!(
+            e.check(&dop, false),
+            Err(WorkError::TooManySteps { .. })
+        ));
+
+        let long = Integration {
+            t_end_s: 1e12,
+            dt_s: 1e6,
+            ..auto
+        };
+        let err = Estimate::of(&system, &long)
+            .check(&long, false)
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            err.contains("at least 1.00e12 integrator steps")
+                && err.contains(
+                    "kvaerno5 takes at least one step per radian the body turns, at 1 rad/s"
+                ),
+            "{err}"
+        );
     }
 }

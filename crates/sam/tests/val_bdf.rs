@@ -1,4 +1,4 @@
-//! BDF and ESDIRK34 against DOP853 on the paper's example and on stiff booms, the choice
+//! BDF, ESDIRK34 and Kvaerno5 against DOP853 on the paper's example and on stiff booms, the choice
 //! `integration.method = "auto"` makes and its explanation, and the time scales behind it
 //! (against hand formulas and the finite-element scaling law).
 
@@ -60,8 +60,8 @@ fn assert_meets_contract(what: &str, got: &[f64], reference: &[f64], rtol: f64) 
 }
 
 /// The paper's example over its whole 2000 s (α from 13.9° to 83°, about 300 nutation
-/// periods), linear and exact models: BDF, ESDIRK34 and DOP853 all meet the contract at
-/// rtol 1e-7.
+/// periods), linear and exact models: BDF, ESDIRK34, Kvaerno5 and DOP853 all meet the
+/// contract at rtol 1e-7.
 #[test]
 fn val_bdf_agrees_with_dop853_on_the_paper_example() {
     let s = system(&example_text("nutation_damper.toml"));
@@ -71,7 +71,7 @@ fn val_bdf_agrees_with_dop853_on_the_paper_example() {
     let (reference, _) = alpha(&linear, &base, Method::Dop853, 1e-13);
     let (dop, _) = alpha(&linear, &base, Method::Dop853, rtol);
     assert_meets_contract("linear, DOP853", &dop, &reference, rtol);
-    for method in [Method::Bdf, Method::Esdirk34] {
+    for method in [Method::Bdf, Method::Esdirk34, Method::Kvaerno5] {
         let (got, stats) = alpha(&linear, &base, method, rtol);
         assert_meets_contract(&format!("linear, {method}"), &got, &reference, rtol);
         assert!(stats.jacobian_evaluations > 0 && stats.evaluations > stats.accepted_steps);
@@ -88,7 +88,7 @@ fn val_bdf_agrees_with_dop853_on_the_paper_example() {
         ..base
     };
     let (reference, _) = alpha(&exact, &short, Method::Dop853, 1e-13);
-    for method in [Method::Bdf, Method::Esdirk34] {
+    for method in [Method::Bdf, Method::Esdirk34, Method::Kvaerno5] {
         let (got, _) = alpha(&exact, &short, method, rtol);
         assert_meets_contract(&format!("exact, {method}"), &got, &reference, rtol);
     }
@@ -194,7 +194,9 @@ fn err_unknown_method_names_the_field_and_the_choices() {
     let msg = err.to_string();
     assert!(msg.contains("integration.method"), "{msg}");
     assert!(
-        msg.contains("must be \"auto\", \"dop853\", \"bdf\" or \"esdirk34\", found \"rk4\""),
+        msg.contains(
+            "must be \"auto\", \"dop853\", \"bdf\", \"esdirk34\" or \"kvaerno5\", found \"rk4\""
+        ),
         "{msg}"
     );
     assert_eq!(
@@ -208,6 +210,10 @@ fn err_unknown_method_names_the_field_and_the_choices() {
     assert_eq!(
         system(&with_method("esdirk34")).integration().method,
         Method::Esdirk34
+    );
+    assert_eq!(
+        system(&with_method("kvaerno5")).integration().method,
+        Method::Kvaerno5
     );
 }
 
@@ -223,17 +229,17 @@ fn stiff_boom() -> System {
     system(&text)
 }
 
-/// On the stiff boom "auto" picks ESDIRK34 and says why; BDF, ESDIRK34 and DOP853 all meet
-/// the contract against a tight DOP853 reference, and both implicit methods get there in
+/// On the stiff boom "auto" picks Kvaerno5 and says why; BDF, ESDIRK34, Kvaerno5 and DOP853
+/// all meet the contract against a tight DOP853 reference, and the implicit methods get there in
 /// far fewer steps and right-hand-side evaluations (Jacobian-vector products counted as
 /// evaluations).
 #[test]
-fn val_auto_picks_esdirk34_for_a_stiff_boom_and_both_implicit_methods_agree() {
+fn val_auto_picks_kvaerno5_for_a_stiff_boom_and_the_implicit_methods_agree() {
     let s = stiff_boom();
     let base = *s.integration();
     let engine = LinearModel::new(&s);
     let choice = choose(&base, &engine.time_scales());
-    assert_eq!(choice.method, Method::Esdirk34, "{}", choice.reason);
+    assert_eq!(choice.method, Method::Kvaerno5, "{}", choice.reason);
     assert!(
         choice
             .reason
@@ -253,7 +259,7 @@ fn val_auto_picks_esdirk34_for_a_stiff_boom_and_both_implicit_methods_agree() {
     assert_meets_contract("stiff boom, DOP853", &dop, &reference, rtol);
     let steps = |s: &Stats| s.accepted_steps + s.rejected_steps;
     let work = |s: &Stats| s.evaluations + s.jacobian_evaluations * engine.dim() as u64;
-    for method in [Method::Auto, Method::Bdf] {
+    for method in [Method::Auto, Method::Bdf, Method::Esdirk34] {
         let (got, stats) = alpha(&engine, &base, method, rtol);
         assert_meets_contract(&format!("stiff boom, {method}"), &got, &reference, rtol);
         assert!(
@@ -273,12 +279,12 @@ fn val_auto_picks_esdirk34_for_a_stiff_boom_and_both_implicit_methods_agree() {
 
 /// A lightly damped boom (`sam::problems::boom`: 50 lumped elements, n = 100, damping
 /// ratio 0.01, the boom of `examples/large_boom.toml` at a tenth of its elements) over 2 s:
-/// stiff (fastest rate 5475 rad/s), so "auto" picks ESDIRK34, which meets the contract
-/// against DOP853 at rtol 1e-10 with a fraction of DOP853's steps and evaluations (the gap
-/// grows like the number of elements squared: DOP853's steps are bounded by the fastest
-/// mode, ESDIRK34's by accuracy on the slow ones).
+/// stiff (fastest rate 5475 rad/s), so "auto" picks Kvaerno5; it and ESDIRK34 meet the
+/// contract against DOP853 at rtol 1e-10 with a fraction of DOP853's steps and evaluations
+/// (the gap grows like the number of elements squared: DOP853's steps are bounded by the
+/// fastest mode, the ESDIRKs' by accuracy on the slow ones).
 #[test]
-fn val_esdirk34_on_a_lightly_damped_boom() {
+fn val_esdirks_on_a_lightly_damped_boom() {
     let s = system(&sam::problems::boom(
         50,
         "lumped",
@@ -289,16 +295,74 @@ fn val_esdirk34_on_a_lightly_damped_boom() {
     let base = *s.integration();
     let engine = LinearModel::new(&s);
     let choice = choose(&base, &engine.time_scales());
-    assert_eq!(choice.method, Method::Esdirk34, "{}", choice.reason);
+    assert_eq!(choice.method, Method::Kvaerno5, "{}", choice.reason);
     let rtol = 1e-6;
     let (reference, _) = alpha(&engine, &base, Method::Dop853, 1e-10);
-    let (got, stats) = alpha(&engine, &base, Method::Auto, rtol);
-    assert_meets_contract("lightly damped boom, ESDIRK34", &got, &reference, rtol);
     let (_, dop_stats) = alpha(&engine, &base, Method::Dop853, rtol);
     let work = |s: &Stats| s.evaluations + s.jacobian_evaluations * engine.dim() as u64;
+    for method in [Method::Auto, Method::Esdirk34] {
+        let (got, stats) = alpha(&engine, &base, method, rtol);
+        assert_meets_contract(
+            &format!("lightly damped boom, {method}"),
+            &got,
+            &reference,
+            rtol,
+        );
+        assert!(
+            3 * (stats.accepted_steps + stats.rejected_steps) < 2 * dop_stats.accepted_steps
+                && 3 * work(&stats) < work(&dop_stats),
+            "{method} {stats:?}, DOP853 {dop_stats:?}"
+        );
+    }
+}
+
+/// The boom of `examples/large_boom.toml` cut into 20 elements (n = 40) over the example's
+/// whole 100 s at its tolerances (rtol 1e-6, atol 1e-8): Kvaerno5 keeps α within the
+/// examples' contract of 1e-6° of DOP853 at rtol 1e-12 (measured at 50 elements: 3.2·10⁻⁷°
+/// in 1,492 steps, where ESDIRK34 needs 15,389 steps for 6.1·10⁻⁷°), and in fewer steps than
+/// ESDIRK34 at the same tolerances. Both errors are filtered through the Newton matrix, so
+/// the stiff, barely excited nodal modes do not set the steps: Kvaerno5 takes far fewer
+/// steps than DOP853, which its fastest mode bounds.
+#[test]
+fn val_kvaerno5_keeps_alpha_within_1e_6_deg_on_a_boom_over_100_s() {
+    let s = system(&sam::problems::boom(
+        20,
+        "lumped",
+        "damping_ratio = 0.01",
+        100.0,
+        0.1,
+    ));
+    let base = *s.integration();
+    let engine = LinearModel::new(&s);
+    let (reference, dop_stats) = alpha(&engine, &base, Method::Dop853, 1e-12);
+    let settings = |method| Integration {
+        method,
+        rtol: 1e-6,
+        atol: 1e-8,
+        ..base
+    };
+    let run = |method| {
+        let mut rows = Vec::new();
+        let mut progress = |_t: f64| {};
+        let stats = stream(
+            &engine,
+            &settings(method),
+            &mut Control::new(&mut progress),
+            &mut |row| {
+                rows.push(row.alpha_deg);
+                Ok(Flow::Continue)
+            },
+        )
+        .expect("integrates");
+        (rows, stats)
+    };
+    let (kv, kv_stats) = run(Method::Kvaerno5);
+    let err = max_diff(&kv, &reference);
+    assert!(err <= 1e-6, "Kvaerno5: |Δα| = {err:.3e}°, {kv_stats:?}");
+    let (_, e34_stats) = run(Method::Esdirk34);
     assert!(
-        3 * (stats.accepted_steps + stats.rejected_steps) < 2 * dop_stats.accepted_steps
-            && 3 * work(&stats) < work(&dop_stats),
-        "ESDIRK34 {stats:?}, DOP853 {dop_stats:?}"
+        3 * kv_stats.accepted_steps < e34_stats.accepted_steps
+            && 10 * kv_stats.accepted_steps < dop_stats.accepted_steps,
+        "Kvaerno5 {kv_stats:?}, ESDIRK34 {e34_stats:?}, DOP853 {dop_stats:?}"
     );
 }

@@ -4,7 +4,9 @@
 //! - BDF: variable-order (1–5), variable-step backward differentiation formulas (Byrne &
 //!   Hindmarsh's quasi-constant-step form, as in CVODE and SciPy's BDF);
 //! - ESDIRK34: a four-stage singly diagonally implicit Runge–Kutta method (explicit first
-//!   stage) of order 3 with an embedded order-4 error estimate, A- and L-stable.
+//!   stage) of order 3 with an embedded order-4 error estimate, A- and L-stable;
+//! - Kvaerno5: Kværnø's seven-stage ESDIRK of order 5 with an embedded order-4 solution,
+//!   A- and L-stable, stiffly accurate ([`super::kvaerno5`]), in diffsol's SDIRK driver.
 //!
 //! An explicit method such as DOP853 must keep h·λ_fast inside its small stability domain
 //! ([`crate::time_scales`]), so a stiff boom forces it into steps far shorter than the
@@ -20,14 +22,18 @@
 //! - Linear algebra: dense faer matrices; the iteration matrix reduced to the n + 4 (exact
 //!   model: n + 5) unknowns left when q' = q̇ is eliminated, and factored by partial-pivoting LU
 //!   ([`super::newton`]).
-//! - Error control: the same rtol and atol as DOP853 on every component, weighted RMS norm
-//!   of the method's local error estimate.
+//! - Error control: the same rtol and atol as DOP853 on every component (tightened by a
+//!   factor per method, [`tolerances`]), weighted RMS norm of the method's local error
+//!   estimate; for the ESDIRKs diffsol filters the estimate through the Newton matrix,
+//!   (I − hγJ)⁻¹·err, so that stiff, barely excited modes do not shrink the steps.
 //! - Output: each step's interpolating polynomial gives the state at the grid times
 //!   t_k = k·dt inside the step; the run stops exactly on the last row
 //!   (`set_stop_time`), so the last row is a step end, not an extrapolation.
 //!
-//! The run honours [`Control`]: progress after every step, `stop` polled after every step,
-//! and the step budget `max_steps` (accepted + rejected steps, rejected = error-test and
+//! The run honours [`Control`]: progress after every step; `stop` polled after every step
+//! and inside each one, by every right-hand side, Jacobian product, factorization and linear
+//! solve (a stopped run's evaluations fail at once, and the step with them, so a signal acts
+//! within one evaluation, not after a whole step with its Jacobian and LU); and the step budget `max_steps` (accepted + rejected steps, rejected = error-test and
 //! Newton failures), with the same projection as DOP853's
 //! ([`IntegrationFailure::StepsTooSmall`]).
 
@@ -37,7 +43,8 @@ use crate::engine::Engine;
 use crate::error::{IntegrationFailure, Result, SamError};
 use diffsol::error::{DiffsolError, OdeSolverError};
 use diffsol::{
-    FaerMat, FaerVec, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Op, Vector,
+    Bdf, FaerMat, FaerVec, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Op,
+    Sdirk, Tableau, Vector,
 };
 use std::cell::Cell;
 
@@ -54,9 +61,13 @@ type Mat = FaerMat<f64>;
 /// methods' lower orders accumulate phase error over many periods (BDF: off by 800
 /// rtol·max α at the same rtol). With the tolerances a thousand times tighter BDF is off by
 /// about 2 rtol·max α there (at rtol 1e-6; 4.5 at 1e-8); ESDIRK34, of order 3, was off by
-/// 17 rtol·max α at a thousand times (rtol 1e-7) and needs ten thousand. Then both meet the
-/// same contract in practice: the values on the grid meet the tolerance asked for to
-/// within a small factor (`val_bdf`).
+/// 17 rtol·max α at a thousand times (rtol 1e-7) and needs ten thousand. Kvaerno5, of
+/// order 5, needs a hundred: on the 50-element boom of `examples/large_boom.toml` over 100 s
+/// at rtol 1e-6, atol 1e-8, α is within 3.9·10⁻⁸° of DOP853 at rtol 1e-12 with the factor
+/// 1e-3 (2,367 steps), 3.2·10⁻⁷° with 1e-2 (1,492 steps) and 5.4·10⁻⁷° with 1e-1 (885); the
+/// paper's example meets the contract below with 1e-2 and 1e-1. Then all meet the same
+/// contract in practice: the values on the grid meet the tolerance asked for to within a
+/// small factor (`val_bdf`).
 fn tolerances(settings: &Integration, method: Implicit) -> (f64, f64) {
     let factor = method.tolerance_factor();
     (
@@ -84,6 +95,8 @@ pub(crate) enum Implicit {
     Bdf,
     /// diffsol's ESDIRK34.
     Esdirk34,
+    /// Kværnø's ESDIRK 5(4) ([`super::kvaerno5`]) in diffsol's SDIRK driver.
+    Kvaerno5,
 }
 
 impl Implicit {
@@ -92,6 +105,7 @@ impl Implicit {
         match self {
             Implicit::Bdf => 1e-3,
             Implicit::Esdirk34 => 1e-4,
+            Implicit::Kvaerno5 => 1e-2,
         }
     }
 }
@@ -108,6 +122,9 @@ pub(crate) fn drive<E: Engine + ?Sized>(
     let y0 = engine.initial_state();
     let dim = y0.len();
     let evaluations = Cell::new(0_u64);
+    // Polled by every right-hand side, Jacobian product, factorization and solve, so that a
+    // stop acts within one of them, not after a whole step (seconds on a large model).
+    let stop = control.stop;
     // Row 0 is the initial state itself.
     let stats = Stats {
         rows: 1,
@@ -123,10 +140,19 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         .atol([atol])
         .rhs_implicit(
             |y: &[f64], _p: &[f64], _t: f64, dy: &mut [f64]| {
+                if stop() {
+                    // A failed evaluation: the Newton iteration fails at once.
+                    dy.fill(f64::NAN);
+                    return;
+                }
                 evaluations.set(evaluations.get() + 1);
                 engine.rhs(y, dy);
             },
             |y: &[f64], _p: &[f64], _t: f64, v: &[f64], jv: &mut [f64]| {
+                if stop() {
+                    jv.fill(f64::NAN);
+                    return;
+                }
                 engine.jacobian_times(y, v, jv);
             },
         )
@@ -145,18 +171,27 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         jacobians: &jacobians,
     };
     match method {
-        Implicit::Esdirk34 => {
-            let mut solver = problem
-                .esdirk34::<SecondOrderLu>()
-                .map_err(|e| failure(0.0, &e))?;
+        Implicit::Esdirk34 | Implicit::Kvaerno5 => {
+            let tableau = if method == Implicit::Kvaerno5 {
+                super::kvaerno5::tableau()
+            } else {
+                Tableau::esdirk34()
+            };
+            let state = problem.rk_state(&tableau).map_err(|e| failure(0.0, &e))?;
+            let mut solver: Sdirk<'_, _, SecondOrderLu<'_>> =
+                Sdirk::new(&problem, state, tableau, SecondOrderLu::stopped_by(stop))
+                    .map_err(|e| failure(0.0, &e))?;
             // sam's own budget (Control::max_steps) bounds the run, not diffsol's.
             solver.config_mut().maximum_number_timesteps = usize::MAX;
             step_through(solver, settings, control, on_grid, &count, stats)
         }
         Implicit::Bdf => {
-            let mut solver = problem
-                .bdf::<SecondOrderLu>()
+            let state = problem
+                .bdf_state::<SecondOrderLu>()
                 .map_err(|e| failure(0.0, &e))?;
+            let mut solver: Bdf<'_, _, SecondOrderLu<'_>> =
+                Bdf::new(&problem, state, SecondOrderLu::stopped_by(stop))
+                    .map_err(|e| failure(0.0, &e))?;
             // sam's own budget (Control::max_steps) bounds the run, not diffsol's default of 5000.
             solver.config_mut().maximum_number_timesteps = usize::MAX;
             step_through(solver, settings, control, on_grid, &count, stats)
@@ -202,7 +237,15 @@ where
     };
     loop {
         let t_before = solver.state().t;
-        let reason = solver.step().map_err(|e| failure(t_before, &e))?;
+        let reason = match solver.step() {
+            Ok(reason) => reason,
+            // The step failed because the stop flag refused its evaluations and solves.
+            Err(_) if (control.stop)() => {
+                stats.stopped_at_s = Some((k - 1) as f64 * dt);
+                return Ok(stats);
+            }
+            Err(e) => return Err(failure(t_before, &e)),
+        };
         counts(&solver, &mut stats);
         let t = solver.state().t;
         // Every grid time reached by this step, from its interpolating polynomial.

@@ -1,18 +1,21 @@
-//! Which integration method a run uses: `integration.method = "auto" | "dop853" | "bdf"`,
-//! and the rule by which "auto" chooses.
+//! Which integration method a run uses: `integration.method = "auto" | "dop853" | "bdf" |
+//! "esdirk34" | "kvaerno5"`, and the rule by which "auto" chooses.
 //!
-//! "auto" picks ESDIRK34 when the model is stiff at the output interval asked for: when
+//! "auto" picks Kvaerno5 when the model is stiff at the output interval asked for: when
 //! DOP853's stability limit h ≤ 3.5 / λ_fast forces more than 100 steps into each output
 //! interval dt ([`crate::time_scales`], where the rule and its reasoning are stated), and
-//! DOP853 otherwise. Of the two implicit methods ESDIRK34 is the stiff choice because it is
-//! A- and L-stable: a lightly damped structural mode (damping ratio ζ = 0.01 puts its rate
-//! 89.4° from the negative real axis) is damped at any step, while BDF of orders 3–5 is
+//! DOP853 otherwise. Of the implicit methods the ESDIRKs are the stiff choice because they
+//! are A- and L-stable: a lightly damped structural mode (damping ratio ζ = 0.01 puts its
+//! rate 89.4° from the negative real axis) is damped at any step, while BDF of orders 3–5 is
 //! stable only within 86°, 73° and 52° of that axis, so its steps stay near 1/ω_max as an
 //! explicit method's do (measured on a 50-element boom over 5 s, diffsol given rtol 1e-7
 //! and atol 1e-9 for both: BDF 47,000 steps, ESDIRK34 258, the same α to 4·10⁻⁷
-//! relative). Every shipped example but the large booms is far below that line
-//! (the paper's example: 0.6 stability-forced steps per interval; the 10-element spinning
-//! booms: 24), so "auto" changes nothing for them.
+//! relative). Of the two ESDIRKs Kvaerno5 (order 5) is auto's: at the tolerances the α
+//! contract needs it takes far fewer steps than ESDIRK34 (order 3): on the same boom over
+//! 100 s at rtol 1e-6, atol 1e-8, 1,492 steps against 15,389, with α within 3.2·10⁻⁷° and
+//! 6.1·10⁻⁷° of DOP853 at rtol 1e-12 ([`super::bdf`]). Every shipped example but the large
+//! boom is far below the stiffness line (the paper's example: 0.6 stability-forced steps per
+//! interval; the 10-element spinning booms: 24), so "auto" changes nothing for them.
 
 use super::Integration;
 use crate::time_scales::TimeScales;
@@ -21,7 +24,7 @@ use std::fmt;
 /// An integration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
-    /// DOP853 unless the model is stiff at the output interval, then ESDIRK34.
+    /// DOP853 unless the model is stiff at the output interval, then Kvaerno5.
     #[default]
     Auto,
     /// Dormand–Prince 8(5,3), explicit ([`super::dop853`]).
@@ -31,11 +34,20 @@ pub enum Method {
     /// Explicit-first-stage singly diagonally implicit Runge–Kutta of order 3 with an
     /// embedded order-4 estimate, A- and L-stable (diffsol's ESDIRK34).
     Esdirk34,
+    /// Kværnø's explicit-first-stage singly diagonally implicit Runge–Kutta method of order 5
+    /// with an embedded order-4 estimate, A- and L-stable, stiffly accurate.
+    Kvaerno5,
 }
 
 impl Method {
     /// Every method, in the order the documentation lists them.
-    pub const ALL: [Method; 4] = [Method::Auto, Method::Dop853, Method::Bdf, Method::Esdirk34];
+    pub const ALL: [Method; 5] = [
+        Method::Auto,
+        Method::Dop853,
+        Method::Bdf,
+        Method::Esdirk34,
+        Method::Kvaerno5,
+    ];
 
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
@@ -44,6 +56,7 @@ impl Method {
             Method::Dop853 => "dop853",
             Method::Bdf => "bdf",
             Method::Esdirk34 => "esdirk34",
+            Method::Kvaerno5 => "kvaerno5",
         }
     }
 
@@ -65,6 +78,14 @@ impl Method {
     }
 }
 
+impl Method {
+    /// Whether the method is L-stable, so that no mode, however fast, limits its steps
+    /// (the ESDIRKs); DOP853's and BDF's steps are bounded by the fastest mode.
+    pub fn is_l_stable(self) -> bool {
+        matches!(self, Method::Esdirk34 | Method::Kvaerno5)
+    }
+}
+
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -74,7 +95,7 @@ impl fmt::Display for Method {
 /// The method a run uses, and why (one line).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Choice {
-    /// [`Method::Dop853`], [`Method::Bdf`] or [`Method::Esdirk34`], never [`Method::Auto`].
+    /// A method other than [`Method::Auto`].
     pub method: Method,
     /// Why, e.g. "auto, not stiff: fastest rate 846 rad/s (…): DOP853 is stable only for steps below
     /// 0.00414 s, 24.2 per 0.1 s output interval (stiff above 100)".
@@ -94,11 +115,11 @@ pub fn choose(settings: &Integration, scales: &TimeScales) -> Choice {
     match settings.method {
         Method::Auto => {
             let method = if scales.is_stiff(dt_s) {
-                Method::Esdirk34
+                Method::Kvaerno5
             } else {
                 Method::Dop853
             };
-            let verdict = if method == Method::Esdirk34 {
+            let verdict = if method == Method::Kvaerno5 {
                 "stiff"
             } else {
                 "not stiff"

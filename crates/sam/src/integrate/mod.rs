@@ -6,9 +6,10 @@
 //! [`Control::stop`] becomes true (after a whole row). Its memory does not grow with the
 //! number of rows. Three methods implement it ([`Method`]): DOP853 ([`dop853`], explicit,
 //! order 8; its grid values meet the requested tolerance, `val_dense_output_meets_tolerance`)
-//! and two implicit methods of diffsol for stiff models ([`bdf`]): BDF (orders 1–5) and
-//! ESDIRK34 (order 3, L-stable); both agree with DOP853 to the tolerance asked for
-//! (`val_bdf`). `integration.method = "auto"` picks DOP853 or ESDIRK34 from the model's
+//! and three implicit methods in diffsol's drivers for stiff models ([`bdf`]): BDF (orders
+//! 1–5), ESDIRK34 (order 3, L-stable) and Kvaerno5 (order 5, L-stable, [`kvaerno5`]); all
+//! agree with DOP853 to the tolerance asked for (`val_bdf`). `integration.method = "auto"`
+//! picks DOP853 or Kvaerno5 from the model's
 //! fastest time scale ([`crate::time_scales`], [`choose`]).
 //!
 //! Entry points: [`integrate`] collects every row into a [`Trajectory`] (memory grows
@@ -22,6 +23,7 @@
 mod bdf;
 pub mod dop853;
 pub mod failure;
+mod kvaerno5;
 mod method;
 mod newton;
 
@@ -290,6 +292,7 @@ pub fn drive<E: Engine + ?Sized>(
     match choose(settings, &engine.time_scales()).method {
         Method::Bdf => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Bdf),
         Method::Esdirk34 => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Esdirk34),
+        Method::Kvaerno5 => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Kvaerno5),
         Method::Dop853 | Method::Auto => dop853::drive(engine, settings, control, on_grid),
     }
 }

@@ -45,11 +45,21 @@ struct Factor {
     perm: Perm<usize>,
 }
 
-/// BDF's linear solver for second-order systems (module documentation).
-#[derive(Default)]
-pub(crate) struct SecondOrderLu {
+/// The implicit methods' linear solver for second-order systems (module documentation).
+///
+/// With a stop flag ([`SecondOrderLu::stopped_by`]) it neither assembles nor factors a
+/// matrix, and refuses every solve, once the flag is up: the Newton iteration then fails at
+/// once, and so does the step, within a few cheap attempts, instead of finishing a step that
+/// may take seconds on a large model (a Jacobian of 2n products and an O(n³) LU).
+pub(crate) struct SecondOrderLu<'s> {
     matrix: Option<FaerMat<f64>>,
     factor: Option<Factor>,
+    /// The whole right-hand side and solution, reused by every solve.
+    vector: std::cell::RefCell<Vec<f64>>,
+    /// The right-hand side of the reduced system, reused by every solve.
+    scratch: std::cell::RefCell<Mat<f64>>,
+    /// Polled before each factorization and solve.
+    stop: Option<&'s (dyn Fn() -> bool + Sync)>,
 }
 
 /// The rows i of `a` equal to e_i − c e_σ(i) for one common c ≠ 0, with σ injective and
@@ -139,25 +149,29 @@ impl Factor {
         }
     }
 
-    /// x ← A⁻¹ x (or A⁻ᵀ x).
-    fn solve(&self, x: &mut [f64], transpose: bool) {
+    /// x ← A⁻¹ x (or A⁻ᵀ x), with `t` as the reduced right-hand side's storage.
+    fn solve(&self, x: &mut [f64], transpose: bool, t: &mut Mat<f64>) {
         let m = self.kept.len();
-        let mut t = Mat::from_fn(m, 1, |r, _| x[self.kept[r]]);
-        let b_e: Vec<f64> = self.eliminated.iter().map(|&(i, _)| x[i]).collect();
+        t.resize_with(m, 1, |r, _| x[self.kept[r]]);
+        for (r, &i) in self.kept.iter().enumerate() {
+            t[(r, 0)] = x[i];
+        }
         if transpose {
             // Ãᵀ y_K = b_K − A_EKᵀ b_E, with (A_EK)_{i,σ(i)} = −c.
-            for (e, &s) in self.partner.iter().enumerate() {
-                t[(s, 0)] += self.c * b_e[e];
+            for (&s, &(i, _)) in self.partner.iter().zip(&self.eliminated) {
+                t[(s, 0)] += self.c * x[i];
             }
         } else {
-            // Ã x_K = b_K − A_KE b_E.
-            for (e, &b) in b_e.iter().enumerate() {
-                if b != 0.0 {
-                    for r in 0..m {
-                        t[(r, 0)] -= self.coupling[(r, e)] * b;
-                    }
-                }
-            }
+            // Ã x_K = b_K − A_KE b_E: one dense column-major product.
+            let b_e = Mat::from_fn(self.eliminated.len(), 1, |e, _| x[self.eliminated[e].0]);
+            faer::linalg::matmul::matmul(
+                t.as_mut(),
+                faer::Accum::Add,
+                self.coupling.as_ref(),
+                b_e.as_ref(),
+                -1.0,
+                Par::Seq,
+            );
         }
         let par = Par::Seq;
         let scratch = solve::solve_in_place_scratch::<usize, f64>(m, 1, par);
@@ -184,17 +198,20 @@ impl Factor {
                 stack,
             );
         }
-        for (r, &i) in self.kept.iter().enumerate() {
-            x[i] = t[(r, 0)];
-        }
+        // x_E from b_E (still in x) before x_K is overwritten.
         for (e, &(i, j)) in self.eliminated.iter().enumerate() {
-            x[i] = if transpose {
+            x[i] += if transpose {
                 // y_E = b_E − A_KEᵀ y_K.
                 let col = self.coupling.col(e);
-                b_e[e] - (0..m).map(|r| col[r] * t[(r, 0)]).sum::<f64>()
+                -(0..m).map(|r| col[r] * t[(r, 0)]).sum::<f64>()
             } else {
-                b_e[e] + self.c * x[j]
+                // x_E = b_E + c x_σ(E); σ(i) is kept, its new value is in t.
+                self.c * t[(self.partner[e], 0)]
             };
+            debug_assert_eq!(self.kept[self.partner[e]], j);
+        }
+        for (r, &i) in self.kept.iter().enumerate() {
+            x[i] = t[(r, 0)];
         }
     }
 }
@@ -204,25 +221,64 @@ fn not_factored() -> LaError {
     LaError::Other("BDF's linear solve was asked for before its matrix was factored".into())
 }
 
-impl SecondOrderLu {
+impl Default for SecondOrderLu<'_> {
+    fn default() -> Self {
+        SecondOrderLu {
+            matrix: None,
+            factor: None,
+            vector: std::cell::RefCell::default(),
+            scratch: std::cell::RefCell::new(Mat::zeros(0, 1)),
+            stop: None,
+        }
+    }
+}
+
+/// Why a solve is refused after a stop.
+fn stopped() -> LaError {
+    LaError::Other("the run was asked to stop".into())
+}
+
+impl<'s> SecondOrderLu<'s> {
+    /// A solver that gives up once `stop()` is true (see the type's documentation).
+    pub(crate) fn stopped_by(stop: &'s (dyn Fn() -> bool + Sync)) -> SecondOrderLu<'s> {
+        SecondOrderLu {
+            stop: Some(stop),
+            ..SecondOrderLu::default()
+        }
+    }
+
+    /// Whether the stop flag is up.
+    fn is_stopped(&self) -> bool {
+        self.stop.is_some_and(|stop| stop())
+    }
+
     fn solve_impl(&self, x: &mut FaerVec<f64>, transpose: bool) -> Result<(), LaError> {
+        if self.is_stopped() {
+            return Err(stopped());
+        }
         let f = self.factor.as_ref().ok_or_else(not_factored)?;
-        let mut v: Vec<f64> = (0..x.len()).map(|i| x[i]).collect();
-        f.solve(&mut v, transpose);
-        for (i, vi) in v.into_iter().enumerate() {
+        let (mut v, mut t) = (self.vector.borrow_mut(), self.scratch.borrow_mut());
+        v.clear();
+        v.extend((0..x.len()).map(|i| x[i]));
+        f.solve(&mut v, transpose, &mut t);
+        for (i, &vi) in v.iter().enumerate() {
             x[i] = vi;
         }
         Ok(())
     }
 }
 
-impl LinearSolver<FaerMat<f64>> for SecondOrderLu {
+impl LinearSolver<FaerMat<f64>> for SecondOrderLu<'_> {
     fn set_linearisation<
         C: LaLinearOp<T = f64, V = FaerVec<f64>, M = FaerMat<f64>, C = FaerContext>,
     >(
         &mut self,
         op: &C,
     ) {
+        if self.is_stopped() {
+            self.factor = None;
+            return;
+        }
         let matrix = self.matrix.get_or_insert_with(|| {
             FaerMat::new_from_sparsity(op.nrows(), op.ncols(), None, *op.context())
         });
@@ -280,7 +336,7 @@ mod tests {
             let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.3).cos()).collect();
             for transpose in [false, true] {
                 let mut x = b.clone();
-                f.solve(&mut x, transpose);
+                f.solve(&mut x, transpose, &mut Mat::zeros(0, 1));
                 let op = if transpose {
                     m.transpose().to_owned()
                 } else {
