@@ -6,7 +6,7 @@ mod common;
 
 use common::{max_diff, run_linear, settings, system, with_line};
 use sam::error::IntegrationFailure;
-use sam::integrate::{drive, integrate_with, stream, Control, Flow};
+use sam::integrate::{drive, integrate_with, stream, Control, Flow, Integration, Method};
 use sam::linear::LinearModel;
 use sam::problems::NUTATION_DAMPER;
 use sam::SamError;
@@ -72,16 +72,18 @@ fn regress_step_budget_is_enforced() {
 
 #[test]
 fn regress_a_run_whose_steps_are_too_small_stops_early() {
-    // A spring of 5e10 N/m: steps of about 1e-4 s; 2000 s would take about 2·10⁷ steps.
+    // A spring of 5e10 N/m: DOP853's steps of about 1e-4 s; 2000 s would take about 2·10⁷
+    // steps. (Stiff at dt = 1 s, "auto" would take Kvaerno5, whose projection waits for a
+    // tenth of the budget: `regress_an_implicit_stiff_start_is_not_projected` below.)
     let s = system(&with_line(NUTATION_DAMPER, "sigma", "5e10"));
     let mut progress = |_| {};
     let mut control = Control::new(&mut progress);
     control.max_steps = 1_000_000;
-    let err = integrate_with(
-        &LinearModel::new(&s),
-        &settings(2000.0, 1.0, 1e-9, 1e-11),
-        &mut control,
-    )
+    let dop853 = Integration {
+        method: Method::Dop853,
+        ..settings(2000.0, 1.0, 1e-9, 1e-11)
+    };
+    let err = integrate_with(&LinearModel::new(&s), &dop853, &mut control)
     .expect_err("too many steps");
     let message = err.to_string();
     match err {
@@ -101,6 +103,32 @@ fn regress_a_run_whose_steps_are_too_small_stops_early() {
         other => panic!("{other}"),
     }
     assert!(message.contains("a larger dt does not help"), "{message}");
+}
+
+/// A stiff start is a transient for an L-stable method: with a spring of 5e16 N/m
+/// (3.1e7 rad/s), at the example's tolerances, Kvaerno5 ("auto") resolves the mode excited at t = 0 for its first
+/// millisecond (about 37,500 steps, a pace that projects to 10¹¹ steps over 2000 s) and
+/// then takes about 30 steps a second. Projected after DOP853's 20,000 steps the run was
+/// stopped at t = 0.0004 s; the implicit drivers project only after a tenth of the budget,
+/// and the run ends (20 s here, about 38,000 steps) with its rows on the grid.
+#[test]
+fn regress_an_implicit_stiff_start_is_not_projected() {
+    let s = system(&with_line(NUTATION_DAMPER, "sigma", "5e16"));
+    let settings = settings(20.0, 1.0, 1e-9, 1e-11);
+    assert_eq!(
+        sam::integrate::choose(&settings, &sam::time_scales::TimeScales::of(&s)).method,
+        Method::Kvaerno5
+    );
+    let mut progress = |_| {};
+    let mut control = Control::new(&mut progress);
+    let trajectory =
+        integrate_with(&LinearModel::new(&s), &settings, &mut control).expect("the run ends");
+    assert_eq!(trajectory.rows.len(), 21);
+    let steps = trajectory.accepted_steps + trajectory.rejected_steps;
+    assert!(
+        steps > sam::integrate::dop853::PROJECTION_MIN_STEPS && steps < 100_000,
+        "{steps} steps"
+    );
 }
 
 #[test]

@@ -34,8 +34,9 @@
 //! and inside each one, by every right-hand side, Jacobian product, factorization and linear
 //! solve (a stopped run's evaluations fail at once, and the step with them, so a signal acts
 //! within one evaluation, not after a whole step with its Jacobian and LU); and the step budget `max_steps` (accepted + rejected steps, rejected = error-test and
-//! Newton failures), with the same projection as DOP853's
-//! ([`IntegrationFailure::StepsTooSmall`]).
+//! Newton failures), with DOP853's projection ([`IntegrationFailure::StepsTooSmall`]) made
+//! only after a tenth of the budget ([`projection_min_steps`]: a stiff start is a
+//! transient for an implicit method).
 
 use super::newton::SecondOrderLu;
 use super::{Control, Flow, Integration, OnGrid, Stats};
@@ -287,10 +288,25 @@ where
                 },
             ));
         }
-        if let Some(f) = super::dop853::too_small(steps, t, settings, control.max_steps) {
+        let min_steps = projection_min_steps(control.max_steps);
+        if let Some(f) = super::dop853::too_small(steps, t, settings, control.max_steps, min_steps)
+        {
             return Err(plain(t, f));
         }
     }
+}
+
+/// Steps an implicit run takes before its pace is projected to t_end
+/// ([`IntegrationFailure::StepsTooSmall`]): a tenth of its budget, not DOP853's
+/// [`super::dop853::PROJECTION_MIN_STEPS`]. An explicit method's pace is set by the fastest
+/// mode from the first step to the last; an implicit one's is not, but while a stiff mode
+/// excited at t = 0 decays, its steps resolve it, and then grow by orders of magnitude. On
+/// the paper's example with a spring of 5e16 N/m (3.1e7 rad/s) Kvaerno5 takes 37,500 steps
+/// in the first millisecond and then about 30 a second, ESDIRK34 2.3 million in the first
+/// 10 ms and then few (measured): projected after 20,000 steps, both would be stopped at
+/// t ≈ 0.4 ms although they end well within the budget.
+fn projection_min_steps(budget: u64) -> u64 {
+    (budget / 10).max(super::dop853::PROJECTION_MIN_STEPS)
 }
 
 /// A failure of an implicit solver at `t_s`, in sam's terms where there are some.

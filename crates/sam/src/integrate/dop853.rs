@@ -244,7 +244,7 @@ where
                             },
                         ));
                     }
-                    if let Some(f) = too_small(steps, x, settings, budget) {
+                    if let Some(f) = too_small(steps, x, settings, budget, PROJECTION_MIN_STEPS) {
                         return Err(failure(x, f));
                     }
                 }
@@ -281,14 +281,16 @@ where
 }
 
 /// A run that, at the pace of its `steps` so far up to `t_s`, would need more than
-/// `budget` steps to reach t_end.
+/// `budget` steps to reach t_end; not judged before `min_steps` steps
+/// ([`PROJECTION_MIN_STEPS`] for DOP853).
 pub(super) fn too_small(
     steps: u64,
     t_s: f64,
     settings: &Integration,
     budget: u64,
+    min_steps: u64,
 ) -> Option<IntegrationFailure> {
-    if steps < PROJECTION_MIN_STEPS || budget == u64::MAX {
+    if steps < min_steps || budget == u64::MAX {
         return None;
     }
     let projected = steps as f64 * settings.t_end_s / t_s.max(f64::MIN_POSITIVE);
