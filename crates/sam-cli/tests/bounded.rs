@@ -195,11 +195,29 @@ fn err_check_warns_of_a_negative_spring_and_says_whether_run_refuses_it() {
 #[test]
 fn regress_the_stiff_spring_stays_refused_by_the_step_estimate_not_the_divergence() {
     // σ = 5e16 N/m is a minimum of V (absurdly stiff, not unstable): the step estimate
-    // refuses it (err_stiff_spring_… above), and check has no divergence warning.
+    // refuses it for DOP853 (err_stiff_spring_… above), and check has no divergence warning.
     let dir = tempfile::tempdir().expect("tempdir");
     variant(dir.path(), "stiff.toml", "sigma = 52.748 ", "sigma = 5e16 ");
     let out = sam(&["check", "stiff.toml"], dir.path());
     assert!(out.status.success());
     assert!(text(&out.stdout).contains("check            OK: ready to integrate"));
     assert!(!text(&out.stderr).contains("no minimum"));
+}
+
+#[test]
+fn regress_stiff_spring_runs_with_the_l_stable_method_auto_takes() {
+    // #8 item 5: the estimate is that of the method the run uses. "auto" takes Kvaerno5 for
+    // σ = 5e16 N/m, which no mode limits: not refused with DOP853's 1.79e10 stability-forced
+    // steps, and the run (its stiff first millisecond included) ends within the budget.
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(dir.path(), "stiff.toml", "sigma = 52.748 ", "sigma = 5e16 ");
+    let out = sam(
+        &["run", "stiff.toml", "--t-end", "20", "-o", "out.csv"],
+        dir.path(),
+    );
+    let stdout = text(&out.stdout);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(stdout.contains("kvaerno5 (auto, stiff"), "{stdout}");
+    let table = std::fs::read_to_string(dir.path().join("out.csv")).expect("table");
+    assert_eq!(table.lines().count(), 22, "header and rows t = 0..20 s");
 }

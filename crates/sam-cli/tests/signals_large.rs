@@ -1,9 +1,12 @@
-//! A signal acts within about a second on a slow model: SIGTERM really sent to a child
-//! `sam run examples/large_boom.toml` (n = 1000, Kvaerno5) while its first step evaluates
-//! a Jacobian of 2n dual products and factors an LU. The implicit drivers poll the stop
-//! flag in every right-hand side, Jacobian product, factorization and solve, so the run
-//! stops within one of them instead of after a whole step (or, as before, after a whole
-//! output row: minutes on this model).
+//! A signal acts within seconds on a slow model: SIGTERM really sent to a child
+//! `sam run examples/large_boom.toml` (n = 1000, Kvaerno5) soon after its table appears,
+//! while it sets up and takes its first steps (a Jacobian of 2n + 4 dual products and an
+//! LU each time the Newton matrix is refreshed). It exits with 143 and keeps the partial
+//! table. Measured: 0.35 s from SIGTERM to exit when sent 3 s after the table appeared,
+//! 2.3 s when sent after 0.3 s, during the set-up before the first step, which does not
+//! poll the flag. That the implicit methods poll it inside each step (every right-hand side,
+//! Jacobian product, factorization and solve) is proven by counting evaluations:
+//! `integrate_bounds::regress_the_implicit_methods_poll_the_stop_flag_in_every_evaluation`.
 
 mod common;
 

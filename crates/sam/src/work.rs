@@ -10,8 +10,8 @@
 //! numbers unless the user insists (`--force`).
 //!
 //! Policy (docs/output.md): a run is refused before any work when it would write more
-//! than [`MAX_ROWS`] rows, or when stability alone would force DOP853 into more than
-//! [`MAX_STEPS`] steps (the step budget, [`crate::integrate::DEFAULT_MAX_STEPS`]). With
+//! than [`MAX_ROWS`] rows, or when the fewest steps of its method (above) are more than
+//! [`MAX_STEPS`] (the step budget, [`crate::integrate::DEFAULT_MAX_STEPS`]). With
 //! `--force` both limits and the step budget are lifted. The
 //! settings' own hard limit, [`crate::integrate::MAX_GRID_ROWS`], holds even then.
 //!
@@ -29,7 +29,7 @@ use crate::time_scales::TimeScales;
 /// Most rows written without `--force` (about 5 GB of table for a few coordinates).
 pub const MAX_ROWS: u64 = 20_000_000;
 
-/// Most stability-forced DOP853 steps accepted without `--force`: the step budget.
+/// Most steps a run's estimate may need without `--force`: the step budget.
 pub const MAX_STEPS: u64 = DEFAULT_MAX_STEPS;
 
 /// Most cases in one sweep shard without `--force`: the finished table is sorted in
@@ -280,21 +280,26 @@ impl Estimate {
             });
         }
         if self.min_steps > MAX_STEPS as f64 {
-            let reason = if l_stable(settings, &self.scales) {
-                format!(
-                    "{} takes at least one step per radian the body turns, at {} rad/s",
-                    crate::integrate::choose(settings, &self.scales).method,
-                    crate::units::num(self.scales.spin_rad_s, 3)
-                )
-            } else {
-                self.scales.reason(settings.dt_s)
-            };
             return Err(WorkError::TooManySteps {
                 min_steps: self.min_steps,
-                reason,
+                reason: self.steps_reason(settings),
             });
         }
         Ok(())
+    }
+
+    /// What sets [`Estimate::min_steps`] for the method the run uses: the fastest time
+    /// scale against DOP853's stability (and BDF's), or the spin for an L-stable method.
+    pub fn steps_reason(&self, settings: &Integration) -> String {
+        if l_stable(settings, &self.scales) {
+            format!(
+                "{} takes at least one step per radian the body turns, at {} rad/s",
+                crate::integrate::choose(settings, &self.scales).method,
+                crate::units::num(self.scales.spin_rad_s, 3)
+            )
+        } else {
+            self.scales.reason(settings.dt_s)
+        }
     }
 
     /// The warning for a run that diverges from q = 0 but not absurdly (refused ones are
@@ -353,7 +358,8 @@ mod tests {
     /// The paper's example with a spring of 5e16 N/m (a mode of 3.1e7 rad/s): DOP853 would
     /// need 1.8e10 steps for stability and is refused; "auto" takes Kvaerno5, which no mode
     /// limits, so the estimate is one step per radian of spin (2000 s at √1.01 rad/s) and
-    /// the run is accepted. Over 10¹² s even Kvaerno5 is refused, with its own reason.
+    /// the run is accepted, as with `--method esdirk34` (the reviewer's case, refused with
+    /// DOP853's numbers before). Over 10¹² s even Kvaerno5 is refused, with its own reason.
     #[test]
     fn regress_stiff_run_is_estimated_for_the_method_it_uses() {
         let text = crate::problems::NUTATION_DAMPER.replace("sigma = 52.748 ", "sigma = 5e16 ");
@@ -364,6 +370,13 @@ mod tests {
         let turned = 2000.0 * 1.01f64.sqrt();
         assert!((e.min_steps - turned).abs() < 1e-9 * turned, "{e:?}");
         assert!(e.check(&auto, false).is_ok());
+        let esdirk34 = Integration {
+            method: Method::Esdirk34,
+            ..auto
+        };
+        let e = Estimate::of(&system, &esdirk34);
+        assert!((e.min_steps - turned).abs() < 1e-9 * turned, "{e:?}");
+        assert!(e.check(&esdirk34, false).is_ok());
 
         let dop = Integration {
             method: Method::Dop853,

@@ -83,8 +83,8 @@ fn regress_a_run_whose_steps_are_too_small_stops_early() {
         method: Method::Dop853,
         ..settings(2000.0, 1.0, 1e-9, 1e-11)
     };
-    let err = integrate_with(&LinearModel::new(&s), &dop853, &mut control)
-    .expect_err("too many steps");
+    let err =
+        integrate_with(&LinearModel::new(&s), &dop853, &mut control).expect_err("too many steps");
     let message = err.to_string();
     match err {
         SamError::Integration {
@@ -159,6 +159,43 @@ fn regress_the_stop_flag_ends_the_run_after_a_whole_row() {
     assert!(last > 1.0 && last < 1999.0, "{last}");
     for (k, t) in times.iter().enumerate() {
         assert_eq!(*t, k as f64 * 0.01);
+    }
+}
+
+/// #8 item 4: the implicit methods poll the stop flag inside each step, in every
+/// right-hand side, Jacobian product, factorization and solve, so no evaluation starts
+/// after it goes up (here at its 2000th poll): the run has done at most 2000 evaluations.
+/// Polled only after each step, as before, the flag would go up after 2000 steps of 7
+/// stages with their Newton iterations (tens of thousands of evaluations), and a step of a
+/// large model (a Jacobian of 2n + 4 products and an LU) would run to its end.
+#[test]
+fn regress_the_implicit_methods_poll_the_stop_flag_in_every_evaluation() {
+    let s = system(NUTATION_DAMPER);
+    for method in [Method::Kvaerno5, Method::Esdirk34, Method::Bdf] {
+        let polls = AtomicU64::new(0);
+        let stop = || polls.fetch_add(1, Ordering::Relaxed) >= 2000;
+        let mut progress = |_| {};
+        let mut control = Control {
+            max_steps: u64::MAX,
+            stop: &stop,
+            progress: &mut progress,
+        };
+        let run = Integration {
+            method,
+            ..settings(2000.0, 1.0, 1e-10, 1e-12)
+        };
+        let mut rows = 0;
+        let stats = stream(&LinearModel::new(&s), &run, &mut control, &mut |_| {
+            rows += 1;
+            Ok(Flow::Continue)
+        })
+        .expect("stopped, not failed");
+        assert_eq!(stats.rows, rows, "{method}");
+        assert_eq!(stats.stopped_at_s, Some((rows - 1) as f64), "{method}");
+        assert!(
+            stats.evaluations <= 2000 && stats.evaluations > 500,
+            "{method}: {stats:?}"
+        );
     }
 }
 

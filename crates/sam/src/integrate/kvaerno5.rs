@@ -154,7 +154,12 @@ mod tests {
             (5, "Σb·c·AAc", dot(b, &product(&c, &aac)), 1.0 / 30.0),
             (5, "Σb(Ac)²", dot(b, &product(&ac, &ac)), 1.0 / 20.0),
             (5, "ΣbAc³", dot(b, &times(&a, &c3)), 1.0 / 20.0),
-            (5, "ΣbA(c·Ac)", dot(b, &times(&a, &product(&c, &ac))), 1.0 / 40.0),
+            (
+                5,
+                "ΣbA(c·Ac)",
+                dot(b, &times(&a, &product(&c, &ac))),
+                1.0 / 40.0,
+            ),
             (5, "ΣbAAc²", dot(b, &times(&a, &ac2)), 1.0 / 60.0),
             (5, "ΣbAAAc", dot(b, &times(&a, &aac)), 1.0 / 120.0),
         ];
@@ -201,10 +206,21 @@ mod tests {
     fn val_kvaerno5_order_conditions() {
         let (a, c) = (butcher(), nodes());
         let (b, b_hat) = weights();
-        assert_eq!((c[0], c[STAGES - 2], c[STAGES - 1]), (0.0, 1.0, 1.0), "{c:?}");
+        assert_eq!(
+            (c[0], c[STAGES - 2], c[STAGES - 1]),
+            (0.0, 1.0, 1.0),
+            "{c:?}"
+        );
         for (i, row) in a.iter().enumerate() {
-            assert!(row[i + 1..].iter().all(|&x| x == 0.0), "A not lower triangular");
-            assert_eq!(row[i], if i == 0 { 0.0 } else { GAMMA }, "diagonal of row {i}");
+            assert!(
+                row[i + 1..].iter().all(|&x| x == 0.0),
+                "A not lower triangular"
+            );
+            assert_eq!(
+                row[i],
+                if i == 0 { 0.0 } else { GAMMA },
+                "diagonal of row {i}"
+            );
         }
         assert_eq!(b, a[STAGES - 1], "stiffly accurate");
         for (name, weights, order) in [("b", &b, 5), ("b̂", &b_hat, 4)] {
@@ -224,8 +240,14 @@ mod tests {
         assert!(missed > 1e-4, "b̂ is of order 5 ({missed:e})");
 
         let at_infinity = stages_at_infinity();
-        assert!(at_infinity[STAGES - 1].abs() < 1e-14, "R(∞) = {at_infinity:?}");
-        assert!((at_infinity[STAGES - 2] + 0.748_298).abs() < 1e-6, "R̂(∞) {at_infinity:?}");
+        assert!(
+            at_infinity[STAGES - 1].abs() < 1e-14,
+            "R(∞) = {at_infinity:?}"
+        );
+        assert!(
+            (at_infinity[STAGES - 2] + 0.748_298).abs() < 1e-6,
+            "R̂(∞) {at_infinity:?}"
+        );
         // Far along the negative axis R tends to 0 (and R̂ to −0.748) as the limit says
         // (both approach it like 1/|z|).
         let far = Complex::new(-1e8, 0.0);

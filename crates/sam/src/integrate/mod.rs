@@ -240,7 +240,9 @@ pub struct Control<'a> {
     /// Most integrator steps (accepted + rejected) before the run fails with a clear
     /// message; `u64::MAX` is no limit.
     pub max_steps: u64,
-    /// Polled after every step; `true` stops the run after the last whole row.
+    /// Polled after every step, and by the implicit methods inside each step too (by every
+    /// right-hand side, Jacobian product, factorization and solve: [`bdf`]); `true` stops
+    /// the run after the last whole row.
     pub stop: &'a (dyn Fn() -> bool + Sync),
     /// Told the time reached after each step (progress bars).
     pub progress: &'a mut dyn FnMut(f64),

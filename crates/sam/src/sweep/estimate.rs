@@ -47,7 +47,7 @@ impl SweepPlan {
             e.table_bytes_per_case = e.table_bytes_per_case.max(one.table_bytes);
             if e.stiffest.is_none() || one.min_steps > e.min_steps_per_case {
                 e.min_steps_per_case = one.min_steps;
-                e.stiffest = Some((index, one.scales.reason(settings.dt_s)));
+                e.stiffest = Some((index, one.steps_reason(settings)));
             }
         }
         e
