@@ -45,9 +45,11 @@ def test_err_too_many_steps_as_cli(sam_bin, tmp_path):
     path = tmp_path / "stiff.toml"
     path.write_text(PAPER_TEXT.replace("sigma = 52.748 ", "sigma = 5e16 ", 1))
     system = sam.System.from_file(path)
+    # DOP853's steps are bounded by the 3.1e7 rad/s mode; "auto" would take Kvaerno5,
+    # which no mode limits, and run it.
     with pytest.raises(sam.WorkError) as info:
-        system.run()
-    cli = cli_error(sam_bin, "run", str(path), "-o", str(tmp_path / "s.csv"))
+        system.run(method="dop853")
+    cli = cli_error(sam_bin, "run", str(path), "-o", str(tmp_path / "s.csv"), "--method", "dop853")
     assert str(info.value) == cli.replace("--force", "force=True")
     assert info.value.min_steps > 1e8
     assert "insist with force=True" in str(info.value)

@@ -41,11 +41,14 @@ fn err_a_sweep_of_absurd_cases_is_refused_with_its_numbers_unless_forced() {
             && err.contains("needs --force"),
         "{err}"
     );
-    // A stiff spring: the steps, with the case and the time scale that forces them.
+    // A stiff spring under DOP853: the steps, with the case and the time scale that forces
+    // them ("auto" takes Kvaerno5 for that case, which no mode limits: sam::work).
     let dir = setup("system = \"system.toml\"\nt_end = 2000.0\n[vary]\nsigma = [50.0, 5e16]\n");
-    let err = refused(dir.path(), &[]);
+    let err = refused(dir.path(), &["--method", "dop853"]);
     assert!(
-        err.contains("sweep.toml: case 1 would take at least") && err.contains("--force"),
+        err.contains("sweep.toml: case 1 would take at least")
+            && err.contains("DOP853 is stable only for steps below")
+            && err.contains("--force"),
         "{err}"
     );
     // Too many cases for one table.
