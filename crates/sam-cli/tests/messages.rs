@@ -75,7 +75,14 @@ fn stiff(dir: &Path) {
 fn regress_long_messages_fold_at_80_columns_on_a_terminal_only() {
     let dir = tempfile::tempdir().unwrap();
     stiff(dir.path());
-    let piped = text(&sam_fails(&["run", "stiff.toml", "-q"], dir.path()).stderr);
+    // DOP853's refusal (a long message); "auto" takes Kvaerno5 there and runs it.
+    let piped = text(
+        &sam_fails(
+            &["run", "stiff.toml", "-q", "--method", "dop853"],
+            dir.path(),
+        )
+        .stderr,
+    );
     assert!(
         piped.starts_with("error: stiff.toml: the run would take at least")
             && piped.lines().count() == 1
@@ -87,7 +94,7 @@ fn regress_long_messages_fold_at_80_columns_on_a_terminal_only() {
         return;
     }
     let cmd = format!(
-        "stty cols 80 rows 24; {} run stiff.toml -q",
+        "stty cols 80 rows 24; {} run stiff.toml -q --method dop853",
         env!("CARGO_BIN_EXE_sam")
     );
     let out = Command::new("/usr/bin/script")
