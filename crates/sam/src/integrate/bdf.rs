@@ -119,6 +119,19 @@ pub(crate) fn drive<E: Engine + ?Sized>(
     on_grid: &mut OnGrid<'_>,
     method: Implicit,
 ) -> Result<Stats> {
+    drive_with(engine, settings, control, on_grid, method, false)
+}
+
+/// [`drive`], with the Newton matrix always factored by the dense LU when `dense_only`
+/// (the structured factor otherwise decides, [`super::structured_lu`]).
+pub(crate) fn drive_with<E: Engine + ?Sized>(
+    engine: &E,
+    settings: &Integration,
+    control: &mut Control<'_>,
+    on_grid: &mut OnGrid<'_>,
+    method: Implicit,
+    dense_only: bool,
+) -> Result<Stats> {
     let last = super::dop853::last_row(settings);
     let y0 = engine.initial_state();
     let dim = y0.len();
@@ -171,6 +184,7 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         evaluations: &evaluations,
         jacobians: &jacobians,
     };
+    let solver = || SecondOrderLu::stopped_by(stop).dense_only(dense_only);
     match method {
         Implicit::Esdirk34 | Implicit::Kvaerno5 => {
             let tableau = if method == Implicit::Kvaerno5 {
@@ -180,8 +194,7 @@ pub(crate) fn drive<E: Engine + ?Sized>(
             };
             let state = problem.rk_state(&tableau).map_err(|e| failure(0.0, &e))?;
             let mut solver: Sdirk<'_, _, SecondOrderLu<'_>> =
-                Sdirk::new(&problem, state, tableau, SecondOrderLu::stopped_by(stop))
-                    .map_err(|e| failure(0.0, &e))?;
+                Sdirk::new(&problem, state, tableau, solver()).map_err(|e| failure(0.0, &e))?;
             // sam's own budget (Control::max_steps) bounds the run, not diffsol's.
             solver.config_mut().maximum_number_timesteps = usize::MAX;
             step_through(solver, settings, control, on_grid, &count, stats)
@@ -191,8 +204,7 @@ pub(crate) fn drive<E: Engine + ?Sized>(
                 .bdf_state::<SecondOrderLu>()
                 .map_err(|e| failure(0.0, &e))?;
             let mut solver: Bdf<'_, _, SecondOrderLu<'_>> =
-                Bdf::new(&problem, state, SecondOrderLu::stopped_by(stop))
-                    .map_err(|e| failure(0.0, &e))?;
+                Bdf::new(&problem, state, solver()).map_err(|e| failure(0.0, &e))?;
             // sam's own budget (Control::max_steps) bounds the run, not diffsol's default of 5000.
             solver.config_mut().maximum_number_timesteps = usize::MAX;
             step_through(solver, settings, control, on_grid, &count, stats)
@@ -235,6 +247,7 @@ where
         stats.evaluations = count.evaluations.get();
         stats.jacobian_evaluations = (count.jacobians)();
         stats.lu_factorizations = s.number_of_linear_solver_setups as u64;
+        stats.newton_iterations = s.number_of_nonlinear_solver_iterations as u64;
     };
     loop {
         let t_before = solver.state().t;

@@ -122,6 +122,7 @@ impl Counts {
             accepted_steps: self.accepted.get(),
             rejected_steps: self.rejected + rejected_now,
             lu_factorizations: 0,
+            newton_iterations: 0,
             stopped_at_s: None,
         }
     }

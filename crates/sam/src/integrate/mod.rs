@@ -26,6 +26,7 @@ pub mod failure;
 mod kvaerno5;
 mod method;
 mod newton;
+mod structured_lu;
 
 use crate::engine::{Engine, Model, Row};
 #[cfg(doc)]
@@ -274,6 +275,8 @@ pub struct Stats {
     pub rejected_steps: u64,
     /// LU factorizations of the Newton iteration matrix (implicit methods; 0 for DOP853).
     pub lu_factorizations: u64,
+    /// Newton iterations over all implicit stages (implicit methods; 0 for DOP853).
+    pub newton_iterations: u64,
     /// Set if [`Control::stop`] ended the run: time of the last row handed on, s.
     pub stopped_at_s: Option<f64>,
 }

@@ -28,6 +28,8 @@ use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::Perm;
 use faer::{Conj, Mat, Par};
 
+use super::structured_lu::{self, StructuredLu};
+
 /// The factored, reduced iteration matrix.
 struct Factor {
     /// c of the eliminated rows (A_{i,σ(i)} = −c).
@@ -43,6 +45,9 @@ struct Factor {
     /// LU of Ã, packed (L unit lower, U upper).
     lu: Mat<f64>,
     perm: Perm<usize>,
+    /// The banded-plus-low-rank approximation of Ã and A_KE of a large nodal model, used
+    /// instead of `lu` and `coupling` when present ([`super::structured_lu`]).
+    structured: Option<StructuredLu>,
 }
 
 /// The implicit methods' linear solver for second-order systems (module documentation).
@@ -60,6 +65,9 @@ pub(crate) struct SecondOrderLu<'s> {
     scratch: std::cell::RefCell<Mat<f64>>,
     /// Polled before each factorization and solve.
     stop: Option<&'s (dyn Fn() -> bool + Sync)>,
+    /// Whether a large banded Ã may be factored approximately ([`super::structured_lu`]);
+    /// `false`: always the dense LU.
+    structured: bool,
 }
 
 /// The rows i of `a` equal to e_i − c e_σ(i) for one common c ≠ 0, with σ injective and
@@ -102,8 +110,8 @@ fn second_order_rows(a: faer::MatRef<'_, f64>) -> (Vec<(usize, usize)>, f64) {
 }
 
 impl Factor {
-    /// Reduces and factors `a`.
-    fn new(a: faer::MatRef<'_, f64>) -> Factor {
+    /// Reduces and factors `a`, by the structured factor where that pays and `structured`.
+    fn new(a: faer::MatRef<'_, f64>, structured: bool) -> Factor {
         let n = a.nrows();
         let (eliminated, c) = second_order_rows(a);
         let mut is_eliminated = vec![false; n];
@@ -123,6 +131,26 @@ impl Factor {
         for (e, &s) in partner.iter().enumerate() {
             for r in 0..m {
                 reduced[(r, s)] += c * coupling[(r, e)];
+            }
+        }
+        let structured = structured
+            .then(|| StructuredLu::try_new(reduced.as_ref(), coupling.as_ref(), &partner))
+            .flatten();
+        if let Some(s) = structured {
+            let f = Factor {
+                c,
+                eliminated: eliminated.clone(),
+                kept: kept.clone(),
+                partner: partner.clone(),
+                coupling: Mat::zeros(0, 0),
+                lu: Mat::zeros(0, 0),
+                perm: Perm::new_checked(Box::new([]), Box::new([]), 0),
+                structured: Some(s),
+            };
+            // Newton's contraction from the approximation, on the whole A.
+            let rho = structured_lu::contraction(a, &|x| f.solve(x, false, &mut Mat::zeros(0, 1)));
+            if rho <= structured_lu::ACCEPTED {
+                return f;
             }
         }
         let mut fwd = vec![0_usize; m];
@@ -146,11 +174,46 @@ impl Factor {
             coupling,
             lu: reduced,
             perm: Perm::new_checked(fwd.into_boxed_slice(), bwd.into_boxed_slice(), m),
+            structured: None,
+        }
+    }
+
+    /// [`Factor::solve`] by the structured factor `s`: the same elimination, with A_KE and
+    /// Ã⁻¹ applied in their compressed forms.
+    fn solve_structured(&self, s: &StructuredLu, x: &mut [f64], transpose: bool) {
+        let mut t: Vec<f64> = self.kept.iter().map(|&i| x[i]).collect();
+        let b_e: Vec<f64> = self.eliminated.iter().map(|&(i, _)| x[i]).collect();
+        if transpose {
+            for (&p, &b) in self.partner.iter().zip(&b_e) {
+                t[p] += self.c * b;
+            }
+        } else {
+            s.subtract_coupling(&b_e, &mut t);
+        }
+        s.solve(&mut t, transpose);
+        let ct = if transpose {
+            s.coupling_transpose(&t)
+        } else {
+            Vec::new()
+        };
+        for (e, &(i, _)) in self.eliminated.iter().enumerate() {
+            x[i] = if transpose {
+                b_e[e] - ct[e]
+            } else {
+                b_e[e] + self.c * t[self.partner[e]]
+            };
+        }
+        for (r, &i) in self.kept.iter().enumerate() {
+            x[i] = t[r];
         }
     }
 
     /// x ← A⁻¹ x (or A⁻ᵀ x), with `t` as the reduced right-hand side's storage.
     fn solve(&self, x: &mut [f64], transpose: bool, t: &mut Mat<f64>) {
+        if let Some(s) = &self.structured {
+            self.solve_structured(s, x, transpose);
+            return;
+        }
         let m = self.kept.len();
         t.resize_with(m, 1, |r, _| x[self.kept[r]]);
         for (r, &i) in self.kept.iter().enumerate() {
@@ -229,6 +292,7 @@ impl Default for SecondOrderLu<'_> {
             vector: std::cell::RefCell::default(),
             scratch: std::cell::RefCell::new(Mat::zeros(0, 1)),
             stop: None,
+            structured: true,
         }
     }
 }
@@ -244,6 +308,14 @@ impl<'s> SecondOrderLu<'s> {
         SecondOrderLu {
             stop: Some(stop),
             ..SecondOrderLu::default()
+        }
+    }
+
+    /// The same solver, always by the dense LU when `dense` (for comparisons).
+    pub(crate) fn dense_only(self, dense: bool) -> SecondOrderLu<'s> {
+        SecondOrderLu {
+            structured: !dense,
+            ..self
         }
     }
 
@@ -283,7 +355,7 @@ impl LinearSolver<FaerMat<f64>> for SecondOrderLu<'_> {
             FaerMat::new_from_sparsity(op.nrows(), op.ncols(), None, *op.context())
         });
         op.matrix_inplace(matrix);
-        self.factor = Some(Factor::new(matrix.inner().as_ref()));
+        self.factor = Some(Factor::new(matrix.inner().as_ref(), self.structured));
     }
 
     fn set_sparsity<C: LaLinearOp<T = f64, V = FaerVec<f64>, M = FaerMat<f64>, C = FaerContext>>(
@@ -331,7 +403,7 @@ mod tests {
         });
         let general = Mat::from_fn(dim, dim, |i, j| a[(i, j)] + 0.01 * pseudo(j, i));
         for (m, eliminated) in [(&a, n), (&general, 0)] {
-            let f = Factor::new(m.as_ref());
+            let f = Factor::new(m.as_ref(), false);
             assert_eq!(f.eliminated.len(), eliminated);
             let b: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.3).cos()).collect();
             for transpose in [false, true] {
