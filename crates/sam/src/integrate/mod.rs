@@ -20,6 +20,7 @@
 //! are so small that it would (projected from the steps so far), stops with an
 //! [`IntegrationFailure`] that says so.
 
+mod band_lu;
 mod bdf;
 pub mod dop853;
 pub mod failure;

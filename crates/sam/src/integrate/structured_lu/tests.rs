@@ -2,8 +2,9 @@
 //! the Newton matrix of a generated nodal boom (`crate::problems::boom`), and whole implicit
 //! runs of that boom with the structured and the dense path side by side.
 
-use super::{contraction, BandLu, StructuredLu};
+use super::{contraction, StructuredLu};
 use crate::engine::Engine;
+use crate::integrate::band_lu::BandLu;
 use crate::integrate::bdf::{drive_with, Implicit};
 use crate::integrate::{Control, Flow, Integration, Method};
 use crate::linear::LinearModel;
