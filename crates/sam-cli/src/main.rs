@@ -125,7 +125,6 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
         [&tables[0], &tables[1]],
         args.threshold,
         &mut control,
-        args.plot.is_some(),
     );
     drop(progress);
     let pair = pair?;
@@ -156,13 +155,14 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     );
     println!("{}", sam::summary::method_line(&method));
     if let Some(p) = &args.plot {
-        let (linear, exact) = (pair.kept_rows(0), pair.kept_rows(1));
-        let overlay = sam::plot::Overlay {
-            linear: &linear,
-            exact: &exact,
-            threshold_deg: c.threshold_deg,
-        };
-        let fig = sam::plot::compare_figure(system.title(), system.date(), overlay, names, &units);
+        let fig = sam::plot::compare_figure_of_tables(
+            system.title(),
+            system.date(),
+            [&pair.tables[0], &pair.tables[1]],
+            &pair.table_stats(),
+            c.threshold_deg,
+            &units,
+        )?;
         sam::plot::write_figure(&fig, p)?;
         println!("plot             {}", p.display());
     }

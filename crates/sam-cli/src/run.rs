@@ -1,6 +1,6 @@
 //! `sam run`: the table streamed to `OUT.csv.partial` and renamed when complete, the
-//! summary computed row by row, thinned rows for the plot, and SIGINT/SIGTERM stopping
-//! the run at a whole row (see [`crate::signals`]).
+//! summary computed row by row, the plot drawn from the table once it is written, and
+//! SIGINT/SIGTERM stopping the run at a whole row (see [`crate::signals`]).
 
 use crate::args::{Model, RunArgs};
 use crate::signals::{Interrupted, Signals};
@@ -66,7 +66,6 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         &settings,
         &out,
         &mut control,
-        args.plot.is_some(),
     );
     drop(progress);
     let run = run?;
@@ -92,7 +91,7 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
             stop: &stop,
             progress: &mut quiet,
         };
-        let rigid = sam::run::rigid_body_kept(&system, &mut control)?;
+        let rigid = sam::run::rigid_body_alpha(&system, &mut control)?;
         if let Some((signal, code)) = signals.received() {
             return Err(Interrupted {
                 code,
@@ -103,15 +102,20 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
             }
             .into());
         }
-        let fig = sam::plot::run_figure(
+        // Drawn from the table just written, read once (its rows and peaks are known).
+        let stats = sam::plot::TableStats {
+            rows: run.stats.rows,
+            peaks: run.summary.q_max_abs.clone(),
+        };
+        let fig = sam::plot::run_figure_of_table(
             system.title(),
             system.date(),
-            &run.kept,
-            system.coordinates(),
+            &run.table,
+            &stats,
             &units(&system),
             model,
-            Some(&rigid),
-        );
+            Some(rigid),
+        )?;
         sam::plot::write_figure(&fig, p)?;
     }
     print!(

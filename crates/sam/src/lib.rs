@@ -67,6 +67,7 @@ pub mod stability;
 pub mod summary;
 pub mod sweep;
 pub mod table_file;
+pub mod table_read;
 pub mod target;
 pub mod time_scales;
 pub mod units;

@@ -9,8 +9,7 @@
 //! leaves a half-written file under the final name, and nothing hidden.
 
 use crate::engine::Row;
-use crate::error::{Reason, Result, SamError};
-use crate::jet::Vec3;
+use crate::error::{Result, SamError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -203,114 +202,19 @@ pub struct Table {
     pub exact: bool,
 }
 
-/// Reads a table written by `sam run` or `sam compare`; errors name the file, the line and
-/// the column.
+/// Reads a table written by `sam run` or `sam compare` whole, through
+/// [`crate::table_read::TableReader`] (whose errors name the file, the line and what is
+/// wrong). A figure of a table of any length streams it instead ([`crate::plot::plot_tables`]).
 pub fn read_table(path: &Path) -> Result<Table> {
-    let file = path.display().to_string();
-    let bad = |field: String, reason: Reason| SamError::Input {
-        file: file.clone(),
-        field,
-        reason,
-    };
-    let mut reader = csv::Reader::from_path(path).map_err(|e| match e.into_kind() {
-        csv::ErrorKind::Io(io) => SamError::Read {
-            file: file.clone(),
-            io,
-        },
-        other => bad(
-            "header".into(),
-            Reason::Csv {
-                message: format!("{other:?}"),
-            },
-        ),
-    })?;
-    let header: Vec<String> = reader
-        .headers()
-        .map_err(|e| {
-            bad(
-                "header".into(),
-                Reason::Csv {
-                    message: e.to_string(),
-                },
-            )
-        })?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let fixed = header_of_fixed_columns();
-    if header.len() < fixed.len() || header[..fixed.len()] != fixed[..] {
-        return Err(bad(
-            "header".into(),
-            Reason::NotASamTable {
-                expected: fixed.join(","),
-            },
-        ));
-    }
-    let exact = header.len() >= fixed.len() + EXACT_COLUMNS.len()
-        && header[header.len() - EXACT_COLUMNS.len()..] == EXACT_COLUMNS[..];
-    let extra = &header[fixed.len()..header.len() - if exact { EXACT_COLUMNS.len() } else { 0 }];
-    if !extra.len().is_multiple_of(2) || extra.chunks(2).any(|p| p[1] != format!("{}_dot", p[0])) {
-        return Err(bad("header".into(), Reason::ColumnsNotPaired));
-    }
-    let coordinates: Vec<String> = extra.chunks(2).map(|p| p[0].clone()).collect();
-    let n = coordinates.len();
+    let mut reader = crate::table_read::TableReader::open(path)?;
     let mut rows = Vec::new();
-    for (line, rec) in reader.records().enumerate() {
-        let rec = rec.map_err(|e| {
-            bad(
-                format!("line {}", line + 2),
-                Reason::Csv {
-                    message: e.to_string(),
-                },
-            )
-        })?;
-        let mut v = Vec::with_capacity(rec.len());
-        for (k, cell) in rec.iter().enumerate() {
-            let x: f64 = cell.trim().parse().map_err(|_| {
-                bad(
-                    format!(
-                        "line {}, column {}",
-                        line + 2,
-                        header.get(k).map_or("?", |s| s)
-                    ),
-                    Reason::NotANumber {
-                        cell: cell.to_string(),
-                    },
-                )
-            })?;
-            v.push(x);
-        }
-        if v.len() != header.len() {
-            return Err(bad(format!("line {}", line + 2), Reason::WrongColumnCount));
-        }
-        let e = 11 + 2 * n; // first of the exact columns, if any
-        rows.push(Row {
-            t_s: v[0],
-            alpha_deg: v[1],
-            h_mag: v[2],
-            h_n: if exact {
-                Vec3::new(v[e + 2], v[e + 3], v[e + 4])
-            } else {
-                Vec3::new(v[2], 0.0, 0.0)
-            },
-            omega: Vec3::new(v[3], v[4], v[5]),
-            eps: [v[6], v[7], v[8], v[9]],
-            q: (0..n).map(|r| v[11 + 2 * r]).collect(),
-            q_dot: (0..n).map(|r| v[12 + 2 * r]).collect(),
-            energy_balance_j: exact.then(|| v[e] + v[e + 1]),
-            energy_j: exact.then(|| v[e]),
-        });
-    }
-    if rows.is_empty() {
-        return Err(bad("rows".into(), Reason::NoRows));
+    let mut row = reader.blank_row();
+    while reader.next_into(&mut row)? {
+        rows.push(row.clone());
     }
     Ok(Table {
-        coordinates,
+        coordinates: reader.coordinates().to_vec(),
         rows,
-        exact,
+        exact: reader.exact(),
     })
-}
-
-fn header_of_fixed_columns() -> Vec<String> {
-    header(&[], false)
 }

@@ -12,9 +12,13 @@ use crate::output::write_atomic;
 use crate::units::{num, Unit};
 use std::path::Path;
 
+mod curves;
 pub(crate) mod draw;
+mod stream;
 mod tables;
 
+pub use curves::{drawn_coordinates, Curves, Envelope, Quantity, Thinned, Thinner, PLOT_BUCKETS};
+pub use stream::{compare_figure_of_tables, run_figure_of_table, TableStats};
 pub use tables::{plot_tables, tables_figure, tables_figure_in_units, unrelated_tables};
 
 /// Size of a figure in pixels (PNG) or user units (SVG).
@@ -83,10 +87,6 @@ impl Format {
     }
 }
 
-fn column(rows: &[Row], f: impl Fn(&Row) -> f64) -> Vec<(f64, f64)> {
-    rows.iter().map(|r| (r.t_s, f(r))).collect()
-}
-
 fn series(
     label: impl Into<String>,
     points: Vec<(f64, f64)>,
@@ -110,11 +110,11 @@ fn panel(caption: impl Into<String>, y_label: impl Into<String>, series: Vec<Ser
     }
 }
 
-/// One run's rows in a figure: a legend prefix, the rows, whether its curves are dashed,
+/// One run's curves in a figure: a legend prefix, the curves, whether they are dashed,
 /// and whether they are the linear model's (its H is H_lin).
 struct Group<'a> {
     prefix: String,
-    rows: &'a [Row],
+    curves: &'a dyn Curves,
     dashed: bool,
     colour_offset: usize,
     linear: bool,
@@ -125,17 +125,16 @@ struct Group<'a> {
 fn drift_panel(groups: &[Group<'_>]) -> Panel {
     let mut s = Vec::new();
     for g in groups {
-        let h0 = g.rows.first().map_or(1.0, |r| r.h_mag);
         let h = if g.linear { "H_lin" } else { "H" };
         s.push(series(
             format!("{}|{h}| / |{h}(0)| - 1", g.prefix),
-            column(g.rows, |r| (r.h_mag / h0 - 1.0).abs()),
+            g.curves.points(Quantity::HDrift),
             g.colour_offset,
             g.dashed,
         ));
         s.push(series(
             format!("{}eps norm - 1", g.prefix),
-            column(g.rows, |r| (r.eps_sq() - 1.0).abs()),
+            g.curves.points(Quantity::EpsDrift),
             g.colour_offset + 1,
             g.dashed,
         ));
@@ -165,17 +164,13 @@ fn q_label(shown: &[usize], units: Option<&[Unit]>) -> String {
     format!("q_r ({})", symbols.join(", "))
 }
 
+/// Largest |q_k| over the groups.
+fn peak_of(groups: &[Group<'_>], k: usize) -> f64 {
+    groups.iter().map(|g| g.curves.peak(k)).fold(0.0, f64::max)
+}
+
 fn q_panel(groups: &[Group<'_>], names: &[String], units: Option<&[Unit]>) -> Panel {
-    let peak = |k: usize| {
-        groups
-            .iter()
-            .flat_map(|g| g.rows.iter().map(move |r| r.q[k].abs()))
-            .fold(0.0, f64::max)
-    };
-    let mut shown: Vec<usize> = (0..names.len()).collect();
-    shown.sort_by(|&a, &b| peak(b).total_cmp(&peak(a)));
-    shown.truncate(MAX_COORDINATES_DRAWN);
-    shown.sort_unstable();
+    let shown = drawn_coordinates(names.len(), |k| peak_of(groups, k));
     let mut s = Vec::new();
     for g in groups {
         for (c, &k) in shown.iter().enumerate() {
@@ -184,7 +179,7 @@ fn q_panel(groups: &[Group<'_>], names: &[String], units: Option<&[Unit]>) -> Pa
                 .map_or(String::new(), |u| format!(" ({})", u.symbol()));
             s.push(series(
                 format!("{}{}{unit}", g.prefix, names[k]),
-                column(g.rows, |r| r.q[k]),
+                g.curves.points(Quantity::Q(k)),
                 g.colour_offset + c,
                 g.dashed,
             ));
@@ -208,7 +203,7 @@ fn omega_panel(groups: &[Group<'_>]) -> Panel {
         for i in 0..3 {
             s.push(series(
                 format!("{}omega{}", g.prefix, i + 1),
-                column(g.rows, |r| r.omega[i]),
+                g.curves.points(Quantity::Omega(i)),
                 g.colour_offset + i,
                 g.dashed,
             ));
@@ -241,23 +236,33 @@ pub fn run_figure(
     model: Model,
     rigid: Option<&[Row]>,
 ) -> Figure {
+    let rigid = rigid.map(|r| r.points(Quantity::Alpha));
+    run_figure_of(title, date, &rows, names, units, model, rigid)
+}
+
+/// [`run_figure`] of `curves` (rows, or a table thinned as it streamed), with the rigid
+/// body's α points if given.
+fn run_figure_of(
+    title: &str,
+    date: Option<&str>,
+    curves: &dyn Curves,
+    names: &[String],
+    units: &[Unit],
+    model: Model,
+    rigid: Option<Vec<(f64, f64)>>,
+) -> Figure {
     let mut alpha = vec![series(
         format!("with internal motion ({model} model)"),
-        column(rows, |r| r.alpha_deg),
+        curves.points(Quantity::Alpha),
         0,
         false,
     )];
     if let Some(rigid) = rigid {
-        alpha.push(series(
-            "rigid body (coordinates locked)",
-            column(rigid, |r| r.alpha_deg),
-            1,
-            true,
-        ));
+        alpha.push(series("rigid body (coordinates locked)", rigid, 1, true));
     }
     let group = [Group {
         prefix: String::new(),
-        rows,
+        curves,
         dashed: false,
         colour_offset: 0,
         linear: model == Model::Linear,
@@ -313,22 +318,46 @@ pub fn compare_figure<'a>(
         .zip(ex)
         .map(|(a, b)| (a.t_s, a.alpha_deg - b.alpha_deg))
         .collect();
-    let (t0, t1) = (
+    let span = (
         lin.first().map_or(0.0, |r| r.t_s),
         lin.last().map_or(1.0, |r| r.t_s),
     );
-    let thr = c.threshold_deg;
+    let delta = Delta {
+        points: dalpha,
+        span_s: span,
+        threshold_deg: c.threshold_deg,
+    };
+    compare_figure_of(title, date, [&lin, &ex], delta, names, units)
+}
+
+/// The Δα panel's curve, the time span of its threshold lines, s, and the threshold, deg.
+struct Delta {
+    points: Vec<(f64, f64)>,
+    span_s: (f64, f64),
+    threshold_deg: f64,
+}
+
+/// [`compare_figure`] of the curves of the linear and exact models and their Δα.
+fn compare_figure_of(
+    title: &str,
+    date: Option<&str>,
+    [lin, ex]: [&dyn Curves; 2],
+    delta: Delta,
+    names: &[String],
+    units: &[Unit],
+) -> Figure {
+    let ((t0, t1), thr) = (delta.span_s, delta.threshold_deg);
     let groups = [
         Group {
             prefix: "linear ".into(),
-            rows: lin,
+            curves: lin,
             dashed: false,
             colour_offset: 0,
             linear: true,
         },
         Group {
             prefix: "exact ".into(),
-            rows: ex,
+            curves: ex,
             dashed: true,
             colour_offset: 0,
             linear: false,
@@ -339,15 +368,20 @@ pub fn compare_figure<'a>(
             ALPHA_CAPTION,
             "alpha (deg)",
             vec![
-                series("linear model (SAM)", column(lin, |r| r.alpha_deg), 0, false),
-                series("exact equations", column(ex, |r| r.alpha_deg), 0, true),
+                series(
+                    "linear model (SAM)",
+                    lin.points(Quantity::Alpha),
+                    0,
+                    false,
+                ),
+                series("exact equations", ex.points(Quantity::Alpha), 0, true),
             ],
         ),
         panel(
             format!("Linear minus exact (threshold {} deg)", num(thr, 7)),
             "delta alpha (deg)",
             vec![
-                series("alpha_linear - alpha_exact", dalpha, 0, false),
+                series("alpha_linear - alpha_exact", delta.points, 0, false),
                 series(
                     format!("threshold ±{} deg", num(thr, 7)),
                     vec![(t0, thr), (t1, thr)],

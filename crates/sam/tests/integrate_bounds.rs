@@ -238,7 +238,6 @@ fn err_a_stopped_run_names_its_file_in_short_sentences() {
         &settings(1e5, 1.0, 1e-12, 1e-14),
         &out,
         &mut control,
-        false,
     ) {
         Err(e) => e.to_string(),
         Ok(_) => panic!("3000 steps cannot reach 1e5 s"),

@@ -3,8 +3,9 @@
 //! its rows through a bounded channel ([`CHANNEL_ROWS`]) to the integration of the second
 //! on the caller's thread, pairing the rows of equal time. [`to_tables`] streams both
 //! tables to disk (`DIR/linear.csv.partial`, renamed when complete, as `sam run` does),
-//! accumulating both summaries and the [`Differences`] pair by pair and keeping a thinned
-//! set of pairs for the plots, so memory stays bounded whatever the number of rows.
+//! accumulating both summaries and the [`Differences`] pair by pair, so memory stays
+//! bounded whatever the number of rows. A plot is drawn from the two tables once they are
+//! written ([`crate::plot::compare_figure_of_tables`], given [`PairRun::table_stats`]).
 //!
 //! Each model's integration is exactly the one it would get alone (the drivers are
 //! deterministic), so the figures equal those of two runs one after the other.
@@ -14,7 +15,6 @@ use crate::engine::{Engine, Model, Row};
 use crate::error::Result;
 use crate::integrate::{stream, Control, Flow, Integration, Stats};
 use crate::model::System;
-use crate::run::Thinning;
 use crate::summary::{Accumulator, Summary};
 use crate::table_file::TableFile;
 use std::path::{Path, PathBuf};
@@ -99,24 +99,28 @@ pub struct PairRun {
     pub tables: [PathBuf; 2],
     /// Whether both runs reached t_end (and the tables were renamed into place).
     pub complete: bool,
-    /// Pairs of rows of equal time kept for plots ([`Thinning`], tracking α of both, Δα
-    /// and each q_r of both); empty unless asked for.
-    pub kept: Vec<(Row, Row)>,
 }
 
 impl PairRun {
-    /// The kept rows of one model (0 linear, 1 exact), for a figure.
-    pub fn kept_rows(&self, model: usize) -> Vec<Row> {
-        self.kept
-            .iter()
-            .map(|(a, b)| if model == 0 { a.clone() } else { b.clone() })
-            .collect()
+    /// What a figure of the two tables needs to know beforehand: their rows and the
+    /// larger peak |q_k| of the two models ([`crate::plot::compare_figure_of_tables`]).
+    pub fn table_stats(&self) -> crate::plot::TableStats {
+        let [l, e] = &self.summaries;
+        crate::plot::TableStats {
+            rows: self.rows,
+            peaks: l
+                .q_max_abs
+                .iter()
+                .zip(&e.q_max_abs)
+                .map(|(a, b)| a.max(*b))
+                .collect(),
+        }
     }
 }
 
 /// Integrates the linear model of `system` and the exact model `exact` in lockstep with
 /// `settings`, streaming their tables to `tables` (linear, exact) through `.partial`
-/// files, judged by `threshold_deg`, keeping pairs for plots if `keep`.
+/// files, judged by `threshold_deg`.
 ///
 /// A stop ([`Control::stop`]) keeps both partial tables (`complete` false); an
 /// integration failure keeps them too and says so in the error.
@@ -127,7 +131,6 @@ pub fn to_tables(
     tables: [&Path; 2],
     threshold_deg: f64,
     control: &mut Control<'_>,
-    keep: bool,
 ) -> Result<PairRun> {
     let linear = crate::linear::LinearModel::new(system);
     let names = system.coordinates();
@@ -141,14 +144,12 @@ pub fn to_tables(
         Accumulator::new(Model::Exact),
     ];
     let mut differences = Differences::new(threshold_deg, n);
-    let mut thinning = Thinning::tracking(settings.rows(), 3 + 2 * n, keep);
     let result = lockstep(&linear, exact, settings, control, &mut |a, b| {
         files[0].write_row(&a)?;
         files[1].write_row(&b)?;
         summaries[0].push(&a);
         summaries[1].push(&b);
         differences.push(&a, &b);
-        thinning.push_with((a, b), pair_value);
         Ok(Flow::Continue)
     });
     let [linear_file, exact_file] = files;
@@ -183,18 +184,5 @@ pub fn to_tables(
         rows,
         tables,
         complete,
-        kept: thinning.finish(),
     })
-}
-
-/// The quantities a pair's thinning tracks: α of both, Δα, then q_r of both.
-fn pair_value((a, b): &(Row, Row), i: usize) -> f64 {
-    let n = a.q.len();
-    match i {
-        0 => a.alpha_deg,
-        1 => b.alpha_deg,
-        2 => a.alpha_deg - b.alpha_deg,
-        i if i < 3 + n => a.q[i - 3],
-        i => b.q.get(i - 3 - n).copied().unwrap_or(0.0),
-    }
 }

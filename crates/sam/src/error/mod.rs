@@ -37,6 +37,16 @@ pub enum SamError {
         /// What is wrong.
         reason: Reason,
     },
+    /// A table read back (`sam plot`) is not one of sam's, or a row of it is damaged.
+    #[error("{file}{}: {problem}", at_line(*line))]
+    Table {
+        /// The file.
+        file: String,
+        /// The line at fault (1: the header), if one is.
+        line: Option<u64>,
+        /// What is wrong.
+        problem: crate::table_read::TableProblem,
+    },
     /// The request cannot be met for this system.
     #[error("{file}: {reason}")]
     Unsupported {
@@ -249,6 +259,11 @@ pub use layout::{escape_controls, has_rust_words, Layout, LayoutProblem, RUST_WO
 pub use reason::{MasslessCombination, Reason};
 
 /// "FILE: " before a message, or nothing if the file is not known.
+/// ", line 6" (or nothing).
+fn at_line(line: Option<u64>) -> String {
+    line.map_or_else(String::new, |l| format!(", line {l}"))
+}
+
 fn file_prefix(file: &str) -> String {
     if file.is_empty() {
         String::new()

@@ -217,27 +217,6 @@ pub enum Reason {
     },
     /// U of (49) is singular: some coordinates move no independent mass.
     NoIndependentMass(Box<MasslessCombination>),
-    /// A table is not one sam wrote.
-    NotASamTable {
-        /// The columns it must start with.
-        expected: String,
-    },
-    /// After eps_sq the columns are not pairs NAME, NAME_dot.
-    ColumnsNotPaired,
-    /// The CSV reader's complaint.
-    Csv {
-        /// Its message.
-        message: String,
-    },
-    /// A cell is not a number.
-    NotANumber {
-        /// The cell.
-        cell: String,
-    },
-    /// A row has the wrong number of cells.
-    WrongColumnCount,
-    /// A table has no rows.
-    NoRows,
     /// An `[[appendages]]` field is wrong (the reason is specific to the appendage).
     Appendage {
         /// What is wrong.
@@ -469,17 +448,6 @@ impl fmt::Display for Reason {
                 "must be {}, found \"{found}\"",
                 crate::integrate::Method::allowed()
             ),
-            NotASamTable { expected } => {
-                write!(f, "not a sam table: the columns must start with {expected}")
-            }
-            ColumnsNotPaired => write!(
-                f,
-                "after eps_sq the columns must come in pairs NAME, NAME_dot"
-            ),
-            Csv { message } => write!(f, "{message}"),
-            NotANumber { cell } => write!(f, "`{cell}` is not a number"),
-            WrongColumnCount => write!(f, "wrong number of columns"),
-            NoRows => write!(f, "the table has no rows"),
         }
     }
 }

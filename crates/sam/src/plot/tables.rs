@@ -1,10 +1,22 @@
 //! The figure of `sam plot`: tables read back from CSV, overlaid, and the check that they
-//! belong together.
+//! belong together. [`plot_tables`] streams each table twice (its peaks, then its thinned
+//! curves, [`super::stream`]), so its memory does not grow with the tables' length.
 
-use super::{column, drift_panel, omega_panel, panel, q_label, q_panel, series, Figure, Group};
+use super::curves::{drawn_coordinates, Curves, Quantity};
+use super::stream::{scan, thin};
+use super::{drift_panel, omega_panel, panel, q_label, q_panel, series, Figure, Group};
 use super::{ALPHA_CAPTION, MAX_COORDINATES_DRAWN};
+use crate::jet::Vec3;
 use crate::output::Table;
 use crate::units::Unit;
+
+/// One table in the figure of `sam plot`: its label, coordinates, model and curves.
+struct Drawn<'a> {
+    label: &'a str,
+    coordinates: &'a [String],
+    exact: bool,
+    curves: &'a dyn Curves,
+}
 
 /// The figure of `sam plot`: tables read back from CSV, overlaid, labelled by `labels`.
 /// The first two tables' curves of one quantity pair up (solid, dashed; the usual pair is
@@ -23,7 +35,24 @@ pub fn tables_figure_in_units(
     names: &[String],
     units: &[Unit],
 ) -> Figure {
-    let units_of = |t: &Table| -> Option<Vec<Unit>> {
+    let rows: Vec<&[crate::engine::Row]> = tables.iter().map(|(_, t)| t.rows.as_slice()).collect();
+    let drawn: Vec<Drawn<'_>> = tables
+        .iter()
+        .zip(&rows)
+        .map(|((label, t), rows)| Drawn {
+            label,
+            coordinates: &t.coordinates,
+            exact: t.exact,
+            curves: rows,
+        })
+        .collect();
+    figure_of(title, &drawn, names, units)
+}
+
+/// The figure of `sam plot` of the tables `tables`, in the `units` of the coordinates
+/// `names` (see [`tables_figure_in_units`]).
+fn figure_of(title: &str, tables: &[Drawn<'_>], names: &[String], units: &[Unit]) -> Figure {
+    let units_of = |t: &Drawn<'_>| -> Option<Vec<Unit>> {
         t.coordinates
             .iter()
             .map(|c| {
@@ -38,13 +67,13 @@ pub fn tables_figure_in_units(
     let groups: Vec<Group<'_>> = tables
         .iter()
         .enumerate()
-        .map(|(i, (label, t))| Group {
+        .map(|(i, t)| Group {
             prefix: if many {
-                format!("{label}: ")
+                format!("{}: ", t.label)
             } else {
                 String::new()
             },
-            rows: &t.rows,
+            curves: t.curves,
             dashed: i % 2 == 1,
             colour_offset: (i / 2) * (MAX_COORDINATES_DRAWN + 1),
             linear: !t.exact,
@@ -55,7 +84,7 @@ pub fn tables_figure_in_units(
         .map(|g| {
             series(
                 format!("{}alpha", g.prefix),
-                column(g.rows, |r| r.alpha_deg),
+                g.curves.points(Quantity::Alpha),
                 g.colour_offset,
                 g.dashed,
             )
@@ -67,10 +96,10 @@ pub fn tables_figure_in_units(
     let mut q = Vec::new();
     let mut q_caption = String::new();
     let mut labels: Vec<String> = Vec::new();
-    for (g, (_, t)) in groups.iter().zip(tables) {
+    for (g, t) in groups.iter().zip(tables) {
         if !t.coordinates.is_empty() {
             let units = units_of(t);
-            let p = q_panel(std::slice::from_ref(g), &t.coordinates, units.as_deref());
+            let p = q_panel(std::slice::from_ref(g), t.coordinates, units.as_deref());
             q_caption = p.caption;
             q.extend(p.series);
             if !labels.contains(&p.y_label) {
@@ -101,21 +130,41 @@ const START_TOLERANCE: f64 = 1e-3;
 /// (different coordinates, or different motions at t = 0), naming the tables; None when
 /// they agree.
 pub fn unrelated_tables(tables: &[(String, Table)]) -> Option<String> {
-    let (first_label, first) = tables.first()?;
+    let starts: Vec<Start<'_>> = tables
+        .iter()
+        .map(|(label, t)| Start {
+            label,
+            coordinates: &t.coordinates,
+            omega0: t.rows.first().map(|r| r.omega),
+        })
+        .collect();
+    unrelated(&starts)
+}
+
+/// What [`unrelated_tables`] compares of a table: its label, coordinates and ω at t = 0.
+struct Start<'a> {
+    label: &'a str,
+    coordinates: &'a [String],
+    omega0: Option<Vec3>,
+}
+
+fn unrelated(tables: &[Start<'_>]) -> Option<String> {
+    let first = tables.first()?;
+    let first_label = first.label;
     // ω(0) comes from the file; the linear model's ω(0), from (46), differs from it at
     // second order in q(0), q̇(0) (4e-8 relative on the boom example), so the two models'
     // tables agree to far better than the tolerance below, and unrelated runs do not.
-    let start = |t: &Table| t.rows.first().map(|r| r.omega);
-    for (label, t) in &tables[1..] {
+    for t in &tables[1..] {
+        let label = t.label;
         if t.coordinates != first.coordinates {
             return Some(format!(
                 "{label} and {first_label} are tables of different systems (coordinates {} \
                  vs {}): their curves are overlaid but do not compare",
-                names_or_none(&t.coordinates),
-                names_or_none(&first.coordinates)
+                names_or_none(t.coordinates),
+                names_or_none(first.coordinates)
             ));
         }
-        if let (Some(w), Some(w0)) = (start(t), start(first)) {
+        if let (Some(w), Some(w0)) = (t.omega0, first.omega0) {
             if (w - w0).norm() > START_TOLERANCE * w0.norm().max(f64::MIN_POSITIVE) {
                 return Some(format!(
                     "{label} and {first_label} start from different motions (omega at t = 0 \
@@ -139,6 +188,9 @@ fn names_or_none(names: &[String]) -> String {
 /// one figure at `output` (PNG or SVG by its extension), with the coordinates' units of
 /// the system file `system` if given, and the title `title` (default: the labels joined
 /// by "vs"). Returns the [`unrelated_tables`] warning, if any, for the caller to show.
+///
+/// Each table is read twice, a row at a time (its peaks, then its thinned curves), so
+/// memory does not grow with the tables' length.
 pub fn plot_tables(
     paths: &[std::path::PathBuf],
     output: &std::path::Path,
@@ -153,26 +205,47 @@ pub fn plot_tables(
             || path.display().to_string(),
             |s| s.to_string_lossy().to_string(),
         );
-        read.push((label, crate::output::read_table(path)?));
+        let scanned = scan(path)?;
+        let n = scanned.coordinates.len();
+        let shown = drawn_coordinates(n, |k| scanned.stats.peaks[k]);
+        let thinned = thin(path, &scanned.stats, &shown)?;
+        read.push((label, scanned, thinned));
     }
     let title = title.map_or_else(
         || {
             read.iter()
-                .map(|(l, _)| l.as_str())
+                .map(|(l, _, _)| l.as_str())
                 .collect::<Vec<_>>()
                 .join(" vs ")
         },
         str::to_string,
     );
+    let drawn: Vec<Drawn<'_>> = read
+        .iter()
+        .map(|(label, s, thinned)| Drawn {
+            label,
+            coordinates: &s.coordinates,
+            exact: s.exact,
+            curves: thinned,
+        })
+        .collect();
     let fig = match &system {
-        Some(s) => tables_figure_in_units(
+        Some(s) => figure_of(
             &title,
-            &read,
+            &drawn,
             s.coordinates(),
             &crate::units::coordinate_units(s),
         ),
-        None => tables_figure(&title, &read),
+        None => figure_of(&title, &drawn, &[], &[]),
     };
     super::write_figure(&fig, output)?;
-    Ok(unrelated_tables(&read))
+    let starts: Vec<Start<'_>> = read
+        .iter()
+        .map(|(label, s, _)| Start {
+            label,
+            coordinates: &s.coordinates,
+            omega0: Some(s.omega0),
+        })
+        .collect();
+    Ok(unrelated(&starts))
 }

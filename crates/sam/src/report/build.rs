@@ -5,21 +5,22 @@
 //! and closed by the input file itself.
 //!
 //! The tables stream to `DIR/linear.csv` and `DIR/exact.csv` through `.partial` files as
-//! the runs go, as `sam run`'s do, and the figures are drawn from thinned rows, so memory
-//! does not grow with the number of rows. Every run is made within [`Options::max_steps`]
+//! the runs go, as `sam run`'s do, and the figures are drawn from those tables as they
+//! stream back ([`crate::plot::run_figure_of_table`]), so memory does not grow with the
+//! number of rows. Every run is made within [`Options::max_steps`]
 //! and polls the caller's stop flag: a stop (SIGINT or SIGTERM in the CLI) ends the report
 //! at a whole row, keeps the partial tables and writes no page ([`Report::page`]).
 
 use super::html::{html_page, Section};
 use super::{derived, echo};
 use crate::compare::{to_tables, Differences};
-use crate::engine::{Model, Row};
+use crate::engine::Model;
 use crate::exact::ExactModel;
 use crate::integrate::Control;
 use crate::linear::LinearModel;
 use crate::model::System;
 use crate::output::write_atomic;
-use crate::plot::{compare_figure, run_figure, to_svg, Overlay};
+use crate::plot::{compare_figure_of_tables, run_figure_of_table, to_svg, TableStats};
 use crate::summary::{wrap, Summary};
 use crate::units::coordinate_units;
 use crate::{Result, SamError};
@@ -66,7 +67,6 @@ pub struct Report {
 struct Motion {
     summaries: Vec<Summary>,
     differences: Option<Differences>,
-    kept: [Vec<Row>; 2],
     tables: Vec<PathBuf>,
     rows: u64,
     complete: bool,
@@ -117,9 +117,9 @@ impl Report {
             stop,
             progress: &mut quiet,
         };
-        let rigid = crate::run::rigid_body_kept(system, &mut control)?;
+        let rigid = crate::run::rigid_body_alpha(system, &mut control)?;
         if stop() {
-            report.stopped = Some((Model::Linear, rigid.last().map_or(0.0, |r| r.t_s)));
+            report.stopped = Some((Model::Linear, rigid.last().map_or(0.0, |p| p.0)));
             return Ok(report);
         }
         let mut sections = vec![
@@ -135,15 +135,19 @@ impl Report {
                 motion.summaries[0].render(names, &units),
             ),
         ];
-        let run = run_figure(
+        let linear_stats = TableStats {
+            rows: motion.rows,
+            peaks: motion.summaries[0].q_max_abs.clone(),
+        };
+        let run = run_figure_of_table(
             system.title(),
             system.date(),
-            &motion.kept[0],
-            names,
+            &motion.tables[0],
+            &linear_stats,
             &units,
             Model::Linear,
-            Some(&rigid),
-        );
+            Some(rigid),
+        )?;
         let mut figures = vec![Section::Figure(
             "Figure: motion of the linear model, with the rigid-body line".into(),
             to_svg(&run)?,
@@ -158,12 +162,20 @@ impl Report {
                     "Linear versus exact: differences and verdict".into(),
                     format!("{}{}\n", d.render(names, &units), wrap(&d.verdict(), 80, 9)),
                 ));
-                let overlay = Overlay {
-                    linear: &motion.kept[0],
-                    exact: &motion.kept[1],
-                    threshold_deg: d.threshold_deg,
+                let stats = TableStats {
+                    rows: motion.rows,
+                    peaks: (linear_stats.peaks.iter().zip(&exact.q_max_abs))
+                        .map(|(a, b)| a.max(*b))
+                        .collect(),
                 };
-                let fig = compare_figure(system.title(), system.date(), overlay, names, &units);
+                let fig = compare_figure_of_tables(
+                    system.title(),
+                    system.date(),
+                    [&motion.tables[0], &motion.tables[1]],
+                    &stats,
+                    d.threshold_deg,
+                    &units,
+                )?;
                 figures.push(Section::Figure(
                     "Figure: linear and exact models overlaid, and their difference".into(),
                     to_svg(&fig)?,
@@ -233,14 +245,11 @@ fn motion(
             [&linear_csv, &exact_csv],
             options.threshold_deg,
             &mut control,
-            true,
         )?;
-        let kept = [pair.kept_rows(0), pair.kept_rows(1)];
         let [l, e] = pair.summaries;
         Ok(Motion {
             summaries: vec![l, e],
             differences: Some(pair.differences),
-            kept,
             tables: pair.tables.to_vec(),
             rows: pair.rows,
             complete: pair.complete,
@@ -258,12 +267,10 @@ fn motion(
             settings,
             &linear_csv,
             &mut control,
-            true,
         )?;
         Ok(Motion {
             summaries: vec![run.summary],
             differences: None,
-            kept: [run.kept, Vec::new()],
             tables: vec![run.table],
             rows: run.stats.rows,
             complete: run.complete,
