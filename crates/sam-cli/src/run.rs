@@ -60,13 +60,7 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         stop: &stop,
         progress: &mut tell,
     };
-    let run = sam::run::to_table(
-        engine.as_ref(),
-        &system,
-        &settings,
-        &out,
-        &mut control,
-    );
+    let run = sam::run::to_table(engine.as_ref(), &system, &settings, &out, &mut control);
     drop(progress);
     let run = run?;
     if let (Some((signal, code)), false) = (signals.received(), run.complete) {

@@ -368,12 +368,7 @@ fn compare_figure_of(
             ALPHA_CAPTION,
             "alpha (deg)",
             vec![
-                series(
-                    "linear model (SAM)",
-                    lin.points(Quantity::Alpha),
-                    0,
-                    false,
-                ),
+                series("linear model (SAM)", lin.points(Quantity::Alpha), 0, false),
                 series("exact equations", ex.points(Quantity::Alpha), 0, true),
             ],
         ),

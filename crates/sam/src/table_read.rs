@@ -49,10 +49,9 @@ impl fmt::Display for TableProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         use TableProblem::*;
         match self {
-            NotASamTable { expected } => write!(
-                f,
-                "not a table of sam: its columns must start with {expected}"
-            ),
+            NotASamTable { expected } => {
+                write!(f, "not a sam table: its columns must start with {expected}")
+            }
             ColumnsNotPaired => write!(
                 f,
                 "after eps_sq the columns must come in pairs NAME, NAME_dot"

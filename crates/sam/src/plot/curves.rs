@@ -221,3 +221,111 @@ impl Thinner {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A known signal: a carrier of period 7 points (far faster than a bucket of 500)
+    /// whose amplitude rises linearly, with one lone spike.
+    fn signal(k: u64) -> f64 {
+        let spike = if k == 123_457 { 5.0 } else { 0.0 };
+        (k as f64 * 2.0 * std::f64::consts::PI / 7.0).sin() * (1.0 + k as f64 * 1e-6) + spike
+    }
+
+    #[test]
+    fn val_envelope_keeps_every_buckets_extremes_of_a_known_signal() {
+        let rows = 1_000_000_u64;
+        let mut e = Envelope::new(rows);
+        for k in 0..rows {
+            e.push(k as f64, signal(k));
+        }
+        let points = e.finish();
+        assert!(
+            points.len() <= 3 * PLOT_BUCKETS as usize + 1,
+            "{}",
+            points.len()
+        );
+        assert!(points.windows(2).all(|w| w[0].0 < w[1].0), "time order");
+        assert_eq!(points.first(), Some(&(0.0, signal(0))));
+        let last = (rows - 1) as f64;
+        assert_eq!(points.last(), Some(&(last, signal(rows - 1))));
+        // Each bucket of 500 points: its true largest and smallest are among the kept.
+        let stride = rows / PLOT_BUCKETS;
+        for b in 0..PLOT_BUCKETS {
+            let ks = b * stride..(b + 1) * stride;
+            let (lo, hi) = ks
+                .clone()
+                .map(signal)
+                .fold((f64::MAX, f64::MIN), |(a, c), v| (a.min(v), c.max(v)));
+            let kept: Vec<f64> = points
+                .iter()
+                .filter(|p| ks.contains(&(p.0 as u64)))
+                .map(|p| p.1)
+                .collect();
+            assert!(kept.contains(&lo) && kept.contains(&hi), "bucket {b}");
+        }
+        // The lone spike and the growth of the amplitude survive thinning.
+        assert!(points.contains(&(123_457.0, signal(123_457))));
+        let top = points[points.len() - 600..]
+            .iter()
+            .map(|p| p.1)
+            .fold(0.0, f64::max);
+        let truth = (rows - 100_000..rows).map(signal).fold(0.0, f64::max);
+        assert_eq!(top, truth, "amplitude at the end");
+        assert!(top > 1.9, "{top}");
+    }
+
+    #[test]
+    fn val_envelope_of_a_short_run_keeps_every_point() {
+        let mut e = Envelope::new(PLOT_BUCKETS);
+        for k in 0..PLOT_BUCKETS {
+            e.push(k as f64, signal(k));
+        }
+        let points = e.finish();
+        assert_eq!(points.len(), PLOT_BUCKETS as usize);
+        assert!(points.iter().all(|&(t, v)| v == signal(t as u64)));
+    }
+
+    #[test]
+    fn regress_thinner_memory_is_buckets_times_curves_drawn_not_coordinates() {
+        // 500 coordinates, 20000 rows: only the curves asked for are kept (α, 4 q_k, ω,
+        // the drifts), each at most 3 points a bucket, whatever n.
+        let n = 500;
+        let rows = 20_000_u64;
+        let shown = drawn_coordinates(n, |k| k as f64);
+        assert_eq!(shown, [496, 497, 498, 499]);
+        let quantities = Quantity::of_figure(&shown);
+        assert_eq!(quantities.len(), 1 + 4 + 3 + 2);
+        let mut thinner = Thinner::new(rows, &quantities);
+        let mut row = Row {
+            t_s: 0.0,
+            alpha_deg: 0.0,
+            h_mag: 1.0,
+            h_n: crate::jet::Vec3::zeros(),
+            omega: crate::jet::Vec3::zeros(),
+            eps: [1.0, 0.0, 0.0, 0.0],
+            q: vec![0.0; n],
+            q_dot: vec![0.0; n],
+            energy_balance_j: None,
+            energy_j: None,
+        };
+        for k in 0..rows {
+            row.t_s = k as f64;
+            row.alpha_deg = signal(k);
+            row.q[499] = 3.0 * signal(k);
+            thinner.push(&row);
+        }
+        let thinned = thinner.finish(vec![0.0; n]);
+        assert_eq!(thinned.curves.len(), quantities.len());
+        let kept: usize = thinned.curves.iter().map(|(_, p)| p.len()).sum();
+        assert!(
+            kept <= quantities.len() * (3 * PLOT_BUCKETS as usize + 1),
+            "{kept}"
+        );
+        let q = thinned.points(Quantity::Q(499));
+        let peak = (0..rows).map(|k| 3.0 * signal(k)).fold(f64::MIN, f64::max);
+        assert!(q.iter().any(|p| p.1 == peak), "the peak of q499 is kept");
+        assert!(thinned.points(Quantity::Q(0)).is_empty(), "q0 is not drawn");
+    }
+}

@@ -148,3 +148,67 @@ pub fn compare_figure_of_tables(
         units,
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::integrate;
+    use crate::model::System;
+    use crate::output::write_table;
+
+    #[test]
+    fn regress_a_short_tables_streamed_figures_equal_those_of_its_rows() {
+        // Under PLOT_BUCKETS rows nothing is thinned: the figures drawn from the tables
+        // equal, curve for curve, those drawn from the rows in memory.
+        let text = include_str!("../../../../examples/two_dampers_and_panel.toml");
+        let system = System::from_toml_str(text, "two_dampers_and_panel.toml").unwrap();
+        let mut settings = *system.integration();
+        settings.t_end_s = 5.0;
+        let lin = integrate(
+            &crate::linear::LinearModel::new(&system),
+            &settings,
+            &mut |_| {},
+        )
+        .unwrap();
+        let exact = crate::exact::ExactModel::new(&system).unwrap();
+        let ex = integrate(&exact, &settings, &mut |_| {}).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let names = system.coordinates();
+        let units = crate::units::coordinate_units(&system);
+        let (lp, ep) = (dir.path().join("l.csv"), dir.path().join("e.csv"));
+        write_table(&lp, &lin.rows, names).unwrap();
+        write_table(&ep, &ex.rows, names).unwrap();
+        let scanned = [scan(&lp).unwrap(), scan(&ep).unwrap()];
+        let rigid = vec![(0.0, 1.0), (5.0, 2.0)];
+        let streamed = run_figure_of_table(
+            "t",
+            None,
+            &lp,
+            &scanned[0].stats,
+            &units,
+            Model::Linear,
+            Some(rigid.clone()),
+        )
+        .unwrap();
+        let mut in_memory =
+            super::super::run_figure("t", None, &lin.rows, names, &units, Model::Linear, None);
+        in_memory.panels[0].series.push(super::super::Series {
+            label: "rigid body (coordinates locked)".into(),
+            points: rigid,
+            colour: 1,
+            dashed: true,
+        });
+        assert_eq!(streamed, in_memory);
+        let stats = TableStats {
+            rows: scanned[0].stats.rows,
+            peaks: (scanned[0].stats.peaks.iter().zip(&scanned[1].stats.peaks))
+                .map(|(a, b)| a.max(*b))
+                .collect(),
+        };
+        let streamed =
+            compare_figure_of_tables("t", None, [&lp, &ep], &stats, 0.2, &units).unwrap();
+        let c = crate::compare::Comparison::of(lin, ex, 0.2);
+        let in_memory = super::super::compare_figure("t", None, &c, names, &units);
+        assert_eq!(streamed, in_memory);
+    }
+}
