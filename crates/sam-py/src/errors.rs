@@ -129,6 +129,14 @@ pub fn to_py(err: SamError) -> PyErr {
         SamError::Unsupported { file, reason } => {
             input_error(file, None, &reason.to_string(), message)
         }
+        SamError::Table {
+            file,
+            line,
+            problem,
+        } => {
+            let field = line.map(|l| format!("line {l}"));
+            input_error(file, field.as_deref(), &problem.to_string(), message)
+        }
         SamError::Read { file, io } => input_error(
             file,
             None,
