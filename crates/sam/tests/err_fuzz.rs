@@ -21,6 +21,9 @@ use std::time::{Duration, Instant};
 const BUDGET: Duration = Duration::from_secs(4);
 /// Case limit of the run in the test suite.
 const MAX_CASES: u64 = 20_000;
+/// Cases always run, whatever the budget: on a slow or loaded machine the run takes longer
+/// instead of failing (at load 8, 155 cases fitted in the budget).
+const MIN_CASES: u64 = 200;
 
 /// xorshift64*: a small, fixed pseudo-random sequence (no dependency, reproducible).
 struct Rng(u64);
@@ -297,7 +300,7 @@ fn err_mutated_inputs_never_crash() {
     let mut rng = Rng(0x5eed_1976_0708_0001);
     let (mut accepted, mut run) = (0u64, 0u64);
     for case in 0..cases {
-        if !by_hand && started.elapsed() > BUDGET {
+        if !by_hand && run >= MIN_CASES && started.elapsed() > BUDGET {
             break;
         }
         let (name, seed) = &seeds[rng.below(seeds.len())];
@@ -311,7 +314,7 @@ fn err_mutated_inputs_never_crash() {
         }
         run += 1;
     }
-    assert!(run >= 200, "only {run} cases ran");
+    assert!(run >= MIN_CASES.min(cases), "only {run} cases ran");
     eprintln!("{run} mutated inputs, {accepted} accepted, none crashed");
 }
 
