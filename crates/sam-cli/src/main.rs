@@ -88,6 +88,12 @@ pub(crate) fn check_plot(
 }
 
 fn cmd_compare(args: &CompareArgs) -> Result<()> {
+    // As in `sam run`: a signal during the set-up ends sam at once (nothing is written yet).
+    let signals = signals::Signals::install()?;
+    let setup = signals::AtOnce::install(format!(
+        "the comparison was being set up; nothing was computed or written in {}",
+        args.output.display()
+    ))?;
     let system = load(&args.file, &args.overrides.settings())?;
     args::check_threshold(args.threshold)?;
     check_folder(
@@ -103,13 +109,13 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     intro(&system, quiet);
     let force = args.overrides.force;
     run::check_work(&args.file, &system, force)?;
+    setup.writing();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating the output folder {}", args.output.display()))?;
     let tables = [
         args.output.join("linear.csv"),
         args.output.join("exact.csv"),
     ];
-    let signals = signals::Signals::install()?;
     let stop = || signals.stop();
     let progress = Progress::new(&system, quiet);
     let mut tell = |t: f64| progress.update(sam::engine::Model::Exact, t);
@@ -206,6 +212,12 @@ fn cmd_plot(args: &PlotArgs) -> Result<()> {
 }
 
 fn cmd_report(args: &ReportArgs) -> Result<()> {
+    // As in `sam run`: a signal during the set-up ends sam at once (nothing is written yet).
+    let signals = signals::Signals::install()?;
+    let setup = signals::AtOnce::install(format!(
+        "the report was being set up; nothing was computed or written in {}",
+        args.output.display()
+    ))?;
     let system = load(&args.file, &args.overrides.settings())?;
     args::check_threshold(args.threshold)?;
     let written = ["report.html", "linear.csv", "exact.csv"];
@@ -219,7 +231,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         max_steps: sam::work::Estimate::max_steps(args.overrides.force),
     };
     run::check_work(&args.file, &system, args.overrides.force)?;
-    let signals = signals::Signals::install()?;
+    setup.writing();
     let progress = Progress::new(&system, args.overrides.quiet);
     let report = sam::report::Report::write(
         &system,

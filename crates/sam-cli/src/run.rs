@@ -3,7 +3,7 @@
 //! SIGINT/SIGTERM stopping the run at a whole row (see [`crate::signals`]).
 
 use crate::args::{Model, RunArgs};
-use crate::signals::{Interrupted, Signals};
+use crate::signals::{AtOnce, Interrupted, Signals};
 use crate::terminal::{intro, Progress};
 use anyhow::Result;
 use sam::engine::Engine;
@@ -37,8 +37,16 @@ pub fn check_work(file: &Path, system: &System, force: bool) -> Result<()> {
 
 /// `sam run FILE`.
 pub fn cmd_run(args: &RunArgs) -> Result<()> {
-    let system = load(&args.file, &args.overrides.settings())?;
     let out = args.output_path();
+    // The flags first, then the set-up watcher: a signal during loading and engine set-up
+    // (seconds on a 1000-coordinate model, none of it polling a flag) ends sam at once,
+    // since nothing is written yet; from `setup.writing()` on the integrator polls the flags.
+    let signals = Signals::install()?;
+    let setup = AtOnce::install(format!(
+        "the run was being set up; nothing was computed and {} was not written",
+        out.display()
+    ))?;
+    let system = load(&args.file, &args.overrides.settings())?;
     check_file("-o", &out, &[&args.file])?;
     crate::check_plot(args.plot.as_deref(), &[&args.file], &[("-o", &out)])?;
     // Built before echoing, so that a constants file asked for the exact model fails first.
@@ -50,7 +58,8 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
     let force = args.overrides.force;
     check_work(&args.file, &system, force)?;
     intro(&system, args.overrides.quiet);
-    let signals = Signals::install()?;
+    // A signal from here on stops the run at a whole row and keeps the partial table.
+    setup.writing();
     let stop = || signals.stop();
     let progress = Progress::new(&system, args.overrides.quiet);
     let model = engine.model();

@@ -4,7 +4,9 @@
 //! `sam run` keeps its partial table `OUT.csv.partial`; `sam compare` and `sam report`
 //! keep both partial tables and write no plot, verdict or page (nothing hidden). A second
 //! signal of the same kind ends the program at once with the same code. `sam stability`,
-//! which writes nothing until its work is done, ends at the first signal ([`AtOnce`]).
+//! which writes nothing until its work is done, ends at the first signal ([`AtOnce`]); so
+//! do `run`, `compare` and `report` while they load the file and set up the engine (seconds
+//! on a 1000-coordinate model, before any output exists), until they begin integrating.
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::flag;
