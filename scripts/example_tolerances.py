@@ -30,16 +30,15 @@ def alpha(sam, path, model, rtol=None, atol=None):
     if rtol is not None:
         text = with_tol(text, rtol, atol)
     with tempfile.TemporaryDirectory() as d:
-        # Beside the example, so relative paths in it still resolve.
-        p = os.path.join(os.path.dirname(os.path.abspath(path)), f"tolcheck_{os.getpid()}.toml")
+        # In the temporary directory, never beside the example: the tests read every file
+        # in examples/ (a system file names no other file; a sweep's does, but a sweep is
+        # not a `sam run` input).
+        p = os.path.join(d, os.path.basename(path))
         with open(p, "w") as f:
             f.write(text)
         out = os.path.join(d, "o.csv")
-        try:
-            subprocess.run([sam, "run", p, "--model", model, "-o", out, "-q"],
-                           check=True, capture_output=True)
-        finally:
-            os.remove(p)
+        subprocess.run([sam, "run", p, "--model", model, "-o", out, "-q"],
+                       check=True, capture_output=True)
         with open(out) as f:
             return [float(r["alpha_deg"]) for r in csv.DictReader(f)]
 
