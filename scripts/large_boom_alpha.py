@@ -2,7 +2,8 @@
 """How far examples/large_boom.toml's alpha is from its converged motion over its own t_end.
 
 Usage:  python3 scripts/large_boom_alpha.py target/release/sam [examples/large_boom.toml]
-Env:    REFS="1e-7:1e-9 1e-7:1e-10"   the references as rtol:atol, loosest first
+Env:    REFS="1e-7:1e-9"   the references as rtol:atol, loosest first
+        T_END=3.4          all runs to this t_end instead of the file's
 
 It runs `sam run` (the method "auto" picks: Kvaerno5) at the file's own tolerances and at
 each pair of REFS, and prints, for each run, its wall and CPU time and its steps, then
@@ -23,6 +24,13 @@ last session never finished. At the shipped atol, tighter rtol alone changes not
 1e-8 with atol 1e-8 takes the same 116 steps over 2 s as the file's own rtol 1e-6, because
 the deflections (|q| < 0.1 m) are held by atol. So the references tighten atol, with rtol
 1e-7, above that floor.
+
+Measured on 2026-12-15 (load about 10, so wall times are long): the file's own run 76 s of
+CPU; rtol 1e-7 atol 1e-9 312 s of CPU (13,633 steps), 1.38e-7 deg from the file's own run
+over 100 s. The run at rtol 1e-7 atol 1e-10 crawls near t = 3.4 s, where the deflection
+peaks (the rounding floor again); over 0..3.4 s it differs from the 1e-9 reference by
+8.6e-11 deg, where the file's own run is 6.1e-9 deg off (REFS="1e-7:1e-9 1e-7:1e-10"
+T_END=3.4). That check is stated as such in the example.
 
 Temporary files go to a temporary directory, never into examples/ (the tests read every
 file there).
@@ -49,6 +57,8 @@ def run(sam, path, tol, work):
     text = open(path).read()
     if tol is not None:
         text = with_tol(text, *tol)
+    if os.environ.get("T_END"):
+        text = re.sub(r"(?m)^t_end\s*=.*$", f"t_end = {float(os.environ['T_END'])}", text)
     tag = "own" if tol is None else f"r{tol[0]:g}_a{tol[1]:g}"
     toml = os.path.join(work, f"{tag}.toml")
     with open(toml, "w") as f:
@@ -83,7 +93,7 @@ def main():
     sam = sys.argv[1]
     path = sys.argv[2] if len(sys.argv) > 2 else "examples/large_boom.toml"
     refs = [tuple(float(x) for x in p.split(":"))
-            for p in os.environ.get("REFS", "1e-7:1e-9 1e-7:1e-10").split()]
+            for p in os.environ.get("REFS", "1e-7:1e-9").split()]
     runs = {}
     with tempfile.TemporaryDirectory() as work:
         for tol in [None] + refs:
