@@ -106,6 +106,7 @@ impl Dense {
     }
 
     /// q̈ from (54) given η, η̇, q and q̇, into `qdd`.
+    #[inline(always)]
     pub(super) fn qdd<T: Real>(
         &self,
         eta: &Vector3<T>,
@@ -115,7 +116,9 @@ impl Dense {
         qdd: &mut [T],
     ) {
         let len = 10 + 14 * self.n;
-        match self.n {
+        // By q's length (= n), so that a caller who knows it at compile time gets the
+        // unrolled arm alone.
+        match q.len() {
             1 => return self.contract_fixed::<T, 1>(eta, eta_dot, q, qd, qdd),
             2 => return self.contract_fixed::<T, 2>(eta, eta_dot, q, qd, qdd),
             3 => return self.contract_fixed::<T, 3>(eta, eta_dot, q, qd, qdd),
@@ -132,6 +135,7 @@ impl Dense {
     }
 
     /// (54) for a fixed, small n = `N`: the same sums as [`Dense::contract`], unrolled.
+    #[inline(always)]
     fn contract_fixed<T: Real, const N: usize>(
         &self,
         eta: &Vector3<T>,

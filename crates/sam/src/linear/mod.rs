@@ -213,23 +213,27 @@ impl LinearModel {
     }
 
     /// ω from (46) given η (over `f64` or a dual number).
+    #[inline(always)]
     fn omega_of_eta<T: Real>(&self, eta: &Vector3<T>, q: &[T], qd: &[T]) -> Vector3<T> {
-        let zero = T::from(0.0);
         let w0 = eta.zip_map(&self.i_inv, |e, i| e * i);
-        let mut aq = nalgebra::Matrix3::from_element(zero);
-        let mut hq = Vector3::from_element(zero);
-        for r in 0..self.n {
-            aq += self.a_r[r].map(|x| q[r] * x);
-            hq += self.h_r[r].map(|x| qd[r] * x);
+        // Σ_r (A_r ω⁰ q_r + h̃_r q̇_r), one 3-vector per coordinate (no 3×3 sum formed).
+        let mut c = Vector3::from_element(T::from(0.0));
+        for ((a, h), (&q_r, &qd_r)) in self.a_r.iter().zip(&self.h_r).zip(q.iter().zip(qd)) {
+            for j in 0..3 {
+                let a_w0 = w0[0] * a[(j, 0)] + w0[1] * a[(j, 1)] + w0[2] * a[(j, 2)];
+                c[j] += a_w0 * q_r + qd_r * h[j];
+            }
         }
-        w0 - (aq * w0 + hq).zip_map(&self.i_inv, |e, i| e * i) // (46)
+        w0 - c.zip_map(&self.i_inv, |e, i| e * i) // (46)
     }
 
     /// SAM's equations in the variables (η, q, q̇), with η = CᵀH the b-components of the
     /// angular momentum: writes q̈ from (54) into `qdd` and returns ω from (46); then
     /// η̇ = η × ω. The attitude enters the linear model only through η. Over `f64` this is
     /// the integrated right-hand side; over a dual number, its derivative
-    /// ([`crate::stability`]).
+    /// ([`crate::stability`]). Inlined, so that a caller who knows n at compile time
+    /// ([`Engine::rhs`] for small n) gets every sum unrolled.
+    #[inline(always)]
     pub(crate) fn reduced_rhs<T: Real>(
         &self,
         eta: &Vector3<T>,
@@ -244,6 +248,20 @@ impl LinearModel {
             Core::Structured(s) => s.qdd(eta, &eta_dot, q, qd, qdd), // (54)
         }
         w
+    }
+
+    /// The integrated right-hand side for n = `n` (inlined into each arm of
+    /// [`Engine::rhs`]): ε̇ from (48), q̇, and q̈ from (54).
+    #[inline(always)]
+    fn rhs_n(&self, y: &[f64], dy: &mut [f64], n: usize) {
+        let eps = eps_of(y);
+        let eta = direction_cosines(&eps).transpose() * self.h_n;
+        let (q, qd) = (&y[4..4 + n], &y[4 + n..4 + 2 * n]);
+        let (dy_eps, dy_rest) = dy.split_at_mut(4);
+        let (dy_q, dy_qd) = dy_rest.split_at_mut(n);
+        let w = self.reduced_rhs(&eta, q, qd, &mut dy_qd[..n]);
+        dy_eps.copy_from_slice(&euler_parameter_rates(&eps, &w)); // (48)
+        dy_q.copy_from_slice(qd);
     }
 
     /// Which engine evaluates (54), and why.
@@ -273,14 +291,15 @@ impl Engine for LinearModel {
     }
 
     fn rhs(&self, y: &[f64], dy: &mut [f64]) {
-        let n = self.n;
-        let eps = eps_of(y);
-        let eta = direction_cosines(&eps).transpose() * self.h_n;
-        let (q, qd) = (&y[4..4 + n], &y[4 + n..4 + 2 * n]);
-        let w = self.reduced_rhs(&eta, q, qd, &mut dy[4 + n..4 + 2 * n]);
-        let e = euler_parameter_rates(&eps, &w); // (48)
-        dy[..4].copy_from_slice(&e);
-        dy[4..4 + n].copy_from_slice(qd);
+        // Small n, the paper's example among them, with n known at compile time: the sums
+        // over coordinates unrolled and the slices' bounds checked once.
+        match self.n {
+            1 => self.rhs_n(y, dy, 1),
+            2 => self.rhs_n(y, dy, 2),
+            3 => self.rhs_n(y, dy, 3),
+            4 => self.rhs_n(y, dy, 4),
+            n => self.rhs_n(y, dy, n),
+        }
     }
 
     fn jacobian_times(&self, y: &[f64], v: &[f64], jv: &mut [f64]) {
