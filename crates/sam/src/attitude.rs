@@ -24,6 +24,22 @@ pub fn direction_cosines<T: Real>(e: &[T; 4]) -> Matrix3<T> {
     )
 }
 
+/// Cᵀ v, the b-components of a vector whose N-components are `v_n`, without forming C:
+/// with ε = (ε1, ε2, ε3) and t = ε × v, (47) gives C v = v + 2 ε4 t + 2 ε × t, so
+/// Cᵀ v = v − 2 ε4 t + 2 ε × t (the same entries as [`direction_cosines`] for any ε,
+/// unit or not; 27 operations against 51 for C and the product).
+#[inline]
+pub fn n_to_b<T: Real>(e: &[T; 4], v_n: &Vector3<T>) -> Vector3<T> {
+    let (eps, two) = (Vector3::new(e[0], e[1], e[2]), T::from(2.0));
+    let t = eps.cross(v_n);
+    let u = eps.cross(&t);
+    Vector3::new(
+        v_n[0] + two * (u[0] - e[3] * t[0]),
+        v_n[1] + two * (u[1] - e[3] * t[1]),
+        v_n[2] + two * (u[2] - e[3] * t[2]),
+    )
+}
+
 /// ε̇ from ε and ω (b-components), (48) (over `f64`, or a dual number for Jacobians).
 pub fn euler_parameter_rates<T: Real>(e: &[T; 4], w: &Vector3<T>) -> [T; 4] {
     let [e1, e2, e3, e4] = *e;
@@ -68,6 +84,16 @@ mod tests {
         let cdot = (direction_cosines(&ep) - direction_cosines(&em)) / (2.0 * h);
         let expected = c * w.cross_matrix();
         assert!((cdot - expected).amax() < 1e-8);
+    }
+
+    #[test]
+    fn n_to_b_is_c_transposed() {
+        // A unit ε and one off the unit sphere (as integration leaves it): the same entries.
+        let v = Vec3::new(1.5, -0.25, 3.0);
+        for e in [[0.1, -0.2, 0.3, (1.0f64 - 0.14).sqrt()], [0.3, 0.5, -0.7, 0.9]] {
+            let by_c = direction_cosines(&e).transpose() * v;
+            assert!((n_to_b(&e, &v) - by_c).amax() < 1e-14 * v.amax() * 4.0);
+        }
     }
 
     #[test]

@@ -2,7 +2,8 @@
 //! method implements.
 //!
 //! A driver calls `on_grid(k, t_k_s, y)` for k = 0, 1, 2, … in order, with t_k = k·dt
-//! exactly, up to t_end, and stops early when `on_grid` says [`Flow::Stop`] or
+//! as [`Grid`] writes it (the double nearest the decimal k·dt: 2.4, not
+//! 2.4000000000000004), up to t_end, and stops early when `on_grid` says [`Flow::Stop`] or
 //! [`Control::stop`] becomes true (after a whole row). Its memory does not grow with the
 //! number of rows. Three methods implement it ([`Method`]): DOP853 ([`dop853`], explicit,
 //! order 8; its grid values meet the requested tolerance, `val_dense_output_meets_tolerance`)
@@ -24,6 +25,7 @@ mod band_lu;
 mod bdf;
 pub mod dop853;
 pub mod failure;
+mod grid;
 mod kvaerno5;
 mod method;
 mod newton;
@@ -33,6 +35,7 @@ use crate::engine::{Engine, Model, Row};
 #[cfg(doc)]
 use crate::error::IntegrationFailure;
 use crate::error::Result;
+pub use grid::Grid;
 pub use method::{choose, Choice, Method};
 
 /// Default relative tolerance of the integrator.
@@ -295,12 +298,30 @@ pub fn drive<E: Engine + ?Sized>(
     control: &mut Control<'_>,
     on_grid: &mut OnGrid<'_>,
 ) -> Result<Stats> {
-    match choose(settings, &engine.time_scales()).method {
-        Method::Bdf => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Bdf),
-        Method::Esdirk34 => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Esdirk34),
-        Method::Kvaerno5 => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Kvaerno5),
-        Method::Dop853 | Method::Auto => dop853::drive(engine, settings, control, on_grid),
+    // The drivers step to k·dt; the rows carry the grid's own t_k (within an ulp of it).
+    let grid = Grid::new(settings.dt_s, dop853::last_row(settings));
+    let mut last_k = None;
+    let mut stats = {
+        let on_grid = &mut |k: usize, _t_s: f64, y: &[f64]| {
+            last_k = Some(k);
+            on_grid(k, grid.t_s(k), y)
+        };
+        match choose(settings, &engine.time_scales()).method {
+            Method::Bdf => bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Bdf),
+            Method::Esdirk34 => {
+                bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Esdirk34)
+            }
+            Method::Kvaerno5 => {
+                bdf::drive(engine, settings, control, on_grid, bdf::Implicit::Kvaerno5)
+            }
+            Method::Dop853 | Method::Auto => dop853::drive(engine, settings, control, on_grid),
+        }?
+    };
+    // A stop is reported at the last row handed on, in the rows' times.
+    if let (Some(_), Some(k)) = (stats.stopped_at_s, last_k) {
+        stats.stopped_at_s = Some(grid.t_s(k));
     }
+    Ok(stats)
 }
 
 /// Integrates `engine` and hands each output [`Row`] to `on_row` as soon as it is known:

@@ -25,7 +25,7 @@
 //! is the model's own diagnostic, and `sam compare` measures the error against the exact
 //! equations directly. Attitude may be arbitrarily large: ε is integrated exactly.
 
-use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates};
+use crate::attitude::{angle_from_b1_deg, direction_cosines, euler_parameter_rates, n_to_b};
 use crate::engine::{eps_of, Engine, Model, Row};
 use crate::jet::{Mat3, Vec3};
 use crate::model::System;
@@ -255,7 +255,7 @@ impl LinearModel {
     #[inline(always)]
     fn rhs_n(&self, y: &[f64], dy: &mut [f64], n: usize) {
         let eps = eps_of(y);
-        let eta = direction_cosines(&eps).transpose() * self.h_n;
+        let eta = n_to_b(&eps, &self.h_n); // η = Cᵀ H
         let (q, qd) = (&y[4..4 + n], &y[4 + n..4 + 2 * n]);
         let (dy_eps, dy_rest) = dy.split_at_mut(4);
         let (dy_q, dy_qd) = dy_rest.split_at_mut(n);
