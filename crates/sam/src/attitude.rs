@@ -90,7 +90,10 @@ mod tests {
     fn n_to_b_is_c_transposed() {
         // A unit ε and one off the unit sphere (as integration leaves it): the same entries.
         let v = Vec3::new(1.5, -0.25, 3.0);
-        for e in [[0.1, -0.2, 0.3, (1.0f64 - 0.14).sqrt()], [0.3, 0.5, -0.7, 0.9]] {
+        for e in [
+            [0.1, -0.2, 0.3, (1.0f64 - 0.14).sqrt()],
+            [0.3, 0.5, -0.7, 0.9],
+        ] {
             let by_c = direction_cosines(&e).transpose() * v;
             assert!((n_to_b(&e, &v) - by_c).amax() < 1e-14 * v.amax() * 4.0);
         }

@@ -158,7 +158,11 @@ fn regress_the_stop_flag_ends_the_run_after_a_whole_row() {
     assert_eq!(stats.rows, times.len() as u64);
     assert!(last > 1.0 && last < 1999.0, "{last}");
     for (k, t) in times.iter().enumerate() {
-        assert_eq!(*t, k as f64 / 100.0, "t_k the double nearest k·dt in decimal");
+        assert_eq!(
+            *t,
+            k as f64 / 100.0,
+            "t_k the double nearest k·dt in decimal"
+        );
     }
 }
 
