@@ -65,6 +65,16 @@ class System:
         from the file."""
     def describe(self) -> str:
         """What `sam check` prints."""
+    def check_work(
+        self,
+        t_end: Optional[float] = None,
+        dt: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        method: Optional[str] = None,
+        force: bool = False,
+    ) -> None:
+        """`sam check`'s verdict: raises WorkError where run() would refuse the system."""
     def run(
         self,
         model: str = "linear",

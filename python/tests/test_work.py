@@ -55,6 +55,32 @@ def test_err_too_many_steps_as_cli(sam_bin, tmp_path):
     assert "insist with force=True" in str(info.value)
 
 
+def test_err_check_work_is_sam_check_verdict(sam_bin, tmp_path):
+    # `sam check` exits 1 on a file run would refuse (a negative spring diverging over
+    # 28,009 e-foldings, or 10^8 rows) and 0 otherwise; System.check_work() raises the
+    # error run() would raise in exactly those cases, with run's message.
+    assert run_cli(sam_bin, "check", "-q", str(PAPER_EXAMPLE)).returncode == 0
+    sam.System.from_file(PAPER_EXAMPLE).check_work()
+    path = tmp_path / "neg.toml"
+    path.write_text(PAPER_TEXT.replace("sigma = 52.748 ", "sigma = -10000 ", 1))
+    system = sam.System.from_file(path)
+    done = run_cli(sam_bin, "check", "-q", str(path), check=False)
+    assert done.returncode == 1 and "NOT READY" in done.stdout
+    with pytest.raises(sam.WorkError) as info:
+        system.check_work()
+    cli = cli_error(sam_bin, "run", str(path), "-o", str(tmp_path / "n.csv"))
+    assert str(info.value) == cli.replace("--force", "force=True")
+    with pytest.raises(sam.WorkError) as info:
+        system.run()
+    assert str(info.value) == cli.replace("--force", "force=True")
+    system.check_work(t_end=1.0)  # 14 e-foldings: run goes ahead, with a warning
+    system.check_work(force=True)
+    with pytest.raises(sam.WorkError) as info:
+        sam.System.from_file(PAPER_EXAMPLE).check_work(dt=1e-5)
+    assert info.value.rows == 200_000_000  # as test_err_too_many_rows_as_cli
+    assert not list(p for p in tmp_path.iterdir() if p.suffix == ".csv")
+
+
 def test_val_report_takes_method_as_cli(sam_bin, tmp_path):
     system = sam.System.from_file(PAPER_EXAMPLE)
     page = system.report(tmp_path / "py", t_end=20.0, method="dop853", force=True)

@@ -29,13 +29,15 @@ pub enum Command {
     Run(RunArgs),
     /// Run the linear and the exact model and report where the linearization holds.
     Compare(CompareArgs),
-    /// Check a system file and print the derived quantities, without integrating.
+    /// Check a system file and print the derived quantities, without integrating; exit
+    /// code 0 if `run` would go ahead with the file's settings, 1 if the file is invalid or
+    /// NOT READY (the work estimate would refuse it).
     Check {
         /// The system file (TOML).
         file: PathBuf,
         /// Print only the verdict line (no input echo, derived quantities or
         /// stability); warnings and errors still go to stderr, and the exit code says
-        /// whether the file is valid.
+        /// whether the file is ready to integrate.
         #[arg(long, short)]
         quiet: bool,
     },

@@ -1,47 +1,59 @@
 //! `sam check`: the file validated and its derived quantities printed, without
-//! integrating; with `-q` only the verdict.
+//! integrating; with `-q` only the verdict. The exit code is the verdict: 0 when `sam run`
+//! would go ahead with the file's own settings, 1 when the file is invalid or NOT READY
+//! (the work estimate `run`, `compare` and `report` apply would refuse it, [`sam::work`]).
 
 use anyhow::Result;
 use sam::linear::LinearModel;
 use sam::model::System;
+use sam::work::{Estimate, WorkError};
 use std::path::Path;
+use std::process::ExitCode;
 
 /// Above this many coordinates `sam check` leaves the stability verdict to `sam stability`.
 const CHECK_STABILITY_MAX_N: usize = 200;
 
-/// Runs `sam check`.
-pub fn cmd_check(file: &Path, quiet: bool) -> Result<()> {
+/// Runs `sam check`: [`ExitCode::SUCCESS`] when the file is ready to integrate,
+/// [`ExitCode::FAILURE`] when `run` would refuse it (the verdict line says why).
+pub fn cmd_check(file: &Path, quiet: bool) -> Result<ExitCode> {
     let system = System::from_file(file)?;
     if !quiet {
         details(&system);
     }
     let settings = system.integration();
-    match sam::equilibrium::Divergence::of(&system) {
-        None => println!("check            OK: ready to integrate"),
-        Some(d) => {
-            let what = format!(
-                "warning: {}: {}",
-                file.display(),
-                d.finding(settings.t_end_s)
-            );
-            eprintln!("{}", sam::summary::wrap(&what, 80, 9));
-            let verdict = if d.is_absurd(settings.t_end_s) {
-                format!(
-                    "NOT READY: q diverges from q = 0 (see the warning); run, compare and \
-                     report refuse it over more than {} e-foldings unless --force. {}",
-                    sam::equilibrium::MAX_E_FOLDINGS,
-                    d.advice()
-                )
-            } else {
-                "ready to integrate, but q diverges from q = 0 (see the warning)".to_string()
-            };
-            for (i, line) in sam::summary::wrap(&verdict, 63, 0).lines().enumerate() {
-                let head = if i == 0 { "check" } else { "" };
-                println!("{head:<17}{line}");
-            }
-        }
+    let estimate = Estimate::of(&system, settings);
+    if let Some(d) = &estimate.divergence {
+        let what = format!(
+            "warning: {}: {}",
+            file.display(),
+            d.finding(settings.t_end_s)
+        );
+        eprintln!("{}", sam::summary::wrap(&what, 80, 9));
     }
-    Ok(())
+    let (verdict, code) = match estimate.check(settings, false) {
+        Ok(()) if estimate.divergence.is_some() => (
+            "ready to integrate, but q diverges from q = 0 (see the warning)".to_string(),
+            ExitCode::SUCCESS,
+        ),
+        Ok(()) => ("OK: ready to integrate".to_string(), ExitCode::SUCCESS),
+        Err(WorkError::Diverges { advice, .. }) => (
+            format!(
+                "NOT READY: q diverges from q = 0 (see the warning); run, compare and \
+                 report refuse it over more than {} e-foldings unless --force. {advice}",
+                sam::equilibrium::MAX_E_FOLDINGS,
+            ),
+            ExitCode::FAILURE,
+        ),
+        Err(e) => (
+            format!("NOT READY: run, compare and report refuse it: {e}"),
+            ExitCode::FAILURE,
+        ),
+    };
+    for (i, line) in sam::summary::wrap(&verdict, 63, 0).lines().enumerate() {
+        let head = if i == 0 { "check" } else { "" };
+        println!("{head:<17}{line}");
+    }
+    Ok(code)
 }
 
 /// The input echo, the derived quantities, the engine, the stability verdicts and the

@@ -30,7 +30,7 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     match run() {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(err) => match err.downcast_ref::<signals::Interrupted>() {
             Some(stopped) => {
                 eprintln!("{}", terminal::for_stderr(&stopped.to_string()));
@@ -57,16 +57,19 @@ fn plain_chain(err: &anyhow::Error) -> String {
         .join(": ")
 }
 
-fn run() -> Result<()> {
-    match Cli::parse().command {
+/// The command's work; its exit code when it ends without an error (`sam check`'s says
+/// whether the file is ready, every other command's is 0).
+fn run() -> Result<ExitCode> {
+    let done = match Cli::parse().command {
+        Command::Check { file, quiet } => return check::cmd_check(&file, quiet),
         Command::Run(args) => run::cmd_run(&args),
         Command::Compare(args) => cmd_compare(&args),
-        Command::Check { file, quiet } => check::cmd_check(&file, quiet),
         Command::Plot(args) => cmd_plot(&args),
         Command::Report(args) => cmd_report(&args),
         Command::Sweep(args) => sweep::cmd_sweep(&args),
         Command::Stability(args) => stability::cmd_stability(&args),
-    }
+    };
+    done.map(|()| ExitCode::SUCCESS)
 }
 
 /// A plot's path checked before any work: its format (by extension), then as a target,

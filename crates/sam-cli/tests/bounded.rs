@@ -164,7 +164,8 @@ fn err_check_warns_of_a_negative_spring_and_says_whether_run_refuses_it() {
     variant(dir.path(), "neg.toml", NEGATIVE.0, NEGATIVE.1);
     let out = sam(&["check", "neg.toml"], dir.path());
     let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
-    assert!(out.status.success(), "{stderr}");
+    // Not ready: `sam check f && sam run f` must stop at check, as run refuses the file.
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(!stdout.contains("OK: ready"), "{stdout}");
     assert!(
         stdout.contains("check            NOT READY: q diverges from q = 0 (see the warning)"),
@@ -185,11 +186,48 @@ fn err_check_warns_of_a_negative_spring_and_says_whether_run_refuses_it() {
     .expect("write");
     let out = sam(&["check", "short.toml"], dir.path());
     let stdout = text(&out.stdout);
+    assert!(out.status.success(), "run would go ahead: {stdout}");
     assert!(
         stdout.contains("check            ready to integrate, but q diverges from q = 0"),
         "{stdout}"
     );
     assert!(text(&out.stderr).contains("14 e-foldings"));
+    // -q prints the verdict alone and keeps the exit code.
+    let out = sam(&["check", "-q", "neg.toml"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stdout).starts_with("check            NOT READY"));
+}
+
+#[test]
+fn err_check_is_not_ready_when_the_work_estimate_refuses_the_run() {
+    // `sam check`'s exit code says whether `sam run` would go ahead with the file's own
+    // settings: 2·10⁸ rows, or a spring of 5e16 N/m under DOP853, are refused by run's work
+    // estimate, so check says NOT READY with run's numbers and exits 1.
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(dir.path(), "rows.toml", "dt = 1.0 ", "dt = 1e-5 ");
+    let out = sam(&["check", "-q", "rows.toml"], dir.path());
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.starts_with("check            NOT READY: run, compare and report refuse it:")
+            && stdout.contains("200000000 rows"),
+        "{stdout}"
+    );
+    let run = sam(&["run", "rows.toml", "-q", "-o", "out.csv"], dir.path());
+    assert_eq!(run.status.code(), Some(1), "run refuses it too");
+    let source = std::fs::read_to_string(example("nutation_damper.toml")).expect("example");
+    let stiff = source
+        .replace("sigma = 52.748 ", "sigma = 5e16 ")
+        .replace("dt = 1.0 ", "dt = 1.0\nmethod = \"dop853\" ");
+    std::fs::write(dir.path().join("stiff.toml"), stiff).expect("write");
+    let out = sam(&["check", "stiff.toml"], dir.path());
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("NOT READY") && stdout.contains("1.79e10 integrator steps"),
+        "{stdout}"
+    );
+    common::fits_80_columns(&stdout);
 }
 
 #[test]
@@ -199,7 +237,7 @@ fn regress_the_stiff_spring_stays_refused_by_the_step_estimate_not_the_divergenc
     let dir = tempfile::tempdir().expect("tempdir");
     variant(dir.path(), "stiff.toml", "sigma = 52.748 ", "sigma = 5e16 ");
     let out = sam(&["check", "stiff.toml"], dir.path());
-    assert!(out.status.success());
+    assert!(out.status.success(), "auto takes Kvaerno5, which the estimate lets run");
     assert!(text(&out.stdout).contains("check            OK: ready to integrate"));
     assert!(!text(&out.stderr).contains("no minimum"));
 }

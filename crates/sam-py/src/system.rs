@@ -214,6 +214,30 @@ impl System {
         )
     }
 
+    /// ``sam check``'s verdict: raises ``sam.WorkError`` (with the message and the numbers
+    /// ``run()`` would raise) when ``run()``, ``compare()`` and ``report()`` would refuse the
+    /// system with these settings (the file's, or the keywords', as in ``run()``): too many
+    /// rows or steps, or q diverging over more than 20 e-foldings. ``sam check`` exits 1
+    /// where this raises. ``force=True`` passes, as ``--force`` does.
+    #[pyo3(signature = (t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one argument per Python keyword, as the signature shows"
+    )]
+    fn check_work(
+        &self,
+        py: Python<'_>,
+        t_end: Option<f64>,
+        dt: Option<f64>,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        method: Option<&str>,
+        force: bool,
+    ) -> PyResult<()> {
+        let system = with_settings(&self.inner, t_end, dt, rtol, atol, method)?;
+        check_work(py, &system, force)
+    }
+
     /// Integrates one model and returns a ``Run``.
     ///
     /// ``model`` is ``"linear"`` (SAM's equations, linearized in q) or ``"exact"`` (the
