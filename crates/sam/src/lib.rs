@@ -16,7 +16,7 @@
 //!   [`engine::Engine`] trait, with Jacobian-vector products by dual numbers
 //!   ([`jacobian`]); [`compare`] runs both;
 //! - [`attitude`]: Euler parameters;
-//! - [`integrate`]: DOP853 on a fixed output grid;
+//! - [`integrate`]: DOP853 on a fixed output grid; [`advice`]: what to do when a run fails;
 //! - [`summary`], [`output`], [`plot`], [`report`]: figures, tables, plots, the HTML report;
 //!   [`target`]: output paths checked before any work;
 //!   [`units`]: the coordinates' units and numbers as people read them;
@@ -38,6 +38,7 @@
     reason = "index loops over r, s, i, j mirror the paper's index notation"
 )]
 
+pub mod advice;
 pub mod appendage;
 pub mod attitude;
 pub mod beam;

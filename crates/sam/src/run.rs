@@ -54,10 +54,10 @@ pub fn to_table(
         Err(e) => {
             let rows = table.rows();
             let partial = table.keep_partial()?;
-            let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
+            let e = crate::advice::explained(e, &engine.time_scales(), settings);
             return Err(e
                 .with_advice(&format!(
-                    "The model's {advice}.\nThe {} computed {} kept in {}",
+                    "The {} computed {} kept in {}",
                     crate::units::count(rows, "row", "rows"),
                     crate::units::is_are(rows),
                     partial.display()

@@ -108,6 +108,24 @@ impl TimeScales {
     pub fn reason(&self, dt_s: f64) -> String {
         let rate = self.fastest_rate_1_s();
         if !(rate.is_finite() && rate > 0.0) {
+            return self.rate_text();
+        }
+        format!(
+            "{}: DOP853 is stable only for steps below {} s, {} per {} s output interval \
+             (stiff above {})",
+            self.rate_text(),
+            sig3(self.explicit_step_limit_s()),
+            sig3(self.explicit_steps_per_output(dt_s)),
+            dt_s,
+            STIFF_STEPS_PER_OUTPUT
+        )
+    }
+
+    /// The fastest rate, what it comes from and its period, e.g. "fastest rate 846 rad/s
+    /// (mode 845 rad/s + spin 1.00 rad/s, 2π/rate = 0.00742 s)", with no method's bound.
+    pub fn rate_text(&self) -> String {
+        let rate = self.fastest_rate_1_s();
+        if !(rate.is_finite() && rate > 0.0) {
             return "no internal or spin time scale (rigid and at rest)".to_string();
         }
         let what = if self.fastest_damping_1_s > self.fastest_mode_rad_s + self.spin_rad_s {
@@ -122,20 +140,12 @@ impl TimeScales {
         } else {
             format!("fastest rate {} rad/s (spin", sig3(rate))
         };
-        format!(
-            "{what}, 2π/rate = {} s): DOP853 is stable only for steps below {} s, {} per {} s \
-             output interval (stiff above {})",
-            sig3(self.fastest_period_s()),
-            sig3(self.explicit_step_limit_s()),
-            sig3(self.explicit_steps_per_output(dt_s)),
-            dt_s,
-            STIFF_STEPS_PER_OUTPUT
-        )
+        format!("{what}, 2π/rate = {} s)", sig3(self.fastest_period_s()))
     }
 }
 
 /// A number with three significant digits, in plain or scientific notation.
-fn sig3(x: f64) -> String {
+pub(crate) fn sig3(x: f64) -> String {
     if x == 0.0 || (1e-3..1e4).contains(&x.abs()) {
         let digits = if x == 0.0 {
             0

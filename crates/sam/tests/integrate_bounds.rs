@@ -5,10 +5,12 @@
 mod common;
 
 use common::{max_diff, run_linear, settings, system, with_line};
+use sam::advice;
 use sam::error::IntegrationFailure;
 use sam::integrate::{drive, integrate_with, stream, Control, Flow, Integration, Method};
 use sam::linear::LinearModel;
 use sam::problems::NUTATION_DAMPER;
+use sam::time_scales::TimeScales;
 use sam::SamError;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -224,29 +226,47 @@ fn regress_flow_stop_ends_the_run_at_that_row() {
     assert_eq!(seen, (0..=10).map(|k| (k, k as f64)).collect::<Vec<_>>());
 }
 
+/// The message of a run of `text` (written to `damper.toml` in `dir`) with `method`
+/// stopped by a budget of 3000 steps: `sam run`'s (`to_table`) or `sam compare`'s
+/// (`to_tables`, both models in lockstep).
+fn stopped_message(dir: &std::path::Path, text: &str, method: Method, pair: bool) -> String {
+    let path = dir.join("damper.toml");
+    std::fs::write(&path, text).expect("write");
+    let s = sam::model::System::from_file(&path).expect("loads");
+    let mut progress = |_| {};
+    let mut control = Control::new(&mut progress);
+    control.max_steps = 3000;
+    let mut settings = settings(1e5, 1.0, 1e-12, 1e-14);
+    settings.method = method;
+    let result = if pair {
+        let exact = sam::exact::ExactModel::new(&s).expect("functions form");
+        let tables = [dir.join("l.csv"), dir.join("e.csv")];
+        sam::compare::to_tables(
+            &s,
+            &exact,
+            &settings,
+            [&tables[0], &tables[1]],
+            0.2,
+            &mut control,
+        )
+        .map(|_| ())
+    } else {
+        let out = dir.join("t.csv");
+        sam::run::to_table(&LinearModel::new(&s), &s, &settings, &out, &mut control).map(|_| ())
+    };
+    match result {
+        Err(e) => e.to_string(),
+        Ok(()) => panic!("3000 steps cannot reach 1e5 s"),
+    }
+}
+
 #[test]
 fn err_a_stopped_run_names_its_file_in_short_sentences() {
     // The budget runs out in `sam::run::to_table`: the message names the input file, then
     // gives the reason, the model's fastest rate and the rows kept, a sentence a line.
     let dir = tempfile::tempdir().expect("tempdir");
-    let path = dir.path().join("damper.toml");
-    std::fs::write(&path, NUTATION_DAMPER).expect("write");
-    let s = sam::model::System::from_file(&path).expect("loads");
-    let mut progress = |_| {};
-    let mut control = Control::new(&mut progress);
-    control.max_steps = 3000;
-    let out = dir.path().join("t.csv");
-    let err = match sam::run::to_table(
-        &LinearModel::new(&s),
-        &s,
-        &settings(1e5, 1.0, 1e-12, 1e-14),
-        &out,
-        &mut control,
-    ) {
-        Err(e) => e.to_string(),
-        Ok(_) => panic!("3000 steps cannot reach 1e5 s"),
-    };
-    let file = path.display().to_string();
+    let err = stopped_message(dir.path(), NUTATION_DAMPER, Method::Dop853, false);
+    let file = dir.path().join("damper.toml").display().to_string();
     assert!(
         err.starts_with(&format!("{file}: integration stopped at t = ")),
         "{err}"
@@ -270,5 +290,112 @@ fn err_a_stopped_run_names_its_file_in_short_sentences() {
             .last()
             .is_some_and(|l| l.contains("computed are kept in") && l.contains("t.csv.partial")),
         "{err}"
+    );
+}
+
+#[test]
+fn err_a_failed_run_advises_for_the_method_that_failed() {
+    // #8: after an implicit failure, DOP853's stability advice was appended. Each method
+    // now gets its own: DOP853 its stability limit (the paper's example is far from stiff,
+    // so its short steps at rtol 1e-12 came from accuracy); Kvaerno5 that no mode limits
+    // it and that this model suits DOP853; BDF its A-stability; in run and compare alike.
+    let dir = tempfile::tempdir().expect("tempdir");
+    for pair in [false, true] {
+        let explicit = stopped_message(dir.path(), NUTATION_DAMPER, Method::Dop853, pair);
+        assert!(
+            explicit.contains("DOP853 is stable only for steps below 1.69 s")
+                && explicit.contains("were far below that limit, so accuracy made them small"),
+            "{explicit}"
+        );
+        for method in [Method::Kvaerno5, Method::Esdirk34] {
+            let implicit = stopped_message(dir.path(), NUTATION_DAMPER, method, pair);
+            assert!(!implicit.contains("DOP853 is stable only"), "{implicit}");
+            for part in [
+                "The model's fastest rate 2.07 1/s (damping, 2π/rate = 3.04 s).",
+                &format!("The method {method} is L-stable, so no mode limits its steps"),
+                "or rtol and atol are tight.",
+                "--method dop853 suits it better",
+            ] {
+                assert!(implicit.contains(part), "{part}: {implicit}");
+            }
+            assert!(
+                implicit
+                    .lines()
+                    .last()
+                    .is_some_and(|l| l.contains("kept in")),
+                "{implicit}"
+            );
+        }
+        let bdf = stopped_message(dir.path(), NUTATION_DAMPER, Method::Bdf, pair);
+        assert!(
+            bdf.contains("The method bdf is not A-stable at orders 3 to 5")
+                && !bdf.contains("DOP853 is stable only"),
+            "{bdf}"
+        );
+    }
+    // A spring of 5e16 N/m (3.1e7 rad/s), stiff at dt = 1 s: the cure for DOP853 is an
+    // L-stable method (at rtol 1e-12 its steps follow the excited mode: accuracy); for
+    // Kvaerno5, which no mode limits, the excited mode and the tolerances.
+    assert!(NUTATION_DAMPER.contains("sigma = 52.748 "));
+    let stiff = NUTATION_DAMPER.replace("sigma = 52.748 ", "sigma = 5e16 ");
+    let explicit = stopped_message(dir.path(), &stiff, Method::Dop853, false);
+    assert!(
+        explicit.contains("DOP853 is stable only for steps below 1.12e-7 s")
+            && explicit.contains("The method kvaerno5 (--method kvaerno5), which no mode limits"),
+        "{explicit}"
+    );
+    let implicit = stopped_message(dir.path(), &stiff, Method::Kvaerno5, false);
+    assert!(
+        implicit.contains("The method kvaerno5 is L-stable")
+            && implicit.contains("Start the fast coordinates nearer rest")
+            && !implicit.contains("DOP853 is stable only"),
+        "{implicit}"
+    );
+}
+
+/// The paper's example's time scales, about: fastest rate 2.07 1/s (damping).
+fn paper_scales() -> TimeScales {
+    TimeScales {
+        fastest_mode_rad_s: 1.0,
+        fastest_damping_1_s: 2.07,
+        spin_rad_s: 0.1,
+    }
+}
+
+fn budget_spent(mean_step_s: f64) -> IntegrationFailure {
+    IntegrationFailure::StepBudgetSpent {
+        steps: 1000,
+        mean_step_s,
+        dt_s: 1.0,
+    }
+}
+
+#[test]
+fn regress_explicit_advice_tells_mode_held_steps_from_accuracy_held_ones() {
+    let s = paper_scales();
+    let mut dop853 = settings(100.0, 1.0, 1e-10, 1e-12);
+    dop853.method = Method::Dop853;
+    // Steps near DOP853's limit 3.5 / 2.07 = 1.69 s: held there by the mode.
+    let held = advice::after(&budget_spent(1.2), &s, &dop853);
+    assert!(
+        held.contains("DOP853 is stable only for steps below 1.69 s")
+            && held.contains("(mean 1.20 s) were held near that limit by the fastest mode")
+            && held.contains("--method kvaerno5"),
+        "{held}"
+    );
+    // Steps far shorter on a model that is not stiff: accuracy, no implicit method.
+    let small = advice::after(&budget_spent(1e-4), &s, &dop853);
+    assert!(
+        small.contains("(mean 1.00e-4 s) were far below that limit") && !small.contains("kvaerno5"),
+        "{small}"
+    );
+    // An implicit method's divergence: no step advice, no DOP853.
+    let mut k5 = dop853;
+    k5.method = Method::Kvaerno5;
+    let diverged = advice::after(&IntegrationFailure::NotFinite, &s, &k5);
+    assert_eq!(
+        diverged,
+        "The model's fastest rate 2.07 1/s (damping, 2π/rate = 3.04 s).\nThe method kvaerno5 \
+         is L-stable, so no mode limits its steps"
     );
 }

@@ -158,10 +158,10 @@ pub fn to_tables(
         Ok(step) => step,
         Err(e) => {
             let kept = [linear_file.keep_partial()?, exact_file.keep_partial()?];
-            let advice = crate::time_scales::TimeScales::of(system).reason(settings.dt_s);
+            let e = crate::advice::explained(e, &linear.time_scales(), settings);
             return Err(e
                 .with_advice(&format!(
-                    "The model's {advice}.\nThe {} computed of each model {} kept in {} and {}",
+                    "The {} computed of each model {} kept in {} and {}",
                     crate::units::count(rows, "row", "rows"),
                     crate::units::is_are(rows),
                     kept[0].display(),
