@@ -237,7 +237,10 @@ fn regress_the_stiff_spring_stays_refused_by_the_step_estimate_not_the_divergenc
     let dir = tempfile::tempdir().expect("tempdir");
     variant(dir.path(), "stiff.toml", "sigma = 52.748 ", "sigma = 5e16 ");
     let out = sam(&["check", "stiff.toml"], dir.path());
-    assert!(out.status.success(), "auto takes Kvaerno5, which the estimate lets run");
+    assert!(
+        out.status.success(),
+        "auto takes Kvaerno5, which the estimate lets run"
+    );
     assert!(text(&out.stdout).contains("check            OK: ready to integrate"));
     assert!(!text(&out.stderr).contains("no minimum"));
 }

@@ -5,24 +5,18 @@
 mod common;
 
 use common::example;
-use std::process::Command;
 
 #[test]
 fn regress_ten_million_rows_in_bounded_memory() {
     let dir = tempfile::tempdir().expect("tempdir");
     let file = example("nutation_damper.toml");
-    let out = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args([
-            "run",
-            file.to_str().expect("utf-8 path"),
-            "-q",
-            "-o",
-            "m.csv",
-        ])
-        .args(["--t-end", "1000", "--dt", "1e-4", "--plot", "m.png"])
-        .current_dir(dir.path())
-        .output()
-        .expect("sam runs");
+    let f = file.to_str().expect("utf-8 path");
+    let out = common::sam(
+        &[
+            "run", f, "-q", "-o", "m.csv", "--t-end", "1000", "--dt", "1e-4", "--plot", "m.png",
+        ],
+        dir.path(),
+    );
     assert!(
         out.status.success(),
         "{}",

@@ -6,62 +6,43 @@
 
 mod common;
 
-use common::example;
+use common::{example, file_len, names_in, send, spawn_sam, wait_until};
 use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Child;
+use std::time::Duration;
 
 /// A long run (10⁷ rows) of the paper's example writing `s.csv` in `dir`.
 fn long_run(dir: &Path, extra: &[&str]) -> Child {
     let file = example("nutation_damper.toml");
-    Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args([
-            "run",
-            file.to_str().expect("utf-8 path"),
-            "-q",
-            "-o",
-            "s.csv",
-        ])
-        .args(["--t-end", "1000", "--dt", "1e-4"])
-        .args(extra)
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sam starts")
+    let mut args = vec![
+        "run",
+        file.to_str().expect("utf-8 path"),
+        "-q",
+        "-o",
+        "s.csv",
+    ];
+    args.extend(["--t-end", "1000", "--dt", "1e-4"]);
+    args.extend(extra);
+    spawn_sam(&args, dir)
 }
 
 /// Waits until `path` holds more than `bytes` bytes (or 60 s pass).
 fn wait_for(path: &Path, bytes: u64) {
-    let start = Instant::now();
-    while std::fs::metadata(path).map_or(0, |m| m.len()) <= bytes {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "{} never grew",
-            path.display()
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-fn send(child: &Child, signal: libc::c_int) {
-    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
-    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
-    let rc = unsafe { libc::kill(pid, signal) };
-    assert_eq!(rc, 0, "kill failed");
+    wait_until(
+        &format!("{} never grew", path.display()),
+        Duration::from_secs(60),
+        Duration::from_millis(20),
+        || file_len(path) > bytes,
+    );
 }
 
 /// Checks the partial table: header, then whole rows of numbers with t = k·1e-4 s. Returns
 /// the number of rows.
 fn check_partial(dir: &Path) -> usize {
     assert!(!dir.join("s.csv").exists(), "s.csv must not be written");
-    let names: Vec<String> = std::fs::read_dir(dir)
-        .expect("dir")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
-        .collect();
     assert_eq!(
-        names,
+        names_in(dir),
         ["s.csv.partial"],
         "only the partial table, nothing hidden"
     );
@@ -161,8 +142,8 @@ fn regress_forced_stiff_run_is_interruptible() {
         .expect("example")
         .replace("sigma = 52.748 ", "sigma = 5e16 ");
     std::fs::write(dir.path().join("stiff.toml"), text).expect("write");
-    let child = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args([
+    let child = spawn_sam(
+        &[
             "run",
             "stiff.toml",
             "-q",
@@ -171,12 +152,9 @@ fn regress_forced_stiff_run_is_interruptible() {
             "--force",
             "--method",
             "dop853",
-        ])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sam starts");
+        ],
+        dir.path(),
+    );
     wait_for(&dir.path().join("s.csv.partial"), 0);
     std::thread::sleep(Duration::from_millis(500));
     send(&child, libc::SIGINT);
@@ -191,20 +169,13 @@ fn regress_forced_stiff_run_is_interruptible() {
 /// writing into the folder `out` of `dir`.
 fn long_two_model_run(dir: &Path, command: &str) -> Child {
     let file = example("nutation_damper.toml");
-    Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args([
-            command,
-            file.to_str().expect("utf-8 path"),
-            "-q",
-            "-o",
-            "out",
-        ])
-        .args(["--t-end", "1000000", "--dt", "1", "--force"])
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sam starts")
+    let f = file.to_str().expect("utf-8 path");
+    spawn_sam(
+        &[
+            command, f, "-q", "-o", "out", "--t-end", "1000000", "--dt", "1", "--force",
+        ],
+        dir,
+    )
 }
 
 /// Sends `signal` to a long `sam compare` or `sam report` midway: it must exit with `code`,
@@ -219,17 +190,9 @@ fn two_model_run_interrupted(command: &str, signal: libc::c_int, name: &str, cod
     let out = child.wait_with_output().expect("sam ends");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(code), "{err}");
-    let listing = |d: &Path| {
-        let mut names: Vec<String> = std::fs::read_dir(d)
-            .expect("dir")
-            .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
-            .collect();
-        names.sort();
-        names
-    };
-    assert_eq!(listing(dir.path()), ["out"], "{command}");
+    assert_eq!(names_in(dir.path()), ["out"], "{command}");
     assert_eq!(
-        listing(&out_dir),
+        names_in(&out_dir),
         ["exact.csv.partial", "linear.csv.partial"],
         "{command} keeps the partial tables only"
     );

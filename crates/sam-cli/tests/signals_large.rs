@@ -18,8 +18,7 @@
 
 mod common;
 
-use common::example;
-use std::process::{Command, Stdio};
+use common::{example, file_len, names_in, send, spawn_sam, wait_until};
 use std::time::{Duration, Instant};
 
 /// Most time from SIGTERM to exit: a few evaluations (a right-hand side at n = 1000 takes
@@ -30,34 +29,19 @@ const MOST_S: f64 = 5.0;
 fn regress_sigterm_stops_the_large_boom_within_seconds() {
     let dir = tempfile::tempdir().expect("tempdir");
     let file = example("large_boom.toml");
-    let child = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args([
-            "run",
-            file.to_str().expect("utf-8 path"),
-            "-q",
-            "-o",
-            "b.csv",
-        ])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sam starts");
+    let f = file.to_str().expect("utf-8 path");
+    let child = spawn_sam(&["run", f, "-q", "-o", "b.csv"], dir.path());
     // The partial table appears when the integration starts (its header and row 0).
     let partial = dir.path().join("b.csv.partial");
-    let start = Instant::now();
-    while std::fs::metadata(&partial).map_or(0, |m| m.len()) == 0 {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "the integration never started"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_until(
+        "the integration never started",
+        Duration::from_secs(120),
+        Duration::from_millis(20),
+        || file_len(&partial) > 0,
+    );
     std::thread::sleep(Duration::from_millis(300));
-    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
     let sent = Instant::now();
-    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0, "kill failed");
+    send(&child, libc::SIGTERM);
     let out = child.wait_with_output().expect("sam ends");
     let took_s = sent.elapsed().as_secs_f64();
     let err = String::from_utf8_lossy(&out.stderr);
@@ -89,19 +73,8 @@ fn regress_sigterm_during_the_large_boom_set_up_acts_at_once() {
     const SETUP_MOST_S: f64 = 1.5;
     let dir = tempfile::tempdir().expect("tempdir");
     let file = example("large_boom.toml");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args([
-            "run",
-            file.to_str().expect("utf-8 path"),
-            "-q",
-            "-o",
-            "b.csv",
-        ])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sam starts");
+    let f = file.to_str().expect("utf-8 path");
+    let mut child = spawn_sam(&["run", f, "-q", "-o", "b.csv"], dir.path());
     let start = Instant::now();
     while !catches_sigterm(child.id()) {
         if let Ok(Some(status)) = child.try_wait() {
@@ -115,11 +88,9 @@ fn regress_sigterm_during_the_large_boom_set_up_acts_at_once() {
     }
     std::thread::sleep(Duration::from_millis(300));
     let partial = dir.path().join("b.csv.partial");
-    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
     let sent = Instant::now();
     let table_before = partial.exists();
-    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0, "kill failed");
+    send(&child, libc::SIGTERM);
     let out = child.wait_with_output().expect("sam ends");
     let took_s = sent.elapsed().as_secs_f64();
     let err = String::from_utf8_lossy(&out.stderr);
@@ -137,8 +108,6 @@ fn regress_sigterm_during_the_large_boom_set_up_acts_at_once() {
         took_s < SETUP_MOST_S,
         "SIGTERM during the set-up took {took_s:.2} s to act (at most {SETUP_MOST_S} s)"
     );
-    let left: Vec<_> = std::fs::read_dir(dir.path())
-        .expect("the folder reads")
-        .collect();
+    let left = names_in(dir.path());
     assert!(left.is_empty(), "files left: {left:?}");
 }

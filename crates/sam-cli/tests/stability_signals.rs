@@ -8,21 +8,15 @@
 
 mod common;
 
-use common::example;
+use common::{example, names_in, sam_command, send};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::Child;
 use std::time::{Duration, Instant};
 
 /// `sam stability ARGS` in `dir`, SIGINT ignored as in a background job.
 fn start(args: &[&str], dir: &Path) -> Child {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_sam"));
-    command
-        .arg("stability")
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
+    let mut command = sam_command(&[&["stability"], args].concat(), dir);
     // SAFETY: signal(2) is async-signal-safe; the closure touches nothing else.
     unsafe {
         command.pre_exec(|| {
@@ -41,10 +35,8 @@ fn stop(
     after: Duration,
 ) -> (Option<i32>, String, String, Duration) {
     std::thread::sleep(after);
-    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
     let sent = Instant::now();
-    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
-    assert_eq!(unsafe { libc::kill(pid, signal) }, 0, "kill failed");
+    send(&child, signal);
     let out = child.wait_with_output().expect("sam ends");
     (
         out.status.code(),
@@ -52,13 +44,6 @@ fn stop(
         String::from_utf8_lossy(&out.stderr).to_string(),
         sent.elapsed(),
     )
-}
-
-fn left_in(dir: &Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .expect("dir")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
-        .collect()
 }
 
 /// The largest chart allowed runs for minutes; a signal 1.5 s in must end it at once.
@@ -89,7 +74,11 @@ fn chart_stopped(signal: libc::c_int, name: &str, code: i32) {
     );
     assert!(stdout.is_empty(), "{stdout}");
     assert!(took < Duration::from_secs(20), "took {took:?}");
-    assert!(left_in(dir.path()).is_empty(), "{:?}", left_in(dir.path()));
+    assert!(
+        names_in(dir.path()).is_empty(),
+        "{:?}",
+        names_in(dir.path())
+    );
 }
 
 #[test]
@@ -122,5 +111,5 @@ fn err_sigint_stops_a_single_analysis_of_a_large_model() {
         "the analysis ended before the signal: {stdout}"
     );
     assert!(took < Duration::from_secs(20), "took {took:?}");
-    assert_eq!(left_in(dir.path()), ["b100.toml"]);
+    assert_eq!(names_in(dir.path()), ["b100.toml"]);
 }

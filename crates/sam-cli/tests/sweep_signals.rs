@@ -5,10 +5,9 @@
 
 mod common;
 
-use common::{copy_example, sam_ok};
+use common::{copy_example, sam_ok, send, spawn_sam, wait_until};
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// 40 cases long enough (t_end = 2000 s) that a signal lands midway.
 const SWEEP: &str = r#"
@@ -31,25 +30,15 @@ fn interrupted(signal: libc::c_int, name: &str, code: i32) {
     copy_example("nutation_damper.toml", d, "system.toml");
     std::fs::write(d.join("sweep.toml"), SWEEP).expect("sweep file");
     let args = ["sweep", "sweep.toml", "-o", "out.csv", "--threads", "1"];
-    let child = Command::new(env!("CARGO_BIN_EXE_sam"))
-        .args(args)
-        .current_dir(d)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("sam starts");
+    let child = spawn_sam(&args, d);
     let partial = d.join("out.csv.partial");
-    let started = Instant::now();
-    while rows(&partial) < 3 {
-        assert!(
-            started.elapsed() < Duration::from_secs(300),
-            "no rows appeared"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
-    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
-    assert_eq!(unsafe { libc::kill(pid, signal) }, 0, "kill failed");
+    wait_until(
+        "no rows appeared",
+        Duration::from_secs(300),
+        Duration::from_millis(10),
+        || rows(&partial) >= 3,
+    );
+    send(&child, signal);
     let out = child.wait_with_output().expect("sam ends");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(code), "{err}");

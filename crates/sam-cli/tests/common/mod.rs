@@ -2,7 +2,8 @@
 #![allow(dead_code, reason = "each test binary uses a different subset")]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 /// Runs the built `sam` with `args` in `dir`.
 pub fn sam(args: &[&str], dir: &Path) -> Output {
@@ -11,6 +12,56 @@ pub fn sam(args: &[&str], dir: &Path) -> Output {
         .current_dir(dir)
         .output()
         .expect("sam runs")
+}
+
+/// The built `sam` with `args` in `dir`, stdout and stderr piped, not yet started (a test
+/// may set more, e.g. a signal disposition, before [`Command::spawn`]).
+pub fn sam_command(args: &[&str], dir: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sam"));
+    command
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    command
+}
+
+/// Starts the built `sam` with `args` in `dir` as a child (stdout and stderr piped), for
+/// a test that signals it midway.
+pub fn spawn_sam(args: &[&str], dir: &Path) -> Child {
+    sam_command(args, dir).spawn().expect("sam starts")
+}
+
+/// Sends `signal` to `child` (kill(2)).
+pub fn send(child: &Child, signal: libc::c_int) {
+    let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
+    // SAFETY: kill(2) with the pid of our own child and a valid signal number.
+    let rc = unsafe { libc::kill(pid, signal) };
+    assert_eq!(rc, 0, "kill failed");
+}
+
+/// Waits until `ready()` holds, checking every `poll`; fails naming `what` after `most`.
+pub fn wait_until(what: &str, most: Duration, poll: Duration, ready: impl Fn() -> bool) {
+    let start = Instant::now();
+    while !ready() {
+        assert!(start.elapsed() < most, "{what}");
+        std::thread::sleep(poll);
+    }
+}
+
+/// The names of the entries of `dir`, sorted (hidden ones too).
+pub fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
+        .collect();
+    names.sort();
+    names
+}
+
+/// The size of `path` in bytes (0 if absent).
+pub fn file_len(path: &Path) -> u64 {
+    std::fs::metadata(path).map_or(0, |m| m.len())
 }
 
 /// The path of the shipped example `name`.
