@@ -1,7 +1,7 @@
 //! `sam.Chart`: a stability design chart (`sam stability --vary`), and `sam.plot_tables`
 //! (`sam plot`).
 
-use crate::errors::{argument_error, to_py};
+use crate::errors::{argument_error, check_output, to_py};
 use crate::stability::stability_error;
 use crate::table::Columns;
 use pyo3::prelude::*;
@@ -71,6 +71,7 @@ impl Chart {
         match path {
             None => Ok(Some(self.chart.to_csv())),
             Some(p) => {
+                check_output(&p, &[])?;
                 self.chart.write_csv(&p).map_err(to_py)?;
                 Ok(None)
             }
@@ -81,6 +82,7 @@ impl Chart {
     /// boundary) to ``path``, PNG or SVG by its extension.
     fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         sam::plot::Format::of(&path).map_err(to_py)?;
+        check_output(&path, &[])?;
         py.detach(|| sam::stability::figure::write_chart_figure(&self.chart, &path))
             .map_err(to_py)
     }

@@ -116,6 +116,17 @@ pub fn argument_error(file: &str, field: &str, reason: &str) -> PyErr {
     )
 }
 
+/// Checks, before anything is written, that `path` may be written as the CLI checks its
+/// `-o` and `--plot` targets ([`sam::target::check_file`]): its folder exists and can be
+/// written to, and it is absent or a regular file that is none of `inputs` (never a device,
+/// a folder or the system's own file). `InputError` naming the argument `path` otherwise.
+pub fn check_output(path: &std::path::Path, inputs: &[&std::path::Path]) -> PyResult<()> {
+    sam::target::check_file("path", path, inputs).map_err(|e| {
+        let reason = format!("{}: {}", e.path.display(), e.problem);
+        argument_error(&path.display().to_string(), "path", &reason)
+    })
+}
+
 /// Maps a library error onto the Python exception described in the module doc.
 pub fn to_py(err: SamError) -> PyErr {
     let message = err.to_string();

@@ -1,6 +1,6 @@
 //! `sam.Run` and `sam.Comparison`: a run's table, summary figures and plots.
 
-use crate::errors::to_py;
+use crate::errors::{check_output, to_py};
 use crate::table::Columns;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -104,6 +104,7 @@ impl Run {
         let names = self.system.coordinates();
         match path {
             Some(p) => {
+                check_output(&p, &[std::path::Path::new(self.system.source())])?;
                 sam::output::write_table(&p, &self.traj.rows, names).map_err(to_py)?;
                 Ok(None)
             }
@@ -226,6 +227,7 @@ impl Run {
     /// the rigid-body line (coordinates locked), q_r(t), ω(t) and the drifts.
     fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         plot_format(&path)?;
+        check_output(&path, &[std::path::Path::new(self.system.source())])?;
         let system = &self.system;
         py.detach(|| {
             let rigid = sam::compare::rigid_body(system)?;
@@ -371,6 +373,7 @@ impl Comparison {
     /// ``sam compare --plot`` does.
     fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         plot_format(&path)?;
+        check_output(&path, &[std::path::Path::new(self.system.source())])?;
         let s = &self.system;
         py.detach(|| {
             let fig = sam::plot::compare_figure(

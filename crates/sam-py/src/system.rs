@@ -410,6 +410,14 @@ impl System {
     ) -> PyResult<PathBuf> {
         let system = with_settings(&self.inner, t_end, dt, rtol, atol, method)?;
         check_threshold(self.inner.source(), threshold)?;
+        // As `sam report -o` checks it: a writable folder (or one to create), whose three
+        // files are absent or regular files other than the system's own file.
+        let written = ["report.html", "linear.csv", "exact.csv"];
+        let input = std::path::Path::new(self.inner.source());
+        sam::target::check_folder("output", &output, &written, &[input]).map_err(|e| {
+            let reason = format!("{}: {}", e.path.display(), e.problem);
+            argument_error(&output.display().to_string(), "output", &reason)
+        })?;
         check_work(py, &system, force)?;
         let options = sam::report::Options {
             threshold_deg: threshold,
