@@ -23,24 +23,34 @@ pub fn has_energy(rows: &[Row]) -> bool {
         .is_some_and(|r| r.energy_j.is_some() && r.energy_balance_j.is_some())
 }
 
+/// The columns every table starts with, before the coordinates' `NAME, NAME_dot` pairs.
+pub const STATE_COLUMNS: [&str; 11] = [
+    "t",
+    "alpha_deg",
+    "H_mag",
+    "omega1",
+    "omega2",
+    "omega3",
+    "eps1",
+    "eps2",
+    "eps3",
+    "eps4",
+    "eps_sq",
+];
+
+/// Whether a coordinate named `name` would repeat one of the table's own columns
+/// ([`STATE_COLUMNS`], [`EXACT_COLUMNS`]) in its `name` or `name_dot` column.
+pub fn is_table_column(name: &str) -> bool {
+    let rate = format!("{name}_dot");
+    STATE_COLUMNS
+        .iter()
+        .chain(EXACT_COLUMNS.iter())
+        .any(|c| *c == name || *c == rate)
+}
+
 /// The header of the table for coordinates `names`, with [`EXACT_COLUMNS`] if `exact`.
 pub fn header(names: &[String], exact: bool) -> Vec<String> {
-    let mut h: Vec<String> = [
-        "t",
-        "alpha_deg",
-        "H_mag",
-        "omega1",
-        "omega2",
-        "omega3",
-        "eps1",
-        "eps2",
-        "eps3",
-        "eps4",
-        "eps_sq",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut h: Vec<String> = STATE_COLUMNS.iter().map(|s| s.to_string()).collect();
     for n in names {
         h.push(n.clone());
         h.push(format!("{n}_dot"));

@@ -71,6 +71,11 @@ pub enum Reason {
         /// The name.
         name: String,
     },
+    /// A coordinate's name (or its `_dot` rate) is a column the table already has.
+    TableColumn {
+        /// The name.
+        name: String,
+    },
     /// A coordinate's name (or its `_dot` rate) is used twice.
     UsedTwice {
         /// The name.
@@ -339,6 +344,11 @@ impl fmt::Display for Reason {
                 "is not a usable name (letters, digits and _; not a function name or pi)"
             ),
             UnusableName { name } => write!(f, "`{name}` is not a usable name"),
+            TableColumn { name } => write!(
+                f,
+                "`{name}` is the name of a column of the output table (t, alpha_deg, H_mag, \
+                 omega1..3, eps1..4, eps_sq, T_plus_V, W_dissipated, H_N1..3); choose another"
+            ),
             UsedTwice { name } => write!(f, "`{name}` is used twice"),
             AlsoParameter { name } => write!(f, "`{name}` is also a parameter"),
             RateIsParameter { name, coordinate } => write!(

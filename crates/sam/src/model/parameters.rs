@@ -128,8 +128,8 @@ pub(crate) struct Coordinates {
     pub q0_dot: Vec<f64>,
 }
 
-/// Checks the coordinates' names (usable, distinct, not a parameter, `x_dot` free for the
-/// rate of `x`) and reads their initial values.
+/// Checks the coordinates' names (usable, distinct, not a parameter nor a column of the
+/// table, `x_dot` free for the rate of `x`) and reads their initial values.
 pub(crate) fn check_coordinates(ctx: &Ctx<'_>, raw: &RawSystem) -> Result<Coordinates> {
     let n = raw.coordinates.len();
     let mut names: Vec<String> = Vec::with_capacity(n);
@@ -138,6 +138,9 @@ pub(crate) fn check_coordinates(ctx: &Ctx<'_>, raw: &RawSystem) -> Result<Coordi
         let name = c.name.clone();
         if !is_usable_name(&c.name) {
             return Err(ctx.err(field, Reason::UnusableName { name }));
+        }
+        if crate::output::is_table_column(&c.name) {
+            return Err(ctx.err(field, Reason::TableColumn { name }));
         }
         if names.contains(&c.name) || names.iter().any(|x| format!("{x}_dot") == c.name) {
             return Err(ctx.err(field, Reason::UsedTwice { name }));
