@@ -104,6 +104,11 @@ def test_err_bad_model_and_threshold():
     assert info.value.field == "threshold"
 
 
+def plain(lines):
+    """Message lines without their closing full stops."""
+    return [line.rstrip(".") for line in lines]
+
+
 def test_err_integration_error_names_the_file_as_cli(sam_bin, tmp_path):
     # V = -sigma x^4 from x = 0.5: the exact model's x runs off to infinity in finite time
     # (its linearization sees no spring at all), so the integrator gives up near t = 2.6 s.
@@ -116,7 +121,10 @@ def test_err_integration_error_names_the_file_as_cli(sam_bin, tmp_path):
         system.run(model="exact")
     message = str(info.value)
     assert message.startswith(f"{path}: integration stopped at t = "), message
-    # The run's own sentence is the CLI's first line, word for word (the CLI goes on with
-    # a period and its advice on the model's time scales and the rows kept).
-    assert message.splitlines()[0] == cli.splitlines()[0].rstrip(".")
+    # The run's own sentence is the CLI's first line, word for word, and the advice for the
+    # method that failed follows as in the CLI, which then adds the rows it kept.
+    lines, cli_lines = message.splitlines(), cli.splitlines()
+    assert lines[0].rstrip(".") == cli_lines[0].rstrip("."), (message, cli)
+    assert len(lines) > 1, message
+    assert plain(lines[1:]) == plain(cli_lines[1:len(lines)]), (message, cli)
     assert 2.0 < info.value.t_s < 3.0

@@ -30,7 +30,9 @@ fn integrate_budgeted(
         stop: &|| false,
         progress: &mut quiet,
     };
-    integrate_with(engine, settings, &mut control).map_err(|e| e.in_file(file))
+    // A failure carries the advice `sam run` gives for the method that failed (sam::advice).
+    integrate_with(engine, settings, &mut control)
+        .map_err(|e| sam::advice::explained(e.in_file(file), &engine.time_scales(), settings))
 }
 
 /// `, name=value` for each keyword given, for the report's record of the call.
