@@ -38,11 +38,12 @@ pub enum IntegrationFailure {
     },
     /// The state is no longer finite: the motion diverged (or overflowed).
     NotFinite,
-    /// BDF's Newton iterations kept failing to converge, even at small steps.
+    /// The implicit method's (BDF's, ESDIRK34's or Kvaerno5's) Newton iterations kept
+    /// failing to converge, even at small steps.
     NewtonFailed,
-    /// BDF's local error test kept failing within one step.
+    /// The implicit method's local error test kept failing within one step.
     ErrorTestFailed,
-    /// The BDF solver failed otherwise (its message follows as advice).
+    /// The implicit solver failed otherwise (its message follows as advice).
     ImplicitSolver,
 }
 
@@ -96,17 +97,17 @@ impl fmt::Display for IntegrationFailure {
             ),
             IntegrationFailure::NewtonFailed => write!(
                 f,
-                "BDF's Newton iterations kept failing to converge, even at small steps; the \
-                 motion may be singular (e.g. Ĩ + A_r q_r no longer invertible) or change too \
-                 fast for its Jacobian: try --method dop853"
+                "the implicit method's Newton iterations kept failing to converge, even at \
+                 small steps; the motion may be singular (e.g. Ĩ + A_r q_r no longer \
+                 invertible) or change too fast for its Jacobian: try --method dop853"
             ),
             IntegrationFailure::ErrorTestFailed => write!(
                 f,
-                "BDF's error test kept failing within one step; the motion may be singular or \
-                 the tolerances too tight for a method of order 5 at most: loosen rtol or try \
-                 --method dop853"
+                "the implicit method's error test kept failing within one step; the motion may \
+                 be singular or the tolerances too tight for a method of order 5 at most: \
+                 loosen rtol or try --method dop853"
             ),
-            IntegrationFailure::ImplicitSolver => write!(f, "the BDF solver failed"),
+            IntegrationFailure::ImplicitSolver => write!(f, "the implicit solver failed"),
         }
     }
 }
