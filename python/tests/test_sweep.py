@@ -108,3 +108,9 @@ def test_regress_dask_local_cluster_equals_local(grid_file, mc_file):
             on_dask = sam.sweep(sweep_file, client, chunk_size=5)
             pd.testing.assert_frame_equal(on_dask, local, check_exact=True)
             assert sam.sweep_table(sweep_file, client) == sam.sweep_table(sweep_file)
+
+
+def test_err_absurd_thread_count_is_refused(mc_file):
+    # threads=100000 once started 100,000 threads before the first case (as --threads did).
+    with pytest.raises(ValueError, match=r"threads= 100000: a sweep starts at most \d+ threads"):
+        sam.sweep_table(mc_file, threads=100000)

@@ -73,6 +73,38 @@ fn regress_thread_count_does_not_change_the_table() {
     ));
 }
 
+/// `--threads 100000` once started 100,000 threads (a load of 2,900 on 2 cores) before
+/// the first case; RAYON_NUM_THREADS had the same effect. Both are refused up front now.
+#[test]
+fn err_absurd_thread_counts_are_refused_before_any_thread_starts() {
+    let dir = setup(MONTE_CARLO);
+    let d = dir.path();
+    let out = sam(
+        &["sweep", "sweep.toml", "-o", "t.csv", "--threads", "100000"],
+        d,
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--threads 100000: a sweep starts at most ")
+            && err.contains("for each of this machine's"),
+        "{err}"
+    );
+    let out = Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(["sweep", "sweep.toml", "-o", "t.csv"])
+        .env("RAYON_NUM_THREADS", "100000")
+        .current_dir(d)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("RAYON_NUM_THREADS 100000: a sweep starts at most"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(!d.join("t.csv").exists() && !d.join("t.csv.partial").exists());
+}
+
 #[test]
 fn regress_shards_merged_equal_one_run_byte_for_byte() {
     let dir = setup(MONTE_CARLO);

@@ -32,6 +32,7 @@ fn sweep_error(err: SweepError) -> PyErr {
             input_error(&file, None, &reason, message)
         }
         SweepError::Threads { .. } => PyRuntimeError::new_err(message),
+        SweepError::TooManyThreads { .. } => PyValueError::new_err(message),
     }
 }
 
@@ -169,16 +170,7 @@ impl Sweep {
     fn run_table(&self, py: Python<'_>, threads: Option<usize>, force: bool) -> PyResult<String> {
         use rayon::prelude::*;
         let plan = &self.plan;
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = threads {
-            builder = builder.num_threads(n);
-        }
-        let pool = builder.build().map_err(|e| {
-            sweep_error(SweepError::Threads {
-                threads: threads.unwrap_or(0),
-                reason: e.to_string(),
-            })
-        })?;
+        let pool = sam::sweep::thread_pool(threads, "threads=").map_err(sweep_error)?;
         let bytes = py.detach(|| {
             let lines: Vec<(usize, Vec<u8>)> = pool.install(|| {
                 (0..plan.len())

@@ -181,6 +181,22 @@ pub enum SweepError {
         /// Why.
         reason: String,
     },
+    /// More worker threads were asked for than [`max_threads`].
+    #[error(
+        "{origin} {threads}: a sweep starts at most {limit} threads here ({MAX_THREADS_PER_CORE} \
+         for each of this machine's {cores} cores); its cases are CPU-bound, so more threads \
+         than cores only slow it"
+    )]
+    TooManyThreads {
+        /// Threads asked for.
+        threads: usize,
+        /// Where they were asked for: `--threads`, Python's `threads=`, or `RAYON_NUM_THREADS`.
+        origin: &'static str,
+        /// [`max_threads`].
+        limit: usize,
+        /// This machine's cores.
+        cores: usize,
+    },
     /// The thread pool could not be built.
     #[error("cannot start {threads} threads: {reason}")]
     Threads {
@@ -209,6 +225,53 @@ pub fn run_chunk_forced(
     range
         .map(|i| (i, table::row_line(plan, &run_case_forced(plan, i, force))))
         .collect()
+}
+
+/// Most worker threads a sweep starts per core of the machine: cases are CPU-bound, so
+/// more threads than cores only add memory and switching (`--threads 100000` once started
+/// 100,000 threads and brought a 2-core machine to a load of 2,900).
+pub const MAX_THREADS_PER_CORE: usize = 8;
+
+/// The most worker threads a sweep may start on this machine:
+/// [`MAX_THREADS_PER_CORE`] × its cores.
+pub fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    MAX_THREADS_PER_CORE * cores
+}
+
+/// The pool a sweep's cases run on: `threads` workers (asked for by `flag`: `--threads`,
+/// or Python's `threads=`), or rayon's default (`RAYON_NUM_THREADS`, else every core).
+/// More than [`max_threads`] is refused, from either source, before any thread starts.
+pub fn thread_pool(
+    threads: Option<usize>,
+    flag: &'static str,
+) -> Result<rayon::ThreadPool, SweepError> {
+    let asked = threads.or_else(|| {
+        std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.trim().parse::<usize>().ok())
+    });
+    let limit = max_threads();
+    if let Some(n) = asked.filter(|&n| n > limit) {
+        return Err(SweepError::TooManyThreads {
+            threads: n,
+            origin: if threads.is_some() {
+                flag
+            } else {
+                "RAYON_NUM_THREADS"
+            },
+            limit,
+            cores: limit / MAX_THREADS_PER_CORE,
+        });
+    }
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        builder = builder.num_threads(n);
+    }
+    builder.build().map_err(|e| SweepError::Threads {
+        threads: threads.unwrap_or(0),
+        reason: e.to_string(),
+    })
 }
 
 /// How [`run`] runs a shard.
@@ -263,6 +326,7 @@ pub fn run(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RunReport, SweepError> {
     use rayon::prelude::*;
+    let pool = thread_pool(options.threads, "--threads")?;
     let range = options.shard.range(plan.len());
     let sidecar = store::sidecar_for(&plan.file, &plan.hash, options.shard, plan.len());
     let output = store::Output::open(&options.out, table::header_line(plan), &sidecar)?;
@@ -274,14 +338,6 @@ pub fn run(
             io,
         })?;
     }
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = options.threads {
-        builder = builder.num_threads(n);
-    }
-    let pool = builder.build().map_err(|e| SweepError::Threads {
-        threads: options.threads.unwrap_or(0),
-        reason: e.to_string(),
-    })?;
     let state = Mutex::new((output, resumed, None::<SweepError>));
     let width = plan.len().saturating_sub(1).to_string().len();
     progress(resumed, range.len());
