@@ -275,10 +275,11 @@ class Chart:
     def __len__(self) -> int: ...
 
 def plot_tables(
-    tables: Sequence[_Path],
+    tables: Union[_Path, Sequence[_Path]],
     output: _Path,
     system: Optional[_Path] = None,
     title: Optional[str] = None,
 ) -> Optional[str]:
-    """As `sam plot`: the tables overlaid in one figure (PNG or SVG); `system` gives the
-    coordinates' units. Returns the unrelated-tables warning, or None."""
+    """As `sam plot`: the tables (one path or a non-empty list) overlaid in one figure (PNG
+    or SVG); `system` gives the coordinates' units. Returns the unrelated-tables warning, or
+    None."""

@@ -85,6 +85,20 @@ def test_err_chart_writers_refuse_a_pipe(tmp_path):
     assert_untouched_fifo(png)
 
 
+def test_err_chart_writers_refuse_the_input(system_file, tmp_path, monkeypatch):
+    # Chart.to_csv(the system file) replaced the user's input with the chart (reviewer's R13);
+    # `sam stability --vary -o INPUT` refuses it. Also under another spelling of the path.
+    before = system_file.read_bytes()
+    chart = sam.System.from_file(system_file).stability_chart(VARY, axis=3)
+    with pytest.raises(sam.InputError, match="is the input file") as info:
+        chart.to_csv(system_file)
+    assert info.value.field == "path"
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(sam.InputError, match="is the input file"):
+        chart.to_csv("./system.toml")
+    assert system_file.read_bytes() == before
+
+
 def test_err_report_checks_its_folder_before_work(system_file, tmp_path):
     folder = tmp_path / "report"
     folder.mkdir()

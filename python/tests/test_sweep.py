@@ -114,3 +114,14 @@ def test_err_absurd_thread_count_is_refused(mc_file):
     # threads=100000 once started 100,000 threads before the first case (as --threads did).
     with pytest.raises(ValueError, match=r"threads= 100000: a sweep starts at most \d+ threads"):
         sam.sweep_table(mc_file, threads=100000)
+
+
+def test_err_thread_counts_and_case_ranges_get_the_clis_words(mc_file):
+    # threads=0 ran (the CLI refuses it); threads=-1 and run_lines(-1, 1) raised pyo3's
+    # OverflowError "can't convert negative int to unsigned" (reviewer's R14).
+    for bad in (0, -1):
+        with pytest.raises(ValueError, match=f"threads must be at least 1, found {bad}"):
+            sam.sweep_table(mc_file, threads=bad)
+    plan = sam.Sweep.from_file(mc_file)
+    with pytest.raises(ValueError, match=r"cases -1\.\.1 are not within 0\.\."):
+        plan.run_lines(-1, 1)

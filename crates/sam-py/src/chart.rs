@@ -9,6 +9,15 @@ use pyo3::types::PyDict;
 use sam::stability::chart::{Chart as LibChart, ChartError};
 use std::path::PathBuf;
 
+/// `plot_tables`'s `tables`: one path (`str` or `os.PathLike`) or a list of them.
+#[derive(FromPyObject)]
+pub enum Tables {
+    /// One table.
+    One(PathBuf),
+    /// Several, overlaid in order.
+    Many(Vec<PathBuf>),
+}
+
 /// Maps a chart error onto `InputError`: the `vary` argument, or the point that fails.
 pub fn chart_error(file: &str, err: ChartError) -> PyErr {
     match err {
@@ -28,14 +37,20 @@ pub fn chart_error(file: &str, err: ChartError) -> PyErr {
 pub struct Chart {
     chart: LibChart,
     columns: Columns,
+    /// The system file the chart was made from: its writers never write there.
+    source: PathBuf,
 }
 
 impl Chart {
-    /// Wraps a chart made by the library.
-    pub fn new(chart: LibChart) -> PyResult<Self> {
+    /// Wraps a chart made by the library from the system file `source`.
+    pub fn new(chart: LibChart, source: &str) -> PyResult<Self> {
         let columns = Columns::from_csv(chart.to_csv().as_bytes())
             .map_err(pyo3::exceptions::PyRuntimeError::new_err)?;
-        Ok(Chart { chart, columns })
+        Ok(Chart {
+            chart,
+            columns,
+            source: PathBuf::from(source),
+        })
     }
 }
 
@@ -71,7 +86,7 @@ impl Chart {
         match path {
             None => Ok(Some(self.chart.to_csv())),
             Some(p) => {
-                check_output(&p, &[])?;
+                check_output(&p, &[&self.source])?;
                 self.chart.write_csv(&p).map_err(to_py)?;
                 Ok(None)
             }
@@ -82,7 +97,7 @@ impl Chart {
     /// boundary) to ``path``, PNG or SVG by its extension.
     fn plot(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         sam::plot::Format::of(&path).map_err(to_py)?;
-        check_output(&path, &[])?;
+        check_output(&path, &[&self.source])?;
         py.detach(|| sam::stability::figure::write_chart_figure(&self.chart, &path))
             .map_err(to_py)
     }
@@ -107,15 +122,28 @@ impl Chart {
 /// system file) gives the coordinates' units; ``title`` defaults to the tables' names.
 /// Returns the warning ``sam plot`` prints when the tables come from unrelated systems, or
 /// None.
+///
+/// ``tables`` is one path or a list of paths (at least one, as ``sam plot`` needs).
 #[pyfunction]
 #[pyo3(signature = (tables, output, system = None, title = None))]
 pub fn plot_tables(
     py: Python<'_>,
-    tables: Vec<PathBuf>,
+    tables: Tables,
     output: PathBuf,
     system: Option<PathBuf>,
     title: Option<String>,
 ) -> PyResult<Option<String>> {
+    let tables = match tables {
+        Tables::One(path) => vec![path],
+        Tables::Many(paths) => paths,
+    };
+    if tables.is_empty() {
+        return Err(argument_error(
+            &output.display().to_string(),
+            "tables",
+            "names no table: give at least one (a path or a list of paths)",
+        ));
+    }
     let mut inputs: Vec<&std::path::Path> = tables.iter().map(PathBuf::as_path).collect();
     inputs.extend(system.as_deref());
     sam::target::check_file("output", &output, &inputs).map_err(|e| {

@@ -167,7 +167,12 @@ pub fn to_py(err: SamError) -> PyErr {
         }),
         SamError::Write { .. } => PyOSError::new_err(message),
         SamError::Stopped { .. } => PyKeyboardInterrupt::new_err(message),
-        SamError::PlotFormat { .. } => PyValueError::new_err(message),
+        SamError::PlotFormat { path } => input_error(
+            &path.display().to_string(),
+            Some("path"),
+            "a plot file must end in .png or .svg",
+            message,
+        ),
         SamError::Settings(e) => input_error(
             &e.file,
             Some(e.error.setting().key()),

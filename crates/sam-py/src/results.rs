@@ -21,11 +21,10 @@ fn by_name<'py>(py: Python<'py>, names: &[String], v: &[f64]) -> PyResult<Bound<
     Ok(d)
 }
 
-/// Checks that `path` ends in .png or .svg before anything runs: a `ValueError` otherwise.
+/// Checks that `path` ends in .png or .svg before anything runs: an `InputError` (a
+/// `ValueError`) on the argument `path` otherwise, with the words of `sam run --plot`.
 fn plot_format(path: &std::path::Path) -> PyResult<()> {
-    sam::plot::Format::of(path)
-        .map(|_| ())
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+    sam::plot::Format::of(path).map(|_| ()).map_err(to_py)
 }
 
 /// The CSV text of a trajectory, exactly as `sam run` writes it.

@@ -47,14 +47,30 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    fn check_range(&self, start: usize, stop: usize) -> PyResult<()> {
-        if start > stop || stop > self.plan.len() {
-            return Err(PyValueError::new_err(format!(
-                "cases {start}..{stop} are not within 0..{}",
-                self.plan.len()
-            )));
+    /// `start..stop` as case indices, if it lies within `0..len(sweep)` (a negative index
+    /// gets this message, not pyo3's "can't convert negative int to unsigned").
+    fn check_range(&self, start: i64, stop: i64) -> PyResult<std::ops::Range<usize>> {
+        let len = self.plan.len();
+        match (usize::try_from(start), usize::try_from(stop)) {
+            (Ok(a), Ok(b)) if a <= b && b <= len => Ok(a..b),
+            _ => Err(PyValueError::new_err(format!(
+                "cases {start}..{stop} are not within 0..{len}"
+            ))),
         }
-        Ok(())
+    }
+}
+
+/// `threads=` as `sam sweep --threads` reads it: a whole number of at least 1, or None
+/// (every core); 0 and negative numbers are refused with the CLI's words.
+fn thread_count(threads: Option<i64>) -> PyResult<Option<usize>> {
+    match threads {
+        None => Ok(None),
+        Some(n) if n >= 1 => usize::try_from(n)
+            .map(Some)
+            .map_err(|_| PyValueError::new_err(format!("threads= {n} is too many"))),
+        Some(n) => Err(PyValueError::new_err(format!(
+            "threads must be at least 1, found {n}"
+        ))),
     }
 }
 
@@ -144,17 +160,11 @@ impl Sweep {
     /// the other on this thread with the GIL released: a chunk for one worker. A case whose
     /// own work estimate is absurd is a failed row unless ``force`` (``sam sweep --force``).
     #[pyo3(signature = (start, stop, force = false))]
-    fn run_lines(
-        &self,
-        py: Python<'_>,
-        start: usize,
-        stop: usize,
-        force: bool,
-    ) -> PyResult<String> {
-        self.check_range(start, stop)?;
+    fn run_lines(&self, py: Python<'_>, start: i64, stop: i64, force: bool) -> PyResult<String> {
+        let range = self.check_range(start, stop)?;
         let plan = &self.plan;
         let bytes = py.detach(|| {
-            let lines = run_chunk_forced(plan, start..stop, force);
+            let lines = run_chunk_forced(plan, range, force);
             lines
                 .into_iter()
                 .flat_map(|(_, line)| line)
@@ -167,7 +177,8 @@ impl Sweep {
     /// every core) with the GIL released: the bytes ``sam sweep`` writes. ``force`` as in
     /// ``run_lines``; the sweep's own estimate is :meth:`check_work`'s.
     #[pyo3(signature = (threads = None, force = false))]
-    fn run_table(&self, py: Python<'_>, threads: Option<usize>, force: bool) -> PyResult<String> {
+    fn run_table(&self, py: Python<'_>, threads: Option<i64>, force: bool) -> PyResult<String> {
+        let threads = thread_count(threads)?;
         use rayon::prelude::*;
         let plan = &self.plan;
         let pool = sam::sweep::thread_pool(threads, "threads=").map_err(sweep_error)?;

@@ -4,7 +4,6 @@ use crate::chart::{chart_error, Chart};
 use crate::errors::{argument_error, check_work, to_py};
 use crate::results::{Comparison, Run};
 use crate::stability::{axis_index, stability_error, Stability};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::exact::ExactModel;
@@ -281,9 +280,11 @@ impl System {
             "linear" => Box::new(LinearModel::new(&system)),
             "exact" => Box::new(ExactModel::new(&system).map_err(to_py)?),
             other => {
-                return Err(PyValueError::new_err(format!(
-                    "model must be \"linear\" or \"exact\", not {other:?}"
-                )))
+                return Err(argument_error(
+                    system.source(),
+                    "model",
+                    &format!("must be \"linear\" or \"exact\", found {other:?}"),
+                ))
             }
         };
         check_work(py, &system, force)?;
@@ -384,7 +385,7 @@ impl System {
         let chart = py
             .detach(|| sam::stability::chart::chart(&raw, file, &ranges, axis, spin))
             .map_err(|e| chart_error(file, e))?;
-        Chart::new(chart)
+        Chart::new(chart, file)
     }
 
     /// Writes the one-page HTML report of ``sam report`` into ``output`` (created if
