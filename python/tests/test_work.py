@@ -138,3 +138,34 @@ def test_val_sweep_force_runs_a_case_its_own_estimate_refuses(sam_bin, tmp_path)
     assert list(forced["status"]) == ["ok"], forced["error"][0]
     run_cli(sam_bin, "sweep", str(path), "-o", str(tmp_path / "forced.csv"), "--quiet", "--force")
     assert sam.sweep_table(path, force=True) == (tmp_path / "forced.csv").read_text()
+
+
+def test_err_tables_too_big_for_memory_refused_before_work(sam_bin, tmp_path):
+    # 1.5e7 rows pass the CLI's estimate (sam run streams them to disk), but Python keeps
+    # them: about 5 GB. run(t_end=2e7) was accepted and would have needed about 24 GB
+    # (reviewer's R23).
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    with pytest.raises(sam.WorkError, match=r"15000001 rows would take about 5 GB of memory") as info:
+        system.run(t_end=1.5e6, dt=0.1)
+    assert info.value.rows == 15_000_001
+    assert "force=True" in str(info.value) and "sam run" in str(info.value)
+    with pytest.raises(sam.WorkError, match="of memory"):
+        system.compare(t_end=7e5, dt=0.1)  # two tables, the exact one wider
+
+
+def test_val_run_memory_is_about_the_table_itself(tmp_path):
+    # 10^6 rows of the paper's example: 336 bytes a row (the row and its 13 float64 cells).
+    # The table used to be formatted to CSV text and read back through one String per
+    # cell: 1.22 GB peak. Measured in a fresh interpreter, so other tests do not count.
+    import subprocess
+    import sys
+
+    code = (
+        "import resource, sam\n"
+        f"run = sam.System.from_file({str(PAPER_EXAMPLE)!r}).run(t_end=1e5, dt=0.1)\n"
+        "assert len(run.table['t']) == 1_000_001\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    peak_mb = int(out.stdout.split()[-1]) / 1024
+    assert peak_mb < 600, f"peak {peak_mb:.0f} MB for 10^6 rows"

@@ -59,6 +59,57 @@ pub fn check_work(py: Python<'_>, system: &sam::model::System, force: bool) -> P
     ))
 }
 
+/// Most bytes the tables of one `run()` or `compare()` may hold in memory without
+/// `force=True`: the CLI streams its tables to disk, Python keeps them (the rows, for
+/// `to_csv` and the plots, and the NumPy columns).
+pub const MAX_TABLE_MEMORY_BYTES: f64 = 4e9;
+
+/// Bytes one row of `system`'s table takes in memory: the row itself (with its two
+/// coordinate vectors and the allocator's overhead) and its cells as float64 columns.
+fn row_bytes(system: &sam::model::System, exact: bool) -> f64 {
+    let n = system.coordinates().len() as f64;
+    let row = std::mem::size_of::<sam::engine::Row>() as f64 + 2.0 * (8.0 * n + 16.0);
+    let cells = 11.0 + 2.0 * n + if exact { 5.0 } else { 0.0 };
+    row + 8.0 * cells
+}
+
+/// The memory `tables` (the models run: linear, and exact too for `compare()`) of
+/// `system` will hold, checked before any work: more than [`MAX_TABLE_MEMORY_BYTES`]
+/// raises `WorkError` unless `force`. `sam run` streams the same table to disk, so it is
+/// refused only by the work estimate ([`check_work`]).
+pub fn check_memory(
+    py: Python<'_>,
+    system: &sam::model::System,
+    models: &[sam::engine::Model],
+    force: bool,
+) -> PyResult<()> {
+    let rows = system.integration().rows();
+    let bytes: f64 = models
+        .iter()
+        .map(|m| rows as f64 * row_bytes(system, *m == sam::engine::Model::Exact))
+        .sum();
+    if force || bytes <= MAX_TABLE_MEMORY_BYTES {
+        return Ok(());
+    }
+    let reason = format!(
+        "the {} would take about {} of memory (more than the {} Python holds without \
+         force=True); `sam run`, which streams its table to disk, takes it in little memory, \
+         or a coarser dt or a shorter t_end makes fewer rows",
+        sam::units::count(rows, "row", "rows"),
+        sam::work::size_text(bytes),
+        sam::work::size_text(MAX_TABLE_MEMORY_BYTES),
+    );
+    // table_bytes carries the memory figure here; min_steps is not estimated (NaN).
+    Err(work_error(
+        py,
+        system.source(),
+        &reason,
+        rows,
+        bytes,
+        f64::NAN,
+    ))
+}
+
 /// A `WorkError` for `file` whose message is the CLI's `reason` (with `force=True` for
 /// `--force`), carrying the estimate's rows, table bytes and fewest steps (of one case, for
 /// a sweep).

@@ -52,9 +52,12 @@ pub struct Run {
 impl Run {
     /// Summarizes `traj` of `system` and reads its table.
     pub fn new(py: Python<'_>, system: Arc<System>, traj: Trajectory) -> PyResult<Self> {
-        let (summary, csv) =
-            py.detach(|| (Summary::of(&traj), csv_of(&traj, system.coordinates())));
-        let columns = Columns::from_csv(&csv?).map_err(PyRuntimeError::new_err)?;
+        let (summary, columns) = py.detach(|| {
+            (
+                Summary::of(&traj),
+                Columns::from_rows(&traj.rows, system.coordinates()),
+            )
+        });
         Ok(Run {
             system,
             traj,

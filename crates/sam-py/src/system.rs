@@ -1,7 +1,7 @@
 //! `sam.System`: a checked system, and the runs made of it.
 
 use crate::chart::{chart_error, Chart};
-use crate::errors::{argument_error, check_work, to_py};
+use crate::errors::{argument_error, check_memory, check_work, to_py};
 use crate::results::{Comparison, Run};
 use crate::stability::{axis_index, stability_error, Stability};
 use pyo3::prelude::*;
@@ -288,6 +288,12 @@ impl System {
             }
         };
         check_work(py, &system, force)?;
+        let which = if model == "exact" {
+            sam::engine::Model::Exact
+        } else {
+            sam::engine::Model::Linear
+        };
+        check_memory(py, &system, &[which], force)?;
         let method = method_line(engine.as_ref());
         let file = system.source().to_string();
         let traj = py.detach(move || integrate_budgeted(engine.as_ref(), &s, force, &file));
@@ -322,6 +328,8 @@ impl System {
         // The exact model first, as in `sam compare`: a constants file fails before work.
         let exact = ExactModel::new(&system).map_err(to_py)?;
         check_work(py, &system, force)?;
+        let both = [sam::engine::Model::Linear, sam::engine::Model::Exact];
+        check_memory(py, &system, &both, force)?;
         let s = *system.integration();
         let shared = Arc::clone(&system);
         let c = py

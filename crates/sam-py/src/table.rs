@@ -1,9 +1,12 @@
-//! Tables as NumPy arrays, taken from the very CSV text the CLI writes.
+//! Tables as NumPy arrays, holding exactly the numbers of the CSV the CLI writes.
 //!
 //! The library's writer ([`sam::output::to_csv`]) fixes the columns, their order and the
-//! digits (Rust's shortest round-trip form of each f64); reading that text back gives, for
-//! each column, exactly the numbers of the CLI's file. An empty cell reads as NaN (as in
-//! pandas); columns with other cells that are not numbers (labels, say) stay strings.
+//! digits (Rust's shortest round-trip form of each f64, which reads back as itself). A
+//! run's table is built from the same numbers the writer formats
+//! ([`sam::output::row_values`]), without the text ([`Columns::from_rows`]); charts and
+//! sweep tables are read from their CSV text ([`Columns::from_csv`]). There an empty cell
+//! reads as NaN (as in pandas), and columns with other cells that are not numbers (labels,
+//! say) stay strings.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
@@ -27,7 +30,34 @@ pub struct Columns {
 }
 
 impl Columns {
-    /// Reads CSV text with a header line.
+    /// The table of `rows` (of a system with coordinates `names`): the columns and the
+    /// very numbers the CLI's CSV holds ([`sam::output::row_values`] is what its writer
+    /// formats, and each number's shortest round-trip text reads back as itself), built
+    /// without the text: 8 bytes a cell.
+    pub fn from_rows(rows: &[sam::engine::Row], names: &[String]) -> Self {
+        let exact = sam::output::has_energy(rows);
+        let header = sam::output::header(names, exact);
+        let mut columns: Vec<Vec<f64>> = (0..header.len())
+            .map(|_| Vec::with_capacity(rows.len()))
+            .collect();
+        for row in rows {
+            let mut k = 0;
+            sam::output::row_values(row, exact, |x| {
+                if let Some(col) = columns.get_mut(k) {
+                    col.push(x);
+                }
+                k += 1;
+            });
+        }
+        Columns {
+            names: header,
+            columns: columns.into_iter().map(Column::Numbers).collect(),
+        }
+    }
+
+    /// Reads CSV text with a header line. Cells are parsed as they are read; a column
+    /// keeps its cells as text only if one of them is not a number (a second pass over
+    /// the text collects those), so a numeric table costs 8 bytes a cell.
     pub fn from_csv(text: &[u8]) -> Result<Self, String> {
         let mut reader = csv::Reader::from_reader(text);
         let names: Vec<String> = reader
@@ -36,30 +66,41 @@ impl Columns {
             .iter()
             .map(str::to_string)
             .collect();
-        let mut cells: Vec<Vec<String>> = vec![Vec::new(); names.len()];
-        for rec in reader.records() {
-            let rec = rec.map_err(|e| e.to_string())?;
-            for (k, cell) in rec.iter().enumerate() {
-                if let Some(col) = cells.get_mut(k) {
-                    col.push(cell.to_string());
+        // None once the column has a cell that is not a number.
+        let mut numbers: Vec<Option<Vec<f64>>> = vec![Some(Vec::new()); names.len()];
+        let mut record = csv::StringRecord::new();
+        while reader.read_record(&mut record).map_err(|e| e.to_string())? {
+            for (col, cell) in numbers.iter_mut().zip(record.iter()) {
+                if let Some(values) = col {
+                    // An empty cell is a figure that does not exist: NaN, as pandas reads it.
+                    match cell.trim() {
+                        "" => values.push(f64::NAN),
+                        c => match c.parse::<f64>() {
+                            Ok(x) => values.push(x),
+                            Err(_) => *col = None,
+                        },
+                    }
                 }
             }
         }
-        let columns = cells
-            .into_iter()
-            .map(|col| {
-                // An empty cell is a figure that does not exist: NaN, as pandas reads it.
-                let numbers: Option<Vec<f64>> = col
-                    .iter()
-                    .map(|c| match c.trim() {
-                        "" => Some(f64::NAN),
-                        c => c.parse::<f64>().ok(),
-                    })
-                    .collect();
-                match numbers {
-                    Some(v) => Column::Numbers(v),
-                    None => Column::Text(col),
+        let text_columns: Vec<usize> = (0..names.len()).filter(|&k| numbers[k].is_none()).collect();
+        let mut texts: Vec<Vec<String>> = vec![Vec::new(); names.len()];
+        if !text_columns.is_empty() {
+            let mut reader = csv::Reader::from_reader(text);
+            while reader.read_record(&mut record).map_err(|e| e.to_string())? {
+                for &k in &text_columns {
+                    if let Some(cell) = record.get(k) {
+                        texts[k].push(cell.to_string());
+                    }
                 }
+            }
+        }
+        let columns = numbers
+            .into_iter()
+            .zip(texts)
+            .map(|(n, t)| match n {
+                Some(v) => Column::Numbers(v),
+                None => Column::Text(t),
             })
             .collect();
         Ok(Columns { names, columns })

@@ -67,28 +67,19 @@ fn push_number(x: f64, line: &mut Vec<u8>, buffer: &mut ryu::Buffer) {
     line.extend_from_slice(buffer.format(x).as_bytes());
 }
 
-/// Appends one row of the table, in the columns of [`header`] (with [`EXACT_COLUMNS`] if
-/// `exact`), and a newline: numbers only, so no field needs quoting.
-pub fn format_row(row: &Row, exact: bool, line: &mut Vec<u8>) {
-    let mut buffer = ryu::Buffer::new();
-    let mut fields: [f64; 11] = [0.0; 11];
-    fields[0] = row.t_s;
-    fields[1] = row.alpha_deg;
-    fields[2] = row.h_mag;
-    fields[3..6].copy_from_slice(row.omega.as_slice());
-    fields[6..10].copy_from_slice(&row.eps);
-    fields[10] = row.eps_sq();
-    for (k, x) in fields.iter().enumerate() {
-        if k > 0 {
-            line.push(b',');
-        }
-        push_number(*x, line, &mut buffer);
-    }
-    for (q, q_dot) in row.q.iter().zip(&row.q_dot) {
-        for x in [q, q_dot] {
-            line.push(b',');
-            push_number(*x, line, &mut buffer);
-        }
+/// Hands `value` the numbers of one row of the table, in the columns of [`header`] (with
+/// [`EXACT_COLUMNS`] if `exact`): what [`format_row`] writes, and what Python's tables hold
+/// without going through the text.
+pub fn row_values(row: &Row, exact: bool, mut value: impl FnMut(f64)) {
+    value(row.t_s);
+    value(row.alpha_deg);
+    value(row.h_mag);
+    row.omega.iter().for_each(|&x| value(x));
+    row.eps.iter().for_each(|&x| value(x));
+    value(row.eps_sq());
+    for (&q, &q_dot) in row.q.iter().zip(&row.q_dot) {
+        value(q);
+        value(q_dot);
     }
     if exact {
         let (e, b) = (
@@ -97,10 +88,23 @@ pub fn format_row(row: &Row, exact: bool, line: &mut Vec<u8>) {
         );
         // E_bal = T + V − W_D with W_D ≤ 0 the work of the D_r: dissipated = −W_D = E_bal − E.
         for x in [e, b - e, row.h_n[0], row.h_n[1], row.h_n[2]] {
-            line.push(b',');
-            push_number(x, line, &mut buffer);
+            value(x);
         }
     }
+}
+
+/// Appends one row of the table, in the columns of [`header`] (with [`EXACT_COLUMNS`] if
+/// `exact`), and a newline: numbers only, so no field needs quoting.
+pub fn format_row(row: &Row, exact: bool, line: &mut Vec<u8>) {
+    let mut buffer = ryu::Buffer::new();
+    let mut first = true;
+    row_values(row, exact, |x| {
+        if !first {
+            line.push(b',');
+        }
+        first = false;
+        push_number(x, line, &mut buffer);
+    });
     line.push(b'\n');
 }
 
