@@ -2,7 +2,7 @@
 
 use crate::errors::{check_output, to_py};
 use crate::table::Columns;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::integrate::Trajectory;
