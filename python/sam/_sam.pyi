@@ -203,11 +203,33 @@ class Sweep:
     """A checked design sweep or Monte Carlo over one system file (docs/sweep.md)."""
 
     @staticmethod
-    def from_file(path: _Path) -> Sweep: ...
+    def from_file(
+        path: _Path,
+        *,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        method: Optional[str] = None,
+    ) -> Sweep:
+        """Reads and checks a sweep file; `rtol`, `atol` and `method` override every case's
+        settings, as `sam sweep --rtol --atol --method` (they join the hash)."""
     @staticmethod
     def from_toml(
-        text: str, system_text: str, name: str = "<sweep>", system_name: str = "<system>"
+        text: str,
+        system_text: str,
+        name: str = "<sweep>",
+        system_name: str = "<system>",
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        method: Optional[str] = None,
     ) -> Sweep: ...
+    def with_tolerances(
+        self,
+        *,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        method: Optional[str] = None,
+    ) -> Sweep:
+        """The same sweep with the given settings overridden for every case."""
     @property
     def file(self) -> str: ...
     @property

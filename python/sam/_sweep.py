@@ -23,11 +23,12 @@ __all__ = ["read_table", "sweep", "sweep_table"]
 SweepSpec = Union[str, "os.PathLike[str]", Sweep]
 
 
-def _plan(spec: SweepSpec) -> Sweep:
+def _plan(spec: SweepSpec, rtol=None, atol=None, method=None) -> Sweep:
+    given = {k: v for k, v in (("rtol", rtol), ("atol", atol), ("method", method)) if v is not None}
     if isinstance(spec, Sweep):
-        return spec
+        return spec.with_tolerances(**given) if given else spec
     if isinstance(spec, (str, os.PathLike)):
-        return Sweep.from_file(spec)
+        return Sweep.from_file(spec, **given)
     raise TypeError(f"a sweep file's path or a sam.Sweep is needed, not {type(spec).__name__}")
 
 
@@ -53,6 +54,9 @@ def sweep_table(
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
     force: bool = False,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: Optional[str] = None,
 ) -> str:
     """The sweep's table as CSV text, exactly the bytes ``sam sweep`` writes.
 
@@ -65,8 +69,11 @@ def sweep_table(
     Before any case runs, the sweep's work estimate is checked as ``sam sweep`` checks it:
     an absurd sweep raises :class:`sam.WorkError`. ``force=True`` insists, as ``--force``
     does, and also lets each case run past its own estimate and step budget.
+
+    ``rtol``, ``atol`` and ``method`` override every case's integrator settings, as
+    ``sam sweep --rtol --atol --method`` do.
     """
-    plan = _plan(spec)
+    plan = _plan(spec, rtol, atol, method)
     plan.check_work(force=force)
     if client is None:
         return plan.run_table(threads=threads, force=force)
@@ -101,6 +108,9 @@ def sweep(
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
     force: bool = False,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    method: Optional[str] = None,
 ) -> "pandas.DataFrame":
     """Runs every case of a sweep and returns its table as a pandas DataFrame.
 
@@ -110,6 +120,17 @@ def sweep(
     :func:`sweep_table`). Either way the DataFrame has the columns of the table
     ``sam sweep`` writes, in its order, one row per case in case order, and its numbers
     read back exactly: the same as :func:`read_table` of the CLI's file. ``force`` is
-    :func:`sweep_table`'s (``sam sweep --force``).
+    :func:`sweep_table`'s (``sam sweep --force``), and so are ``rtol``, ``atol`` and
+    ``method`` (``--rtol``, ``--atol``, ``--method``).
     """
-    return read_table(sweep_table(spec, client, chunk_size=chunk_size, threads=threads, force=force))
+    table = sweep_table(
+        spec,
+        client,
+        chunk_size=chunk_size,
+        threads=threads,
+        force=force,
+        rtol=rtol,
+        atol=atol,
+        method=method,
+    )
+    return read_table(table)

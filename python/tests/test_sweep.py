@@ -125,3 +125,21 @@ def test_err_thread_counts_and_case_ranges_get_the_clis_words(mc_file):
     plan = sam.Sweep.from_file(mc_file)
     with pytest.raises(ValueError, match=r"cases -1\.\.1 are not within 0\.\."):
         plan.run_lines(-1, 1)
+
+
+def test_regress_tolerances_and_method_as_the_cli(sam_bin, mc_file, tmp_path):
+    # sam.sweep had no rtol/atol/method although `sam sweep` takes them (reviewer's R19).
+    out = tmp_path / "cli.csv"
+    run_cli(sam_bin, "sweep", str(mc_file), "-o", str(out), "--quiet",
+            "--rtol", "1e-5", "--method", "bdf")
+    cli = out.read_text()
+    assert sam.sweep_table(mc_file, rtol=1e-5, method="bdf") == cli
+    plan = sam.Sweep.from_file(mc_file, rtol=1e-5, method="bdf")
+    assert plan.hash != sam.Sweep.from_file(mc_file).hash
+    assert sam.Sweep.from_file(mc_file).with_tolerances(rtol=1e-5, method="bdf").hash == plan.hash
+    # The tolerances travel with a pickled sweep (as to a Dask worker).
+    assert pickle.loads(pickle.dumps(plan)).hash == plan.hash
+    assert cli != sam.sweep_table(mc_file)
+    with pytest.raises(sam.InputError, match="method") as info:
+        sam.Sweep.from_file(mc_file, method="rk4")
+    assert info.value.field == "method"

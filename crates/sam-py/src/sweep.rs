@@ -7,7 +7,7 @@
 //! the plan carries). The Python function
 //! `sam.sweep` (python/sam/_sweep.py) joins the chunks in case order into the table.
 
-use crate::errors::{input_error, to_py, work_error};
+use crate::errors::{argument_error, input_error, to_py, work_error};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -44,6 +44,44 @@ fn sweep_error(err: SweepError) -> PyErr {
 #[pyclass(module = "sam", frozen)]
 pub struct Sweep {
     plan: Arc<SweepPlan>,
+    /// The tolerances and method given (``rtol``, ``atol``, ``method``), kept so that a
+    /// pickled sweep is rebuilt with them on a Dask worker.
+    tolerances: Tolerances,
+}
+
+/// ``rtol``, ``atol`` and ``method`` of a sweep (``sam sweep --rtol --atol --method``).
+#[derive(Debug, Clone, Default)]
+struct Tolerances {
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    method: Option<String>,
+}
+
+impl Tolerances {
+    /// `plan` with these tolerances applied as `sam sweep` applies its options (they join
+    /// the hash); a bad value raises `InputError` on its argument.
+    fn apply(&self, plan: SweepPlan) -> PyResult<SweepPlan> {
+        let method = match self.method.as_deref() {
+            None => None,
+            Some(name) => Some(sam::integrate::Method::from_name(name).ok_or_else(|| {
+                argument_error(
+                    &plan.file,
+                    "method",
+                    &format!(
+                        "must be {}, found {name:?}",
+                        sam::integrate::Method::allowed()
+                    ),
+                )
+            })?),
+        };
+        let overrides = sam::overrides::SettingsOverrides {
+            rtol: self.rtol,
+            atol: self.atol,
+            method,
+            ..sam::overrides::SettingsOverrides::default()
+        };
+        plan.with_tolerances(&overrides).map_err(sweep_error)
+    }
 }
 
 impl Sweep {
@@ -77,29 +115,75 @@ fn thread_count(threads: Option<i64>) -> PyResult<Option<usize>> {
 #[pymethods]
 impl Sweep {
     /// Reads and checks a sweep file and the system file it names (``sam sweep FILE``).
+    /// ``rtol``, ``atol`` and ``method`` override every case's integrator settings, as
+    /// ``sam sweep --rtol --atol --method`` do (they are part of the sweep's hash).
     #[staticmethod]
-    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+    #[pyo3(signature = (path, *, rtol = None, atol = None, method = None))]
+    fn from_file(
+        py: Python<'_>,
+        path: PathBuf,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        method: Option<String>,
+    ) -> PyResult<Self> {
         let plan = py
             .detach(|| SweepPlan::from_file(&path))
             .map_err(sweep_error)?;
+        let tolerances = Tolerances { rtol, atol, method };
         Ok(Sweep {
-            plan: Arc::new(plan),
+            plan: Arc::new(tolerances.apply(plan)?),
+            tolerances,
         })
     }
 
     /// A sweep from its text and its system file's text; ``name`` and ``system_name``
     /// stand for the files in messages (the text's ``system`` field is not read).
+    /// ``rtol``, ``atol`` and ``method`` as in ``from_file``.
     #[staticmethod]
-    #[pyo3(signature = (text, system_text, name = "<sweep>", system_name = "<system>"))]
-    fn from_toml(text: &str, system_text: &str, name: &str, system_name: &str) -> PyResult<Self> {
+    #[pyo3(signature = (text, system_text, name = "<sweep>", system_name = "<system>", rtol = None, atol = None, method = None))]
+    fn from_toml(
+        text: &str,
+        system_text: &str,
+        name: &str,
+        system_name: &str,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        method: Option<String>,
+    ) -> PyResult<Self> {
         let plan =
             SweepPlan::from_parts(text, name, system_text, system_name).map_err(sweep_error)?;
+        let tolerances = Tolerances { rtol, atol, method };
         Ok(Sweep {
-            plan: Arc::new(plan),
+            plan: Arc::new(tolerances.apply(plan)?),
+            tolerances,
         })
     }
 
     /// The sweep file (or the name given).
+    /// The same sweep with every case's ``rtol``, ``atol`` and ``method`` overridden (those
+    /// given; the others as before), as ``sam sweep --rtol --atol --method``.
+    #[pyo3(signature = (*, rtol = None, atol = None, method = None))]
+    fn with_tolerances(
+        &self,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        method: Option<String>,
+    ) -> PyResult<Self> {
+        let p = &self.plan;
+        let plan = SweepPlan::from_parts(&p.text, &p.file, &p.system_text, &p.system_file)
+            .map_err(sweep_error)?;
+        let old = &self.tolerances;
+        let tolerances = Tolerances {
+            rtol: rtol.or(old.rtol),
+            atol: atol.or(old.atol),
+            method: method.or_else(|| old.method.clone()),
+        };
+        Ok(Sweep {
+            plan: Arc::new(tolerances.apply(plan)?),
+            tolerances,
+        })
+    }
+
     #[getter]
     fn file(&self) -> &str {
         &self.plan.file
@@ -200,13 +284,18 @@ impl Sweep {
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let rebuild = py.get_type::<Sweep>().getattr("from_toml")?;
-        // The plan carries the texts it was built from: a worker rebuilds the same plan.
+        // The plan carries the texts it was built from, and the sweep its tolerances: a
+        // worker rebuilds the same plan (the same hash).
         let p = &self.plan;
+        let t = &self.tolerances;
         let args = (
             p.text.clone(),
             p.system_text.clone(),
             p.file.clone(),
             p.system_file.clone(),
+            t.rtol,
+            t.atol,
+            t.method.clone(),
         );
         (rebuild, args).into_pyobject(py)
     }
