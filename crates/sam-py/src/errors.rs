@@ -216,7 +216,7 @@ pub fn to_py(err: SamError) -> PyErr {
                 Err(set) => set,
             }
         }),
-        SamError::Write { .. } => PyOSError::new_err(message),
+        SamError::Write { .. } | SamError::WriteKept { .. } => PyOSError::new_err(message),
         SamError::Stopped { .. } => PyKeyboardInterrupt::new_err(message),
         SamError::PlotFormat { path } => input_error(
             &path.display().to_string(),

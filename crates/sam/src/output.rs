@@ -141,13 +141,13 @@ fn write_error(path: &Path, io: std::io::Error) -> SamError {
 }
 
 /// Writes `bytes` to `path` atomically: to `path.partial` first, renamed onto `path` when
-/// complete (the partial file is removed if writing fails).
+/// complete (the partial file is removed if writing fails). The partial file is taken as
+/// a streamed table's is ([`crate::table_file::claim`]): created fresh, never through a
+/// symbolic link, and refused while another sam writes it.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let partial = partial_path(path);
-    let written = std::fs::File::create(&partial).and_then(|mut f| {
-        f.write_all(bytes)?;
-        f.flush()
-    });
+    let (mut file, _) = crate::table_file::claim(&partial, true)?;
+    let written = file.write_all(bytes).and_then(|()| file.flush());
     if let Err(io) = written {
         let _ = std::fs::remove_file(&partial);
         return Err(write_error(&partial, io));

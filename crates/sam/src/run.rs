@@ -52,8 +52,8 @@ pub fn to_table(
     let stats = match result {
         Ok(stats) => stats,
         Err(e) => {
-            let rows = table.rows();
-            let partial = table.keep_partial()?;
+            // A failed write (a full disk) has been cut back to the last whole row.
+            let (partial, rows) = table.keep_whole_rows();
             let e = crate::advice::explained(e, &engine.time_scales(), settings);
             return Err(e
                 .with_advice(&format!(

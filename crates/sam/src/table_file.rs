@@ -9,12 +9,22 @@
 //! header and whole rows only. (The kernel completes a write that fits in one page before
 //! a kill takes effect; a write of a few pages could in principle be cut at a page
 //! boundary by a SIGKILL landing during it, so the writes are kept about a page long.)
+//!
+//! A write that fails (a full disk) is undone: the file is cut back to the last whole row
+//! that reached it ([`TableFile::rows_kept`]), so a partial table never ends in a torn row
+//! while sam is alive to mend it.
+//!
+//! The `.partial` file is taken with [`claim`]: created fresh (a symbolic link of that
+//! name is removed, never followed) and held under an exclusive advisory lock while it is
+//! written, so a second sam writing the same output is refused before it starts, naming
+//! the first; a `.partial` left by a stopped or killed run (whose lock died with it) is
+//! replaced.
 
 use crate::engine::Row;
 use crate::error::{Result, SamError};
 use crate::output::{format_row, header_line, partial_path};
 use std::fs::File;
-use std::io::Write;
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -33,18 +43,30 @@ pub struct TableFile {
     buffer: Vec<u8>,
     exact: bool,
     rows: u64,
+    /// Rows, and bytes (header included), that reached the file whole.
+    rows_kept: u64,
+    bytes_kept: u64,
     last_flush: Instant,
 }
 
 impl TableFile {
-    /// Creates `OUT.csv.partial` (replacing an old one) and writes the header of the
-    /// table of coordinates `names` (with the exact model's columns if `exact`).
+    /// Creates `OUT.csv.partial` (replacing one left by a stopped or killed run, refusing
+    /// one another running sam writes: [`claim`]) and writes the header of the table of
+    /// coordinates `names` (with the exact model's columns if `exact`).
     pub fn create(out: &Path, names: &[String], exact: bool) -> Result<TableFile> {
         let partial = partial_path(out);
-        let file = File::create(&partial).map_err(|io| SamError::Write {
-            path: partial.clone(),
-            io,
-        })?;
+        let (file, _) = claim(&partial, true)?;
+        TableFile::over(out, partial, file, names, exact)
+    }
+
+    /// The table `out` written through `file`, open on `partial` (new and empty).
+    fn over(
+        out: &Path,
+        partial: PathBuf,
+        file: File,
+        names: &[String],
+        exact: bool,
+    ) -> Result<TableFile> {
         let header = header_line(names, exact).map_err(|e| SamError::Write {
             path: partial.clone(),
             io: std::io::Error::other(e),
@@ -56,10 +78,16 @@ impl TableFile {
             buffer: Vec::with_capacity(BUFFER_BYTES + 4096),
             exact,
             rows: 0,
+            rows_kept: 0,
+            bytes_kept: 0,
             last_flush: Instant::now(),
         };
         t.buffer.extend_from_slice(&header);
-        t.flush()?;
+        if let Err(e) = t.flush() {
+            // Not even the header fits: nothing worth keeping.
+            let _ = std::fs::remove_file(&t.partial);
+            return Err(e);
+        }
         Ok(t)
     }
 
@@ -78,6 +106,12 @@ impl TableFile {
         self.rows
     }
 
+    /// Rows that reached the file whole (after [`TableFile::keep_partial`], or a failed
+    /// write: the rows the partial file holds).
+    pub fn rows_kept(&self) -> u64 {
+        self.rows_kept
+    }
+
     /// Appends one row (in the layout of [`crate::output::header`]).
     pub fn write_row(&mut self, row: &Row) -> Result<()> {
         format_row(row, self.exact, &mut self.buffer);
@@ -88,15 +122,32 @@ impl TableFile {
         Ok(())
     }
 
-    /// Sends the gathered rows to the file, in one `write` of whole lines.
+    /// Sends the gathered rows to the file, in one `write` of whole lines. If the write
+    /// fails (a full disk), the file is cut back to the rows it held before, and the rows
+    /// gathered are dropped.
     pub fn flush(&mut self) -> Result<()> {
         self.last_flush = Instant::now();
         let written = self.file.write_all(&self.buffer);
+        let lines = self.buffer.len();
         self.buffer.clear();
-        written.map_err(|io| SamError::Write {
-            path: self.partial.clone(),
-            io,
-        })
+        match written {
+            Ok(()) => {
+                self.bytes_kept += lines as u64;
+                self.rows_kept = self.rows;
+                Ok(())
+            }
+            Err(io) => {
+                // Undo a write cut short: back to the last whole row, and the next write
+                // (if any) goes there.
+                let _ = self.file.set_len(self.bytes_kept);
+                let _ = self.file.seek(SeekFrom::Start(self.bytes_kept));
+                self.rows = self.rows_kept;
+                Err(SamError::Write {
+                    path: self.partial.clone(),
+                    io,
+                })
+            }
+        }
     }
 
     /// The table is complete: flushes it and renames `OUT.csv.partial` to `OUT.csv`.
@@ -115,4 +166,247 @@ impl TableFile {
         self.flush()?;
         Ok(self.partial)
     }
+
+    /// The run stopped early, perhaps on a failed write: flushes what it can and keeps
+    /// `OUT.csv.partial` with the whole rows it holds, returning its path and their
+    /// number. A failed flush is already undone, so it is not an error here.
+    pub fn keep_whole_rows(mut self) -> (PathBuf, u64) {
+        let _ = self.flush();
+        (self.partial, self.rows_kept)
+    }
+
+    /// Two tables written side by side (`compare`, `report`) stopped early, perhaps on a
+    /// failed write of one: each keeps its whole rows ([`TableFile::keep_whole_rows`]) and
+    /// the longer is cut to the rows both hold, so they end at the same time. Returns their
+    /// paths and that number of rows.
+    pub fn keep_same_rows(files: [TableFile; 2]) -> ([PathBuf; 2], u64) {
+        let [mut a, mut b] = files;
+        let _ = a.flush();
+        let _ = b.flush();
+        let rows = a.rows_kept.min(b.rows_kept);
+        let _ = a.cut_to(rows);
+        let _ = b.cut_to(rows);
+        let rows = a.rows_kept.min(b.rows_kept);
+        ([a.partial, b.partial], rows)
+    }
+
+    /// Cuts the file back to the header and its first `rows` rows (at most those it holds
+    /// whole), reading line ends back from its end.
+    fn cut_to(&mut self, rows: u64) -> std::io::Result<()> {
+        let Some(drop) = self.rows_kept.checked_sub(rows).filter(|d| *d > 0) else {
+            return Ok(());
+        };
+        // The file ends in the `\n` of its last row; row `rows` ends at the
+        // (drop + 1)-th `\n` from the end (the header's when `rows` is 0).
+        let mut wanted = drop + 1;
+        let mut pos = self.bytes_kept;
+        let mut chunk = vec![0_u8; 1 << 16];
+        while pos > 0 {
+            let start = pos.saturating_sub(chunk.len() as u64);
+            let part = &mut chunk[..(pos - start) as usize];
+            self.file.seek(SeekFrom::Start(start))?;
+            self.file.read_exact(part)?;
+            for (i, _) in part.iter().enumerate().rev().filter(|(_, b)| **b == b'\n') {
+                wanted -= 1;
+                if wanted == 0 {
+                    let cut = start + i as u64 + 1;
+                    self.file.set_len(cut)?;
+                    self.file.seek(SeekFrom::Start(cut))?;
+                    self.bytes_kept = cut;
+                    self.rows_kept = rows;
+                    self.rows = rows;
+                    return Ok(());
+                }
+            }
+            pos = start;
+        }
+        Err(std::io::Error::other("fewer lines than rows"))
+    }
+}
+
+/// Another process holds the lock.
+struct Held;
+
+/// Takes the exclusive lock of `file` without waiting. A file system that cannot lock
+/// (some network and FUSE mounts) is written unlocked, as if the lock were taken: sam
+/// then cannot tell a second writer, as before locks were used.
+fn locked(file: &File) -> std::result::Result<(), Held> {
+    match file.try_lock() {
+        Ok(()) | Err(std::fs::TryLockError::Error(_)) => Ok(()),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Held),
+    }
+}
+
+/// What [`claim`] found at the `.partial` path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Found {
+    /// Nothing: the file was created, empty.
+    Fresh,
+    /// A regular file that no running sam holds: left by a run that was stopped or killed.
+    /// (With `replace`, [`claim`] never returns this: the old file is removed and a fresh
+    /// one created.)
+    Stale,
+}
+
+/// The identity of a file on disk (device, inode).
+#[cfg(unix)]
+fn identity(meta: &std::fs::Metadata) -> (u64, u64) {
+    use std::os::unix::fs::MetadataExt;
+    (meta.dev(), meta.ino())
+}
+
+/// Without inodes, any two files are taken to be the same one.
+#[cfg(not(unix))]
+fn identity(_meta: &std::fs::Metadata) -> (u64, u64) {
+    (0, 0)
+}
+
+/// Whether `path` (not followed if a link) is still the file `file` is open on.
+fn still_named(file: &File, path: &Path) -> bool {
+    match (file.metadata(), std::fs::symlink_metadata(path)) {
+        (Ok(a), Ok(b)) => identity(&a) == identity(&b),
+        _ => false,
+    }
+}
+
+/// The process holding a `flock` on `file`, from Linux's `/proc/locks` (`None` elsewhere
+/// or if it cannot be told).
+fn lock_holder(file: &File) -> Option<u32> {
+    if !cfg!(target_os = "linux") {
+        return None;
+    }
+    let (dev, ino) = identity(&file.metadata().ok()?);
+    // Linux's encoding of a device number: 12 bits of major, 20 of minor.
+    let major = ((dev >> 8) & 0xfff) | ((dev >> 32) & !0xfff);
+    let minor = (dev & 0xff) | ((dev >> 12) & !0xff);
+    let exact = format!("{major:02x}:{minor:02x}:{ino}");
+    let suffix = format!(":{ino}");
+    let locks = std::fs::read_to_string("/proc/locks").ok()?;
+    // Lines read `1: FLOCK  ADVISORY  WRITE 4242 00:2a:1234 0 EOF`; waiters have `->`.
+    let holders: Vec<(u32, bool)> = locks
+        .lines()
+        .filter(|l| l.contains("FLOCK") && !l.contains("->"))
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            let pid = f.get(4)?.parse().ok()?;
+            let id = f.get(5)?;
+            id.ends_with(&suffix).then_some((pid, *id == exact))
+        })
+        .collect();
+    match holders.iter().find(|(_, exact)| *exact) {
+        Some((pid, _)) => Some(*pid),
+        None if holders.len() == 1 => Some(holders[0].0),
+        None => None,
+    }
+}
+
+fn write_error(path: &Path, io: std::io::Error) -> SamError {
+    SamError::Write {
+        path: path.to_path_buf(),
+        io,
+    }
+}
+
+/// The error of a `.partial` file that another running sam holds.
+fn busy(path: &Path, holder: Option<u32>) -> SamError {
+    let who = match holder {
+        Some(pid) => format!("another sam (process {pid})"),
+        None => "another sam".to_string(),
+    };
+    write_error(
+        path,
+        std::io::Error::new(
+            std::io::ErrorKind::WouldBlock,
+            format!(
+                "{who} is writing it; wait for that run to end (or stop it), or choose another \
+                 output"
+            ),
+        ),
+    )
+}
+
+/// Takes `partial` (an output's `NAME.partial`) for this process: opens it and holds an
+/// exclusive advisory lock (`flock`) on it until the returned file is dropped, so that
+/// two sam writing the same output cannot both write it: the second is refused,
+/// naming the first's process.
+///
+/// - Absent: created (`create_new`, so nothing is followed) → [`Found::Fresh`].
+/// - A symbolic link: the link itself is removed (its target is never touched) and a
+///   fresh file created.
+/// - A folder, a device or a pipe: refused.
+/// - A regular file held by a running sam: refused ("another sam … is writing it").
+/// - A regular file nobody holds (left by a stopped or killed run; a lock dies with its
+///   process): with `replace`, removed and a fresh file created; otherwise returned
+///   locked, as it is → [`Found::Stale`] (a sweep resumes it).
+///
+/// The lock is re-checked against the name after it is taken (the file may have been
+/// renamed into place or replaced in between), and the claim retried if they differ.
+pub fn claim(partial: &Path, replace: bool) -> Result<(File, Found)> {
+    let werr = |io| write_error(partial, io);
+    for _ in 0..32 {
+        match std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create_new(true)
+            .open(partial)
+        {
+            Ok(file) => match locked(&file) {
+                Ok(()) if still_named(&file, partial) => return Ok((file, Found::Fresh)),
+                // Taken by another sam in between, or renamed away: look again.
+                Ok(()) | Err(Held) => continue,
+            },
+            Err(io) if io.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(io) => return Err(werr(io)),
+        }
+        let meta = match std::fs::symlink_metadata(partial) {
+            Ok(m) => m,
+            Err(io) if io.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(io) => return Err(werr(io)),
+        };
+        if meta.file_type().is_symlink() {
+            match std::fs::remove_file(partial) {
+                Ok(()) => continue,
+                Err(io) if io.kind() == std::io::ErrorKind::NotFound => continue,
+                Err(io) => return Err(werr(io)),
+            }
+        }
+        if meta.is_dir() {
+            return Err(werr(std::io::Error::other(
+                "it is a folder, where sam writes a file; remove it or choose another output",
+            )));
+        }
+        if !meta.is_file() {
+            return Err(werr(std::io::Error::other(
+                "it is not a regular file (a device or a pipe); remove it or choose another \
+                 output",
+            )));
+        }
+        let file = match std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(partial)
+        {
+            Ok(f) => f,
+            Err(io) if io.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(io) => return Err(werr(io)),
+        };
+        match file.metadata() {
+            Ok(m) if identity(&m) == identity(&meta) => {}
+            _ => continue, // replaced in between
+        }
+        match locked(&file) {
+            Ok(()) if !still_named(&file, partial) => continue,
+            Ok(()) if !replace => return Ok((file, Found::Stale)),
+            // Ours now, and stale: removed (the lock held until then), then created anew.
+            Ok(()) => match std::fs::remove_file(partial) {
+                Ok(()) => continue,
+                Err(io) if io.kind() == std::io::ErrorKind::NotFound => continue,
+                Err(io) => return Err(werr(io)),
+            },
+            Err(Held) => return Err(busy(partial, lock_holder(&file))),
+        }
+    }
+    Err(werr(std::io::Error::other(
+        "other programs keep creating and removing it; choose another output",
+    )))
 }

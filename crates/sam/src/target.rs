@@ -225,9 +225,29 @@ fn file_itself(path: &Path, inputs: &[&Path]) -> Result<(), Problem> {
     }
 }
 
+/// The checks of `path`'s `NAME.partial`, which sam writes first and renames onto `path`:
+/// it may be absent, a symbolic link (removed, never followed) or a regular file that is
+/// none of `inputs` (a stale one is replaced); never a folder or a device.
+fn partial_itself(path: &Path, inputs: &[&Path]) -> Result<(), (PathBuf, Problem)> {
+    let partial = crate::output::partial_path(path);
+    let problem = match std::fs::symlink_metadata(&partial) {
+        Err(_) => return Ok(()),
+        Ok(m) if m.file_type().is_symlink() => return Ok(()),
+        Ok(m) if m.is_dir() => Problem::IsDirectory,
+        Ok(m) if !m.is_file() => Problem::NotRegularFile,
+        Ok(_) => match inputs.iter().find(|input| same_file(&partial, input)) {
+            Some(input) => Problem::IsInput {
+                input: input.to_path_buf(),
+            },
+            None => return Ok(()),
+        },
+    };
+    Err((partial, problem))
+}
+
 /// Checks, before any work, that the file `path` (named by `option`) can be written and may
 /// be replaced: its folder exists and can be written to, and it is absent or a regular file
-/// that is none of `inputs`.
+/// that is none of `inputs` (and so is its `NAME.partial`, [`partial_itself`]).
 pub fn check_file(option: &str, path: &Path, inputs: &[&Path]) -> Result<(), TargetError> {
     let error = |problem| TargetError {
         option: option.to_string(),
@@ -238,7 +258,12 @@ pub fn check_file(option: &str, path: &Path, inputs: &[&Path]) -> Result<(), Tar
         return Err(error(Problem::NoFileName));
     }
     writable_folder(folder_of(path)).map_err(error)?;
-    file_itself(path, inputs).map_err(error)
+    file_itself(path, inputs).map_err(error)?;
+    partial_itself(path, inputs).map_err(|(partial, problem)| TargetError {
+        option: option.to_string(),
+        path: partial,
+        problem,
+    })
 }
 
 /// Checks, before any work, the folder `dir` (named by `option`) that a command creates if
@@ -284,6 +309,7 @@ pub fn check_folder(
     for name in files {
         let path = dir.join(name);
         file_itself(&path, inputs).map_err(|p| error(&path, p))?;
+        partial_itself(&path, inputs).map_err(|(partial, p)| error(&partial, p))?;
     }
     Ok(())
 }

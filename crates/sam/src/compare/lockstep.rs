@@ -157,7 +157,9 @@ pub fn to_tables(
     let step = match result {
         Ok(step) => step,
         Err(e) => {
-            let kept = [linear_file.keep_partial()?, exact_file.keep_partial()?];
+            // After a failed write (a full disk) the two tables may hold different rows:
+            // both are cut to the rows they both hold whole.
+            let (kept, rows) = TableFile::keep_same_rows([linear_file, exact_file]);
             let e = crate::advice::explained(e, &linear.time_scales(), settings);
             return Err(e
                 .with_advice(&format!(

@@ -78,6 +78,17 @@ pub enum SamError {
         /// The operating system's reason.
         io: std::io::Error,
     },
+    /// A streamed table could not be written on (a full disk, say): `kept` says which
+    /// whole rows are kept, and where ([`SamError::with_advice`] of a [`SamError::Write`]).
+    #[error("{}: cannot write: {}.\n{kept}", path.display(), plain_io(io))]
+    WriteKept {
+        /// The output path.
+        path: PathBuf,
+        /// The operating system's reason.
+        io: std::io::Error,
+        /// The sentence that says what was kept.
+        kept: String,
+    },
     /// Integration settings given on the command line do not fit (named by their option).
     #[error(transparent)]
     Settings(Box<crate::overrides::SettingsOverrideError>),
@@ -99,10 +110,16 @@ pub enum SamError {
 }
 
 impl SamError {
-    /// An integration error with `advice` (a sentence) added after its reason; other errors
-    /// unchanged.
+    /// An integration error with `advice` (a sentence) added after its reason; a failed
+    /// write of a streamed table becomes [`SamError::WriteKept`] with `advice` saying what
+    /// was kept; other errors unchanged.
     pub fn with_advice(self, advice: &str) -> SamError {
         match self {
+            SamError::Write { path, io } => SamError::WriteKept {
+                path,
+                io,
+                kept: advice.to_string(),
+            },
             SamError::Integration {
                 t_s,
                 reason,

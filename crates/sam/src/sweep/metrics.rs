@@ -281,7 +281,22 @@ fn simulate(
         failed,
     } = figures;
     if let Some(e) = failed {
-        return Ok(Run::Output(e));
+        // A failed write (a full disk) is cut back to whole rows; say what is kept.
+        let kept: Vec<String> = files
+            .into_iter()
+            .map(|f| {
+                let (path, rows) = f.keep_whole_rows();
+                format!(
+                    "{} in {}",
+                    crate::units::count(rows, "row", "rows"),
+                    path.display()
+                )
+            })
+            .collect();
+        return Ok(Run::Output(e.with_advice(&format!(
+            "The case's table keeps {}",
+            kept.join(" and ")
+        ))));
     }
     // A failed or stopped case keeps the rows of its tables as `.partial` files.
     let complete = result.is_ok() && pairs == settings.rows();

@@ -10,8 +10,13 @@
 //!   order they finish, each written with a single `write`, so a kill (even SIGKILL) leaves
 //!   whole lines only; a torn last line (a crash of the machine) is dropped on resume.
 //!
-//! When every case of the shard is done, the lines are sorted by case index into `OUT.csv`
-//! (atomically) and the partial file is removed.
+//! When every case of the shard is done, the lines are sorted by case index into the
+//! partial file, which is renamed to `OUT.csv`.
+//!
+//! The partial file is held under an exclusive lock ([`claim`]) from the start of the
+//! sweep to its end, so a second sweep writing the same `-o` (a resubmitted job beside a
+//! still-running one) is refused before it runs a case, naming the first's process; a
+//! partial file left by a stopped or killed sweep, whose lock died with it, is resumed.
 
 use super::cases::Shard;
 use super::table::assemble;
@@ -19,7 +24,8 @@ use super::SweepError;
 use crate::SamError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::io::Write;
+use crate::table_file::{claim, Found};
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// What `OUT.csv.sweep` records.
@@ -82,7 +88,7 @@ type Lines = (Vec<u8>, Vec<(usize, Vec<u8>)>, usize);
 /// Splits table text into its header line and (index, line) pairs; a last line without
 /// its `\n` is torn and left out.
 fn split_lines(bytes: &[u8], file: &Path) -> Result<Lines, SweepError> {
-    let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    let whole = whole_len(bytes);
     let mut lines = bytes[..whole].split_inclusive(|&b| b == b'\n');
     let header = lines.next().unwrap_or_default().to_vec();
     let mut rows = Vec::new();
@@ -106,14 +112,24 @@ pub struct Output {
     out: PathBuf,
     header_line: Vec<u8>,
     done: BTreeMap<usize, Vec<u8>>,
-    partial: Option<std::fs::File>,
+    /// `OUT.csv.partial`, held under this process's lock ([`claim`]) until the sweep ends.
+    file: std::fs::File,
+    /// Bytes of whole lines in it (where a failed write is cut back to).
+    len: u64,
     /// The file the finished cases were read from.
     from: PathBuf,
 }
 
+/// The length of the whole lines of `bytes` (a torn last line beyond it is left out).
+fn whole_len(bytes: &[u8]) -> usize {
+    bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1)
+}
+
 impl Output {
     /// Opens `out` for the cases `range` of a sweep (hash and total from `sidecar`):
-    /// resumes a partial table of the same sweep, refuses one of another.
+    /// resumes a partial table of the same sweep, refuses one of another, and refuses
+    /// before any case runs when another sam is writing the same table (the partial
+    /// file is held under a lock while the sweep runs, [`claim`]).
     pub fn open(out: &Path, header_line: Vec<u8>, sidecar: &Sidecar) -> Result<Output, SweepError> {
         let side = sidecar_path(out);
         let partial = partial_path(out);
@@ -121,7 +137,8 @@ impl Output {
             file: out.display().to_string(),
             reason,
         };
-        if side.exists() {
+        let had_side = side.exists();
+        if had_side {
             let old = read_sidecar(&side)?;
             if old.hash != sidecar.hash {
                 return Err(refuse(format!(
@@ -141,27 +158,43 @@ impl Output {
                     old.shard, sidecar.shard
                 )));
             }
-        } else if out.exists() || partial.exists() {
-            return Err(refuse(format!(
+        }
+        let (mut file, found) = claim(&partial, false)?;
+        // Leaves nothing behind when refusing: a partial file created just now is removed.
+        let abandon = |e: SweepError| {
+            if found == Found::Fresh {
+                let _ = std::fs::remove_file(&partial);
+            }
+            e
+        };
+        // A partial file nobody holds: the cases a stopped or killed run finished.
+        let mut stale = Vec::new();
+        if found == Found::Stale {
+            file.read_to_end(&mut stale)
+                .map_err(|io| read_err(&partial, io))?;
+        }
+        let resumed = !stale.is_empty();
+        if !had_side && (out.exists() || resumed) {
+            return Err(abandon(refuse(format!(
                 "exists but {} does not, so sam cannot tell which sweep wrote it; remove it or \
                  choose another -o",
                 side.display()
-            )));
+            ))));
         }
         let mut o = Output {
             out: out.to_path_buf(),
             header_line,
             done: BTreeMap::new(),
-            partial: None,
-            from: if partial.exists() || !out.exists() {
+            file,
+            len: 0,
+            from: if resumed || !out.exists() {
                 partial.clone()
             } else {
                 out.to_path_buf()
             },
         };
-        if partial.exists() {
-            let bytes = std::fs::read(&partial).map_err(|io| read_err(&partial, io))?;
-            let (header, rows, whole) = split_lines(&bytes, &partial)?;
+        if resumed {
+            let (header, rows, whole) = split_lines(&stale, &partial)?;
             if header != o.header_line {
                 return Err(refuse(format!(
                     "{}: its header differs from this sweep's columns; delete it to start over",
@@ -171,33 +204,36 @@ impl Output {
             for (i, line) in rows {
                 o.done.entry(i).or_insert(line);
             }
-            // Append mode: every write lands at the end, after the whole lines kept
-            // (a plain write handle would start at byte 0, over the header and the
-            // cases done before).
-            let file = std::fs::OpenOptions::new()
-                .append(true)
-                .open(&partial)
-                .map_err(|io| write_err(&partial, io))?;
             // Drop a torn last line; the rows that follow go after the whole ones.
-            file.set_len(whole as u64)
+            o.len = whole as u64;
+            o.file
+                .set_len(o.len)
+                .and_then(|()| o.file.seek(SeekFrom::Start(o.len)))
                 .map_err(|io| write_err(&partial, io))?;
-            o.partial = Some(file);
-        } else if out.exists() {
-            let bytes = std::fs::read(out).map_err(|io| read_err(out, io))?;
-            let (header, rows, _) = split_lines(&bytes, out)?;
+            return Ok(o);
+        }
+        if out.exists() {
+            let bytes = std::fs::read(out).map_err(|io| abandon(read_err(out, io)))?;
+            let (header, rows, _) = split_lines(&bytes, out).map_err(abandon)?;
             if header != o.header_line {
-                return Err(refuse(
+                return Err(abandon(refuse(
                     "its header differs from this sweep's columns".into(),
-                ));
+                )));
             }
             o.done.extend(rows);
         } else {
-            write_sidecar(&side, sidecar)?;
-            let mut file = std::fs::File::create(&partial).map_err(|io| write_err(&partial, io))?;
-            file.write_all(&o.header_line)
-                .map_err(|io| write_err(&partial, io))?;
-            o.partial = Some(file);
+            write_sidecar(&side, sidecar).map_err(abandon)?;
         }
+        // A new partial table: the header and the cases of a complete OUT.csv (if any),
+        // so that what a stop keeps is a resumable table of everything done.
+        let mut start = o.header_line.clone();
+        o.done.values().for_each(|l| start.extend_from_slice(l));
+        o.file
+            .set_len(0)
+            .and_then(|()| o.file.seek(SeekFrom::Start(0)))
+            .and_then(|_| o.file.write_all(&start))
+            .map_err(|io| abandon(write_err(&partial, io)))?;
+        o.len = start.len() as u64;
         Ok(o)
     }
 
@@ -214,13 +250,10 @@ impl Output {
 
     /// The sweep stopped before every case was done: the rows appended so far stay in
     /// `OUT.csv.partial` (each written whole), for a rerun to resume.
-    pub fn keep_partial(mut self) -> Result<(), SweepError> {
-        let partial = partial_path(&self.out);
-        match self.partial.take() {
-            Some(f) => f.sync_data().map_err(|io| write_err(&partial, io)),
-            // Resumed from a complete OUT.csv and nothing appended: nothing to keep.
-            None => Ok(()),
-        }
+    pub fn keep_partial(self) -> Result<(), SweepError> {
+        self.file
+            .sync_data()
+            .map_err(|io| write_err(&partial_path(&self.out), io))
     }
 
     /// Number of cases already in the table.
@@ -228,40 +261,59 @@ impl Output {
         self.done.len()
     }
 
-    /// Appends one finished row (`line` ends in `\n`), in one write.
+    /// Appends one finished row (`line` ends in `\n`), in one write. A failed write (a
+    /// full disk) is cut back to the cases written before, and the error says they are
+    /// kept.
     pub fn append(&mut self, index: usize, line: Vec<u8>) -> Result<(), SweepError> {
-        let partial = partial_path(&self.out);
-        let file = match &mut self.partial {
-            Some(f) => f,
-            None => {
-                let f = std::fs::OpenOptions::new()
-                    .append(true)
-                    .open(&partial)
-                    .or_else(|_| {
-                        std::fs::write(&partial, &self.header_line)?;
-                        std::fs::OpenOptions::new().append(true).open(&partial)
-                    })
-                    .map_err(|io| write_err(&partial, io))?;
-                self.partial.insert(f)
-            }
-        };
-        file.write_all(&line)
-            .map_err(|io| write_err(&partial, io))?;
+        if let Err(io) = self.file.write_all(&line) {
+            let _ = self.file.set_len(self.len);
+            let _ = self.file.seek(SeekFrom::Start(self.len));
+            return Err(self.cut(io));
+        }
+        self.len += line.len() as u64;
         self.done.insert(index, line);
         Ok(())
     }
 
-    /// Writes the sorted table to `OUT.csv` (atomically), removes the partial file and
-    /// returns the table's bytes.
+    /// The error of a failed write, saying which cases the partial table keeps.
+    fn cut(&self, io: std::io::Error) -> SweepError {
+        let partial = partial_path(&self.out);
+        let n = self.done.len() as u64;
+        let kept = format!(
+            "The {} finished {} kept in {}, for a rerun to resume",
+            crate::units::count(n, "case", "cases"),
+            crate::units::is_are(n),
+            partial.display()
+        );
+        SweepError::Sam(
+            SamError::Write {
+                path: partial.clone(),
+                io,
+            }
+            .with_advice(&kept),
+        )
+    }
+
+    /// Writes the sorted table into `OUT.csv.partial` (still held) and renames it to
+    /// `OUT.csv`; returns the table's bytes. If the write fails, the partial file is cut
+    /// to its last whole line: still a table of finished cases (sorted), which a rerun
+    /// resumes.
     pub fn finish(mut self) -> Result<Vec<u8>, SweepError> {
-        self.partial = None;
         let lines = std::mem::take(&mut self.done).into_iter().collect();
         let bytes = assemble(&self.header_line, lines);
-        crate::output::write_atomic(&self.out, &bytes)?;
         let partial = partial_path(&self.out);
-        if partial.exists() {
-            std::fs::remove_file(&partial).map_err(|io| write_err(&partial, io))?;
+        let written = self
+            .file
+            .set_len(0)
+            .and_then(|()| self.file.seek(SeekFrom::Start(0)))
+            .and_then(|_| self.file.write_all(&bytes));
+        if let Err(io) = written {
+            let reached = self.file.metadata().map_or(0, |m| m.len()) as usize;
+            let whole = whole_len(&bytes[..reached.min(bytes.len())]);
+            let _ = self.file.set_len(whole as u64);
+            return Err(write_err(&partial, io));
         }
+        std::fs::rename(&partial, &self.out).map_err(|io| write_err(&self.out, io))?;
         Ok(bytes)
     }
 }
