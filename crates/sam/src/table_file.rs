@@ -410,3 +410,69 @@ pub fn claim(partial: &Path, replace: bool) -> Result<(File, Found)> {
         "other programs keep creating and removing it; choose another output",
     )))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{claim, Found, TableFile};
+    use crate::engine::Row;
+
+    fn row(t_s: f64) -> Row {
+        Row {
+            t_s,
+            alpha_deg: 1.0,
+            h_mag: 1.0,
+            h_n: crate::jet::Vec3::zeros(),
+            omega: crate::jet::Vec3::zeros(),
+            eps: [0.0, 0.0, 0.0, 1.0],
+            q: vec![0.0],
+            q_dot: vec![0.0],
+            energy_balance_j: Some(0.0),
+            energy_j: Some(0.0),
+        }
+    }
+
+    #[test]
+    fn err_a_partial_held_by_a_writer_is_refused_naming_its_process() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let partial = dir.path().join("out.csv.partial");
+        let (_held, found) = claim(&partial, true).expect("first claim");
+        assert_eq!(found, Found::Fresh);
+        // flock is per open file: a second claim in this process conflicts like another's.
+        let err = claim(&partial, true).expect_err("held").to_string();
+        assert!(
+            err.ends_with(&format!(
+                "out.csv.partial: cannot write: another sam (process {}) is writing it; wait \
+                 for that run to end (or stop it), or choose another output",
+                std::process::id()
+            )),
+            "{err}"
+        );
+        drop(_held);
+        // Its lock died with it: now stale, kept for a sweep, replaced for a table.
+        assert_eq!(claim(&partial, false).expect("stale").1, Found::Stale);
+        assert_eq!(claim(&partial, true).expect("replaced").1, Found::Fresh);
+    }
+
+    #[test]
+    fn regress_two_tables_stopped_apart_are_cut_to_the_rows_both_hold() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let names = ["x".to_string()];
+        let mut a = TableFile::create(&dir.path().join("a.csv"), &names, false).expect("a");
+        let mut b = TableFile::create(&dir.path().join("b.csv"), &names, true).expect("b");
+        for k in 0..1000 {
+            a.write_row(&row(k as f64)).expect("row");
+        }
+        a.flush().expect("flush");
+        for k in 0..300 {
+            b.write_row(&row(k as f64)).expect("row");
+        }
+        let ([pa, pb], rows) = TableFile::keep_same_rows([a, b]);
+        assert_eq!(rows, 300);
+        for p in [pa, pb] {
+            let text = std::fs::read_to_string(&p).expect("kept");
+            let lines: Vec<&str> = text.lines().collect();
+            assert_eq!(lines.len(), 301, "{}", p.display());
+            assert!(text.ends_with('\n') && lines[300].starts_with("299"));
+        }
+    }
+}
