@@ -167,7 +167,10 @@ fn err_a_second_identical_sweep_to_the_same_output_is_refused_and_the_first_comp
         .map(|l| l.split(',').next().expect("case"))
         .collect();
     assert_eq!(cases, ["0", "1", "2", "3"], "{table}");
-    assert_eq!(names_in(dir.path()), ["g.csv", "g.csv.sweep", "g.toml", "nutation_damper.toml"]);
+    assert_eq!(
+        names_in(dir.path()),
+        ["g.csv", "g.csv.sweep", "g.toml", "nutation_damper.toml"]
+    );
 }
 
 #[test]
@@ -176,7 +179,10 @@ fn regress_a_symlink_named_like_the_partial_is_removed_not_followed() {
     std::fs::write(dir.path().join("precious.txt"), "precious\n").expect("write");
     std::os::unix::fs::symlink("precious.txt", dir.path().join("s.csv.partial")).expect("link");
     let file = nutation_damper();
-    let mut run = sam_command(&["run", &file, "-q", "-o", "s.csv", "--t-end", "10"], dir.path());
+    let mut run = sam_command(
+        &["run", &file, "-q", "-o", "s.csv", "--t-end", "10"],
+        dir.path(),
+    );
     let out = run.output().expect("sam runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
     let meta = std::fs::symlink_metadata(dir.path().join("s.csv")).expect("s.csv");
@@ -194,9 +200,12 @@ fn regress_a_stale_partial_left_by_a_killed_run_is_replaced() {
     let dir = tempfile::tempdir().expect("tempdir");
     std::fs::write(dir.path().join("s.csv.partial"), "t,alpha_deg\n0,1\n1,2").expect("write");
     let file = nutation_damper();
-    let out = sam_command(&["run", &file, "-q", "-o", "s.csv", "--t-end", "10"], dir.path())
-        .output()
-        .expect("sam runs");
+    let out = sam_command(
+        &["run", &file, "-q", "-o", "s.csv", "--t-end", "10"],
+        dir.path(),
+    )
+    .output()
+    .expect("sam runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(names_in(dir.path()), ["s.csv"]);
     assert_eq!(whole_rows(&dir.path().join("s.csv"), 1.0), 11);
@@ -207,12 +216,22 @@ fn err_a_partial_that_is_the_input_is_refused() {
     let dir = tempfile::tempdir().expect("tempdir");
     copy_example("nutation_damper.toml", dir.path(), "t.csv.partial");
     std::fs::create_dir(dir.path().join("c")).expect("mkdir");
-    copy_example("nutation_damper.toml", &dir.path().join("c"), "linear.csv.partial");
+    copy_example(
+        "nutation_damper.toml",
+        &dir.path().join("c"),
+        "linear.csv.partial",
+    );
     let input = std::fs::read(example("nutation_damper.toml")).expect("example");
     for (args, partial) in [
         (vec!["run", "t.csv.partial", "-o", "t.csv"], "t.csv.partial"),
-        (vec!["compare", "c/linear.csv.partial", "-o", "c"], "c/linear.csv.partial"),
-        (vec!["report", "c/linear.csv.partial", "-o", "c"], "c/linear.csv.partial"),
+        (
+            vec!["compare", "c/linear.csv.partial", "-o", "c"],
+            "c/linear.csv.partial",
+        ),
+        (
+            vec!["report", "c/linear.csv.partial", "-o", "c"],
+            "c/linear.csv.partial",
+        ),
     ] {
         let out = sam_fails(&args, dir.path());
         let err = text(&out.stderr);
@@ -220,7 +239,10 @@ fn err_a_partial_that_is_the_input_is_refused() {
             err.contains(&format!("-o {partial}: is the input file {partial}")),
             "{args:?}: {err}"
         );
-        assert_eq!(std::fs::read(dir.path().join(partial)).expect("kept"), input);
+        assert_eq!(
+            std::fs::read(dir.path().join(partial)).expect("kept"),
+            input
+        );
     }
     assert_eq!(names_in(dir.path()), ["c", "t.csv.partial"]);
     assert_eq!(names_in(&dir.path().join("c")), ["linear.csv.partial"]);
@@ -265,7 +287,9 @@ fn err_a_full_disk_keeps_whole_rows_and_says_how_many() {
     assert!(file_len(&partial) <= 100_000);
     assert!(
         err.starts_with("error: a.csv.partial: cannot write: file too large.\n")
-            && err.contains(&format!("The {rows} rows computed are kept in a.csv.partial")),
+            && err.contains(&format!(
+                "The {rows} rows computed are kept in a.csv.partial"
+            )),
         "{err}"
     );
     assert_eq!(names_in(dir.path()), ["a.csv.partial"]);

@@ -21,10 +21,10 @@
 use super::cases::Shard;
 use super::table::assemble;
 use super::SweepError;
+use crate::table_file::{claim, Found};
 use crate::SamError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use crate::table_file::{claim, Found};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
