@@ -212,6 +212,32 @@ fn regress_a_stale_partial_left_by_a_killed_run_is_replaced() {
 }
 
 #[test]
+fn regress_the_partial_of_a_sigkilled_run_does_not_block_the_next() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = nutation_damper();
+    let long = ["run", &file, "-q", "-o", "k.csv", "--t-end", "200000"];
+    let partial = dir.path().join("k.csv.partial");
+    let first = start_writing(&long, dir.path(), &partial);
+    send(&first, libc::SIGKILL);
+    let out = first.wait_with_output().expect("killed");
+    assert_eq!(
+        std::os::unix::process::ExitStatusExt::signal(&out.status),
+        Some(libc::SIGKILL)
+    );
+    assert!(partial.exists());
+    // Its lock died with it: the next run to k.csv replaces the partial and completes.
+    let out = sam_command(
+        &["run", &file, "-q", "-o", "k.csv", "--t-end", "10"],
+        dir.path(),
+    )
+    .output()
+    .expect("sam runs");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(names_in(dir.path()), ["k.csv"]);
+    assert_eq!(whole_rows(&dir.path().join("k.csv"), 1.0), 11);
+}
+
+#[test]
 fn err_a_partial_that_is_the_input_is_refused() {
     let dir = tempfile::tempdir().expect("tempdir");
     copy_example("nutation_damper.toml", dir.path(), "t.csv.partial");

@@ -152,19 +152,40 @@ impl TableFile {
 
     /// The table is complete: flushes it and renames `OUT.csv.partial` to `OUT.csv`.
     pub fn finish(mut self) -> Result<PathBuf> {
-        self.flush()?;
-        std::fs::rename(&self.partial, &self.out).map_err(|io| SamError::Write {
-            path: self.out.clone(),
-            io,
+        self.flush().map_err(|e| self.kept(e))?;
+        std::fs::rename(&self.partial, &self.out).map_err(|io| {
+            if std::fs::symlink_metadata(&self.partial).is_err() {
+                // Not sam's doing: another program removed or renamed the file meanwhile.
+                write_error(
+                    &self.partial,
+                    std::io::Error::other(
+                        "it was removed or renamed by another program while sam wrote it, so \
+                         the table is lost",
+                    ),
+                )
+            } else {
+                write_error(&self.out, io)
+            }
         })?;
         Ok(self.out)
     }
 
     /// The run stopped early: flushes what was written and keeps it as `OUT.csv.partial`
-    /// (whose path is returned); `OUT.csv` is not created.
+    /// (whose path is returned); `OUT.csv` is not created. A failed flush is cut back to
+    /// whole rows and its error says how many are kept.
     pub fn keep_partial(mut self) -> Result<PathBuf> {
-        self.flush()?;
+        self.flush().map_err(|e| self.kept(e))?;
         Ok(self.partial)
+    }
+
+    /// `e` (a failed write) saying the rows this table keeps, and where.
+    fn kept(&self, e: SamError) -> SamError {
+        e.with_advice(&format!(
+            "The {} computed {} kept in {}",
+            crate::units::count(self.rows_kept, "row", "rows"),
+            crate::units::is_are(self.rows_kept),
+            self.partial.display()
+        ))
     }
 
     /// The run stopped early, perhaps on a failed write: flushes what it can and keeps
