@@ -400,3 +400,35 @@ fn val_no_simple_spin_where_23_fails_and_the_rate_where_it_holds() {
     let b2 = analyse(&system(&radial_damper(0.0)), &options(1, 1.0)).unwrap();
     assert!(b2.axes[0].spectrum().is_some());
 }
+
+/// A point whose changed file fails its checks is named once, with the point: the CLI
+/// printed the failed check twice (it was both the message and the error's source), and
+/// the file's name three times (reviewer's R10).
+#[test]
+fn err_chart_point_failure_names_the_check_once() {
+    use sam::stability::chart::{chart, parse_raw, Range};
+    let raw = parse_raw(sam::problems::NUTATION_DAMPER, "nutation_damper.toml").unwrap();
+    let m_p = Range::parse("m_P=-1..10:5").unwrap();
+    let err = chart(&raw, "nutation_damper.toml", &[m_p], Some(0), None).unwrap_err();
+    assert!(std::error::Error::source(&err).is_none());
+    let text = err.to_string();
+    assert_eq!(
+        text,
+        "nutation_damper.toml: field `bodies[2] (P).mass`: must be positive, found -1 \
+         (at the chart's point m_P = -1)"
+    );
+}
+
+/// `--spin` beside `--vary spin=…` was ignored at every point without a word (R11).
+#[test]
+fn err_chart_spin_given_twice_is_refused() {
+    use sam::stability::chart::{chart, parse_raw, Range};
+    let raw = parse_raw(sam::problems::NUTATION_DAMPER, "nutation_damper.toml").unwrap();
+    let spin = Range::parse("spin=0.1..1:5").unwrap();
+    let err = chart(&raw, "nutation_damper.toml", &[spin], Some(0), Some(2.0)).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("--spin and --vary spin=… both set"),
+        "{err}"
+    );
+}

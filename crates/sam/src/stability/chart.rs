@@ -64,16 +64,25 @@ pub enum ChartError {
     #[error(transparent)]
     Override(#[from] OverrideError),
     /// The file, or the file with a point's values, fails its checks.
-    #[error("{at}: {source}")]
+    #[error("{}", point_message(.at.as_deref(), .error))]
     Point {
-        /// The point, e.g. `mu = 10.5, sigma = 3`.
-        at: String,
-        /// The check that failed.
-        source: SamError,
+        /// The point, e.g. `mu = 10.5, sigma = 3`; None for the file itself.
+        at: Option<String>,
+        /// The check that failed (it names the file and field). Not a `source`: the
+        /// message already holds it, and a source is printed a second time by the CLI.
+        error: SamError,
     },
     /// The analysis cannot be made (spin rate, axis).
     #[error(transparent)]
     Stability(#[from] StabilityError),
+}
+
+/// "FILE: field `F`: reason (at the chart's point m_P = -1)".
+fn point_message(at: Option<&str>, error: &SamError) -> String {
+    match at {
+        Some(at) => format!("{error} (at the chart's point {at})"),
+        None => error.to_string(),
+    }
 }
 
 impl Range {
@@ -222,6 +231,13 @@ pub fn chart(
             ranges[0].name
         )));
     }
+    if spin_rad_s.is_some() && ranges.iter().any(|r| r.name == SPIN) {
+        return Err(ChartError::Ranges(
+            "--spin and --vary spin=… both set the spin rate Ω: give one (the --spin was \
+             ignored at every point)"
+                .to_string(),
+        ));
+    }
     let total: usize = ranges.iter().map(|r| r.points).product();
     if total > MAX_POINTS {
         let sizes: Vec<String> = ranges.iter().map(|r| r.points.to_string()).collect();
@@ -237,10 +253,8 @@ pub fn chart(
     if let Some(k) = axis.filter(|&k| k > 2) {
         return Err(StabilityError::Axis(k + 1).into());
     }
-    let base = System::from_raw(raw, file).map_err(|source| ChartError::Point {
-        at: file.to_string(),
-        source,
-    })?;
+    let base =
+        System::from_raw(raw, file).map_err(|error| ChartError::Point { at: None, error })?;
     let axis = axis.unwrap_or_else(|| nearest_axis(&base));
     let grid: Vec<Vec<f64>> = match ranges {
         [a] => a.values().into_iter().map(|x| vec![x]).collect(),
@@ -300,9 +314,9 @@ fn point(
         }
     }
     let changed = apply_all(raw, file, &changes)?;
-    let system = System::from_raw(&changed, file).map_err(|source| ChartError::Point {
-        at: format!("{file} with {}", describe(ranges, values)),
-        source,
+    let system = System::from_raw(&changed, file).map_err(|error| ChartError::Point {
+        at: Some(describe(ranges, values)),
+        error,
     })?;
     let options = Options {
         axis: Some(axis),
