@@ -187,6 +187,16 @@ fn err_overrides_are_checked() {
         err.contains("--t-end 0.5 s is shorter than integration.dt (from the file), 1 s"),
         "{err}"
     );
+    // A tiny value is echoed as a power of ten, not as 300 zeros (reviewer's R6).
+    let out = sam(
+        &["run", file.to_str().unwrap(), "--t-end", "1e-300"],
+        dir.path(),
+    );
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--t-end 1e-300 s is shorter than integration.dt (from the file), 1 s"),
+        "{err}"
+    );
     let out = sam(&["run", file.to_str().unwrap(), "--dt", "1e-6"], dir.path());
     let err = text(&out.stderr);
     assert!(

@@ -15,7 +15,7 @@
 
 use crate::integrate::{Method, Setting, SettingsError};
 use crate::model::System;
-use crate::units::num;
+use crate::units::{num, written};
 use std::fmt;
 use std::path::Path;
 
@@ -118,6 +118,7 @@ impl fmt::Display for SettingsOverrideError {
         write!(f, "{}: ", self.file)?;
         match self.error {
             SettingsError::DtLongerThanEnd { dt_s, t_end_s } if end_alone => {
+                let (t_end_s, dt_s) = (written(t_end_s), written(dt_s));
                 write!(f, "{t_end} {t_end_s} s is shorter than {dt}, {dt_s} s")
             }
             SettingsError::TooManyRows { t_end_s, dt_s } => {
