@@ -128,3 +128,33 @@ def test_err_integration_error_names_the_file_as_cli(sam_bin, tmp_path):
     assert len(lines) > 1, message
     assert plain(lines[1:]) == plain(cli_lines[1:len(lines)]), (message, cli)
     assert 2.0 < info.value.t_s < 3.0
+
+
+@pytest.mark.parametrize(
+    "call, kwargs",
+    [
+        ("run", {"t_end": True}),
+        ("run", {"dt": False}),
+        ("compare", {"threshold": True}),
+        ("check_work", {"rtol": True}),
+        ("stability", {"spin": True}),
+    ],
+)
+def test_err_bool_for_a_number_is_refused(call, kwargs):
+    # t_end=True ran for 1 s: Python counts True as 1, sam does not.
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    with pytest.raises(TypeError, match="not a bool") as info:
+        getattr(system, call)(**kwargs)
+    assert next(iter(kwargs)) in str(info.value)
+
+
+def test_err_oversized_file_is_refused_unread(sam_bin, tmp_path):
+    # A sparse 2 GB file: refused by its size, as `sam check` refuses it.
+    path = tmp_path / "big.toml"
+    with open(path, "wb") as f:
+        f.truncate(2 << 30)
+    with pytest.raises(sam.InputError) as info:
+        sam.System.from_file(path)
+    assert str(info.value) == cli_error(sam_bin, "check", str(path))
+    assert "sam reads input files of at most 20000000 bytes" in str(info.value)
+    assert info.value.field is None

@@ -207,8 +207,8 @@ fn cmd_plot(args: &PlotArgs) -> Result<()> {
         args.system.as_deref(),
         args.title.as_deref(),
     )?;
-    if let Some(w) = warning {
-        eprintln!("warning: {w}");
+    for w in warning.iter().flat_map(|w| w.lines()) {
+        eprintln!("{}", terminal::for_stderr(&format!("warning: {w}")));
     }
     println!("plot             {}", output.display());
     Ok(())
@@ -229,8 +229,7 @@ fn cmd_report(args: &ReportArgs) -> Result<()> {
         threshold_deg: args.threshold,
         command_line: args::command_line(),
         input_name: args.file.display().to_string(),
-        input_text: std::fs::read_to_string(&args.file)
-            .with_context(|| format!("{}: cannot read the file", args.file.display()))?,
+        input_text: sam::input::read::read_text(&args.file, &args.file.display().to_string())?,
         max_steps: sam::work::Estimate::max_steps(args.overrides.force),
     };
     run::check_work(&args.file, &system, args.overrides.force)?;

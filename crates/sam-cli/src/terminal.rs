@@ -14,10 +14,13 @@ pub fn interactive() -> bool {
     std::io::stdout().is_terminal() && std::io::stderr().is_terminal()
 }
 
-/// On a terminal (and without --quiet) the input echo; otherwise only the title, so that
-/// piped output is the summary alone.
+/// On a terminal (and without --quiet) the input echo; piped, only the title; with
+/// --quiet nothing, so that the summary stands alone (docs/output.md, "Progress").
 pub fn intro(system: &System, quiet: bool) {
-    if interactive() && !quiet {
+    if quiet {
+        return;
+    }
+    if interactive() {
         print!("{}", sam::report::echo(system));
         println!();
     } else {

@@ -1,7 +1,7 @@
-//! Peak memory and the message of a 50 MB value: an expression that long is refused by
-//! the line cap (docs/input.md, "Limits") before the TOML parser or the expression parser
-//! sees it, so `sam check` stays near the size of the file itself (it took 1.7-3.2 GB and
-//! seconds before the cap). Measured as the child's peak RSS (getrusage of children; this
+//! Peak memory and the message of a 15 MB value: an expression that long (in a file under
+//! the 20 MB file cap) is refused by the line cap (docs/input.md, "Limits") before the
+//! TOML parser or the expression parser sees it, so `sam check` stays near the size of
+//! the file itself (a 50 MB one took 1.7-3.2 GB and seconds before the caps). Measured as the child's peak RSS (getrusage of children; this
 //! binary holds this one test only, so no other child is counted).
 
 mod common;
@@ -10,7 +10,7 @@ use common::{example, sam_fails, text};
 use std::io::Write;
 
 #[test]
-fn regress_fifty_megabyte_expression_refused_small() {
+fn regress_fifteen_megabyte_expression_refused_small() {
     let dir = tempfile::tempdir().expect("tempdir");
     let base = std::fs::read_to_string(example("nutation_damper.toml")).expect("example");
     // Written in pieces, so that this process stays small: a child counts the parent's
@@ -24,7 +24,7 @@ fn regress_fifty_megabyte_expression_refused_small() {
     let piece = "x+".repeat(500_000);
     f.write_all(head.as_bytes()).expect("written");
     f.write_all(b"\"").expect("written");
-    for _ in 0..50 {
+    for _ in 0..15 {
         f.write_all(piece.as_bytes()).expect("written");
     }
     f.write_all(b"x\"").expect("written");
@@ -35,13 +35,13 @@ fn regress_fifty_megabyte_expression_refused_small() {
     let err = text(&out.stderr);
     assert!(
         err.starts_with(
-            "error: huge.toml: field `forces.potential`: line 45 is 50000028 characters long; \
+            "error: huge.toml: field `forces.potential`: line 45 is 15000028 characters long; \
              sam reads lines of at most 1000000 characters"
         ),
         "{err}"
     );
     assert!(err.len() < 400, "{err}");
     let peak_kb = common::children_peak_rss_kb();
-    // The file is read whole (50 MB); nothing else may grow with it.
-    assert!(peak_kb < 120 * 1024, "peak RSS {peak_kb} kB");
+    // The file is read whole (15 MB); nothing else may grow with it.
+    assert!(peak_kb < 60 * 1024, "peak RSS {peak_kb} kB");
 }

@@ -158,3 +158,21 @@ fn regress_run_counts_agree_with_their_nouns() {
         );
     }
 }
+
+#[test]
+fn val_quiet_run_prints_the_summary_alone() {
+    // With -q, `sam run` (piped) printed the title line before the summary.
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    let loud = sam(&["run", f, "--t-end", "2", "-o", "a.csv"], dir.path());
+    assert!(loud.status.success(), "{}", text(&loud.stderr));
+    let title = "Spacecraft with passive nutation damper\n";
+    assert!(text(&loud.stdout).starts_with(title));
+    let quiet = sam(&["run", f, "--t-end", "2", "-o", "b.csv", "-q"], dir.path());
+    assert!(quiet.status.success(), "{}", text(&quiet.stderr));
+    assert_eq!(
+        text(&quiet.stdout).replace("b.csv", "a.csv"),
+        text(&loud.stdout)[title.len()..]
+    );
+}

@@ -83,3 +83,55 @@ fn regress_plot_of_a_table_with_a_single_row() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(dir.path().join("one.svg").exists());
 }
+
+/// `lines` with the cells of `columns` (0-based) of every row replaced by `cell`.
+fn with_cells(lines: &[String], columns: &[usize], cell: &str) -> Vec<String> {
+    let mut out = vec![lines[0].clone()];
+    for line in &lines[1..] {
+        let mut cells: Vec<&str> = line.split(',').collect();
+        for &c in columns {
+            cells[c] = cell;
+        }
+        out.push(cells.join(","));
+    }
+    out
+}
+
+#[test]
+fn err_plot_of_a_table_without_a_finite_value_is_refused() {
+    // Every t, alpha and omega NaN: the figure would be empty axes, and sam said nothing.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let lines = table(dir.path());
+    let nan = with_cells(&lines, &[1, 3, 4, 5], "NaN");
+    let err = plot_error(dir.path(), &nan);
+    assert_eq!(
+        err.trim(),
+        "error: bad.csv: nothing to draw: t or alpha_deg is NaN or infinite in every row (11 \
+         rows); no plot was written",
+        "{err}"
+    );
+}
+
+#[test]
+fn val_plot_warns_of_values_beyond_the_axes_and_values_not_drawn() {
+    // alpha beyond f64::MAX / 4 is drawn at the edge of its axis: said, not silent. The
+    // omega values NaN are not drawn: said too. The plot is written.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let lines = table(dir.path());
+    let odd = with_cells(&with_cells(&lines, &[1], "1e308"), &[4], "nan");
+    std::fs::write(dir.path().join("odd.csv"), odd.join("\n") + "\n").expect("write");
+    let out = sam(&["plot", "odd.csv", "-o", "odd.svg"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(dir.path().join("odd.svg").exists());
+    assert_eq!(
+        text(&out.stderr),
+        "warning: odd.csv: 11 values beyond ±4.5e307 (a quarter of the largest number, the \
+         most an axis spans) are drawn at the edge of the axes, not to scale\n\
+         warning: odd.csv: 11 values of t, alpha_deg, omega or q are NaN or infinite and not \
+         drawn\n"
+    );
+    // A table of ordinary values: no warning.
+    let out = sam(&["plot", "t.csv", "-o", "t.svg"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stderr), "");
+}

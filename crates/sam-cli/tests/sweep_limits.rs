@@ -147,3 +147,44 @@ fn err_a_bad_t_end_or_dt_of_the_sweep_is_blamed_on_the_sweep_file() {
         );
     }
 }
+
+#[test]
+fn err_a_sweep_whose_system_is_a_sweep_file_says_so() {
+    // It said "this looks like a sweep file: run it with `sam sweep FILE`" of the file
+    // given to `sam sweep`.
+    let dir = setup("system = \"inner.toml\"\n[vary]\nmu = [50.0]\n");
+    std::fs::write(
+        dir.path().join("inner.toml"),
+        "system = \"system.toml\"\n[vary]\nmu = [50.0]\n",
+    )
+    .expect("inner sweep");
+    let err = refused(dir.path(), &[]);
+    let inner = dir.path().join("inner.toml");
+    assert!(
+        err.starts_with(&format!(
+            "error: sweep.toml: field `system`: names {}, which is a sweep file (it has \
+             `system` and [vary]), not a system file",
+            inner.strip_prefix(dir.path()).unwrap_or(&inner).display()
+        )),
+        "{err}"
+    );
+    assert!(!err.contains("run it with"), "{err}");
+}
+
+#[test]
+fn err_a_whole_number_out_of_range_names_the_range() {
+    // It said "must be a whole number, found the whole number 99999999999999999999999".
+    let dir = setup(
+        "system = \"system.toml\"\ncases = 99999999999999999999999\nseed = 1\n[vary]\n\
+         mu = { uniform = [50.0, 60.0] }\n",
+    );
+    let err = refused(dir.path(), &[]);
+    assert!(
+        err.starts_with(
+            "error: sweep.toml: field `cases`: the whole number 99999999999999999999999 is \
+             out of range: this field takes a whole number from -9223372036854775808 to \
+             9223372036854775807"
+        ),
+        "{err}"
+    );
+}

@@ -402,3 +402,40 @@ fn err_two_outputs_naming_one_file_are_refused_before_work() {
     ];
     refused_everywhere(p, &cases);
 }
+
+#[test]
+fn err_dash_is_refused_not_written_as_a_file_named_dash() {
+    // `-o -` wrote a file named `-`, where many tools write to standard output.
+    let dir = setup();
+    let reason = "sam writes its outputs to files, not to standard output; name a file (for \
+                  a file called `-`, write ./-)";
+    let cases: Vec<(Vec<&str>, String)> = commands("-", "-")
+        .into_iter()
+        .filter(|args| args[0] != "plot" && !args.contains(&"--plot"))
+        .map(|args| {
+            let expected = format!("{} -: {reason}", option_of(&args, "-"));
+            (args, expected)
+        })
+        .collect();
+    assert_eq!(cases.len(), 6);
+    refused_everywhere(dir.path(), &cases);
+}
+
+#[test]
+fn err_a_virtual_file_system_is_named_not_called_missing() {
+    // `-o /proc/x.csv` said "no such file or folder" of a folder that exists.
+    let dir = setup();
+    let reason = "the folder /proc takes no new files: it is not on a file system that holds \
+                  files (a virtual one such as /proc or /sys); write into a folder on a disk";
+    let cases = vec![
+        (
+            vec!["run", "sys.toml", "-q", "-o", "/proc/x.csv"],
+            format!("-o /proc/x.csv: {reason}"),
+        ),
+        (
+            vec!["compare", "sys.toml", "-q", "-o", "/proc/cmp"],
+            format!("-o /proc/cmp: {reason}"),
+        ),
+    ];
+    refused_everywhere(dir.path(), &cases);
+}

@@ -157,6 +157,30 @@ pub fn input_error(file: &str, field: Option<&str>, reason: &str, message: Strin
     })
 }
 
+/// A real number from Python: an `int` or a `float`, never a `bool` (Python counts `True`
+/// as 1, but `t_end=True` is a slip, not one second); refused with a `TypeError` naming
+/// the argument, as any other wrong type is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Real(pub f64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for Real {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_instance_of::<pyo3::types::PyBool>() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "must be a number (int or float), not a bool",
+            ));
+        }
+        <f64 as FromPyObject<'a, 'py>>::extract(obj).map(Real)
+    }
+}
+
+/// The numbers of optional [`Real`] arguments.
+pub fn real(x: Option<Real>) -> Option<f64> {
+    x.map(|r| r.0)
+}
+
 /// An `InputError` for a bad keyword argument `field` of a call on the system from `file`.
 pub fn argument_error(file: &str, field: &str, reason: &str) -> PyErr {
     input_error(
@@ -205,6 +229,13 @@ pub fn to_py(err: SamError) -> PyErr {
             &format!("cannot read the file: {}", sam::error::plain_io(io)),
             message,
         ),
+        SamError::TooLarge { file, .. } => {
+            let reason = message
+                .strip_prefix(&format!("{file}: "))
+                .unwrap_or(&message)
+                .to_string();
+            input_error(file, None, &reason, message)
+        }
         SamError::Integration { t_s, reason, .. } => Python::attach(|py| {
             let e = IntegrationError::new_err(message);
             let value = e.value(py);

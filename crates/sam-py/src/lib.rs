@@ -10,6 +10,7 @@
 
 mod chart;
 mod errors;
+mod interrupt;
 mod results;
 mod stability;
 mod sweep;

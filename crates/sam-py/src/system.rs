@@ -1,7 +1,8 @@
 //! `sam.System`: a checked system, and the runs made of it.
 
 use crate::chart::{chart_error, Chart};
-use crate::errors::{argument_error, check_memory, check_work, to_py};
+use crate::errors::{argument_error, check_memory, check_work, real, to_py, Real};
+use crate::interrupt::Interrupt;
 use crate::results::{Comparison, Run};
 use crate::stability::{axis_index, stability_error, Stability};
 use pyo3::prelude::*;
@@ -16,17 +17,20 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Integrates `engine` under the step budget of `sam run` ([`Estimate::max_steps`]: none
-/// if `force`); an integration error names `file`, as `sam run`'s does.
+/// if `force`), stopped by Ctrl-C ([`Interrupt`]); an integration error names `file`, as
+/// `sam run`'s does.
 fn integrate_budgeted(
     engine: &dyn sam::engine::Engine,
     settings: &Integration,
     force: bool,
     file: &str,
+    interrupt: &Interrupt,
 ) -> sam::Result<sam::integrate::Trajectory> {
     let mut quiet = |_: f64| {};
+    let stop = || interrupt.stop();
     let mut control = Control {
         max_steps: Estimate::max_steps(force),
-        stop: &|| false,
+        stop: &stop,
         progress: &mut quiet,
     };
     // A failure carries the advice `sam run` gives for the method that failed (sam::advice).
@@ -80,12 +84,13 @@ pub struct System {
 /// checks its flags; errors name the argument (or the file's value it no longer fits).
 fn with_settings(
     system: &sam::model::System,
-    t_end: Option<f64>,
-    dt: Option<f64>,
-    rtol: Option<f64>,
-    atol: Option<f64>,
+    t_end: Option<Real>,
+    dt: Option<Real>,
+    rtol: Option<Real>,
+    atol: Option<Real>,
     method: Option<&str>,
 ) -> PyResult<sam::model::System> {
+    let (t_end, dt, rtol, atol) = (real(t_end), real(dt), real(rtol), real(atol));
     let file = system.integration();
     let method = match method {
         None => file.method,
@@ -128,12 +133,12 @@ impl System {
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let (inner, text) = py
             .detach(|| {
-                let system = sam::model::System::from_file(&path)?;
-                let text = std::fs::read_to_string(&path).map_err(|io| SamError::Read {
-                    file: path.display().to_string(),
-                    io,
-                })?;
-                Ok((system, text))
+                // Read once (within the size limit of docs/input.md, "Limits"), checked
+                // as `System::from_file` checks it.
+                let file = path.display().to_string();
+                let text = sam::input::read::read_text(&path, &file)?;
+                let system = sam::model::System::from_toml_str(&text, &file)?;
+                Ok::<_, SamError>((system, text))
             })
             .map_err(to_py)?;
         Ok(System {
@@ -228,10 +233,10 @@ impl System {
     fn check_work(
         &self,
         py: Python<'_>,
-        t_end: Option<f64>,
-        dt: Option<f64>,
-        rtol: Option<f64>,
-        atol: Option<f64>,
+        t_end: Option<Real>,
+        dt: Option<Real>,
+        rtol: Option<Real>,
+        atol: Option<Real>,
         method: Option<&str>,
         force: bool,
     ) -> PyResult<()> {
@@ -260,10 +265,10 @@ impl System {
         &self,
         py: Python<'_>,
         model: &str,
-        t_end: Option<f64>,
-        dt: Option<f64>,
-        rtol: Option<f64>,
-        atol: Option<f64>,
+        t_end: Option<Real>,
+        dt: Option<Real>,
+        rtol: Option<Real>,
+        atol: Option<Real>,
         method: Option<&str>,
         force: bool,
     ) -> PyResult<Run> {
@@ -296,7 +301,10 @@ impl System {
         check_memory(py, &system, &[which], force)?;
         let method = method_line(engine.as_ref());
         let file = system.source().to_string();
-        let traj = py.detach(move || integrate_budgeted(engine.as_ref(), &s, force, &file));
+        let interrupt = Interrupt::new();
+        let traj = py.detach(move || {
+            integrate_budgeted(engine.as_ref(), &s, force, &file, &interrupt)
+        });
         let mut run = Run::new(py, system, traj.map_err(to_py)?)?;
         run.method_line = Some(method);
         Ok(run)
@@ -307,7 +315,7 @@ impl System {
     /// ``threshold`` is the |Δα| in degrees beyond which the linearization is judged
     /// untrustworthy (default 0.2°, the paper's figure). Functions form only. The settings
     /// keywords, the work estimate and ``force`` are those of ``run()``.
-    #[pyo3(signature = (threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
+    #[pyo3(signature = (threshold = Real(sam::compare::DEFAULT_THRESHOLD_DEG), t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
     #[allow(
         clippy::too_many_arguments,
         reason = "one argument per Python keyword, as the signature shows"
@@ -315,15 +323,16 @@ impl System {
     fn compare(
         &self,
         py: Python<'_>,
-        threshold: f64,
-        t_end: Option<f64>,
-        dt: Option<f64>,
-        rtol: Option<f64>,
-        atol: Option<f64>,
+        threshold: Real,
+        t_end: Option<Real>,
+        dt: Option<Real>,
+        rtol: Option<Real>,
+        atol: Option<Real>,
         method: Option<&str>,
         force: bool,
     ) -> PyResult<Comparison> {
         let system = Arc::new(with_settings(&self.inner, t_end, dt, rtol, atol, method)?);
+        let threshold = threshold.0;
         check_threshold(self.inner.source(), threshold)?;
         // The exact model first, as in `sam compare`: a constants file fails before work.
         let exact = ExactModel::new(&system).map_err(to_py)?;
@@ -332,11 +341,13 @@ impl System {
         check_memory(py, &system, &both, force)?;
         let s = *system.integration();
         let shared = Arc::clone(&system);
+        let interrupt = Interrupt::new();
         let c = py
             .detach(move || -> sam::Result<_> {
                 let file = shared.source();
-                let linear = integrate_budgeted(&LinearModel::new(&shared), &s, force, file)?;
-                let exact = integrate_budgeted(&exact, &s, force, file)?;
+                let linear = LinearModel::new(&shared);
+                let linear = integrate_budgeted(&linear, &s, force, file, &interrupt)?;
+                let exact = integrate_budgeted(&exact, &s, force, file, &interrupt)?;
                 Ok(sam::compare::Comparison::of(linear, exact, threshold))
             })
             .map_err(to_py)?;
@@ -352,12 +363,12 @@ impl System {
         &self,
         py: Python<'_>,
         axis: Option<usize>,
-        spin: Option<f64>,
+        spin: Option<Real>,
     ) -> PyResult<Stability> {
         let file = self.inner.source();
         let options = sam::stability::Options {
             axis: axis_index(file, axis)?,
-            spin_rad_s: spin,
+            spin_rad_s: real(spin),
         };
         let report = py
             .detach(|| sam::stability::analyse(&self.inner, &options))
@@ -376,7 +387,7 @@ impl System {
         py: Python<'_>,
         vary: Vary,
         axis: Option<usize>,
-        spin: Option<f64>,
+        spin: Option<Real>,
     ) -> PyResult<Chart> {
         let file = self.inner.source();
         let specs = match vary {
@@ -391,7 +402,7 @@ impl System {
         let raw = sam::stability::chart::parse_raw(&self.text, file).map_err(to_py)?;
         let axis = axis_index(file, axis)?;
         let chart = py
-            .detach(|| sam::stability::chart::chart(&raw, file, &ranges, axis, spin))
+            .detach(|| sam::stability::chart::chart(&raw, file, &ranges, axis, real(spin)))
             .map_err(|e| chart_error(file, e))?;
         Chart::new(chart, file)
     }
@@ -402,7 +413,7 @@ impl System {
     /// and ``exact.csv``. Returns the page's path. The settings keywords (``method``
     /// included), the work estimate and ``force`` are those of ``run()``, as ``sam report``
     /// takes ``--t-end``, ``--dt``, ``--rtol``, ``--atol``, ``--method`` and ``--force``.
-    #[pyo3(signature = (output = PathBuf::from("report"), threshold = sam::compare::DEFAULT_THRESHOLD_DEG, t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
+    #[pyo3(signature = (output = PathBuf::from("report"), threshold = Real(sam::compare::DEFAULT_THRESHOLD_DEG), t_end = None, dt = None, rtol = None, atol = None, method = None, force = false))]
     #[allow(
         clippy::too_many_arguments,
         reason = "the keyword arguments of sam report's options"
@@ -411,15 +422,16 @@ impl System {
         &self,
         py: Python<'_>,
         output: PathBuf,
-        threshold: f64,
-        t_end: Option<f64>,
-        dt: Option<f64>,
-        rtol: Option<f64>,
-        atol: Option<f64>,
+        threshold: Real,
+        t_end: Option<Real>,
+        dt: Option<Real>,
+        rtol: Option<Real>,
+        atol: Option<Real>,
         method: Option<&str>,
         force: bool,
     ) -> PyResult<PathBuf> {
         let system = with_settings(&self.inner, t_end, dt, rtol, atol, method)?;
+        let threshold = threshold.0;
         check_threshold(self.inner.source(), threshold)?;
         // As `sam report -o` checks it: a writable folder (or one to create), whose three
         // files are absent or regular files other than the system's own file.
@@ -437,10 +449,10 @@ impl System {
                 self.inner.source(),
                 output.display().to_string(),
                 keywords(&[
-                    ("t_end", t_end.map(|v| v.to_string())),
-                    ("dt", dt.map(|v| v.to_string())),
-                    ("rtol", rtol.map(|v| v.to_string())),
-                    ("atol", atol.map(|v| v.to_string())),
+                    ("t_end", t_end.map(|v| v.0.to_string())),
+                    ("dt", dt.map(|v| v.0.to_string())),
+                    ("rtol", rtol.map(|v| v.0.to_string())),
+                    ("atol", atol.map(|v| v.0.to_string())),
                     ("method", method.map(|m| format!("{m:?}"))),
                     ("force", force.then(|| "True".to_string())),
                 ])
@@ -449,9 +461,11 @@ impl System {
             input_text: self.text.as_ref().clone(),
             max_steps: Estimate::max_steps(force),
         };
+        let interrupt = Interrupt::new();
+        let stop = || interrupt.stop();
         py.detach(|| {
             let report =
-                sam::report::Report::write(&system, &options, &output, &|| false, &mut |_, _| {})?;
+                sam::report::Report::write(&system, &options, &output, &stop, &mut |_, _| {})?;
             report.page().map(std::path::Path::to_path_buf)
         })
         .map_err(to_py)

@@ -43,6 +43,11 @@ pub enum TableProblem {
     Empty,
     /// The table has a header but no rows.
     NoRows,
+    /// No row has a finite t and α: a figure of it would be empty axes.
+    NothingToDraw {
+        /// Rows in the table.
+        rows: u64,
+    },
 }
 
 impl fmt::Display for TableProblem {
@@ -69,6 +74,12 @@ impl fmt::Display for TableProblem {
             }
             Empty => write!(f, "the file is empty (no header, no rows)"),
             NoRows => write!(f, "the table has a header but no rows"),
+            NothingToDraw { rows } => write!(
+                f,
+                "nothing to draw: t or alpha_deg is NaN or infinite in every row ({}); no \
+                 plot was written",
+                crate::units::count(*rows, "row", "rows")
+            ),
         }
     }
 }

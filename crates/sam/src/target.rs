@@ -34,6 +34,12 @@ pub enum Problem {
     /// The path names no file (empty, or ending in `..`).
     #[error("names no file")]
     NoFileName,
+    /// The path is `-`, which many tools read as standard output.
+    #[error(
+        "sam writes its outputs to files, not to standard output; name a file (for a file \
+         called `-`, write ./-)"
+    )]
+    Dash,
     /// The folder the file would go into does not exist.
     #[error("the folder {} does not exist", folder.display())]
     MissingFolder {
@@ -57,6 +63,17 @@ pub enum Problem {
         folder: PathBuf,
         /// The operating system's reason.
         io: std::io::Error,
+    },
+    /// The folder exists but refuses to create a file in it as if it were missing: it is
+    /// not on a file system of files (a virtual one such as /proc or /sys).
+    #[error(
+        "the folder {} takes no new files: it is not on a file system that holds files (a \
+         virtual one such as /proc or /sys); write into a folder on a disk",
+        folder.display()
+    )]
+    FolderTakesNoFiles {
+        /// The folder.
+        folder: PathBuf,
     },
     /// A target file is a directory.
     #[error("is a directory; name a file")]
@@ -126,6 +143,13 @@ fn probe(folder: &Path) -> Result<(), Problem> {
             }
             Err(io) if io.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
                 attempt += 1;
+            }
+            // The folder was just seen to exist: "no such file" from creating a file in it
+            // is a virtual file system's way of saying it takes none.
+            Err(io) if io.kind() == std::io::ErrorKind::NotFound => {
+                return Err(Problem::FolderTakesNoFiles {
+                    folder: folder.to_path_buf(),
+                })
             }
             Err(io) => return Err(not_writable(io)),
         }
@@ -254,6 +278,9 @@ pub fn check_file(option: &str, path: &Path, inputs: &[&Path]) -> Result<(), Tar
         path: path.to_path_buf(),
         problem,
     };
+    if path.as_os_str() == "-" {
+        return Err(error(Problem::Dash));
+    }
     if path.file_name().is_none() {
         return Err(error(Problem::NoFileName));
     }
@@ -280,6 +307,9 @@ pub fn check_folder(
         path: path.to_path_buf(),
         problem,
     };
+    if dir.as_os_str() == "-" {
+        return Err(error(dir, Problem::Dash));
+    }
     if dir.is_dir() {
         writable_folder(dir).map_err(|p| error(dir, p))?;
     } else if dir.exists() {

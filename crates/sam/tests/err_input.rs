@@ -497,6 +497,11 @@ fn err_names() {
     let text = F.replace("a = 1.0 ", "a = 1.0\npi = 3.0 ");
     assert_eq!(
         input_error(&text),
-        ("parameters.pi".to_string(), Reason::UnusableParameterName)
+        (
+            "parameters.pi".to_string(),
+            Reason::UnusableParameterName {
+                name: "pi".to_string()
+            }
+        )
     );
 }

@@ -25,6 +25,13 @@ pub enum LayoutProblem {
         /// What the file gives, e.g. "the whole number 3".
         found: String,
     },
+    /// A whole number beyond the range the field holds.
+    OutOfRange {
+        /// The number as written.
+        found: String,
+        /// The range, e.g. "0 to 255".
+        range: String,
+    },
     /// `[[name]]` (a list of tables) where one table `[name]` belongs.
     ListOfTables {
         /// The table's name.
@@ -55,6 +62,11 @@ impl fmt::Display for Layout {
             LayoutProblem::WrongType { expected, found } => {
                 write!(f, "must be {expected}, found {found}")?
             }
+            LayoutProblem::OutOfRange { found, range } => write!(
+                f,
+                "the whole number {found} is out of range: this field takes a whole number \
+                 from {range}"
+            )?,
             LayoutProblem::ListOfTables { name } => write!(
                 f,
                 "must be one table, written [{name}], but the file gives a list of tables, \

@@ -19,6 +19,17 @@ pub enum SamError {
         /// The operating system's reason.
         io: std::io::Error,
     },
+    /// An input file longer than sam reads ([`crate::input::read::MAX_FILE_BYTES`]),
+    /// refused before (a regular file, by its size) or while (a device, a pipe) reading it.
+    #[error("{file}: cannot read the file: {}", too_large(*bytes, *max_bytes))]
+    TooLarge {
+        /// The file.
+        file: String,
+        /// Its size in bytes, if it is a regular file (a stream's is not known).
+        bytes: Option<u64>,
+        /// The most sam reads.
+        max_bytes: u64,
+    },
     /// The file is not valid TOML, or does not have the documented layout.
     #[error("{file}: {message}")]
     Syntax {
@@ -273,14 +284,31 @@ pub use crate::integrate::failure::IntegrationFailure;
 mod layout;
 mod reason;
 pub use layout::{escape_controls, has_rust_words, Layout, LayoutProblem, RUST_WORDS};
-pub use reason::{MasslessCombination, Reason};
+pub use reason::{
+    is_usable_body_name, unusable_name, MasslessCombination, Reason, BODY_NAME_RULE,
+    MAX_BODY_NAME_CHARS, MAX_LABEL_CHARS, NAME_RULE,
+};
 
-/// "FILE: " before a message, or nothing if the file is not known.
+/// Why a file of `bytes` (None: a stream) is not read, `max_bytes` the most sam reads.
+fn too_large(bytes: Option<u64>, max_bytes: u64) -> String {
+    let size = match bytes {
+        Some(b) => format!("it is {b} bytes long"),
+        None => format!(
+            "it gives more than {max_bytes} bytes (it is not a regular file but a device, a \
+             pipe or another stream)"
+        ),
+    };
+    format!(
+        "{size}; sam reads input files of at most {max_bytes} bytes (docs/input.md, \"Limits\")"
+    )
+}
+
 /// ", line 6" (or nothing).
 fn at_line(line: Option<u64>) -> String {
     line.map_or_else(String::new, |l| format!(", line {l}"))
 }
 
+/// "FILE: " before a message, or nothing if the file is not known.
 fn file_prefix(file: &str) -> String {
     if file.is_empty() {
         String::new()

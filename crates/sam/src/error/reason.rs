@@ -15,6 +15,52 @@ fn at_q(q: &Option<Vec<f64>>) -> String {
     }
 }
 
+/// The rule for names of parameters, coordinates and appendages (docs/input.md).
+pub const NAME_RULE: &str = "a name starts with an ASCII letter (a-z, A-Z) or _ and goes on \
+     with ASCII letters, digits 0-9 and _, and is not a function of the expressions or pi";
+
+/// `c` as a message shows it: a control character (a line break too) by its code point.
+fn shown_char(c: char) -> String {
+    if c.is_control() {
+        format!("<U+{:04X}>", u32::from(c))
+    } else {
+        c.to_string()
+    }
+}
+
+/// Longest title or date, characters.
+pub const MAX_LABEL_CHARS: usize = 300;
+
+/// Longest body name, characters.
+pub const MAX_BODY_NAME_CHARS: usize = 100;
+
+/// The rule for body names (docs/input.md): they label the body in the listing, the
+/// messages and the report, one cell of a line each.
+pub const BODY_NAME_RULE: &str = "a body's name is text of 1 to 100 characters, not blank, \
+     without commas, double quotes or control characters (line breaks, tabs)";
+
+/// Whether `name` follows [`BODY_NAME_RULE`].
+pub fn is_usable_body_name(name: &str) -> bool {
+    !name.trim().is_empty()
+        && name.chars().count() <= MAX_BODY_NAME_CHARS
+        && !name.chars().any(|c| c.is_control() || c == ',' || c == '"')
+}
+
+/// What makes `name` unusable as a parameter's, coordinate's or appendage's name, and the
+/// rule ([`NAME_RULE`]).
+pub fn unusable_name(name: &str) -> String {
+    let shown = crate::error::escape_controls(&crate::expr::one_line(name, 40));
+    let why = match name.chars().enumerate().find(|&(k, c)| {
+        !(c.is_ascii_alphabetic() || c == '_' || (k > 0 && c.is_ascii_digit()))
+    }) {
+        _ if name.is_empty() => "is empty".to_string(),
+        Some((0, c)) if c.is_ascii_digit() => format!("`{shown}` starts with a digit"),
+        Some((_, c)) => format!("`{shown}` has the character `{}`", shown_char(c)),
+        None => format!("`{shown}` is reserved by the expressions"),
+    };
+    format!("{why}; {NAME_RULE}")
+}
+
 fn triple(v: &[f64; 3]) -> String {
     format!("[{:.6}, {:.6}, {:.6}]", v[0], v[1], v[2])
 }
@@ -65,7 +111,10 @@ pub enum Reason {
         found: usize,
     },
     /// A parameter's name is not an identifier or is reserved.
-    UnusableParameterName,
+    UnusableParameterName {
+        /// The name.
+        name: String,
+    },
     /// A coordinate's name is not an identifier or is reserved.
     UnusableName {
         /// The name.
@@ -172,7 +221,14 @@ pub enum Reason {
         /// Their moments, kg m².
         moments_kgm2: Box<[f64; 3]>,
     },
-    /// A central principal moment of S is not positive.
+    /// A quantity of S at q = 0 overflows (NaN or infinite): the file's sizes are out of
+    /// all physical scale.
+    NotFiniteAtRest {
+        /// The quantity, e.g. "the central inertia Ĩ of S".
+        quantity: &'static str,
+    },
+    /// A central principal moment of S is not positive (or, all positive, one is lost in
+    /// the round-off of the largest: below 1e-12 of it).
     MomentsNotPositive {
         /// The moments, kg m².
         moments_kgm2: [f64; 3],
@@ -202,6 +258,20 @@ pub enum Reason {
         name: String,
         /// The 1-based index of the first body with that name.
         first: usize,
+    },
+    /// The title or the date is not one short line ([`MAX_LABEL_CHARS`]).
+    NotOneLine {
+        /// "title" or "date".
+        what: &'static str,
+        /// Its length, characters.
+        chars: usize,
+        /// Its first control character (a line break, a tab), if any.
+        control: Option<char>,
+    },
+    /// A body's name breaks [`BODY_NAME_RULE`].
+    UnusableBodyName {
+        /// The name.
+        name: String,
     },
     /// `[initial] q` / `q_dot` names a coordinate the system does not have.
     NoSuchCoordinate {
@@ -283,6 +353,34 @@ impl fmt::Display for Reason {
                 }
             ),
             DefinedThroughItself { cycle } => write!(f, "is defined through itself: {cycle}"),
+            NotOneLine {
+                what,
+                chars,
+                control,
+            } => {
+                match control {
+                    Some(c) => write!(f, "has the control character `{}`", shown_char(*c))?,
+                    None => write!(f, "is {chars} characters long")?,
+                }
+                write!(
+                    f,
+                    "; the {what} is one line of at most {MAX_LABEL_CHARS} characters, without \
+                     line breaks or other control characters (it heads the listing, the \
+                     tables' summaries and the plots)"
+                )
+            }
+            UnusableBodyName { name } => {
+                let shown = crate::error::escape_controls(&crate::expr::one_line(name, 40));
+                let why = match name.chars().find(|c| c.is_control() || *c == ',' || *c == '"') {
+                    _ if name.trim().is_empty() => "is empty".to_string(),
+                    _ if name.chars().count() > MAX_BODY_NAME_CHARS => {
+                        format!("`{shown}` is {} characters long", name.chars().count())
+                    }
+                    Some(c) => format!("`{shown}` has the character `{}`", shown_char(c)),
+                    None => "is unusable".to_string(),
+                };
+                write!(f, "is not a usable body name: {why}; {BODY_NAME_RULE}")
+            }
             DuplicateBody { name, first } => write!(
                 f,
                 "`{}` is already the name of bodies[{first}]; each body needs its own name",
@@ -339,11 +437,9 @@ impl fmt::Display for Reason {
                 f,
                 "needs one {what} per internal coordinate ({n}), found {found}"
             ),
-            UnusableParameterName => write!(
-                f,
-                "is not a usable name (letters, digits and _; not a function name or pi)"
-            ),
-            UnusableName { name } => write!(f, "`{name}` is not a usable name"),
+            UnusableParameterName { name } | UnusableName { name } => {
+                write!(f, "is not a usable name: {}", unusable_name(name))
+            }
             TableColumn { name } => write!(
                 f,
                 "`{name}` is the name of a column of the output table (t, alpha_deg, H_mag, \
@@ -444,6 +540,29 @@ impl fmt::Display for Reason {
                      `align_b_to_principal_axes = true` to let sam rotate B onto them",
                     products.join(", "),
                     axes.join("; ")
+                )
+            }
+            NotFiniteAtRest { quantity } => write!(
+                f,
+                "{quantity} at q = 0 is not finite: the file's sizes overflow the largest \
+                 number (about 1.8e308), as a length of 1e160 m gives moments of inertia of \
+                 1e320 kg m².\nA parameter is out of all physical scale: give lengths, masses \
+                 and stiffnesses in SI units of a physical size"
+            ),
+            MomentsNotPositive { moments_kgm2: d } if d.iter().all(|x| *x > 0.0) => {
+                let largest = d.iter().copied().fold(0.0, f64::max);
+                let smallest = d.iter().copied().fold(f64::INFINITY, f64::min);
+                write!(
+                    f,
+                    "the central principal moments of inertia of S at q = 0 ({} kg m²) are \
+                     {} orders of magnitude apart: the smallest, {} kg m², is lost in the \
+                     round-off of the largest (sam needs each above 1e-12 of the largest).\n\
+                     Sizes that far apart come from a parameter out of physical scale (a \
+                     length of 1e29 m, a mass of 1e40 kg): check the parameters' values and \
+                     units",
+                    nums(d),
+                    (largest / smallest).log10().floor(),
+                    num(smallest, 7)
                 )
             }
             MomentsNotPositive { moments_kgm2: d } => write!(

@@ -95,6 +95,31 @@ fn number<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     }
 }
 
+/// A rotation's axis: any TOML integer; one beyond 64 bits is refused here with the rule
+/// (1, 2 or 3) that [`crate::model`] applies to the others.
+fn axis<'de, D: Deserializer<'de>>(d: D) -> Result<i64, D::Error> {
+    struct V;
+    impl Visitor<'_> for V {
+        type Value = i64;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("the whole number 1, 2 or 3")
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<i64, E> {
+            Ok(v)
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<i64, E> {
+            i64::try_from(v).map_err(|_| E::custom(format!("must be 1, 2 or 3, found {v}")))
+        }
+        fn visit_i128<E: de::Error>(self, v: i128) -> Result<i64, E> {
+            i64::try_from(v).map_err(|_| E::custom(format!("must be 1, 2 or 3, found {v}")))
+        }
+        fn visit_u128<E: de::Error>(self, v: u128) -> Result<i64, E> {
+            i64::try_from(v).map_err(|_| E::custom(format!("must be 1, 2 or 3, found {v}")))
+        }
+    }
+    d.deserialize_any(V)
+}
+
 /// An optional plain number (see [`number`]).
 fn some_number<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
     number(d).map(Some)
@@ -165,6 +190,7 @@ pub struct RawCoordinate {
 #[serde(deny_unknown_fields)]
 pub struct RawRotation {
     /// Axis 1, 2 or 3 of the frame reached so far (body-fixed, successive rotations).
+    #[serde(deserialize_with = "axis")]
     pub axis: i64,
     /// Angle in radians, an expression over parameters and coordinates.
     pub angle: RawExpr,

@@ -1,6 +1,8 @@
 //! A TOML file read into its raw structures, every complaint in the words of the file.
 //!
-//! Three stages, each with its own kind of message:
+//! [`read_text`] reads a file's text, refusing one over [`MAX_FILE_BYTES`] in little
+//! memory (a regular file by its size, before reading; a device or a pipe after
+//! [`MAX_FILE_BYTES`] + 1 bytes). Then three stages, each with its own kind of message:
 //!
 //! 1. **Length**: a line longer than [`MAX_LINE_CHARS`] is refused before the TOML parser
 //!    sees it (docs/input.md, "Limits"), naming the field written on it, so an absurd
@@ -21,6 +23,45 @@ use toml::Value;
 
 /// Longest line of an input file sam reads, in characters (docs/input.md, "Limits").
 pub const MAX_LINE_CHARS: usize = 1_000_000;
+
+/// Largest input file sam reads (system, sweep), in bytes (docs/input.md, "Limits").
+pub const MAX_FILE_BYTES: u64 = 20_000_000;
+
+/// The text of the input file at `path` (`file` names it in messages): at most
+/// [`MAX_FILE_BYTES`] bytes of UTF-8. A larger regular file is refused by its size before
+/// a byte is read; a device, pipe or other stream is read through a limit of
+/// [`MAX_FILE_BYTES`] + 1 bytes and refused when it reaches it ([`SamError::TooLarge`]).
+/// Text that is not UTF-8 is a [`SamError::Read`] of kind `InvalidData`.
+pub fn read_text(path: &std::path::Path, file: &str) -> Result<String, SamError> {
+    use std::io::Read;
+    let read_err = |io| SamError::read(file, io);
+    let opened = std::fs::File::open(path).map_err(read_err)?;
+    let meta = opened.metadata().map_err(read_err)?;
+    let too_large = |bytes| SamError::TooLarge {
+        file: file.to_string(),
+        bytes,
+        max_bytes: MAX_FILE_BYTES,
+    };
+    if meta.is_file() && meta.len() > MAX_FILE_BYTES {
+        return Err(too_large(Some(meta.len())));
+    }
+    let expected = if meta.is_file() { meta.len() } else { 0 };
+    let mut bytes = Vec::with_capacity(usize::try_from(expected + 1).unwrap_or(0));
+    opened
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_err)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        // A regular file that grew while it was read is a stream of its own kind.
+        return Err(too_large(None));
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        read_err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "not UTF-8",
+        ))
+    })
+}
 
 /// Characters of the file's line quoted in a message.
 const QUOTED_CHARS: usize = 60;
@@ -144,6 +185,9 @@ fn layout_error(
     for segment in path.iter() {
         match segment {
             Segment::Map { key } => {
+                // A field inside a list item (`bodies[1].mass`): the item is a table, as
+                // it should be; a wrong value there is that field's, not the list's.
+                list_of_tables = None;
                 if !field.is_empty() {
                     field.push('.');
                 }
@@ -237,9 +281,27 @@ fn classify(message: &str, at: Option<&Value>) -> LayoutProblem {
     for prefix in ["invalid type: ", "invalid value: "] {
         if let Some(rest) = message.strip_prefix(prefix) {
             let (unexpected, expected) = rest.rsplit_once(", expected ").unwrap_or((rest, ""));
+            if let (Some(range), Some(number)) = (
+                whole_number_range(expected),
+                unexpected.strip_prefix("integer `"),
+            ) {
+                let number = number.split('`').next().unwrap_or(number);
+                return LayoutProblem::OutOfRange {
+                    found: one_line(number, 60),
+                    range: range.to_string(),
+                };
+            }
             return LayoutProblem::WrongType {
                 expected: plain_expected(expected),
-                found: at.map_or_else(|| plain_found(unexpected), describe),
+                found: match at {
+                    Some(Value::Datetime(d)) if !expected.contains("string") => format!(
+                        "the TOML date/time {} (a date or time, not {})",
+                        one_line(&d.to_string(), 40),
+                        plain_expected(expected)
+                    ),
+                    Some(v) => describe(v),
+                    None => plain_found(unexpected),
+                },
             };
         }
     }
@@ -261,6 +323,21 @@ fn either(words: &[String]) -> String {
         [one] => one.clone(),
         [init @ .., last] => format!("{} or {last}", init.join(", ")),
     }
+}
+
+/// The whole numbers a field of serde's integer type `expected` holds, in words.
+fn whole_number_range(expected: &str) -> Option<&'static str> {
+    Some(match expected {
+        "i64" => "-9223372036854775808 to 9223372036854775807",
+        "u64" | "usize" => "0 to 18446744073709551615",
+        "i32" => "-2147483648 to 2147483647",
+        "u32" => "0 to 4294967295",
+        "i16" => "-32768 to 32767",
+        "u16" => "0 to 65535",
+        "i8" => "-128 to 127",
+        "u8" => "0 to 255",
+        _ => return None,
+    })
 }
 
 /// What serde says a field expects, in the file's terms.

@@ -9,7 +9,6 @@ use crate::error::{Reason, Result};
 fn msg(message: String) -> Reason {
     Reason::Appendage { message }
 }
-use crate::expr::is_reserved;
 use crate::input::{Form, RawExpr, RawSystem};
 
 /// Whether an expression text mentions any of `names` (or their rates) as a word.
@@ -39,21 +38,12 @@ pub(crate) fn check_appendages(
     let mut out = Vec::with_capacity(raw.appendages.len());
     for (k, a) in raw.appendages.iter().enumerate() {
         let f = format!("appendages[{}] ({})", k + 1, a.name);
-        let usable = a
-            .name
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && a.name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_')
-            && !is_reserved(&a.name);
-        if !usable {
+        if !super::parameters::is_usable_name(&a.name) {
             return Err(ctx.err(
                 format!("{f}.name"),
                 msg(format!(
-                    "`{}` is not a usable name (letters, digits and _)",
-                    a.name
+                    "is not a usable name: {}",
+                    crate::error::unusable_name(&a.name)
                 )),
             ));
         }

@@ -24,7 +24,7 @@ pub mod tilde;
 pub use tilde::{SimpleSpin, SpinImbalance, Tilde};
 
 use crate::appendage::{Appendage, PolynomialGeometry};
-use crate::error::{Reason, Result, SamError};
+use crate::error::{Reason, Result};
 use crate::expr::Expr;
 use crate::forces::check::check_forces;
 use crate::forces::{ForceTildes, Forces};
@@ -84,7 +84,7 @@ impl System {
     pub fn from_file(path: impl AsRef<Path>) -> Result<System> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|io| SamError::read(&file, io))?;
+        let text = crate::input::read::read_text(path, &file)?;
         System::from_toml_str(&text, &file)
     }
 
@@ -113,12 +113,34 @@ impl System {
         let mut rate_vars = names.clone();
         rate_vars.extend(names.iter().map(|x| format!("{x}_dot")));
 
+        let labels = [("title", Some(&raw.title)), ("date", raw.date.as_ref())];
+        for (what, text) in labels {
+            let Some(text) = text else { continue };
+            let chars = text.chars().count();
+            let control = text.chars().find(|c| c.is_control());
+            if chars > crate::error::MAX_LABEL_CHARS || control.is_some() {
+                let reason = Reason::NotOneLine {
+                    what,
+                    chars,
+                    control,
+                };
+                return Err(ctx.err(what, reason));
+            }
+        }
         if raw.bodies.is_empty() {
             return Err(ctx.err("bodies", Reason::NoBodies));
         }
         let mut bodies = Vec::with_capacity(raw.bodies.len());
         let mut seen: HashMap<&str, usize> = HashMap::with_capacity(raw.bodies.len());
         for (k, b) in raw.bodies.iter().enumerate() {
+            if !crate::error::is_usable_body_name(&b.name) {
+                return Err(ctx.err(
+                    format!("bodies[{}].name", k + 1),
+                    Reason::UnusableBodyName {
+                        name: b.name.clone(),
+                    },
+                ));
+            }
             if let Some(first) = seen.insert(b.name.as_str(), k) {
                 return Err(ctx.err(
                     format!("{}.name", fields::item("bodies", k, &b.name)),

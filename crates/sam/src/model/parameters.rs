@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 /// Whether `name` can name a parameter or a coordinate: an identifier that is not one of
 /// the expression language's reserved names.
-fn is_usable_name(name: &str) -> bool {
+pub(crate) fn is_usable_name(name: &str) -> bool {
     let mut chars = name.chars();
     let identifier = matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
@@ -28,7 +28,10 @@ pub(crate) fn resolve_parameters(raw: &RawSystem, file: &str) -> Result<HashMap<
     };
     for name in raw.parameters.keys() {
         if !is_usable_name(name) {
-            return Err(ctx.err(format!("parameters.{name}"), Reason::UnusableParameterName));
+            return Err(ctx.err(
+                format!("parameters.{name}"),
+                Reason::UnusableParameterName { name: name.clone() },
+            ));
         }
     }
     let entries: Vec<(&String, &RawExpr)> = raw.parameters.iter().collect();

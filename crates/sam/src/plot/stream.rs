@@ -38,6 +38,31 @@ pub(super) struct Scanned {
     pub stats: TableStats,
     /// ω of its first row, rad/s.
     pub omega0: Vec3,
+    /// What of its values a figure cannot show as they are.
+    pub oddities: Oddities,
+}
+
+/// Values of a table (t, α, ω, q) that a figure cannot draw as they are.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(super) struct Oddities {
+    /// Finite values beyond ±[`super::draw::AXIS_LIMIT`]: drawn at the axis' edge.
+    pub beyond_axis: u64,
+    /// NaN or infinite values: not drawn.
+    pub not_finite: u64,
+    /// Rows with a finite t and α: the points of the α panel.
+    pub drawable_rows: u64,
+}
+
+impl Oddities {
+    fn count(&mut self, values: impl Iterator<Item = f64>) {
+        for v in values {
+            if !v.is_finite() {
+                self.not_finite += 1;
+            } else if v.abs() > super::draw::AXIS_LIMIT {
+                self.beyond_axis += 1;
+            }
+        }
+    }
 }
 
 /// Reads the table at `path` once for its rows and peaks.
@@ -46,8 +71,14 @@ pub(super) fn scan(path: &Path) -> Result<Scanned> {
     let mut row = reader.blank_row();
     let mut peaks = vec![0.0_f64; reader.coordinates().len()];
     let mut omega0 = None;
+    let mut oddities = Oddities::default();
     while reader.next_into(&mut row)? {
         omega0.get_or_insert(row.omega);
+        let fixed = [row.t_s, row.alpha_deg, row.omega[0], row.omega[1], row.omega[2]];
+        oddities.count(fixed.into_iter().chain(row.q.iter().copied()));
+        if row.t_s.is_finite() && row.alpha_deg.is_finite() {
+            oddities.drawable_rows += 1;
+        }
         for (p, q) in peaks.iter_mut().zip(&row.q) {
             *p = p.max(q.abs());
         }
@@ -60,6 +91,7 @@ pub(super) fn scan(path: &Path) -> Result<Scanned> {
             peaks,
         },
         omega0: omega0.unwrap_or_else(Vec3::zeros),
+        oddities,
     })
 }
 

@@ -187,7 +187,13 @@ fn names_or_none(names: &[String]) -> String {
 /// `sam plot`: reads the tables at `paths` (labelled by their file names), draws them into
 /// one figure at `output` (PNG or SVG by its extension), with the coordinates' units of
 /// the system file `system` if given, and the title `title` (default: the labels joined
-/// by "vs"). Returns the [`unrelated_tables`] warning, if any, for the caller to show.
+/// by "vs"). Returns the warnings, one a line, if any, for the caller to show: the
+/// [`unrelated_tables`] warning, and for each table the values drawn at an axis' edge
+/// (beyond ±4.5e307, a quarter of the largest double) or not drawn (NaN, infinite).
+/// A table with no row of finite t and α is refused ([`TableProblem::NothingToDraw`]):
+/// its figure would be empty axes.
+///
+/// [`TableProblem::NothingToDraw`]: crate::table_read::TableProblem::NothingToDraw
 ///
 /// Each table is read twice, a row at a time (its peaks, then its thinned curves), so
 /// memory does not grow with the tables' length.
@@ -206,6 +212,15 @@ pub fn plot_tables(
             |s| s.to_string_lossy().to_string(),
         );
         let scanned = scan(path)?;
+        if scanned.oddities.drawable_rows == 0 {
+            return Err(crate::SamError::Table {
+                file: path.display().to_string(),
+                line: None,
+                problem: crate::table_read::TableProblem::NothingToDraw {
+                    rows: scanned.stats.rows,
+                },
+            });
+        }
         let n = scanned.coordinates.len();
         let shown = drawn_coordinates(n, |k| scanned.stats.peaks[k]);
         let thinned = thin(path, &scanned.stats, &shown)?;
@@ -247,5 +262,32 @@ pub fn plot_tables(
             omega0: Some(s.omega0),
         })
         .collect();
-    Ok(unrelated(&starts))
+    let mut warnings: Vec<String> = unrelated(&starts).into_iter().collect();
+    for (path, (_, s, _)) in paths.iter().zip(&read) {
+        warnings.extend(odd_values(&path.display().to_string(), &s.oddities));
+    }
+    Ok((!warnings.is_empty()).then(|| warnings.join("\n")))
+}
+
+/// The warnings of a table's [`Oddities`], one per kind.
+fn odd_values(file: &str, odd: &super::stream::Oddities) -> Vec<String> {
+    let values = |n: u64| crate::units::count(n, "value", "values");
+    let mut w = Vec::new();
+    if odd.beyond_axis > 0 {
+        w.push(format!(
+            "{file}: {} beyond ±{:.1e} (a quarter of the largest number, the most an axis \
+             spans) {} drawn at the edge of the axes, not to scale",
+            values(odd.beyond_axis),
+            super::draw::AXIS_LIMIT,
+            if odd.beyond_axis == 1 { "is" } else { "are" }
+        ));
+    }
+    if odd.not_finite > 0 {
+        w.push(format!(
+            "{file}: {} of t, alpha_deg, omega or q {} NaN or infinite and not drawn",
+            values(odd.not_finite),
+            if odd.not_finite == 1 { "is" } else { "are" }
+        ));
+    }
+    w
 }

@@ -25,6 +25,10 @@ use std::fmt::Write;
 
 /// The name that varies the spin rate Ω (rad/s) rather than a field of the file.
 pub const SPIN: &str = "spin";
+/// The chart table's columns after the varied values ([`Chart::to_csv`]): no varied
+/// quantity may take one of these names.
+pub const CHART_COLUMNS: [&str; 3] = ["max_re", "efold_s", "verdict"];
+
 /// Most points along one range.
 pub const MAX_POINTS_PER_RANGE: usize = 10_000;
 /// Most points in one chart.
@@ -198,10 +202,7 @@ pub struct Chart {
 /// Reads a system file as written (for [`chart`]); the name to use in messages with it.
 pub fn read_raw(path: &std::path::Path) -> crate::Result<(RawSystem, String)> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|io| SamError::Read {
-        file: file.clone(),
-        io,
-    })?;
+    let text = crate::input::read::read_text(path, &file)?;
     Ok((parse_raw(&text, &file)?, file))
 }
 
@@ -223,6 +224,15 @@ pub fn chart(
         return Err(ChartError::Ranges(format!(
             "a chart varies one or two quantities, {} given",
             ranges.len()
+        )));
+    }
+    if let Some(r) = ranges.iter().find(|r| CHART_COLUMNS.contains(&r.name.as_str())) {
+        return Err(ChartError::Ranges(format!(
+            "--vary {}: `{}` is the name of a column of the chart's table ({}); a varied \
+             parameter of that name would make two columns of it: rename the parameter",
+            r.name,
+            r.name,
+            CHART_COLUMNS.join(", ")
         )));
     }
     if ranges.len() == 2 && ranges[0].name == ranges[1].name {
@@ -341,7 +351,8 @@ impl Chart {
         for r in &self.ranges {
             let _ = write!(s, "{},", r.name);
         }
-        s.push_str("max_re,efold_s,verdict\n");
+        s.push_str(&CHART_COLUMNS.join(","));
+        s.push('\n');
         for p in &self.points {
             for v in &p.values {
                 let _ = write!(s, "{v},");

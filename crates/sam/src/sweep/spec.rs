@@ -69,14 +69,15 @@ impl SweepPlan {
     pub fn from_file(path: impl AsRef<Path>) -> Result<SweepPlan, SweepError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|io| SamError::read(&file, io))?;
+        let text = crate::input::read::read_text(path, &file)?;
         let system_name = peek_system(&text, &file)?;
         let dir = path.parent().unwrap_or(Path::new(""));
         let system_path = dir.join(&system_name);
         let system_file = system_path.display().to_string();
-        let system_text = std::fs::read_to_string(&system_path).map_err(|io| {
-            SamError::read(&format!("{system_file} (field `system` of {file})"), io)
-        })?;
+        let system_text = crate::input::read::read_text(
+            &system_path,
+            &format!("{system_file} (field `system` of {file})"),
+        )?;
         SweepPlan::from_parts(&text, &file, &system_text, &system_file)
     }
 
@@ -95,7 +96,8 @@ impl SweepPlan {
             field: field.to_string(),
             reason,
         };
-        let mut base = RawSystem::from_toml(system_text, system_file)?;
+        let mut base = RawSystem::from_toml(system_text, system_file)
+            .map_err(|e| names_a_sweep(e, file, system_file))?;
         for (name, value) in [("t_end", raw.t_end), ("dt", raw.dt)] {
             if let Some(v) = value {
                 if !(v.is_finite() && v > 0.0) {
@@ -258,6 +260,36 @@ impl SweepPlan {
             }
         }
         Ok(plan)
+    }
+}
+
+/// A system file that does not read as one, said as the sweep file's fault when it is a
+/// sweep file itself (it has `system` and `[vary]`): `system` must name a system file.
+fn names_a_sweep(e: SamError, file: &str, system_file: &str) -> SweepError {
+    use crate::error::{LayoutProblem, Reason};
+    match &e {
+        SamError::Input {
+            reason: Reason::Layout(layout),
+            ..
+        } if matches!(
+            layout.problem,
+            LayoutProblem::UnknownField {
+                sweep_file: true,
+                ..
+            }
+        ) =>
+        {
+            SweepError::Field {
+                file: file.to_string(),
+                field: "system".to_string(),
+                reason: format!(
+                    "names {system_file}, which is a sweep file (it has `system` and [vary]), \
+                     not a system file: `system` must name the system file (bodies, \
+                     coordinates, [integration]) whose parameters the sweep varies"
+                ),
+            }
+        }
+        _ => e.into(),
     }
 }
 
