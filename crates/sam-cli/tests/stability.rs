@@ -189,10 +189,18 @@ fn err_stability_bad_requests_fail_before_any_work() {
 fn err_chart_of_a_parameter_named_like_a_column_is_refused() {
     // A parameter `verdict` varied gave a table with two `verdict` columns.
     let dir = tempfile::tempdir().unwrap();
-    let text_in = sam::problems::NUTATION_DAMPER.replace("[parameters]\n", "[parameters]\nverdict = 1.0\n");
+    let text_in =
+        sam::problems::NUTATION_DAMPER.replace("[parameters]\n", "[parameters]\nverdict = 1.0\n");
     std::fs::write(dir.path().join("v.toml"), text_in).unwrap();
     let out = sam(
-        &["stability", "v.toml", "--vary", "verdict=1..2:2", "-o", "c.csv"],
+        &[
+            "stability",
+            "v.toml",
+            "--vary",
+            "verdict=1..2:2",
+            "-o",
+            "c.csv",
+        ],
         dir.path(),
     );
     assert!(!out.status.success());

@@ -41,6 +41,11 @@ impl Interrupt {
         }
     }
 
+    /// Whether a signal handler (Ctrl-C's) has raised during the run.
+    pub fn seen(&self) -> bool {
+        self.seen.load(Ordering::Relaxed)
+    }
+
     /// Whether the run should stop: a signal handler (Ctrl-C's) has raised.
     pub fn stop(&self) -> bool {
         if self.seen.load(Ordering::Relaxed) {

@@ -34,8 +34,16 @@ fn integrate_budgeted(
         progress: &mut quiet,
     };
     // A failure carries the advice `sam run` gives for the method that failed (sam::advice).
-    integrate_with(engine, settings, &mut control)
-        .map_err(|e| sam::advice::explained(e.in_file(file), &engine.time_scales(), settings))
+    let traj = integrate_with(engine, settings, &mut control)
+        .map_err(|e| sam::advice::explained(e.in_file(file), &engine.time_scales(), settings))?;
+    // Stopped at a whole row by Ctrl-C: the rows so far are not the run asked for.
+    if interrupt.seen() {
+        return Err(SamError::Stopped {
+            model: traj.model,
+            t_s: traj.rows.last().map_or(0.0, |r| r.t_s),
+        });
+    }
+    Ok(traj)
 }
 
 /// `, name=value` for each keyword given, for the report's record of the call.
@@ -302,9 +310,8 @@ impl System {
         let method = method_line(engine.as_ref());
         let file = system.source().to_string();
         let interrupt = Interrupt::new();
-        let traj = py.detach(move || {
-            integrate_budgeted(engine.as_ref(), &s, force, &file, &interrupt)
-        });
+        let traj =
+            py.detach(move || integrate_budgeted(engine.as_ref(), &s, force, &file, &interrupt));
         let mut run = Run::new(py, system, traj.map_err(to_py)?)?;
         run.method_line = Some(method);
         Ok(run)

@@ -50,9 +50,11 @@ pub fn is_usable_body_name(name: &str) -> bool {
 /// rule ([`NAME_RULE`]).
 pub fn unusable_name(name: &str) -> String {
     let shown = crate::error::escape_controls(&crate::expr::one_line(name, 40));
-    let why = match name.chars().enumerate().find(|&(k, c)| {
-        !(c.is_ascii_alphabetic() || c == '_' || (k > 0 && c.is_ascii_digit()))
-    }) {
+    let why = match name
+        .chars()
+        .enumerate()
+        .find(|&(k, c)| !(c.is_ascii_alphabetic() || c == '_' || (k > 0 && c.is_ascii_digit())))
+    {
         _ if name.is_empty() => "is empty".to_string(),
         Some((0, c)) if c.is_ascii_digit() => format!("`{shown}` starts with a digit"),
         Some((_, c)) => format!("`{shown}` has the character `{}`", shown_char(c)),
@@ -371,7 +373,10 @@ impl fmt::Display for Reason {
             }
             UnusableBodyName { name } => {
                 let shown = crate::error::escape_controls(&crate::expr::one_line(name, 40));
-                let why = match name.chars().find(|c| c.is_control() || *c == ',' || *c == '"') {
+                let why = match name
+                    .chars()
+                    .find(|c| c.is_control() || *c == ',' || *c == '"')
+                {
                     _ if name.trim().is_empty() => "is empty".to_string(),
                     _ if name.chars().count() > MAX_BODY_NAME_CHARS => {
                         format!("`{shown}` is {} characters long", name.chars().count())

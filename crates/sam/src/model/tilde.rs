@@ -171,13 +171,22 @@ pub(super) fn derive(
     // a check of the values they spoil would blame the geometry.
     let m = &tilde.mass;
     let overflowed = [
-        ("the mass centre S* of S", m.mass_centre_m.iter().all(|x| x.is_finite())),
-        ("the central inertia Ĩ of S", m.inertia.iter().all(|x| x.is_finite())),
+        (
+            "the mass centre S* of S",
+            m.mass_centre_m.iter().all(|x| x.is_finite()),
+        ),
+        (
+            "the central inertia Ĩ of S",
+            m.inertia.iter().all(|x| x.is_finite()),
+        ),
         (
             "the coupling h̃_r of the coordinates with the rotation",
             m.h.iter().flat_map(|h| h.iter()).all(|x| x.is_finite()),
         ),
-        ("the coordinates' mass matrix M̃", m.m.iter().all(|x| x.is_finite())),
+        (
+            "the coordinates' mass matrix M̃",
+            m.m.iter().all(|x| x.is_finite()),
+        ),
         ("U = M̃ − h̃·Ĩ⁻¹h̃", tilde.u.iter().all(|x| x.is_finite())),
     ];
     if let Some((quantity, _)) = overflowed.iter().find(|(_, finite)| !finite) {

@@ -74,7 +74,13 @@ pub(super) fn scan(path: &Path) -> Result<Scanned> {
     let mut oddities = Oddities::default();
     while reader.next_into(&mut row)? {
         omega0.get_or_insert(row.omega);
-        let fixed = [row.t_s, row.alpha_deg, row.omega[0], row.omega[1], row.omega[2]];
+        let fixed = [
+            row.t_s,
+            row.alpha_deg,
+            row.omega[0],
+            row.omega[1],
+            row.omega[2],
+        ];
         oddities.count(fixed.into_iter().chain(row.q.iter().copied()));
         if row.t_s.is_finite() && row.alpha_deg.is_finite() {
             oddities.drawable_rows += 1;

@@ -226,7 +226,10 @@ pub fn chart(
             ranges.len()
         )));
     }
-    if let Some(r) = ranges.iter().find(|r| CHART_COLUMNS.contains(&r.name.as_str())) {
+    if let Some(r) = ranges
+        .iter()
+        .find(|r| CHART_COLUMNS.contains(&r.name.as_str()))
+    {
         return Err(ChartError::Ranges(format!(
             "--vary {}: `{}` is the name of a column of the chart's table ({}); a varied \
              parameter of that name would make two columns of it: rename the parameter",
