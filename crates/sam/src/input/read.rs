@@ -201,7 +201,8 @@ fn layout_error(
                 at = at.and_then(|v| v.get(*index));
                 field.push_str(&format!("[{}]", index + 1));
                 if let Some(name) = at.and_then(|v| v.get("name")).and_then(Value::as_str) {
-                    field.push_str(&format!(" ({})", one_line(name, 40)));
+                    let name = crate::error::escape_controls(&one_line(name, 40));
+                    field.push_str(&format!(" ({name})"));
                 }
             }
             Segment::Enum { variant } => field.push_str(&format!(" ({variant})")),

@@ -127,6 +127,8 @@ pub(crate) fn index(field: &str, i: usize) -> String {
 /// The path of item `i` (0-based) of the list `list`, numbered from 1 and named:
 /// `item("bodies", 1, "P")` is `bodies[2] (P)`.
 pub(crate) fn item(list: &str, i: usize, name: &str) -> String {
+    // The name as a message may show it: one short line, control characters escaped.
+    let name = crate::error::escape_controls(&crate::expr::one_line(name, 40));
     format!("{list}[{}] ({name})", i + 1)
 }
 
