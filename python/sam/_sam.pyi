@@ -303,5 +303,5 @@ def plot_tables(
     title: Optional[str] = None,
 ) -> Optional[str]:
     """As `sam plot`: the tables (one path or a non-empty list) overlaid in one figure (PNG
-    or SVG); `system` gives the coordinates' units. Returns the unrelated-tables warning, or
-    None."""
+    or SVG); `system` gives the coordinates' units. Returns `sam plot`'s warnings, one a
+    line (tables of unrelated systems, values beyond the axes or not finite), or None."""
