@@ -67,8 +67,9 @@ fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) 
     c.write_csv(out)?;
     let count = |v: Option<Verdict>| c.points.iter().filter(|p| p.verdict == v).count();
     println!("{}", c.title);
-    println!(
-        "chart            spin about b{}, {}: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} without a simple spin",
+    let line = format!(
+        "spin about b{}, {}: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} \
+         without a simple spin",
         c.axis + 1,
         sam::units::count(c.points.len() as u64, "point", "points"),
         count(Some(Verdict::Unstable)),
@@ -77,6 +78,7 @@ fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) 
         count(Some(Verdict::Marginal)),
         count(None)
     );
+    print!("{}", sam::summary::labelled("chart", &line));
     println!("table            {}", out.display());
     if let Some(p) = &args.plot {
         sam::stability::figure::write_chart_figure(&c, p)?;

@@ -53,7 +53,7 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
             range.len()
         );
     }
-    println!("work             {}", work_line(&estimate));
+    print!("{}", sam::summary::labelled("work", &work_line(&estimate)));
     let signals = Signals::install()?;
     let bar = crate::terminal::cases_bar(range.len() as u64, args.quiet);
     let started = std::time::Instant::now();

@@ -289,9 +289,34 @@ pub fn wrap(text: &str, width: usize, indent: usize) -> String {
     out
 }
 
+/// One line of a terminal summary: `head` in a 17-column field, then `text` folded so that
+/// no line is wider than 80 columns, its folds indented under the text (`work             …`).
+pub fn labelled(head: &str, text: &str) -> String {
+    let mut out = String::new();
+    for (i, line) in wrap(text, 63, 0).lines().enumerate() {
+        let head = if i == 0 { head } else { "" };
+        out.push_str(&format!("{head:<17}{line}\n"));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
-    use super::wrap;
+    use super::{labelled, wrap};
+
+    #[test]
+    fn labelled_lines_stay_within_80_columns() {
+        let text = "spin about b1, 4 points: 4 unstable, 0 asymptotically stable, 0 critical, \
+                    0 marginal, 0 without a simple spin";
+        let out = labelled("chart", text);
+        assert!(out.starts_with("chart            spin about b1"), "{out}");
+        assert!(out.lines().count() == 2, "{out}");
+        assert!(out.lines().all(|l| l.chars().count() <= 80), "{out}");
+        assert!(out
+            .lines()
+            .nth(1)
+            .is_some_and(|l| l.starts_with(&" ".repeat(17))));
+    }
 
     #[test]
     fn wrap_folds_at_spaces_with_a_hanging_indent() {

@@ -194,7 +194,8 @@ pub fn summary(plan: &SweepPlan, table: &SweepTable) -> String {
     let mut out = format!("{:<17}{} ({failed} failed)\n", "cases", table.rows.len());
     for m in metric_columns(plan).iter().filter(|m| *m != "stability") {
         let Some(v) = table.column(m) else { continue };
-        let p = |q: f64| percentile(&v, q).map_or("-".to_string(), |x| crate::units::num(x, 7));
+        // 5 significant digits keep the line within 80 columns (docs/output.md).
+        let p = |q: f64| percentile(&v, q).map_or("-".to_string(), |x| crate::units::num(x, 5));
         out.push_str(&format!(
             "{m:<16} min {}  P50 {}  P99 {}  max {}\n",
             p(0.0),
