@@ -79,6 +79,9 @@ fn regress_force_is_an_option_of_sweep_and_an_ordinary_sweep_states_its_work() {
     let dir = setup("system = \"system.toml\"\nt_end = 20.0\n[vary]\nmu = [50.0, 100.0]\n");
     let d = dir.path();
     let out = sam_ok(&["sweep", "sweep.toml", "-o", "out.csv", "--force"], d);
+    // The work line is folded at 80 columns under its field.
+    assert!(out.lines().all(|l| l.chars().count() <= 80), "{out}");
+    let out = out.replace(&format!("\n{}", " ".repeat(17)), " ");
     assert!(
         out.contains("work             21 rows a case, at least")
             && out.contains("(stiffest of 2 sampled: case")
