@@ -22,16 +22,25 @@ pub fn cmd_check(file: &Path, quiet: bool) -> Result<ExitCode> {
     }
     let settings = system.integration();
     let estimate = Estimate::of(&system, settings);
-    if let Some(d) = &estimate.divergence {
-        let what = format!(
-            "warning: {}: {}",
-            file.display(),
-            d.finding(settings.t_end_s)
-        );
-        eprintln!("{}", sam::summary::wrap(&what, 80, 9));
+    let grows = estimate.divergence.is_some() || estimate.antidamping.is_some();
+    if grows {
+        let findings = [
+            estimate
+                .divergence
+                .as_ref()
+                .map(|d| d.finding(settings.t_end_s)),
+            estimate
+                .antidamping
+                .as_ref()
+                .map(|a| a.finding(settings.t_end_s)),
+        ];
+        for finding in findings.iter().flatten() {
+            let what = format!("warning: {}: {finding}", file.display());
+            eprintln!("{}", sam::summary::wrap(&what, 80, 9));
+        }
     }
     let (verdict, code) = match estimate.check(settings, false) {
-        Ok(()) if estimate.divergence.is_some() => (
+        Ok(()) if grows => (
             "ready to integrate, but q diverges from q = 0 (see the warning)".to_string(),
             ExitCode::SUCCESS,
         ),

@@ -36,10 +36,9 @@ pub fn explained(e: SamError, scales: &TimeScales, settings: &Integration) -> Sa
 /// `scales`, a sentence a line (no final full stop: the caller's text follows).
 pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integration) -> String {
     let method = choose(settings, scales).method;
-    let dt_s = settings.dt_s;
     let rate = scales.fastest_rate_1_s();
     if !(rate.is_finite() && rate > 0.0) {
-        return format!("The model's {}", scales.reason(dt_s));
+        return format!("The model's {}", scales.reason(settings));
     }
     let mean_step_s = match *failure {
         IntegrationFailure::StepBudgetSpent { mean_step_s, .. }
@@ -50,7 +49,7 @@ pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integ
     let mut lines = Vec::new();
     match method {
         Method::Dop853 | Method::Auto => {
-            lines.push(format!("The model's {}", scales.reason(dt_s)));
+            lines.push(format!("The model's {}", scales.reason(settings)));
             let mut held = false;
             if let Some(m) = mean_step_s {
                 held = m >= HELD_BY_MODE * scales.explicit_step_limit_s();
@@ -69,7 +68,7 @@ pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integ
                     )
                 });
             }
-            if held || scales.is_stiff(dt_s) {
+            if held || scales.is_stiff(settings) {
                 lines.push(
                     "The method kvaerno5 (--method kvaerno5), which no mode limits, takes only \
                      the steps accuracy needs"
@@ -123,15 +122,27 @@ pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integ
                  are tight"
                     .to_string(),
             );
-            lines.push(if scales.is_stiff(dt_s) {
+            let dop853_steps = scales.explicit_steps(settings);
+            lines.push(if scales.is_stiff(settings) {
                 "Start the fast coordinates nearer rest, loosen rtol and atol, or soften the \
                  model"
                     .to_string()
+            } else if dop853_steps > crate::work::MAX_STEPS as f64 {
+                // DOP853 would not do better: say so rather than send the user to it.
+                format!(
+                    "DOP853 is no way out: it would take about {} steps to t_end (stable only \
+                     below {} s), more than the budget of {:.0e}; check the model's masses and \
+                     stiffnesses, or shorten t_end",
+                    sig3(dop853_steps),
+                    sig3(scales.explicit_step_limit_s()),
+                    crate::work::MAX_STEPS as f64
+                )
             } else {
                 format!(
-                    "The model is not stiff at dt = {dt_s} s ({} DOP853 steps per output \
-                     interval for stability): --method dop853 suits it better",
-                    sig3(scales.explicit_steps_per_output(dt_s))
+                    "The model is not stiff (stability asks DOP853 for {} times the steps its \
+                     accuracy needs, stiff above {}): --method dop853 suits it better",
+                    sig3(scales.stiffness_ratio(settings)),
+                    crate::time_scales::STIFF_RATIO
                 )
             });
         }

@@ -1,4 +1,6 @@
-//! Whether q = 0 is a minimum of the potential V: if not, q diverges from it.
+//! Whether q = 0 is a minimum of the potential V: if not, q diverges from it; and the two
+//! other runaways a linearization about q = 0 cannot follow: a constant force at q = 0 that
+//! no stiffness holds ([`Runaway`]), and a dissipation that adds energy ([`Antidamping`]).
 //!
 //! About q = q̇ = 0 the internal equations are U q̈ + C q̇ + K q = (spin terms), with U of
 //! (49) and K = Ṽ_{,rs} ([`crate::time_scales`]). If the generalized eigenproblem
@@ -12,11 +14,17 @@
 //! Policy (docs/output.md, "Bounded work"): `sam check` warns; `run`, `compare`, `report`
 //! and each sweep case refuse before any work when t_end holds more than
 //! [`MAX_E_FOLDINGS`] e-foldings (a growth of 4.9e8 times), unless `--force`; otherwise
-//! they run and warn, since watching a short divergence can be the point.
+//! they run and warn, since watching a short divergence can be the point. An
+//! [`Antidamping`] (the damping matrix C = −D̃_{r,ṡ} with a negative eigenvalue σ of
+//! C v = σ U v: a "damper" that feeds energy in, e.g. `dissipation = "+mu*x_dot"`) is
+//! judged the same way with its rate |σ|, an upper bound of its growth; a [`Runaway`]
+//! (Ṽ_{,r} ≠ 0 along a direction Ṽ_{,rs} does not resist: q = 0 is no equilibrium, and
+//! q grows like t² under the constant force, e.g. `potential = "sigma*x"`) is refused
+//! whatever t_end, unless `--force`.
 
 use crate::model::System;
 use crate::units::num;
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 /// Most e-foldings over t_end run without `--force`: e^20 ≈ 4.9e8, a growth that takes any
 /// disturbance far past the small motion the linear model assumes, after which a run only
@@ -163,6 +171,292 @@ impl Divergence {
             "Check the signs in `potential` (a spring needs a positive constant); to watch \
              the divergence, keep t_end below {} s ({MAX_E_FOLDINGS} e-foldings)",
             num(MAX_E_FOLDINGS * self.e_folding_time_s(), 3)
+        )
+    }
+}
+
+/// A negative eigenvalue of C = −D̃_{r,ṡ} smaller in size than this fraction of its largest
+/// |σ| (or of |ω(0)|) is round-off, not an energy source.
+const ANTIDAMPING_RELATIVE_TOLERANCE: f64 = 1e-9;
+
+/// The coordinate of `v` if it is the only one above a thousandth of the largest component.
+fn single_coordinate(v: &DVector<f64>) -> Option<usize> {
+    let big = v.amax();
+    let parts: Vec<usize> = (0..v.len()).filter(|&r| v[r].abs() > 1e-3 * big).collect();
+    match parts.as_slice() {
+        [r] => Some(*r),
+        _ => None,
+    }
+}
+
+/// `v` as "x" or "+1.000·x -0.250·y …" (largest component 1, at most four shown).
+fn direction_text(v: &DVector<f64>, names: &[String]) -> String {
+    if let Some(r) = single_coordinate(v) {
+        return names[r].clone();
+    }
+    let big = v.amax();
+    let mut sorted: Vec<usize> = (0..v.len()).filter(|&r| v[r].abs() > 1e-3 * big).collect();
+    sorted.sort_by(|&a, &b| v[b].abs().total_cmp(&v[a].abs()));
+    let shown: Vec<String> = sorted
+        .iter()
+        .take(4)
+        .map(|&r| format!("{:+.3}·{}", v[r] / big, names[r]))
+        .collect();
+    let more = sorted.len().saturating_sub(4);
+    let tail = if more > 0 {
+        format!(" … ({more} more coordinates)")
+    } else {
+        String::new()
+    };
+    format!("{}{tail}", shown.join(" "))
+}
+
+/// The eigenvalues and U-normalized eigenvectors (columns, in the coordinates' units) of
+/// A v = λ U v for symmetric `a`: from L⁻¹ A L⁻ᵀ with U = L Lᵀ.
+fn generalized_eigen(a: &DMatrix<f64>, u: &DMatrix<f64>) -> Option<(DVector<f64>, DMatrix<f64>)> {
+    let chol = u.clone().cholesky()?;
+    let l = chol.l();
+    let right = l.solve_lower_triangular(a)?; // L⁻¹ A
+    let m = l.solve_lower_triangular(&right.transpose())?; // L⁻¹ A L⁻ᵀ
+    let m = (&m + m.transpose()) * 0.5;
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let eig = SymmetricEigen::new(m);
+    let v = l.tr_solve_upper_triangular(&eig.eigenvectors)?; // L⁻ᵀ Y
+    Some((eig.eigenvalues, v))
+}
+
+/// The unit of a generalized force on coordinate `r` ("N", or "N m" for an angle), and of
+/// a damping coefficient ("N s/m", "N m s/rad").
+fn force_units(system: &System, r: usize) -> (&'static str, &'static str, &'static str) {
+    match crate::units::coordinate_units(system)[r] {
+        crate::units::Unit::Metre => ("N", "N s/m", "m"),
+        crate::units::Unit::Radian => ("N m", "N m s/rad", "rad"),
+    }
+}
+
+/// Where the potential is given: `forces.potential` (functions form) or `forces.v_r`.
+fn potential_field(system: &System) -> &'static str {
+    match system.forces() {
+        crate::forces::Forces::Functions { .. } => "forces.potential",
+        crate::forces::Forces::Constants(_) => "forces.v_r",
+    }
+}
+
+/// q = 0 is no equilibrium: V has a slope Ṽ_{,r} there along a direction its stiffness
+/// Ṽ_{,rs} does not resist, so q runs away under that constant force.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Runaway {
+    /// The field that gives V.
+    pub field: &'static str,
+    /// The direction as a combination of the coordinates ("x", or "+1.000·x -0.5·y").
+    pub direction: String,
+    /// "V_,x(0) = 52.75 N" when the direction is one coordinate, else the modal force.
+    pub slope: String,
+    /// "Ṽ_,xx = 0 N/m" for one coordinate, else "no stiffness along it".
+    pub stiffness: String,
+    /// The constant acceleration of the modal coordinate, |vᵀ Ṽ_{,r}| (v U-normalized).
+    pub modal_force: f64,
+    /// The coordinate that moves most along the direction, its unit, and its share of v.
+    pub coordinate: (String, &'static str, f64),
+}
+
+impl Runaway {
+    /// The runaway of `system`, if Ṽ_{,r}(0) pushes along a direction Ṽ_{,rs} does not resist.
+    pub fn of(system: &System) -> Option<Runaway> {
+        let t = system.tilde();
+        let n = system.n();
+        let g = &t.forces.v_r;
+        if n == 0 || g.iter().all(|&x| x == 0.0) || !g.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let k = (&t.forces.v_rs + t.forces.v_rs.transpose()) * 0.5;
+        if !k.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let scale = (0..n)
+            .map(|r| (k[(r, r)] / t.u[(r, r)]).abs())
+            .fold(system.omega0_rad_s().norm_squared(), f64::max);
+        // Cheap first test: every λ of K v = λ U v above τ·scale (K − τ s U positive definite)
+        // means K resists every direction and q only settles at an offset.
+        let shifted = &k - &t.u * (NEGATIVE_RELATIVE_TOLERANCE * scale);
+        if shifted.iter().all(|x| x.is_finite()) && shifted.cholesky().is_some() {
+            return None;
+        }
+        let (lambda, v) = generalized_eigen(&k, &t.u)?;
+        let scale = lambda.amax().max(scale);
+        // The modal force along each direction no stiffness resists (|λ| ≈ 0; a negative λ
+        // is a divergence, reported by `Divergence`).
+        let (j, force) = (0..n)
+            .filter(|&j| lambda[j].abs() <= NEGATIVE_RELATIVE_TOLERANCE * scale)
+            .map(|j| (j, v.column(j).dot(g).abs()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))?;
+        // A force that is round-off against the slope's own size is no force.
+        if !(force > 1e-9 * g.amax() * v.column(j).amax()) {
+            return None;
+        }
+        let dir: DVector<f64> = v.column(j).into_owned();
+        let names = system.coordinates();
+        let r = dir.iamax();
+        let (f_unit, _, q_unit) = force_units(system, r);
+        let k_unit = if q_unit == "m" { "N/m" } else { "N m/rad" };
+        let (slope, stiffness) = match single_coordinate(&dir) {
+            Some(r) => (
+                format!("Ṽ_,{}(0) = {} {f_unit}", names[r], num(g[r], 4)),
+                format!("Ṽ_,{0}{0} = {1} {k_unit}", names[r], num(k[(r, r)], 4)),
+            ),
+            None => (
+                format!(
+                    "Ṽ_,r(0) has the component {} along it",
+                    num(dir.dot(g) / dir.amax(), 4)
+                ),
+                "Ṽ_,rs has no stiffness along it".to_string(),
+            ),
+        };
+        Some(Runaway {
+            field: potential_field(system),
+            direction: direction_text(&dir, names),
+            slope,
+            stiffness,
+            modal_force: force,
+            coordinate: (names[r].clone(), q_unit, dir[r].abs()),
+        })
+    }
+
+    /// How far the largest coordinate runs by `t_end_s`: ½ |vᵀṼ_{,r}| t² times its share of v.
+    pub fn distance(&self, t_end_s: f64) -> f64 {
+        0.5 * self.modal_force * t_end_s * t_end_s * self.coordinate.2
+    }
+
+    /// The finding and the advice, in sentences.
+    pub fn message(&self, t_end_s: f64) -> String {
+        let (name, unit, _) = &self.coordinate;
+        format!(
+            "the potential V ({}) has no equilibrium at q = 0: {}, but nothing holds {} ({}), \
+             so q runs away under that constant force ({name} about {} {unit} by t_end = {} s, \
+             growing like t²) and the motion about q = 0 that sam linearizes is never small.\n\
+             Give V its minimum at q = 0 (a spring term such as sigma*{name}^2/2, and no \
+             term linear in the coordinates unless a spring balances it), or insist with \
+             --force",
+            self.field,
+            self.slope,
+            self.direction,
+            self.stiffness,
+            crate::time_scales::sig3(self.distance(t_end_s)),
+            num(t_end_s, 6)
+        )
+    }
+}
+
+/// A dissipation that adds energy: C = −D̃_{r,ṡ} has a negative eigenvalue σ of
+/// C v = σ U v, so the motion along v grows (at up to |σ|) instead of decaying.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Antidamping {
+    /// The field(s) at fault: "the dissipation of `x` (coordinates[1] (x).dissipation)", or
+    /// `forces.d_rsdot`.
+    pub field: String,
+    /// The most negative σ, 1/s.
+    pub sigma_1_s: f64,
+    /// The direction ("x" or a combination).
+    pub direction: String,
+    /// "−D̃_x,ẋ = -105.5 N s/m" for one coordinate, else None.
+    pub coefficient: Option<String>,
+}
+
+impl Antidamping {
+    /// The antidamping of `system`, if its damping matrix has a negative eigenvalue.
+    pub fn of(system: &System) -> Option<Antidamping> {
+        let t = system.tilde();
+        let n = system.n();
+        if n == 0 {
+            return None;
+        }
+        let c = -(&t.forces.d_rsdot + t.forces.d_rsdot.transpose()) * 0.5;
+        if !c.iter().all(|x| x.is_finite()) || c.iter().all(|&x| x == 0.0) {
+            return None;
+        }
+        let scale = (0..n)
+            .map(|r| (c[(r, r)] / t.u[(r, r)]).abs())
+            .fold(system.omega0_rad_s().norm(), f64::max);
+        let shifted = &c + &t.u * (ANTIDAMPING_RELATIVE_TOLERANCE * scale);
+        if shifted.iter().all(|x| x.is_finite()) && shifted.cholesky().is_some() {
+            return None;
+        }
+        let (sigma, v) = generalized_eigen(&c, &t.u)?;
+        let (j, &s) = sigma
+            .iter()
+            .enumerate()
+            .min_by(|x, y| x.1.total_cmp(y.1))?;
+        if s.is_nan() || s >= -ANTIDAMPING_RELATIVE_TOLERANCE * sigma.amax().max(scale) {
+            return None;
+        }
+        let dir: DVector<f64> = v.column(j).into_owned();
+        let names = system.coordinates();
+        let functions = matches!(system.forces(), crate::forces::Forces::Functions { .. });
+        let single = single_coordinate(&dir);
+        let field = match (functions, single) {
+            (true, Some(r)) => format!(
+                "the dissipation of `{0}` (coordinates[{1}] ({0}).dissipation)",
+                names[r],
+                r + 1
+            ),
+            (true, None) => "the coordinates' dissipation".to_string(),
+            (false, _) => "forces.d_rsdot".to_string(),
+        };
+        let coefficient = single.map(|r| {
+            let (_, c_unit, _) = force_units(system, r);
+            format!("−D̃_{0},{0}_dot = {1} {c_unit}", names[r], num(c[(r, r)], 4))
+        });
+        Some(Antidamping {
+            field,
+            sigma_1_s: s,
+            direction: direction_text(&dir, names),
+            coefficient,
+        })
+    }
+
+    /// The growth rate bound |σ|, 1/s.
+    pub fn rate_1_s(&self) -> f64 {
+        -self.sigma_1_s
+    }
+
+    /// e-foldings over `t_end_s` at the rate |σ|.
+    pub fn e_foldings(&self, t_end_s: f64) -> f64 {
+        self.rate_1_s() * t_end_s
+    }
+
+    /// Whether a run to `t_end_s` is refused without `--force` (more than
+    /// [`MAX_E_FOLDINGS`] e-foldings).
+    pub fn is_absurd(&self, t_end_s: f64) -> bool {
+        self.e_foldings(t_end_s) > MAX_E_FOLDINGS
+    }
+
+    /// The finding in one sentence, without the advice.
+    pub fn finding(&self, t_end_s: f64) -> String {
+        let coefficient = self
+            .coefficient
+            .as_ref()
+            .map_or(String::new(), |c| format!(" ({c} < 0)"));
+        format!(
+            "{} adds energy instead of dissipating it: the damping matrix −D̃_r,ṡ has the \
+             negative eigenvalue σ = {} 1/s (of −D̃_r,ṡ v = σ U v, U of (49)) along {}{coefficient}, \
+             so the motion can grow as fast as exp(t / {} s), {} e-foldings over t_end = {} s",
+            self.field,
+            num(self.sigma_1_s, 4),
+            self.direction,
+            num(1.0 / self.rate_1_s(), 4),
+            num(self.e_foldings(t_end_s), 3),
+            num(t_end_s, 6)
+        )
+    }
+
+    /// The advice after the finding.
+    pub fn advice(&self) -> String {
+        format!(
+            "A damper's force opposes its rate: D_r = -c·q_dot with c > 0 (e.g. \"-mu*x_dot\"); \
+             to watch the growth, keep t_end below {} s ({MAX_E_FOLDINGS} e-foldings)",
+            num(MAX_E_FOLDINGS / self.rate_1_s(), 3)
         )
     }
 }

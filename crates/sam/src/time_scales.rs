@@ -1,5 +1,5 @@
-//! The model's fastest time scale at q = 0, and whether it makes the problem stiff for an
-//! explicit method at the output interval asked for.
+//! The model's fastest time scale at q = 0, the rate its motion must be followed at, and
+//! whether the gap between the two makes the problem stiff for an explicit method.
 //!
 //! About q = q̇ = 0 the internal equations are U q̈ + C q̇ + K q = (spin terms), with U of
 //! (49), K = Ṽ_{,rs} and C = −D̃_{r,ṡ} ([`crate::model::Tilde`]). Their fastest rates are
@@ -16,11 +16,27 @@
 //! about [`DOP853_STABILITY_RADIUS`] = 3.5 along the imaginary axis (undamped oscillation)
 //! and somewhat further along the negative real axis (Hairer & Wanner, "Solving ODEs II",
 //! IV.2, the stability domains of the Dormand–Prince pairs). So DOP853 cannot step longer
-//! than h_max = 3.5 / λ_fast, whatever accuracy is asked for. When that forces more than
-//! [`STIFF_STEPS_PER_OUTPUT`] = 100 steps into every output interval dt, the steps are
-//! spent keeping a mode stable that the output cannot even show (its period is shorter
-//! than dt/18), and an implicit method, whose step is limited by accuracy only, is the
-//! better choice: `integration.method = "auto"` then picks Kvaerno5.
+//! than h_stab = 3.5 / λ_fast, whatever accuracy is asked for.
+//!
+//! The motion itself needs following at the *follow rate* ω_f: the spin |ω(0)|, which every
+//! torque-free body turns at, and, if the coordinates start deflected or moving, the
+//! frequency of that initial shape (its Rayleigh quotient √(qᵀKq / qᵀUq) for q(0) and for
+//! q̇(0): a mode started at t = 0 is followed until it decays). A fast mode that nothing
+//! but the spin excites stays far below the tolerances and need not be followed. DOP853's
+//! accuracy alone asks for steps of about h_acc = [`DOP853_ACCURACY_STEP`] · rtol^(1/8) / ω_f
+//! (an order-8 method: the error per step grows like h⁸; at most t_end), the constant
+//! measured on `examples/nutation_damper.toml` (rtol 1e-9, atol 1e-11, ω_f = 1.005 rad/s:
+//! 125,000 steps over 20,000 s, h = 0.160 s).
+//!
+//! The model is stiff when stability forces DOP853 into more than [`STIFF_RATIO`] = 100 times
+//! the steps accuracy needs (h_acc / h_stab > 100): the steps are spent keeping a mode stable
+//! that the motion does not even show, and an implicit method, whose step is limited by
+//! accuracy only, is the better choice: `integration.method = "auto"` then picks Kvaerno5.
+//! Below that, DOP853 is the faster: a Kvaerno5 step costs tens of DOP853 steps (its
+//! Newton iterations, Jacobians and LU), and on the paper's example Kvaerno5 takes about 4
+//! times DOP853's steps at the same rtol (measured: 496,000 against 125,000 over 20,000 s).
+//! The rule looks at the model, the tolerances and t_end, never at the output interval dt:
+//! the dense output places rows anywhere inside a step, so dt changes no step.
 //!
 //! ω_max and σ_max come from a Cholesky factor U = L Lᵀ and the symmetric matrices
 //! L⁻¹ K L⁻ᵀ, L⁻¹ C L⁻ᵀ, never formed: their extreme eigenvalues are found by Lanczos
@@ -28,6 +44,7 @@
 //! n ≤ that number; for larger n the extreme Ritz values, which converge first, to about
 //! three digits).
 
+use crate::integrate::Integration;
 use crate::model::System;
 use nalgebra::{Cholesky, DMatrix, DVector, Dyn, SymmetricEigen};
 use std::f64::consts::PI;
@@ -35,13 +52,25 @@ use std::f64::consts::PI;
 /// |h λ| up to which DOP853 is stable for an undamped oscillation (about 3.5).
 pub const DOP853_STABILITY_RADIUS: f64 = 3.5;
 
-/// More stability-forced DOP853 steps than this per output interval make a model stiff.
-pub const STIFF_STEPS_PER_OUTPUT: f64 = 100.0;
+/// DOP853's accuracy-limited step is about this times rtol^(1/8) / ω_f (measured on the
+/// paper's example: 0.160 s at rtol 1e-9, ω_f = 1.005 rad/s).
+pub const DOP853_ACCURACY_STEP: f64 = 2.14;
+
+/// Kvaerno5's accuracy-limited step is about this times (rtol/100)^(1/5) / ω_f: its
+/// tolerances are tightened a hundred times (`integrate::bdf`), and its error per step
+/// grows like h⁵. The largest of the constants measured (the paper's example, 0.0403 s at
+/// rtol 1e-9: 6.4; with a spring of 5e16 N/m after its first millisecond: 5.3;
+/// `examples/large_boom.toml`: 1.3), so that the estimate is about the fewest steps.
+pub const KVAERNO5_ACCURACY_STEP: f64 = 6.4;
+
+/// Stability forcing DOP853 into more than this many times the steps accuracy needs makes a
+/// model stiff.
+pub const STIFF_RATIO: f64 = 100.0;
 
 /// Most Lanczos steps taken for the extreme eigenvalues.
 pub const LANCZOS_STEPS: usize = 60;
 
-/// The fastest rates of a system at q = 0.
+/// The fastest rates of a system at q = 0, and the rate its motion is followed at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeScales {
     /// Highest natural frequency of K v = ω² U v, rad/s (0 for a rigid system).
@@ -50,13 +79,23 @@ pub struct TimeScales {
     pub fastest_damping_1_s: f64,
     /// |ω(0)|, rad/s.
     pub spin_rad_s: f64,
+    /// The frequency of the initial internal motion: the larger of the Rayleigh quotients
+    /// √|qᵀKq / qᵀUq| of q(0) and of q̇(0), rad/s (0 when the coordinates start at rest at
+    /// q = 0).
+    pub initial_motion_rad_s: f64,
 }
 
 impl TimeScales {
-    /// The time scales of `system` from its U, Ṽ_{,rs} and D̃_{r,ṡ} at q = 0 and ω(0).
+    /// The time scales of `system` from its U, Ṽ_{,rs} and D̃_{r,ṡ} at q = 0, ω(0) and the
+    /// initial q, q̇.
     pub fn of(system: &System) -> TimeScales {
         let t = system.tilde();
         let spin_rad_s = system.omega0_rad_s().norm();
+        let k = symmetric_part(&t.forces.v_rs);
+        let initial_motion_rad_s = [system.q0(), system.q0_dot()]
+            .iter()
+            .map(|q| rayleigh_rate(&k, &t.u, q))
+            .fold(0.0, f64::max);
         let Some(chol) = t.u.clone().cholesky() else {
             // U is checked positive definite at load; without a factor there is no internal
             // time scale to report.
@@ -64,14 +103,15 @@ impl TimeScales {
                 fastest_mode_rad_s: 0.0,
                 fastest_damping_1_s: 0.0,
                 spin_rad_s,
+                initial_motion_rad_s,
             };
         };
-        let k = symmetric_part(&t.forces.v_rs);
         let c = -symmetric_part(&t.forces.d_rsdot);
         TimeScales {
             fastest_mode_rad_s: extreme_generalized(&k, &chol).sqrt(),
             fastest_damping_1_s: extreme_generalized(&c, &chol),
             spin_rad_s,
+            initial_motion_rad_s,
         }
     }
 
@@ -95,30 +135,100 @@ impl TimeScales {
         dt_s / self.explicit_step_limit_s()
     }
 
-    /// Whether the model is stiff at output interval `dt_s` (more than
-    /// [`STIFF_STEPS_PER_OUTPUT`] stability-forced DOP853 steps per interval).
-    pub fn is_stiff(&self, dt_s: f64) -> bool {
-        self.explicit_steps_per_output(dt_s) > STIFF_STEPS_PER_OUTPUT
+    /// The follow rate ω_f: the larger of the spin and the initial internal motion, rad/s.
+    pub fn follow_rate_rad_s(&self) -> f64 {
+        self.spin_rad_s.max(self.initial_motion_rad_s)
     }
 
-    /// One line saying the fastest time scale and what it costs DOP853 at `dt_s`, e.g.
-    /// "fastest rate 846 rad/s (mode 845 rad/s + spin 1.00 rad/s, 2π/rate = 0.00742 s): DOP853
-    /// is stable only for steps below 0.00414 s, 24.2 per 0.1 s output interval (stiff above
-    /// 100)".
-    pub fn reason(&self, dt_s: f64) -> String {
+    /// The step DOP853's accuracy alone asks for at `settings`' rtol, about
+    /// [`DOP853_ACCURACY_STEP`] · rtol^(1/8) / ω_f, at most t_end, s.
+    pub fn explicit_accuracy_step_s(&self, settings: &Integration) -> f64 {
+        accuracy_step(
+            DOP853_ACCURACY_STEP * settings.rtol.powf(1.0 / 8.0),
+            self.follow_rate_rad_s(),
+            settings.t_end_s,
+        )
+    }
+
+    /// The step Kvaerno5's accuracy asks for at `settings`' rtol, about
+    /// [`KVAERNO5_ACCURACY_STEP`] · (rtol/100)^(1/5) / ω_f, at most t_end, s.
+    pub fn implicit_accuracy_step_s(&self, settings: &Integration) -> f64 {
+        accuracy_step(
+            KVAERNO5_ACCURACY_STEP * (settings.rtol * 1e-2).powf(0.2),
+            self.follow_rate_rad_s(),
+            settings.t_end_s,
+        )
+    }
+
+    /// How many times the steps accuracy needs stability forces on DOP853: h_acc / h_stab
+    /// (0 for a rigid body at rest).
+    pub fn stiffness_ratio(&self, settings: &Integration) -> f64 {
+        let r = self.explicit_accuracy_step_s(settings) / self.explicit_step_limit_s();
+        if r.is_finite() {
+            r
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether the model is stiff at `settings`' tolerances and t_end (stability forcing
+    /// DOP853 into more than [`STIFF_RATIO`] times the steps accuracy needs).
+    pub fn is_stiff(&self, settings: &Integration) -> bool {
+        self.stiffness_ratio(settings) > STIFF_RATIO
+    }
+
+    /// About how many steps DOP853 takes to t_end: stability's or accuracy's, whichever
+    /// asks for more.
+    pub fn explicit_steps(&self, settings: &Integration) -> f64 {
+        let h = self
+            .explicit_step_limit_s()
+            .min(self.explicit_accuracy_step_s(settings));
+        finite_or_zero(settings.t_end_s / h)
+    }
+
+    /// About the fewest steps an L-stable method (Kvaerno5; ESDIRK34 takes more) takes to
+    /// t_end: accuracy's, which no mode bounds.
+    pub fn implicit_steps(&self, settings: &Integration) -> f64 {
+        finite_or_zero(settings.t_end_s / self.implicit_accuracy_step_s(settings))
+    }
+
+    /// One line saying the fastest time scale and what it costs DOP853 against what the
+    /// motion needs, e.g. "fastest rate 2.07 1/s (damping, 2π/rate = 3.04 s): DOP853 is
+    /// stable only for steps below 1.69 s (0.591 per 1 s output interval); accuracy at rtol
+    /// 1e-9 asks for steps of about 0.155 s (following 1.02 rad/s, the initial motion): 0.0914
+    /// times as many (stiff above 100)".
+    pub fn reason(&self, settings: &Integration) -> String {
         let rate = self.fastest_rate_1_s();
         if !(rate.is_finite() && rate > 0.0) {
             return self.rate_text();
         }
+        let dt_s = settings.dt_s;
         format!(
-            "{}: DOP853 is stable only for steps below {} s, {} per {} s output interval \
-             (stiff above {})",
+            "{}: DOP853 is stable only for steps below {} s ({} per {} s output interval); \
+             accuracy at rtol {} asks for steps of about {} s ({}): stability forces {} times \
+             as many (stiff above {})",
             self.rate_text(),
             sig3(self.explicit_step_limit_s()),
             sig3(self.explicit_steps_per_output(dt_s)),
             dt_s,
-            STIFF_STEPS_PER_OUTPUT
+            crate::units::num(settings.rtol, 3),
+            sig3(self.explicit_accuracy_step_s(settings)),
+            self.follow_text(),
+            sig3(self.stiffness_ratio(settings)),
+            STIFF_RATIO
         )
+    }
+
+    /// What the follow rate comes from, e.g. "following the spin 1.00 rad/s".
+    pub fn follow_text(&self) -> String {
+        let rate = self.follow_rate_rad_s();
+        if rate == 0.0 {
+            "nothing turns or moves at t = 0: the whole run".to_string()
+        } else if self.initial_motion_rad_s > self.spin_rad_s {
+            format!("following the initial motion of q at {} rad/s", sig3(rate))
+        } else {
+            format!("following the spin {} rad/s", sig3(rate))
+        }
     }
 
     /// The fastest rate, what it comes from and its period, e.g. "fastest rate 846 rad/s
@@ -142,6 +252,34 @@ impl TimeScales {
         };
         format!("{what}, 2π/rate = {} s)", sig3(self.fastest_period_s()))
     }
+}
+
+/// `constant / rate_rad_s`, at most `t_end_s` (the whole run when nothing moves).
+fn accuracy_step(constant: f64, rate_rad_s: f64, t_end_s: f64) -> f64 {
+    let h = constant / rate_rad_s;
+    if h.is_finite() {
+        h.min(t_end_s)
+    } else {
+        t_end_s
+    }
+}
+
+fn finite_or_zero(x: f64) -> f64 {
+    if x.is_finite() {
+        x
+    } else {
+        0.0
+    }
+}
+
+/// √|qᵀKq / qᵀUq|, rad/s, 0 for q = 0 (or a quotient that is not finite).
+fn rayleigh_rate(k: &DMatrix<f64>, u: &DMatrix<f64>, q: &[f64]) -> f64 {
+    if q.len() != k.nrows() || q.len() != u.nrows() || q.iter().all(|&x| x == 0.0) {
+        return 0.0;
+    }
+    let q = DVector::from_column_slice(q);
+    let rate = ((k * &q).dot(&q) / (u * &q).dot(&q)).abs().sqrt();
+    finite_or_zero(rate)
 }
 
 /// A number with three significant digits, in plain or scientific notation.

@@ -1,18 +1,24 @@
 //! The work a run will take, estimated before it starts: rows (and the table's size on
-//! disk) from t_end and dt, and the fewest steps the method the run uses
-//! ([`crate::integrate::choose`]) can take, from the model's fastest time scale
-//! ([`crate::time_scales`]): DOP853's (and BDF's, whose steps a lightly damped fast mode
-//! bounds as well) from its stability limit; for an L-stable method (ESDIRK34, Kvaerno5),
-//! which no mode limits, one step per radian the body turns (spin · t_end): no method
-//! follows the motion with fewer (Kvaerno5 takes about 30 a radian on
-//! `examples/large_boom.toml`). So a stiff run "auto" hands to Kvaerno5 is not refused for
-//! steps it will not take, while a run of 10¹² s still is. An absurd run is refused with the
-//! numbers unless the user insists (`--force`).
+//! disk) from t_end and dt, and about the fewest steps the method the run uses
+//! ([`crate::integrate::choose`]) will take, from the model's time scales
+//! ([`crate::time_scales`]): DOP853's from its stability limit or from the steps its
+//! accuracy needs to follow the motion (whichever asks for more; the accuracy constant
+//! measured on the paper's example); BDF's from the stability limit (a lightly damped
+//! fast mode bounds its steps as well); an L-stable method's (ESDIRK34, Kvaerno5), which
+//! no mode limits, from Kvaerno5's accuracy steps at the follow rate (the constant the
+//! largest of those measured on the paper's example, the stiff spring of 5e16 N/m and
+//! `examples/large_boom.toml`, so about the fewest; ESDIRK34 takes more). So a stiff run
+//! "auto" hands to Kvaerno5 is not refused for steps it will not take, while a run of 10¹² s
+//! still is, and the paper's example over 2·10⁷ s is refused for the 1.3·10⁸ steps DOP853's
+//! accuracy needs. An absurd run is refused with the numbers unless the user insists
+//! (`--force`).
 //!
 //! Policy (docs/output.md): a run is refused before any work when it would write more
-//! than [`MAX_ROWS`] rows, or when the fewest steps of its method (above) are more than
-//! [`MAX_STEPS`] (the step budget, [`crate::integrate::DEFAULT_MAX_STEPS`]). With
-//! `--force` both limits and the step budget are lifted. The
+//! than [`MAX_ROWS`] rows, when the steps of its method (above) are more than
+//! [`MAX_STEPS`] (the step budget, [`crate::integrate::DEFAULT_MAX_STEPS`]), or when its
+//! model runs away from q = 0 ([`crate::equilibrium`]: a negative spring or a dissipation
+//! that adds energy over more than 20 e-foldings, a force at q = 0 nothing holds). With
+//! `--force` all of these and the step budget are lifted. The
 //! settings' own hard limit, [`crate::integrate::MAX_GRID_ROWS`], holds even then.
 //!
 //! A sweep ([`SweepEstimate`]) is refused before any case runs when one case would be
@@ -21,7 +27,7 @@
 //! than [`MAX_SWEEP_ROWS`] rows or take more than [`MAX_SWEEP_STEPS`] steps; `--force`
 //! lifts these too. Each case also checks its own estimate when it starts.
 
-use crate::equilibrium::{Divergence, MAX_E_FOLDINGS};
+use crate::equilibrium::{Antidamping, Divergence, Runaway, MAX_E_FOLDINGS};
 use crate::integrate::{Integration, DEFAULT_MAX_STEPS};
 use crate::model::System;
 use crate::time_scales::TimeScales;
@@ -52,13 +58,18 @@ pub struct Estimate {
     pub rows: u64,
     /// Size of the table, bytes (about).
     pub table_bytes: f64,
-    /// Fewest steps the run's method can take: t_end / (3.5 / λ_fast) for DOP853 and BDF
-    /// (stability), spin · t_end for an L-stable method (one step per radian turned).
+    /// About the fewest steps the run's method takes: for DOP853 t_end over the shorter of
+    /// its stability limit and its accuracy step, for BDF over the stability limit, for an
+    /// L-stable method over Kvaerno5's accuracy step ([`TimeScales`]).
     pub min_steps: f64,
     /// The model's time scales.
     pub scales: TimeScales,
     /// How q diverges from q = 0, if V has no minimum there ([`crate::equilibrium`]).
     pub divergence: Option<Divergence>,
+    /// A force at q = 0 that no stiffness holds, if any ([`crate::equilibrium::Runaway`]).
+    pub runaway: Option<Runaway>,
+    /// A dissipation that adds energy, if any ([`crate::equilibrium::Antidamping`]).
+    pub antidamping: Option<Antidamping>,
 }
 
 /// Why a run is refused before it starts.
@@ -79,8 +90,7 @@ pub enum WorkError {
     /// Too many steps.
     #[error(
         "the run would take at least {min_steps:.2e} integrator steps, more than the budget of \
-         {budget:.0e}: {reason}. A larger dt does not help; soften the model or shorten t_end, \
-         or insist with --force",
+         {budget:.0e}: {reason}. A larger dt does not help; {advice}, or insist with --force",
         budget = MAX_STEPS as f64
     )]
     TooManySteps {
@@ -88,6 +98,15 @@ pub enum WorkError {
         min_steps: f64,
         /// The time scale that forces them.
         reason: String,
+        /// What would help: a softer model or an L-stable method when stability sets the
+        /// steps, a shorter run or a looser rtol when accuracy does.
+        advice: String,
+    },
+    /// A force at q = 0 that nothing holds: q runs away ([`crate::equilibrium::Runaway`]).
+    #[error("{message}")]
+    RunsAway {
+        /// The finding and the advice.
+        message: String,
     },
     /// V has no minimum at q = 0 and q would diverge absurdly far over t_end.
     #[error(
@@ -227,23 +246,16 @@ impl SweepEstimate {
     }
 }
 
-/// Whether the method a run with `settings` uses is L-stable (no mode limits its steps).
-fn l_stable(settings: &Integration, scales: &TimeScales) -> bool {
-    crate::integrate::choose(settings, scales)
-        .method
-        .is_l_stable()
-}
-
 impl Estimate {
     /// The estimate for `system` integrated with `settings`.
     pub fn of(system: &System, settings: &Integration) -> Estimate {
         let scales = TimeScales::of(system);
         let columns = 11 + 2 * system.coordinates().len();
         let rows = settings.rows();
-        let min_steps = if l_stable(settings, &scales) {
-            settings.t_end_s * scales.spin_rad_s
-        } else {
-            settings.t_end_s / scales.explicit_step_limit_s()
+        let min_steps = match crate::integrate::choose(settings, &scales).method {
+            m if m.is_l_stable() => scales.implicit_steps(settings),
+            crate::integrate::Method::Bdf => settings.t_end_s / scales.explicit_step_limit_s(),
+            _ => scales.explicit_steps(settings),
         };
         Estimate {
             rows,
@@ -255,6 +267,8 @@ impl Estimate {
             },
             scales,
             divergence: Divergence::of(system),
+            runaway: Runaway::of(system),
+            antidamping: Antidamping::of(system),
         }
     }
 
@@ -273,6 +287,21 @@ impl Estimate {
                 advice: d.advice(),
             });
         }
+        if let Some(a) = self
+            .antidamping
+            .as_ref()
+            .filter(|a| a.is_absurd(settings.t_end_s))
+        {
+            return Err(WorkError::Diverges {
+                finding: a.finding(settings.t_end_s),
+                advice: a.advice(),
+            });
+        }
+        if let Some(r) = &self.runaway {
+            return Err(WorkError::RunsAway {
+                message: r.message(settings.t_end_s),
+            });
+        }
         if self.rows > MAX_ROWS {
             return Err(WorkError::TooManyRows {
                 rows: self.rows,
@@ -283,34 +312,73 @@ impl Estimate {
             return Err(WorkError::TooManySteps {
                 min_steps: self.min_steps,
                 reason: self.steps_reason(settings),
+                advice: self.steps_advice(settings),
             });
         }
         Ok(())
     }
 
-    /// What sets [`Estimate::min_steps`] for the method the run uses: the fastest time
-    /// scale against DOP853's stability (and BDF's), or the spin for an L-stable method.
-    pub fn steps_reason(&self, settings: &Integration) -> String {
-        if l_stable(settings, &self.scales) {
-            format!(
-                "{} takes at least one step per radian the body turns, at {} rad/s",
-                crate::integrate::choose(settings, &self.scales).method,
-                crate::units::num(self.scales.spin_rad_s, 3)
-            )
-        } else {
-            self.scales.reason(settings.dt_s)
+    /// Whether stability (a fast mode), not accuracy, sets the steps of the run's method.
+    fn stability_bound(&self, settings: &Integration) -> bool {
+        match crate::integrate::choose(settings, &self.scales).method {
+            m if m.is_l_stable() => false,
+            crate::integrate::Method::Bdf => true,
+            _ => {
+                self.scales.explicit_step_limit_s()
+                    < self.scales.explicit_accuracy_step_s(settings)
+            }
         }
     }
 
-    /// The warning for a run that diverges from q = 0 but not absurdly (refused ones are
-    /// [`WorkError::Diverges`]), if any.
+    /// What would lower [`Estimate::min_steps`] for the run's method.
+    fn steps_advice(&self, settings: &Integration) -> String {
+        if self.stability_bound(settings) {
+            "the fastest mode sets the steps: soften the model (a softer spring, a heavier \
+             body, a weaker damper), take --method kvaerno5 (no mode limits it), or shorten \
+             t_end"
+                .to_string()
+        } else {
+            "the motion itself needs these steps at this rtol: shorten t_end or loosen rtol"
+                .to_string()
+        }
+    }
+
+    /// What sets [`Estimate::min_steps`] for the method the run uses: the fastest time
+    /// scale against DOP853's stability and accuracy (and BDF's), or Kvaerno5's accuracy
+    /// step at the follow rate for an L-stable method.
+    pub fn steps_reason(&self, settings: &Integration) -> String {
+        let method = crate::integrate::choose(settings, &self.scales).method;
+        if method.is_l_stable() {
+            format!(
+                "{method} takes steps of about {} s at rtol {} ({}), or shorter",
+                crate::time_scales::sig3(self.scales.implicit_accuracy_step_s(settings)),
+                crate::units::num(settings.rtol, 3),
+                self.scales.follow_text()
+            )
+        } else {
+            self.scales.reason(settings)
+        }
+    }
+
+    /// The warning for a run that diverges from q = 0 or gains energy, but not absurdly
+    /// (refused ones are [`WorkError::Diverges`]), if any.
     pub fn warning(&self, settings: &Integration) -> Option<String> {
-        let d = self.divergence.as_ref()?;
-        Some(format!(
-            "{}; the table shows the divergence (check the signs in `potential` if it was not \
-             meant)",
-            d.finding(settings.t_end_s)
-        ))
+        let mut found = Vec::new();
+        if let Some(d) = &self.divergence {
+            found.push(format!(
+                "{}; the table shows the divergence (check the signs in `potential` if it was \
+                 not meant)",
+                d.finding(settings.t_end_s)
+            ));
+        }
+        if let Some(a) = &self.antidamping {
+            found.push(format!(
+                "{}; the table shows the growth (check the signs in `dissipation` if it was \
+                 not meant)",
+                a.finding(settings.t_end_s)
+            ));
+        }
+        (!found.is_empty()).then(|| found.join("\n"))
     }
 
     /// The step budget of a run: [`DEFAULT_MAX_STEPS`], or none if `force`.

@@ -35,8 +35,8 @@
 //! solve (a stopped run's evaluations fail at once, and the step with them, so a signal acts
 //! within one evaluation, not after a whole step with its Jacobian and LU); and the step budget `max_steps` (accepted + rejected steps, rejected = error-test and
 //! Newton failures), with DOP853's projection ([`IntegrationFailure::StepsTooSmall`]) made
-//! only after a tenth of the budget ([`projection_min_steps`]: a stiff start is a
-//! transient for an implicit method).
+//! from the pace after the start, from 200,000 steps on ([`projection_min_steps`]: a stiff
+//! start is a transient for an implicit method).
 
 use super::newton::SecondOrderLu;
 use super::{Control, Flow, Integration, OnGrid, Stats};
@@ -239,6 +239,7 @@ where
     let mut y_k = FaerVec::zeros(dim, Default::default());
     let mut buffer = vec![0.0; dim];
     let mut k = 1_usize;
+    let mut pace = super::Pace::default();
     let counts = |solver: &S, stats: &mut Stats| {
         let s = solver.get_statistics();
         stats.accepted_steps = s.number_of_steps as u64;
@@ -302,7 +303,8 @@ where
             ));
         }
         let min_steps = projection_min_steps(control.max_steps);
-        if let Some(f) = super::dop853::too_small(steps, t, settings, control.max_steps, min_steps)
+        if let Some(f) =
+            super::dop853::too_small(steps, t, settings, control.max_steps, min_steps, &mut pace)
         {
             return Err(plain(t, f));
         }
@@ -310,16 +312,19 @@ where
 }
 
 /// Steps an implicit run takes before its pace is projected to t_end
-/// ([`IntegrationFailure::StepsTooSmall`]): a tenth of its budget, not DOP853's
+/// ([`IntegrationFailure::StepsTooSmall`]): [`super::IMPLICIT_PROJECTION_MIN_STEPS`] (a
+/// smaller budget, a five-hundredth of it), not DOP853's
 /// [`super::dop853::PROJECTION_MIN_STEPS`]. An explicit method's pace is set by the fastest
-/// mode from the first step to the last; an implicit one's is not, but while a stiff mode
+/// mode from the first step to the last; an implicit one's is not: while a stiff mode
 /// excited at t = 0 decays, its steps resolve it, and then grow by orders of magnitude. On
 /// the paper's example with a spring of 5e16 N/m (3.1e7 rad/s) Kvaerno5 takes 37,500 steps
-/// in the first millisecond and then about 30 a second, ESDIRK34 2.3 million in the first
-/// 10 ms and then few (measured): projected after 20,000 steps, both would be stopped at
-/// t ≈ 0.4 ms although they end well within the budget.
+/// in the first millisecond and then about 30 a second (measured). The projection takes the
+/// pace over the later half of the time reached ([`super::Pace`]), so such a start counts
+/// only while it lasts.
 fn projection_min_steps(budget: u64) -> u64 {
-    (budget / 10).max(super::dop853::PROJECTION_MIN_STEPS)
+    (budget / 500)
+        .min(super::IMPLICIT_PROJECTION_MIN_STEPS)
+        .max(super::dop853::PROJECTION_MIN_STEPS)
 }
 
 /// A failure of an implicit solver at `t_s`, in sam's terms where there are some.

@@ -161,6 +161,7 @@ where
     let mut y = y0;
     let mut h0 = 0.0; // first step of a window; 0 lets the solver choose
     let mut k0 = 0; // row index at the start of the window
+    let mut pace = super::Pace::default();
     loop {
         let k1 = (k0 + window).min(last);
         let t0 = k0 as f64 * dt;
@@ -245,7 +246,9 @@ where
                             },
                         ));
                     }
-                    if let Some(f) = too_small(steps, x, settings, budget, PROJECTION_MIN_STEPS) {
+                    if let Some(f) =
+                        too_small(steps, x, settings, budget, PROJECTION_MIN_STEPS, &mut pace)
+                    {
                         return Err(failure(x, f));
                     }
                 }
@@ -281,8 +284,8 @@ where
     }
 }
 
-/// A run that, at the pace of its `steps` so far up to `t_s`, would need more than
-/// `budget` steps to reach t_end; not judged before `min_steps` steps
+/// A run that, at its recent pace ([`super::Pace`], which this records), would need more
+/// than `budget` steps to reach t_end; not judged before `min_steps` steps
 /// ([`PROJECTION_MIN_STEPS`] for DOP853).
 pub(super) fn too_small(
     steps: u64,
@@ -290,11 +293,16 @@ pub(super) fn too_small(
     settings: &Integration,
     budget: u64,
     min_steps: u64,
+    pace: &mut super::Pace,
 ) -> Option<IntegrationFailure> {
-    if steps < min_steps || budget == u64::MAX {
+    if budget == u64::MAX {
         return None;
     }
-    let projected = steps as f64 * settings.t_end_s / t_s.max(f64::MIN_POSITIVE);
+    pace.record(t_s, steps);
+    if steps < min_steps {
+        return None;
+    }
+    let projected = pace.projected(t_s, steps, settings.t_end_s);
     (projected > budget as f64).then(|| IntegrationFailure::StepsTooSmall {
         mean_step_s: t_s / steps as f64,
         dt_s: settings.dt_s,

@@ -57,10 +57,9 @@ impl fmt::Display for IntegrationFailure {
             } => write!(
                 f,
                 "the step budget of {steps} steps is spent; the steps average {mean_step_s:.3e} s \
-                 against an output interval of {dt_s} s.\nSomething in the model is fast (a \
-                 stiff spring, a light body, a strong damper) or the tolerances are tight; a \
-                 larger dt does not help.\nShorten t_end, soften the model, loosen rtol, or \
-                 insist with --force"
+                 against an output interval of {dt_s} s; a larger dt does not help (the steps \
+                 are set by the model and the tolerances, not by dt).\nShorten t_end, loosen \
+                 rtol, change the method or the model as said below, or insist with --force"
             ),
             IntegrationFailure::StepsTooSmall {
                 mean_step_s,
@@ -69,11 +68,11 @@ impl fmt::Display for IntegrationFailure {
                 budget,
             } => write!(
                 f,
-                "at its mean step so far, {mean_step_s:.3e} s (output interval {dt_s} s), the \
-                 run would need about {projected_steps:.3e} steps to reach t_end, more than \
-                 the budget of {budget:.3e}.\nSteps much shorter than dt mean that something \
-                 in the model is fast (a stiff spring, a light body, a strong damper); a larger \
-                 dt does not help.\nSoften the model or shorten t_end, or insist with --force",
+                "at its pace so far (mean step {mean_step_s:.3e} s, output interval {dt_s} s) \
+                 the run would need about {projected_steps:.3e} steps to reach t_end, more than \
+                 the budget of {budget:.3e}; a larger dt does not help (the steps are set by \
+                 the model and the tolerances, not by dt).\nShorten t_end, loosen rtol, change \
+                 the method or the model as said below, or insist with --force",
                 budget = *budget as f64
             ),
             IntegrationFailure::StepSizeUnderflow => write!(

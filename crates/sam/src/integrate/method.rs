@@ -1,10 +1,11 @@
 //! Which integration method a run uses: `integration.method = "auto" | "dop853" | "bdf" |
 //! "esdirk34" | "kvaerno5"`, and the rule by which "auto" chooses.
 //!
-//! "auto" picks Kvaerno5 when the model is stiff at the output interval asked for: when
-//! DOP853's stability limit h ≤ 3.5 / λ_fast forces more than 100 steps into each output
-//! interval dt ([`crate::time_scales`], where the rule and its reasoning are stated), and
-//! DOP853 otherwise. Of the implicit methods the ESDIRKs are the stiff choice because they
+//! "auto" picks Kvaerno5 when the model is stiff: when DOP853's stability limit
+//! h ≤ 3.5 / λ_fast forces it into more than 100 times the steps its accuracy needs to follow
+//! the motion at the run's rtol ([`crate::time_scales`], where the rule, its constants and
+//! their measurements are stated), and DOP853 otherwise. The output interval dt plays no
+//! part: it changes no step. Of the implicit methods the ESDIRKs are the stiff choice because they
 //! are A- and L-stable: a lightly damped structural mode (damping ratio ζ = 0.01 puts its
 //! rate 89.4° from the negative real axis) is damped at any step, while BDF of orders 3–5 is
 //! stable only within 86°, 73° and 52° of that axis, so its steps stay near 1/ω_max as an
@@ -14,8 +15,9 @@
 //! contract needs it takes far fewer steps than ESDIRK34 (order 3): on the same boom over
 //! 100 s at rtol 1e-6, atol 1e-8, 1,492 steps against 15,389, with α within 3.2·10⁻⁷° and
 //! 6.1·10⁻⁷° of DOP853 at rtol 1e-12 ([`super::bdf`]). Every shipped example but the large
-//! boom is far below the stiffness line (the paper's example: 0.6 stability-forced steps per
-//! interval; the 10-element spinning booms: 24), so "auto" changes nothing for them.
+//! boom is far below the stiffness line (the paper's example: stability asks for 0.09 times
+//! the steps accuracy needs, at any dt; the 10-element spinning booms: 28 times), so "auto"
+//! changes nothing for them; the 500-element boom of `examples/large_boom.toml` is far above it.
 
 use super::Integration;
 use crate::time_scales::TimeScales;
@@ -24,7 +26,7 @@ use std::fmt;
 /// An integration method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
-    /// DOP853 unless the model is stiff at the output interval, then Kvaerno5.
+    /// DOP853 unless the model is stiff ([`crate::time_scales`]), then Kvaerno5.
     #[default]
     Auto,
     /// Dormand–Prince 8(5,3), explicit ([`super::dop853`]).
@@ -97,8 +99,10 @@ impl fmt::Display for Method {
 pub struct Choice {
     /// A method other than [`Method::Auto`].
     pub method: Method,
-    /// Why, e.g. "auto, not stiff: fastest rate 846 rad/s (…): DOP853 is stable only for steps below
-    /// 0.00414 s, 24.2 per 0.1 s output interval (stiff above 100)".
+    /// Why, e.g. "auto, not stiff: fastest rate 846 rad/s (…): DOP853 is stable only for steps
+    /// below 0.00414 s (24.2 per 0.1 s output interval); accuracy at rtol 1e-10 asks for steps
+    /// of about 0.119 s (following the spin 1.00 rad/s): stability forces 28.8 times as many
+    /// (stiff above 100)".
     pub reason: String,
 }
 
@@ -109,12 +113,11 @@ impl fmt::Display for Choice {
 }
 
 /// The method of `settings` for a model with time scales `scales`: "auto" resolved by the
-/// stiffness rule at the output interval.
+/// stiffness rule at the settings' tolerances and t_end.
 pub fn choose(settings: &Integration, scales: &TimeScales) -> Choice {
-    let dt_s = settings.dt_s;
     match settings.method {
         Method::Auto => {
-            let method = if scales.is_stiff(dt_s) {
+            let method = if scales.is_stiff(settings) {
                 Method::Kvaerno5
             } else {
                 Method::Dop853
@@ -126,12 +129,12 @@ pub fn choose(settings: &Integration, scales: &TimeScales) -> Choice {
             };
             Choice {
                 method,
-                reason: format!("auto, {verdict}: {}", scales.reason(dt_s)),
+                reason: format!("auto, {verdict}: {}", scales.reason(settings)),
             }
         }
         m => Choice {
             method: m,
-            reason: format!("asked for; {}", scales.reason(dt_s)),
+            reason: format!("asked for; {}", scales.reason(settings)),
         },
     }
 }

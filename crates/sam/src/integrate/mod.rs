@@ -18,8 +18,11 @@
 //! each [`Row`] on as it is known; [`drive`] hands on the raw state.
 //!
 //! Every run is bounded by [`Control::max_steps`]: a run that spends it, or whose steps
-//! are so small that it would (projected from the steps so far), stops with an
-//! [`IntegrationFailure`] that says so.
+//! are so small that it would, stops with an [`IntegrationFailure`] that says so. The
+//! projection ([`Pace`]) takes the pace over the later half of the time reached so far, so
+//! that a burst of short steps at the start (a stiff mode excited at t = 0, which an
+//! L-stable method resolves and then steps over) counts only while it lasts; DOP853 is
+//! judged from 20,000 steps on, the implicit methods from [`IMPLICIT_PROJECTION_MIN_STEPS`].
 
 mod band_lu;
 mod bdf;
@@ -234,6 +237,46 @@ pub enum Flow {
 /// example needs (the paper's example takes about 10⁴), few enough that a run which
 /// cannot finish stops within minutes instead of spinning for ever.
 pub const DEFAULT_MAX_STEPS: u64 = 100_000_000;
+
+/// Steps an implicit run takes before its pace is projected to t_end: the stiff start of
+/// the paper's example with a spring of 5e16 N/m takes Kvaerno5 about 37,500 steps in its
+/// first millisecond, then about 30 a second; beyond 200,000 steps a run at the default
+/// budget has spent a five-hundredth of it (about 20 s of a small model's Kvaerno5 steps).
+pub const IMPLICIT_PROJECTION_MIN_STEPS: u64 = 200_000;
+
+/// Steps between two samples of a run's pace.
+const PACE_SAMPLE_STEPS: u64 = 1000;
+
+/// A run's pace, sampled every [`PACE_SAMPLE_STEPS`] steps as it goes (at most
+/// budget / 1000 samples: 1.6 MB at the default budget; none without a budget).
+#[derive(Debug, Default)]
+pub(crate) struct Pace {
+    /// (time reached, steps taken) at each sample.
+    samples: Vec<(f64, u64)>,
+}
+
+impl Pace {
+    /// Records the time `t_s` reached after `steps` steps (kept every
+    /// [`PACE_SAMPLE_STEPS`] steps).
+    pub(crate) fn record(&mut self, t_s: f64, steps: u64) {
+        if self
+            .samples
+            .last()
+            .is_none_or(|&(_, s)| steps >= s + PACE_SAMPLE_STEPS)
+        {
+            self.samples.push((t_s, steps));
+        }
+    }
+
+    /// The steps the run would take to `t_end_s`: `steps` so far plus the rest at the pace
+    /// over the later half of the time reached (from the last sample at or before t/2).
+    pub(crate) fn projected(&self, t_s: f64, steps: u64, t_end_s: f64) -> f64 {
+        let i = self.samples.partition_point(|&(t, _)| t <= 0.5 * t_s);
+        let (t_a, steps_a) = if i == 0 { (0.0, 0) } else { self.samples[i - 1] };
+        let pace = steps.saturating_sub(steps_a) as f64 / (t_s - t_a).max(f64::MIN_POSITIVE);
+        steps as f64 + pace * (t_end_s - t_s).max(0.0)
+    }
+}
 
 /// Never asked to stop.
 fn never() -> bool {
