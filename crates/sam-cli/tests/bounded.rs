@@ -70,19 +70,15 @@ fn err_very_long_run_with_coarse_dt_is_refused_with_its_step_count() {
     variant(dir.path(), "p.toml", "t_end = 2000.0 ", "t_end = 1e12 ");
     let err = refused(dir.path(), "p.toml", &["--dt", "1e6", "--method", "dop853"]);
     assert!(
-        err.contains("the run would take at least 5.91e11 integrator steps")
+        err.contains("the run would take at least 6.26e12 integrator steps")
             && err.contains("per 1000000 s output interval")
             && err.contains("shorten t_end"),
         "{err}"
     );
-    // Stiff at that interval, "auto" takes Kvaerno5: refused for the spin it must follow.
-    let err = refused(dir.path(), "p.toml", &["--dt", "1e6"]);
-    assert!(
-        err.contains("the run would take at least 1.00e12 integrator steps")
-            && err.contains("one step per radian the body turns")
-            && err.contains("shorten t_end"),
-        "{err}"
-    );
+    // The paper's example is not stiff at any dt: "auto" takes DOP853 too (it took Kvaerno5,
+    // "stiff at that interval"), refused for the steps its accuracy needs.
+    let auto = refused(dir.path(), "p.toml", &["--dt", "1e6"]);
+    assert_eq!(auto, err);
 }
 
 #[test]
@@ -261,4 +257,128 @@ fn regress_stiff_spring_runs_with_the_l_stable_method_auto_takes() {
     assert!(stdout.contains("kvaerno5 (auto, stiff"), "{stdout}");
     let table = std::fs::read_to_string(dir.path().join("out.csv")).expect("table");
     assert_eq!(table.lines().count(), 22, "header and rows t = 0..20 s");
+}
+
+/// The reviewer's D3: a potential with a slope at q = 0 that no spring resists
+/// (`sigma*x`) and a "damper" that adds energy (`+mu*x_dot`) were "OK: ready"; run then
+/// ground for 116 s and 3.4 s and blamed "a stiff spring, a light body, a strong damper".
+/// check is NOT READY and run refuses before any work, naming the field and the value.
+#[test]
+fn err_a_runaway_that_is_no_negative_spring_is_refused_by_check_and_run() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(
+        dir.path(),
+        "slope.toml",
+        "potential = \"sigma*x^2/2\"",
+        "potential = \"sigma*x\"",
+    );
+    variant(
+        dir.path(),
+        "anti.toml",
+        "dissipation = \"-mu*x_dot\"",
+        "dissipation = \"+mu*x_dot\"",
+    );
+    let cases: [(&str, &[&str]); 2] = [
+        (
+            "slope.toml",
+            &[
+                "the potential V (forces.potential) has no equilibrium at q = 0",
+                "Ṽ_,x(0) = 52.75 N, but nothing holds x (Ṽ_,xx = 0 N/m)",
+                "x about 2.07e6 m by t_end = 2000 s",
+                "or insist with --force",
+            ],
+        ),
+        (
+            "anti.toml",
+            &[
+                "the dissipation of `x` (coordinates[1] (x).dissipation) adds energy",
+                "eigenvalue σ = -2.069 1/s < 0",
+                "(−D̃_x,x_dot = -105.5 N s/m)",
+                "exp(t / 0.4833 s)",
+                "D_r = -c·q_dot with c > 0",
+            ],
+        ),
+    ];
+    for (name, parts) in cases {
+        let out = sam(&["check", "-q", name], dir.path());
+        let stdout = text(&out.stdout);
+        assert_eq!(out.status.code(), Some(1), "{name}: {stdout}");
+        assert!(stdout.starts_with("check            NOT READY"), "{stdout}");
+        let err = refused(dir.path(), name, &[]);
+        for part in parts {
+            assert!(err.contains(part), "{name}: {part}: {err}");
+        }
+        assert!(
+            !err.contains("integration stopped") && !err.contains("a stiff spring"),
+            "{err}"
+        );
+        // --force insists.
+        let out = sam(
+            &["run", name, "-q", "--force", "--t-end", "1", "-o", "forced.csv"],
+            dir.path(),
+        );
+        assert!(out.status.success(), "{name}: {}", text(&out.stderr));
+    }
+}
+
+/// The reviewer's D8: masses of 1e-300 kg make the fastest period 1.3e-302 s; check said
+/// OK, then Kvaerno5 failed at t = 0 and the advice sent the user to DOP853 (1e305 steps).
+/// check and run now refuse it before any work, saying that no method follows that period.
+#[test]
+fn err_absurdly_light_masses_are_refused_before_work() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let source = std::fs::read_to_string(example("nutation_damper.toml")).expect("example");
+    let tiny = source
+        .replace("m_W = 5274.824 ", "m_W = 1e-300 ")
+        .replace("m_P = 52.748 ", "m_P = 1e-300 ");
+    std::fs::write(dir.path().join("tiny.toml"), tiny).expect("write");
+    let out = sam(&["check", "-q", "tiny.toml"], dir.path());
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stdout));
+    let err = refused(dir.path(), "tiny.toml", &[]);
+    for part in [
+        "2π/rate = 1.34e-302 s",
+        "shorter than double precision resolves the time over t_end = 2000 s",
+        "a near-zero mass?",
+    ] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    assert!(!err.contains("--method dop853"), "{err}");
+}
+
+/// The reviewer's D8: `--atol 1e300` ran until the state overflowed and was blamed on "an
+/// unstable spring"; it is refused naming the tolerance.
+#[test]
+fn err_a_huge_atol_is_refused_naming_the_tolerance() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = example("nutation_damper.toml");
+    let file = file.to_str().expect("utf-8 path");
+    let out = sam(&["run", file, "-q", "--atol", "1e300", "-o", "o.csv"], dir.path());
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--atol must be at most 1e-2, found 1e300") && !err.contains("spring"),
+        "{err}"
+    );
+}
+
+/// The reviewer's D8: ω(0) = 0 and q at rest: H = 0 throughout, and the summary said
+/// "|H_lin| drifted by 100.00 %" (0/0). The drift is absolute then, and no warning.
+#[test]
+fn regress_a_body_at_rest_reports_an_absolute_h_drift() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    variant(
+        dir.path(),
+        "still.toml",
+        "omega = [1.0, 0.1, 0.0]",
+        "omega = [0, 0, 0]",
+    );
+    let out = sam(&["run", "still.toml", "-o", "still.csv"], dir.path());
+    let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stdout.contains("drift |H_lin|    0 N m s (absolute: H_lin(0) = 0"),
+        "{stdout}"
+    );
+    assert!(!stderr.contains("drifted"), "{stderr}");
+    assert!(stdout.contains("method           dop853 (auto, not stiff"), "{stdout}");
 }

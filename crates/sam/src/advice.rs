@@ -49,7 +49,8 @@ pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integ
     let mut lines = Vec::new();
     match method {
         Method::Dop853 | Method::Auto => {
-            lines.push(format!("The model's {}", scales.reason(settings)));
+            lines.push(format!("The model's {}", scales.stability_text(settings)));
+            lines.push(format!("Its {}", scales.accuracy_text(settings)));
             let mut held = false;
             if let Some(m) = mean_step_s {
                 held = m >= HELD_BY_MODE * scales.explicit_step_limit_s();
@@ -109,6 +110,9 @@ pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integ
                 lines.push(format!(
                     "The method {method} is L-stable, so no mode limits its steps"
                 ));
+                if matches!(failure, IntegrationFailure::NewtonFailed) {
+                    lines.push(explicit_alternative(scales, settings));
+                }
                 return lines.join(".\n");
             }
             let mean = mean_step_s.map_or(String::new(), |m| format!(" (mean {} s)", sig3(m)));
@@ -122,30 +126,43 @@ pub fn after(failure: &IntegrationFailure, scales: &TimeScales, settings: &Integ
                  are tight"
                     .to_string(),
             );
-            let dop853_steps = scales.explicit_steps(settings);
             lines.push(if scales.is_stiff(settings) {
                 "Start the fast coordinates nearer rest, loosen rtol and atol, or soften the \
                  model"
                     .to_string()
-            } else if dop853_steps > crate::work::MAX_STEPS as f64 {
-                // DOP853 would not do better: say so rather than send the user to it.
-                format!(
-                    "DOP853 is no way out: it would take about {} steps to t_end (stable only \
-                     below {} s), more than the budget of {:.0e}; check the model's masses and \
-                     stiffnesses, or shorten t_end",
-                    sig3(dop853_steps),
-                    sig3(scales.explicit_step_limit_s()),
-                    crate::work::MAX_STEPS as f64
-                )
             } else {
-                format!(
-                    "The model is not stiff (stability asks DOP853 for {} times the steps its \
-                     accuracy needs, stiff above {}): --method dop853 suits it better",
-                    sig3(scales.stiffness_ratio(settings)),
-                    crate::time_scales::STIFF_RATIO
-                )
+                explicit_alternative(scales, settings)
             });
         }
     }
     lines.join(".\n")
+}
+
+/// Whether DOP853 is a way out for an implicit run that failed: "--method dop853 suits it
+/// better" when the model is not stiff and DOP853's steps to t_end fit the budget; when they
+/// do not, that DOP853 is no way out either (with its steps), never an absurd alternative.
+fn explicit_alternative(scales: &TimeScales, settings: &Integration) -> String {
+    let dop853_steps = scales.explicit_steps(settings);
+    if dop853_steps > crate::work::MAX_STEPS as f64 {
+        format!(
+            "DOP853 is no way out: it would take about {} steps to t_end (stable only below {} \
+             s), more than the budget of {:.0e}; check the model's masses and stiffnesses for a \
+             value many orders of magnitude off, or shorten t_end",
+            sig3(dop853_steps),
+            sig3(scales.explicit_step_limit_s()),
+            crate::work::MAX_STEPS as f64
+        )
+    } else if scales.is_stiff(settings) {
+        format!(
+            "The method dop853 (--method dop853) would take about {} steps to t_end",
+            sig3(dop853_steps)
+        )
+    } else {
+        format!(
+            "The model is not stiff (stability asks DOP853 for {} times the steps its accuracy \
+             needs, stiff above {}): --method dop853 suits it better",
+            sig3(scales.stiffness_ratio(settings)),
+            crate::time_scales::STIFF_RATIO
+        )
+    }
 }

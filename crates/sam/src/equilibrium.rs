@@ -437,11 +437,11 @@ impl Antidamping {
         let coefficient = self
             .coefficient
             .as_ref()
-            .map_or(String::new(), |c| format!(" ({c} < 0)"));
+            .map_or(String::new(), |c| format!(" ({c})"));
         format!(
-            "{} adds energy instead of dissipating it: the damping matrix −D̃_r,ṡ has the \
-             negative eigenvalue σ = {} 1/s (of −D̃_r,ṡ v = σ U v, U of (49)) along {}{coefficient}, \
-             so the motion can grow as fast as exp(t / {} s), {} e-foldings over t_end = {} s",
+            "{} adds energy: the damping matrix −D̃_r,ṡ has the eigenvalue σ = {} 1/s < 0 \
+             (−D̃_r,ṡ v = σ U v) along {}{coefficient}, so the motion can grow as exp(t / {} s), \
+             {} e-foldings over t_end = {} s",
             self.field,
             num(self.sigma_1_s, 4),
             self.direction,

@@ -29,10 +29,12 @@ pub struct Summary {
     pub q_max_abs: Vec<f64>,
     /// Time of the largest |q_r|, per coordinate.
     pub q_max_time_s: Vec<f64>,
-    /// max |(|H(t)| − |H(0)|)| / |H(0)|.
+    /// max |(|H(t)| − |H(0)|)| / |H(0)|; absolute (N m s) when H(0) = 0.
     pub h_mag_drift: f64,
-    /// max |H(t) − H(0)| / |H(0)|, H in N-components.
+    /// max |H(t) − H(0)| / |H(0)|, H in N-components; absolute (N m s) when H(0) = 0.
     pub h_vector_drift: f64,
+    /// |H(0)|, N m s: when 0 (nothing turns or moves at t = 0) the drifts are absolute.
+    pub h_initial_mag: f64,
     /// max |ε1²+ε2²+ε3²+ε4² − 1|.
     pub eps_norm_drift: f64,
     /// max |E_bal(t) − E_bal(0)| / T(0), where E_bal = T + V − W_dissipated (exact only).
@@ -68,6 +70,7 @@ impl Accumulator {
                 q_max_time_s: Vec::new(),
                 h_mag_drift: 0.0,
                 h_vector_drift: 0.0,
+                h_initial_mag: 0.0,
                 eps_norm_drift: 0.0,
                 energy_balance_drift: None,
                 energy_dissipated_j: None,
@@ -87,9 +90,10 @@ impl Accumulator {
             if row.energy_balance_j.is_some() && row.energy_j.is_some() {
                 s.energy_balance_drift = Some(0.0);
             }
+            s.h_initial_mag = row.h_n.norm();
             (
                 row.h_n,
-                row.h_n.norm().max(f64::MIN_POSITIVE),
+                s.h_initial_mag,
                 row.energy_balance_j,
                 row.energy_j,
             )
@@ -106,8 +110,10 @@ impl Accumulator {
                 s.q_max_time_s[r] = row.t_s;
             }
         }
-        s.h_mag_drift = s.h_mag_drift.max((row.h_mag - h0_mag).abs() / h0_mag);
-        s.h_vector_drift = s.h_vector_drift.max((row.h_n - h0).norm() / h0_mag);
+        // H(0) = 0: no scale to be relative to, so the drifts stay absolute.
+        let scale = if h0_mag > 0.0 { h0_mag } else { 1.0 };
+        s.h_mag_drift = s.h_mag_drift.max((row.h_mag - h0_mag).abs() / scale);
+        s.h_vector_drift = s.h_vector_drift.max((row.h_n - h0).norm() / scale);
         s.eps_norm_drift = s.eps_norm_drift.max((row.eps_sq() - 1.0).abs());
         if let (Some(b0), Some(e0), Some(b), Some(drift)) = (
             b0,
@@ -152,7 +158,10 @@ impl Summary {
     /// Warnings an analyst should see (empty if none).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
-        if self.model == Model::Linear && self.h_mag_drift > H_LIN_DRIFT_WARNING {
+        if self.model == Model::Linear
+            && self.h_initial_mag > 0.0
+            && self.h_mag_drift > H_LIN_DRIFT_WARNING
+        {
             w.push(format!(
                 "|H_lin| drifted by {:.2} % (more than {:.0} %): the internal motion is no longer \
                  small and the linearized model may be inaccurate; check with `sam compare`",
@@ -225,17 +234,31 @@ impl Summary {
                 ),
             );
         }
-        line(
-            &format!("drift |{h}|"),
-            format!("{} (relative to |{h}(0)|)", small(self.h_mag_drift)),
-        );
-        line(
-            &format!("drift {h} in N"),
-            format!(
-                "{} (vector, relative to |{h}(0)|)",
-                small(self.h_vector_drift)
-            ),
-        );
+        if self.h_initial_mag > 0.0 {
+            line(
+                &format!("drift |{h}|"),
+                format!("{} (relative to |{h}(0)|)", small(self.h_mag_drift)),
+            );
+            line(
+                &format!("drift {h} in N"),
+                format!(
+                    "{} (vector, relative to |{h}(0)|)",
+                    small(self.h_vector_drift)
+                ),
+            );
+        } else {
+            line(
+                &format!("drift |{h}|"),
+                format!(
+                    "{} N m s (absolute: {h}(0) = 0, nothing to be relative to)",
+                    small(self.h_mag_drift)
+                ),
+            );
+            line(
+                &format!("drift {h} in N"),
+                format!("{} N m s (vector, absolute)", small(self.h_vector_drift)),
+            );
+        }
         line(
             "drift eps norm",
             format!(

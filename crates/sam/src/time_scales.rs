@@ -161,8 +161,12 @@ impl TimeScales {
     }
 
     /// How many times the steps accuracy needs stability forces on DOP853: h_acc / h_stab
-    /// (0 for a rigid body at rest).
+    /// (0 when nothing turns or moves at t = 0: the motion stays at rest, and no method
+    /// takes more than a few steps).
     pub fn stiffness_ratio(&self, settings: &Integration) -> f64 {
+        if self.follow_rate_rad_s() == 0.0 {
+            return 0.0;
+        }
         let r = self.explicit_accuracy_step_s(settings) / self.explicit_step_limit_s();
         if r.is_finite() {
             r
@@ -202,15 +206,35 @@ impl TimeScales {
         if !(rate.is_finite() && rate > 0.0) {
             return self.rate_text();
         }
+        format!(
+            "{}; {}",
+            self.stability_text(settings),
+            self.accuracy_text(settings)
+        )
+    }
+
+    /// The first half of [`TimeScales::reason`]: the fastest rate and DOP853's stability
+    /// limit, e.g. "fastest rate 2.07 1/s (…): DOP853 is stable only for steps below 1.69 s
+    /// (0.591 per 1 s output interval)".
+    pub fn stability_text(&self, settings: &Integration) -> String {
         let dt_s = settings.dt_s;
         format!(
-            "{}: DOP853 is stable only for steps below {} s ({} per {} s output interval); \
-             accuracy at rtol {} asks for steps of about {} s ({}): stability forces {} times \
-             as many (stiff above {})",
+            "{}: DOP853 is stable only for steps below {} s ({} per {} s output interval)",
             self.rate_text(),
             sig3(self.explicit_step_limit_s()),
             sig3(self.explicit_steps_per_output(dt_s)),
             dt_s,
+        )
+    }
+
+    /// The second half of [`TimeScales::reason`]: the steps accuracy asks for and the
+    /// stiffness ratio, e.g. "accuracy at rtol 1e-9 asks for steps of about 0.160 s
+    /// (following the spin 1.00 rad/s): stability forces 0.0944 times as many (stiff above
+    /// 100)".
+    pub fn accuracy_text(&self, settings: &Integration) -> String {
+        format!(
+            "accuracy at rtol {} asks for steps of about {} s ({}): stability forces {} times \
+             as many (stiff above {})",
             crate::units::num(settings.rtol, 3),
             sig3(self.explicit_accuracy_step_s(settings)),
             self.follow_text(),

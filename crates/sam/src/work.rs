@@ -102,6 +102,24 @@ pub enum WorkError {
         /// steps, a shorter run or a looser rtol when accuracy does.
         advice: String,
     },
+    /// The fastest time scale is shorter than double precision resolves t over the run.
+    #[error(
+        "the model's {rate}: that period is shorter than double precision resolves the time \
+         over t_end = {t_end_s} s ({resolution:.1e} s), so no method follows it: an implicit \
+         method's Newton iterations fail at once, and DOP853 would need about {dop853:.1e} \
+         steps.\nCheck the masses, inertias, stiffnesses and dampers for a value many orders \
+         of magnitude off (a near-zero mass?), or insist with --force"
+    )]
+    BeyondPrecision {
+        /// The fastest rate, what it comes from and its period.
+        rate: String,
+        /// t_end, s.
+        t_end_s: f64,
+        /// The resolution of t near t_end, s.
+        resolution: f64,
+        /// DOP853's steps.
+        dop853: f64,
+    },
     /// A force at q = 0 that nothing holds: q runs away ([`crate::equilibrium::Runaway`]).
     #[error("{message}")]
     RunsAway {
@@ -315,6 +333,15 @@ impl Estimate {
                 advice: self.steps_advice(settings),
             });
         }
+        let resolution = settings.t_end_s * f64::EPSILON;
+        if self.scales.fastest_period_s() < resolution {
+            return Err(WorkError::BeyondPrecision {
+                rate: self.scales.rate_text(),
+                t_end_s: settings.t_end_s,
+                resolution,
+                dop853: self.scales.explicit_steps(settings),
+            });
+        }
         Ok(())
     }
 
@@ -409,7 +436,7 @@ pub fn size_text(bytes: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{size_text, Estimate, WorkError};
+    use super::{size_text, Estimate};
     use crate::integrate::{Integration, Method};
     use crate::model::System;
 
@@ -425,9 +452,11 @@ mod tests {
 
     /// The paper's example with a spring of 5e16 N/m (a mode of 3.1e7 rad/s): DOP853 would
     /// need 1.8e10 steps for stability and is refused; "auto" takes Kvaerno5, which no mode
-    /// limits, so the estimate is one step per radian of spin (2000 s at √1.01 rad/s) and
-    /// the run is accepted, as with `--method esdirk34` (the reviewer's case, refused with
-    /// DOP853's numbers before). Over 10¹² s even Kvaerno5 is refused, with its own reason.
+    /// limits, so the estimate is Kvaerno5's accuracy steps following the spin (2000 s at
+    /// steps of about 0.040 s: about 49,600, against the 38,000 measured over the first 20 s
+    /// with its stiff first millisecond) and the run is accepted, as with `--method esdirk34`
+    /// (the reviewer's case, refused with DOP853's numbers before). Over 10¹² s even
+    /// Kvaerno5 is refused, with its own reason.
     #[test]
     fn regress_stiff_run_is_estimated_for_the_method_it_uses() {
         let text = crate::problems::NUTATION_DAMPER.replace("sigma = 52.748 ", "sigma = 5e16 ");
@@ -435,16 +464,15 @@ mod tests {
         let auto = *system.integration();
         assert_eq!(auto.method, Method::Auto);
         let e = Estimate::of(&system, &auto);
-        let turned = 2000.0 * 1.01f64.sqrt();
-        assert!((e.min_steps - turned).abs() < 1e-9 * turned, "{e:?}");
+        assert!((4e4..6e4).contains(&e.min_steps), "{e:?}");
         assert!(e.check(&auto, false).is_ok());
         let esdirk34 = Integration {
             method: Method::Esdirk34,
             ..auto
         };
-        let e = Estimate::of(&system, &esdirk34);
-        assert!((e.min_steps - turned).abs() < 1e-9 * turned, "{e:?}");
-        assert!(e.check(&esdirk34, false).is_ok());
+        let e34 = Estimate::of(&system, &esdirk34);
+        assert_eq!(e34.min_steps, e.min_steps, "{e34:?}");
+        assert!(e34.check(&esdirk34, false).is_ok());
 
         let dop = Integration {
             method: Method::Dop853,
@@ -452,10 +480,11 @@ mod tests {
         };
         let e = Estimate::of(&system, &dop);
         assert!(e.min_steps > 1e10, "{e:?}");
-        assert!(matches!(
-            e.check(&dop, false),
-            Err(WorkError::TooManySteps { .. })
-        ));
+        let err = e.check(&dop, false).expect_err("refused").to_string();
+        assert!(
+            err.contains("the fastest mode sets the steps") && err.contains("--method kvaerno5"),
+            "{err}"
+        );
 
         let long = Integration {
             t_end_s: 1e12,
@@ -467,10 +496,42 @@ mod tests {
             .expect_err("refused")
             .to_string();
         assert!(
-            err.contains("at least 1.00e12 integrator steps")
-                && err.contains(
-                    "kvaerno5 takes at least one step per radian the body turns, at 1 rad/s"
-                ),
+            err.contains("at least 2.49e13 integrator steps")
+                && err.contains("kvaerno5 takes steps of about 0.0402 s at rtol 1e-9")
+                && err.contains("the motion itself needs these steps"),
+            "{err}"
+        );
+    }
+
+    /// The reviewer's D2: the paper's example, not stiff at any dt, over 2·10⁷ s with
+    /// dt = 1000 s was handed to Kvaerno5 (stiff "per output interval") and accepted (one
+    /// step per radian: 2·10⁷ steps), then crawled (0.4 % in 170 s). Now it is DOP853's, and
+    /// refused up front for the 1.25·10⁸ steps its accuracy needs; at dt = 200 s over
+    /// 20,000 s it runs with DOP853 (was Kvaerno5: 43 s, 496,000 steps).
+    #[test]
+    fn regress_a_coarse_dt_does_not_make_the_paper_example_stiff() {
+        let system = System::from_toml_str(crate::problems::NUTATION_DAMPER, "nd.toml")
+            .expect("valid system");
+        for dt_s in [1.0, 200.0, 1000.0, 1e6] {
+            let settings = Integration {
+                t_end_s: 2e7,
+                dt_s,
+                ..*system.integration()
+            };
+            let choice = crate::integrate::choose(&settings, &crate::time_scales::TimeScales::of(&system));
+            assert_eq!(choice.method, Method::Dop853, "dt = {dt_s}: {}", choice.reason);
+        }
+        let coarse = Integration {
+            t_end_s: 2e7,
+            dt_s: 1000.0,
+            ..*system.integration()
+        };
+        let e = Estimate::of(&system, &coarse);
+        assert!((1.1e8..1.4e8).contains(&e.min_steps), "{e:?}");
+        let err = e.check(&coarse, false).expect_err("refused").to_string();
+        assert!(
+            err.contains("accuracy at rtol 1e-9 asks for steps of about 0.160 s")
+                && err.contains("shorten t_end or loosen rtol"),
             "{err}"
         );
     }

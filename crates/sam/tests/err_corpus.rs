@@ -3,6 +3,11 @@
 //! refused (not accepted, not a panic) with a message that names the file, contains each
 //! expected part, stays short, and uses no Rust or serde vocabulary.
 //!
+//! A file whose first expectation is `# expect: refused before work` is a valid input
+//! that the work estimate refuses (`sam check` NOT READY, `sam run` refusing before any
+//! work: a runaway from q = 0, [`sam::work`]): it must load, and its refusal by
+//! `Estimate::check`, named with the file as `sam run` names it, must contain the rest.
+//!
 //! Inputs too large to commit are generated here: a 20,000-parameter chain (resolution is
 //! linear), a 5 MB line of TOML and a 200 kB expression (refused by the documented caps,
 //! before parsing), and a 99 kB expression (under the cap: its echo is capped to a line).
@@ -77,12 +82,25 @@ fn err_malformed_corpus() {
             .collect();
         let name = path.display().to_string();
         assert!(!expects.is_empty(), "{name}: no `# expect:` line");
+        if expects[0] == BEFORE_WORK {
+            let system = System::from_file(&path)
+                .unwrap_or_else(|e| panic!("{name}: refused at load, not before work: {e}"));
+            let settings = system.integration();
+            match sam::work::Estimate::of(&system, settings).check(settings, false) {
+                Ok(()) => panic!("{name}: the work estimate accepted it"),
+                Err(e) => check_message(&name, &format!("{name}: {e}"), &expects[1..]),
+            }
+            continue;
+        }
         match System::from_file(&path) {
             Ok(_) => panic!("{name} was accepted"),
             Err(e) => check_message(&name, &e.to_string(), &expects),
         }
     }
 }
+
+/// The first expectation of a file the work estimate refuses (see the module's doc).
+const BEFORE_WORK: &str = "refused before work";
 
 const BASE: &str = sam::problems::NUTATION_DAMPER;
 

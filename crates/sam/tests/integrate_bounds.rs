@@ -359,6 +359,7 @@ fn paper_scales() -> TimeScales {
         fastest_mode_rad_s: 1.0,
         fastest_damping_1_s: 2.07,
         spin_rad_s: 0.1,
+        initial_motion_rad_s: 0.0,
     }
 }
 
@@ -398,4 +399,61 @@ fn regress_explicit_advice_tells_mode_held_steps_from_accuracy_held_ones() {
         "The model's fastest rate 2.07 1/s (damping, 2π/rate = 3.04 s).\nThe method kvaerno5 \
          is L-stable, so no mode limits its steps"
     );
+}
+
+/// The reviewer's D2: an implicit run at a steady pace that cannot finish within its
+/// budget was judged only after a tenth of it (10⁷ steps at the default budget, minutes of
+/// Kvaerno5). The paper's example with Kvaerno5 over 10⁵ s takes about 2.5·10⁶ steps; with a
+/// budget of 10⁶ it is now stopped at the projection's first judgement (20,000 steps at that
+/// budget, from the pace over the later half of the run), not after 100,000.
+#[test]
+fn regress_an_implicit_run_at_a_steady_pace_is_stopped_early() {
+    let s = system(NUTATION_DAMPER);
+    let mut progress = |_| {};
+    let mut control = Control::new(&mut progress);
+    control.max_steps = 1_000_000;
+    let kvaerno5 = Integration {
+        method: Method::Kvaerno5,
+        ..settings(1e5, 100.0, 1e-9, 1e-11)
+    };
+    let err = integrate_with(&LinearModel::new(&s), &kvaerno5, &mut control)
+        .expect_err("too many steps");
+    let message = err.to_string();
+    match err {
+        SamError::Integration {
+            t_s,
+            reason: IntegrationFailure::StepsTooSmall {
+                projected_steps, ..
+            },
+            ..
+        } => {
+            assert!(t_s < 2000.0, "stopped early, at t = {t_s} s: {message}");
+            assert!(projected_steps > 1e6, "{message}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+/// The reviewer's D8: after an implicit failure on a model whose fastest period is far
+/// below anything DOP853 could step (masses of 1e-300 kg), the advice was "try --method
+/// dop853" (about 10³⁰⁵ steps). It now says DOP853 is no way out, with its steps.
+#[test]
+fn regress_implicit_advice_never_suggests_an_absurd_dop853() {
+    let absurd = TimeScales {
+        fastest_mode_rad_s: 1e150,
+        fastest_damping_1_s: 4.7e302,
+        spin_rad_s: 1.0,
+        initial_motion_rad_s: 0.0,
+    };
+    let mut k5 = settings(2000.0, 1.0, 1e-9, 1e-11);
+    k5.method = Method::Kvaerno5;
+    let text = advice::after(&IntegrationFailure::NewtonFailed, &absurd, &k5);
+    assert!(
+        text.contains("DOP853 is no way out: it would take about 2.69e305 steps")
+            && !text.contains("--method dop853"),
+        "{text}"
+    );
+    // On the paper's example (not stiff, 2000 s) DOP853 remains the advice.
+    let text = advice::after(&IntegrationFailure::NewtonFailed, &paper_scales(), &k5);
+    assert!(text.contains("--method dop853 suits it better"), "{text}");
 }

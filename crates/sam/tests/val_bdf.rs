@@ -146,8 +146,8 @@ fn val_time_scales_of_the_paper_example_by_hand() {
     assert!(close(ts.spin_rad_s, 1.01f64.sqrt()), "{ts:?}");
     // The dashpot is the fastest: 2.07 1/s against 1.02 + 1.00 rad/s.
     assert!(close(ts.fastest_rate_1_s(), mu / u));
-    assert!(!ts.is_stiff(s.integration().dt_s));
-    let reason = ts.reason(s.integration().dt_s);
+    assert!(!ts.is_stiff(s.integration()));
+    let reason = ts.reason(s.integration());
     assert!(
         reason.starts_with("fastest rate 2.07 1/s (damping"),
         "{reason}"
@@ -156,13 +156,15 @@ fn val_time_scales_of_the_paper_example_by_hand() {
 
 /// A lumped-mass Euler–Bernoulli beam's highest frequency grows like N² with the number of
 /// elements N (element length L/N, node mass ρA L/N, element stiffness ∝ EI N³/L³): twice
-/// the elements, four times the rate. The shipped 10-element booms are not stiff at
-/// dt = 0.1 s; 40-element booms are (16× the rate).
+/// the elements, four times the rate. The shipped 10-element booms are not stiff (stability
+/// asks DOP853 for 29 times the steps accuracy needs at rtol 1e-10); 40-element booms are
+/// (16× the rate: 480 times, above 100).
 #[test]
 fn val_boom_rate_grows_like_elements_squared() {
     let text = example_text("spinning_booms.toml");
     let with = |n: usize| system(&text.replace("elements = 10", &format!("elements = {n}")));
     let (s10, s20, s40) = (with(10), with(20), with(40));
+    assert_eq!(s10.integration().dt_s, 0.1);
     let (t10, t20, t40) = (
         TimeScales::of(&s10),
         TimeScales::of(&s20),
@@ -172,9 +174,10 @@ fn val_boom_rate_grows_like_elements_squared() {
     assert!((3.6..4.2).contains(&ratio), "ratio {ratio}");
     let ratio = t40.fastest_mode_rad_s / t20.fastest_mode_rad_s;
     assert!((3.8..4.2).contains(&ratio), "ratio {ratio}");
-    assert!(!t10.is_stiff(0.1), "{}", t10.reason(0.1));
-    assert!(t40.is_stiff(0.1), "{}", t40.reason(0.1));
-    let reason = t40.reason(0.1);
+    let (i10, i40) = (*s10.integration(), *s40.integration());
+    assert!(!t10.is_stiff(&i10), "{}", t10.reason(&i10));
+    assert!(t40.is_stiff(&i40), "{}", t40.reason(&i40));
+    let reason = t40.reason(&i40);
     assert!(
         reason.contains("(mode ") && reason.contains("stiff above 100"),
         "{reason}"

@@ -98,13 +98,13 @@ impl fmt::Display for IntegrationFailure {
                 f,
                 "the implicit method's Newton iterations kept failing to converge, even at \
                  small steps; the motion may be singular (e.g. Ĩ + A_r q_r no longer \
-                 invertible) or change too fast for its Jacobian: try --method dop853"
+                 invertible) or change too fast for its Jacobian"
             ),
             IntegrationFailure::ErrorTestFailed => write!(
                 f,
                 "the implicit method's error test kept failing within one step; the motion may \
                  be singular or the tolerances too tight for a method of order 5 at most: \
-                 loosen rtol or try --method dop853"
+                 loosen rtol"
             ),
             IntegrationFailure::ImplicitSolver => write!(f, "the implicit solver failed"),
         }

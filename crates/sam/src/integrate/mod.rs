@@ -111,6 +111,17 @@ pub enum SettingsError {
         /// The value given.
         value: f64,
     },
+    /// The absolute tolerance is so large that it controls no error.
+    #[error(
+        "must be at most {ATOL_MAX:.0e}, found {} (the Euler parameters are at most 1 and the \
+         rates and coordinates of a small motion smaller still: an absolute tolerance that \
+         large controls no error, and the steps grow until the motion blows up)",
+        crate::units::written(*value)
+    )]
+    AtolTooLarge {
+        /// The value given.
+        value: f64,
+    },
     /// The output interval is longer than the run.
     #[error("is longer than t_end ({dt_s} s > {t_end_s} s)")]
     DtLongerThanEnd {
@@ -146,6 +157,7 @@ impl SettingsError {
         match self {
             SettingsError::NotPositive { setting, .. } => *setting,
             SettingsError::RtolOutOfRange { .. } => Setting::Rtol,
+            SettingsError::AtolTooLarge { .. } => Setting::Atol,
             SettingsError::DtLongerThanEnd { .. } => Setting::Dt,
             // The one further from 1 s on a log scale: t_end = 1e13 s with dt = 1 s is a
             // long run, t_end = 2000 s with dt = 1e-10 s a fine grid.
@@ -161,6 +173,9 @@ impl SettingsError {
 pub const RTOL_MIN: f64 = 1e-14;
 /// The largest relative tolerance accepted.
 pub const RTOL_MAX: f64 = 1e-2;
+/// The largest absolute tolerance accepted (as [`RTOL_MAX`]: beyond, the motion is not
+/// worth reading).
+pub const ATOL_MAX: f64 = 1e-2;
 
 /// The most output rows a grid may have (t_end / dt), even with `--force`: beyond, k·dt
 /// is no longer resolved in double precision. The work estimate ([`crate::work`]) refuses
@@ -187,6 +202,9 @@ impl Integration {
         }
         if !(RTOL_MIN..=RTOL_MAX).contains(&self.rtol) {
             return Err(SettingsError::RtolOutOfRange { value: self.rtol });
+        }
+        if self.atol > ATOL_MAX {
+            return Err(SettingsError::AtolTooLarge { value: self.atol });
         }
         if self.dt_s > self.t_end_s {
             return Err(SettingsError::DtLongerThanEnd {

@@ -313,9 +313,13 @@ fn blame_settings(base: &RawSystem, raw: &RawSweep, file: &str) -> Result<(), Sw
     };
     let key = match (&e, raw.t_end, raw.dt) {
         // A value of the system file's own (the sweep's were checked positive above).
-        (SettingsError::NotPositive { .. } | SettingsError::RtolOutOfRange { .. }, _, _) => {
-            return Ok(())
-        }
+        (
+            SettingsError::NotPositive { .. }
+            | SettingsError::RtolOutOfRange { .. }
+            | SettingsError::AtolTooLarge { .. },
+            _,
+            _,
+        ) => return Ok(()),
         (_, _, Some(_)) => "dt",
         (_, Some(_), None) => "t_end",
         (_, None, None) => return Ok(()),
