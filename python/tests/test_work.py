@@ -81,6 +81,29 @@ def test_err_check_work_is_sam_check_verdict(sam_bin, tmp_path):
     assert not list(p for p in tmp_path.iterdir() if p.suffix == ".csv")
 
 
+def test_err_check_work_refuses_a_runaway_as_cli(sam_bin, tmp_path):
+    # The reviewer's D3: a slope of V at q = 0 that no spring resists, and a "damper" that
+    # adds energy, were "OK: ready"; check_work() raises run()'s refusal, as `sam check`
+    # is NOT READY and `sam run` refuses, naming the field and the value.
+    cases = [
+        ('potential = "sigma*x^2/2"', 'potential = "sigma*x"', "Ṽ_,x(0) = 52.75 N, but nothing holds x"),
+        ('dissipation = "-mu*x_dot"', 'dissipation = "+mu*x_dot"', "eigenvalue σ = -2.069 1/s < 0"),
+    ]
+    for k, (old, new, part) in enumerate(cases):
+        assert old in PAPER_TEXT
+        path = tmp_path / f"runaway{k}.toml"
+        path.write_text(PAPER_TEXT.replace(old, new, 1))
+        done = run_cli(sam_bin, "check", "-q", str(path), check=False)
+        assert done.returncode == 1 and "NOT READY" in done.stdout
+        system = sam.System.from_file(path)
+        with pytest.raises(sam.WorkError) as info:
+            system.check_work()
+        cli = cli_error(sam_bin, "run", str(path), "-o", str(tmp_path / "r.csv"))
+        assert part in cli
+        assert str(info.value) == cli.replace("--force", "force=True")
+    assert not list(p for p in tmp_path.iterdir() if p.suffix == ".csv")
+
+
 def test_val_report_takes_method_as_cli(sam_bin, tmp_path):
     system = sam.System.from_file(PAPER_EXAMPLE)
     page = system.report(tmp_path / "py", t_end=20.0, method="dop853", force=True)

@@ -314,7 +314,16 @@ fn err_a_runaway_that_is_no_negative_spring_is_refused_by_check_and_run() {
         );
         // --force insists.
         let out = sam(
-            &["run", name, "-q", "--force", "--t-end", "1", "-o", "forced.csv"],
+            &[
+                "run",
+                name,
+                "-q",
+                "--force",
+                "--t-end",
+                "1",
+                "-o",
+                "forced.csv",
+            ],
             dir.path(),
         );
         assert!(out.status.success(), "{name}: {}", text(&out.stderr));
@@ -352,7 +361,10 @@ fn err_a_huge_atol_is_refused_naming_the_tolerance() {
     let dir = tempfile::tempdir().expect("tempdir");
     let file = example("nutation_damper.toml");
     let file = file.to_str().expect("utf-8 path");
-    let out = sam(&["run", file, "-q", "--atol", "1e300", "-o", "o.csv"], dir.path());
+    let out = sam(
+        &["run", file, "-q", "--atol", "1e300", "-o", "o.csv"],
+        dir.path(),
+    );
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
@@ -380,5 +392,8 @@ fn regress_a_body_at_rest_reports_an_absolute_h_drift() {
         "{stdout}"
     );
     assert!(!stderr.contains("drifted"), "{stderr}");
-    assert!(stdout.contains("method           dop853 (auto, not stiff"), "{stdout}");
+    assert!(
+        stdout.contains("method           dop853 (auto, not stiff"),
+        "{stdout}"
+    );
 }

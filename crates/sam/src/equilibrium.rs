@@ -384,10 +384,7 @@ impl Antidamping {
             return None;
         }
         let (sigma, v) = generalized_eigen(&c, &t.u)?;
-        let (j, &s) = sigma
-            .iter()
-            .enumerate()
-            .min_by(|x, y| x.1.total_cmp(y.1))?;
+        let (j, &s) = sigma.iter().enumerate().min_by(|x, y| x.1.total_cmp(y.1))?;
         if s.is_nan() || s >= -ANTIDAMPING_RELATIVE_TOLERANCE * sigma.amax().max(scale) {
             return None;
         }

@@ -91,12 +91,7 @@ impl Accumulator {
                 s.energy_balance_drift = Some(0.0);
             }
             s.h_initial_mag = row.h_n.norm();
-            (
-                row.h_n,
-                s.h_initial_mag,
-                row.energy_balance_j,
-                row.energy_j,
-            )
+            (row.h_n, s.h_initial_mag, row.energy_balance_j, row.energy_j)
         });
         s.t_end_s = row.t_s;
         s.alpha_final_deg = row.alpha_deg;

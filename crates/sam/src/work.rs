@@ -351,8 +351,7 @@ impl Estimate {
             m if m.is_l_stable() => false,
             crate::integrate::Method::Bdf => true,
             _ => {
-                self.scales.explicit_step_limit_s()
-                    < self.scales.explicit_accuracy_step_s(settings)
+                self.scales.explicit_step_limit_s() < self.scales.explicit_accuracy_step_s(settings)
             }
         }
     }
@@ -518,8 +517,14 @@ mod tests {
                 dt_s,
                 ..*system.integration()
             };
-            let choice = crate::integrate::choose(&settings, &crate::time_scales::TimeScales::of(&system));
-            assert_eq!(choice.method, Method::Dop853, "dt = {dt_s}: {}", choice.reason);
+            let choice =
+                crate::integrate::choose(&settings, &crate::time_scales::TimeScales::of(&system));
+            assert_eq!(
+                choice.method,
+                Method::Dop853,
+                "dt = {dt_s}: {}",
+                choice.reason
+            );
         }
         let coarse = Integration {
             t_end_s: 2e7,

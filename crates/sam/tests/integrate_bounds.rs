@@ -416,15 +416,16 @@ fn regress_an_implicit_run_at_a_steady_pace_is_stopped_early() {
         method: Method::Kvaerno5,
         ..settings(1e5, 100.0, 1e-9, 1e-11)
     };
-    let err = integrate_with(&LinearModel::new(&s), &kvaerno5, &mut control)
-        .expect_err("too many steps");
+    let err =
+        integrate_with(&LinearModel::new(&s), &kvaerno5, &mut control).expect_err("too many steps");
     let message = err.to_string();
     match err {
         SamError::Integration {
             t_s,
-            reason: IntegrationFailure::StepsTooSmall {
-                projected_steps, ..
-            },
+            reason:
+                IntegrationFailure::StepsTooSmall {
+                    projected_steps, ..
+                },
             ..
         } => {
             assert!(t_s < 2000.0, "stopped early, at t = {t_s} s: {message}");

@@ -290,7 +290,11 @@ impl Pace {
     /// over the later half of the time reached (from the last sample at or before t/2).
     pub(crate) fn projected(&self, t_s: f64, steps: u64, t_end_s: f64) -> f64 {
         let i = self.samples.partition_point(|&(t, _)| t <= 0.5 * t_s);
-        let (t_a, steps_a) = if i == 0 { (0.0, 0) } else { self.samples[i - 1] };
+        let (t_a, steps_a) = if i == 0 {
+            (0.0, 0)
+        } else {
+            self.samples[i - 1]
+        };
         let pace = steps.saturating_sub(steps_a) as f64 / (t_s - t_a).max(f64::MIN_POSITIVE);
         steps as f64 + pace * (t_end_s - t_s).max(0.0)
     }
