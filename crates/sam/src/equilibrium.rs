@@ -293,7 +293,7 @@ impl Runaway {
             .map(|j| (j, v.column(j).dot(g).abs()))
             .max_by(|a, b| a.1.total_cmp(&b.1))?;
         // A force that is round-off against the slope's own size is no force.
-        if !(force > 1e-9 * g.amax() * v.column(j).amax()) {
+        if force.is_nan() || force <= 1e-9 * g.amax() * v.column(j).amax() {
             return None;
         }
         let dir: DVector<f64> = v.column(j).into_owned();

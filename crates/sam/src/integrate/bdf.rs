@@ -322,9 +322,10 @@ where
 /// pace over the later half of the time reached ([`super::Pace`]), so such a start counts
 /// only while it lasts.
 fn projection_min_steps(budget: u64) -> u64 {
-    (budget / 500)
-        .min(super::IMPLICIT_PROJECTION_MIN_STEPS)
-        .max(super::dop853::PROJECTION_MIN_STEPS)
+    (budget / 500).clamp(
+        super::dop853::PROJECTION_MIN_STEPS,
+        super::IMPLICIT_PROJECTION_MIN_STEPS,
+    )
 }
 
 /// A failure of an implicit solver at `t_s`, in sam's terms where there are some.
