@@ -84,7 +84,7 @@ pub struct Tolerances {
     #[arg(long, value_name = "ATOL", allow_hyphen_values = true)]
     pub atol: Option<f64>,
     /// Integration method (overrides the file's integration.method): auto picks kvaerno5
-    /// when the model is stiff at the output interval (docs/integration.md).
+    /// when the model is stiff, whatever dt (docs/integration.md).
     #[arg(long, value_enum)]
     pub method: Option<MethodArg>,
 }
@@ -92,7 +92,7 @@ pub struct Tolerances {
 /// `--method`: the integration method.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
-    /// DOP853 unless the model is stiff at the output interval, then Kvaerno5.
+    /// DOP853 unless the model is stiff (docs/integration.md), then Kvaerno5.
     Auto,
     /// Dormand-Prince 8(5,3), explicit.
     Dop853,
