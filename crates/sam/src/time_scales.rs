@@ -58,9 +58,11 @@ pub const DOP853_ACCURACY_STEP: f64 = 2.14;
 
 /// Kvaerno5's accuracy-limited step is about this times (rtol/100)^(1/5) / ω_f: its
 /// tolerances are tightened a hundred times (`integrate::bdf`), and its error per step
-/// grows like h⁵. The largest of the constants measured (the paper's example, 0.0403 s at
-/// rtol 1e-9: 6.4; with a spring of 5e16 N/m after its first millisecond: 5.3;
-/// `examples/large_boom.toml`: 1.3), so that the estimate is about the fewest steps.
+/// grows like h⁵. The largest of the constants measured (the paper's example at rtol 1e-9:
+/// 496,000 steps over 20,000 s, 6.4, and 52,747 over 2000 s, 6.0; with a spring of 5e16 N/m,
+/// 45,521 steps over 200 s, of which about 37,500 in the first millisecond, then 4.0;
+/// `examples/large_boom.toml`, 1,492 steps over 100 s at rtol 1e-6: 1.3), so that the
+/// estimate is about the fewest steps.
 pub const KVAERNO5_ACCURACY_STEP: f64 = 6.4;
 
 /// Stability forcing DOP853 into more than this many times the steps accuracy needs makes a
