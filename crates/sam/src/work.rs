@@ -9,7 +9,7 @@
 //! largest of those measured on the paper's example, the stiff spring of 5e16 N/m and
 //! `examples/large_boom.toml`, so about the fewest; ESDIRK34 takes more). So a stiff run
 //! "auto" hands to Kvaerno5 is not refused for steps it will not take, while a run of 10¹² s
-//! still is, and the paper's example over 2·10⁷ s is refused for the 1.3·10⁸ steps DOP853's
+//! still is, and the paper's example over 2·10⁷ s is refused for the 1.25·10⁸ steps DOP853's
 //! accuracy needs. An absurd run is refused with the numbers unless the user insists
 //! (`--force`).
 //!
