@@ -25,6 +25,10 @@ pub trait Real: DualNum<Primitive = f64> + Copy + nalgebra::Scalar {
     fn value(&self) -> f64 {
         self.re()
     }
+    /// The derivative part of a dual number; `None` for `f64`, which has none.
+    fn derivative(&self) -> Option<f64>;
+    /// The scalar of value `re` and (for a dual number) derivative part `eps`.
+    fn with_parts(re: f64, eps: f64) -> Self;
 }
 
 impl Real for f64 {
@@ -41,6 +45,14 @@ impl Real for f64 {
 
     fn solve(a: DMatrix<f64>, b: DVector<f64>) -> Option<DVector<f64>> {
         a.lu().solve(&b)
+    }
+
+    fn derivative(&self) -> Option<f64> {
+        None
+    }
+
+    fn with_parts(re: f64, _eps: f64) -> f64 {
+        re
     }
 }
 
@@ -72,6 +84,14 @@ impl Real for Dual64 {
         let x0 = lu.solve(&b.map(|x| x.re))?;
         let x1 = lu.solve(&(b.map(|x| x.eps) - a1 * &x0))?;
         Some(x0.zip_map(&x1, Dual64::new))
+    }
+
+    fn derivative(&self) -> Option<f64> {
+        Some(self.eps)
+    }
+
+    fn with_parts(re: f64, eps: f64) -> Dual64 {
+        Dual64::new(re, eps)
     }
 }
 

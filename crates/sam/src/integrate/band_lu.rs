@@ -15,6 +15,36 @@ pub(super) struct BandLu {
     ab: Vec<f64>,
     /// The row interchanged with row k at step k.
     pub(super) pivot: Vec<usize>,
+    /// L's multipliers of step k (rows k + 1 ..= k + kl, zero past the last row) at
+    /// k·kl .. (k + 1)·kl: the same numbers as L's column in `ab`, stored contiguously so
+    /// that the forward substitution reads them in order.
+    lower: Vec<f64>,
+}
+
+/// Σ a_i b_i over two slices of one length, in four interleaved partial sums (so the
+/// compiler may keep them in vector registers).
+#[inline]
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0; 4];
+    let (ac, bc) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ar, br) = (ac.remainder(), bc.remainder());
+    for (x, y) in ac.zip(bc) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    for (x, y) in ar.iter().zip(br) {
+        s[0] += x * y;
+    }
+    (s[0] + s[1]) + (s[2] + s[3])
+}
+
+/// y ← y − a x over two slices of one length.
+#[inline]
+pub(super) fn sub_scaled(y: &mut [f64], a: f64, x: &[f64]) {
+    y.iter_mut().zip(x).for_each(|(yi, xi)| *yi -= a * xi);
 }
 
 impl BandLu {
@@ -29,6 +59,7 @@ impl BandLu {
             width,
             ab: vec![0.0; m * width],
             pivot: vec![0; m],
+            lower: vec![0.0; m * kl],
         };
         for r in 0..m {
             for s in r.saturating_sub(b)..=(r + b).min(m - 1) {
@@ -62,11 +93,13 @@ impl BandLu {
                 let at = lu.at(i, k);
                 let l = lu.ab[at] / d;
                 lu.ab[at] = l;
+                lu.lower[k * kl + (i - k - 1)] = l;
                 if l != 0.0 {
-                    for j in k + 1..=end {
-                        let (ij, kj) = (lu.at(i, j), lu.at(k, j));
-                        lu.ab[ij] -= l * lu.ab[kj];
-                    }
+                    // Row i's columns k + 1 ..= end less l times row k's (rows i > k lie
+                    // after row k in `ab`).
+                    let (ki, ii) = (lu.at(k, k + 1), lu.at(i, k + 1));
+                    let (head, tail) = lu.ab.split_at_mut(ii);
+                    sub_scaled(&mut tail[..end - k], l, &head[ki..ki + end - k]);
                 }
             }
         }
@@ -86,15 +119,15 @@ impl BandLu {
             x.swap(k, self.pivot[k]);
             let xk = x[k];
             if xk != 0.0 {
-                for i in k + 1..=(k + kl).min(m - 1) {
-                    x[i] -= self.ab[self.at(i, k)] * xk;
-                }
+                let last = (k + kl).min(m - 1);
+                let l = &self.lower[k * kl..k * kl + (last - k)];
+                sub_scaled(&mut x[k + 1..=last], xk, l);
             }
         }
         for i in (0..m).rev() {
-            let row = &self.ab[self.at(i, i)..];
             let end = (i + up).min(m - 1);
-            let s: f64 = (i + 1..=end).map(|j| row[j - i] * x[j]).sum();
+            let row = &self.ab[self.at(i, i)..self.at(i, i) + 1 + (end - i)];
+            let s = dot(&row[1..], &x[i + 1..=end]);
             x[i] = (x[i] - s) / row[0];
         }
     }

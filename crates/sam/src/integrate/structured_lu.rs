@@ -38,7 +38,7 @@
 //! otherwise and the dense LU is used): m of at least [`MIN_SIZE`], a band found of at
 //! most [`MAX_BAND`] (and m/4), ranks of at most m/8.
 
-use super::band_lu::BandLu;
+use super::band_lu::{dot, sub_scaled, BandLu};
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatRef, Par};
 
@@ -269,16 +269,7 @@ impl Coupling {
     /// t ← t − A_KE x.
     fn subtract(&self, x: &[f64], t: &mut [f64]) {
         match self {
-            Coupling::Dense(a) => {
-                for (e, &xe) in x.iter().enumerate() {
-                    if xe != 0.0 {
-                        let col = a.col(e);
-                        t.iter_mut()
-                            .enumerate()
-                            .for_each(|(r, tr)| *tr -= col[r] * xe);
-                    }
-                }
-            }
+            Coupling::Dense(a) => subtract_times(a.as_ref(), x, t),
             Coupling::Compressed {
                 b,
                 partner,
@@ -289,9 +280,10 @@ impl Coupling {
                 let width = 2 * b + 1;
                 let m = t.len();
                 for (e, (&p, &xe)) in partner.iter().zip(x).enumerate() {
-                    for r in p.saturating_sub(*b)..=(p + b).min(m - 1) {
-                        t[r] -= band[e * width + r + b - p] * xe;
-                    }
+                    // Rows lo ..= hi of column e, stored from offset lo + b − p.
+                    let (lo, hi) = (p.saturating_sub(*b), (p + b).min(m - 1));
+                    let start = e * width + lo + b - p;
+                    sub_scaled(&mut t[lo..=hi], xe, &band[start..start + hi + 1 - lo]);
                 }
                 let z = times(w.as_ref(), x);
                 subtract_times(q.as_ref(), &z, t);
@@ -315,9 +307,9 @@ impl Coupling {
                 let z = transpose_times(q.as_ref(), y);
                 let mut out = transpose_times(w.as_ref(), &z);
                 for (e, &p) in partner.iter().enumerate() {
-                    for r in p.saturating_sub(*b)..=(p + b).min(m - 1) {
-                        out[e] += band[e * width + r + b - p] * y[r];
-                    }
+                    let (lo, hi) = (p.saturating_sub(*b), (p + b).min(m - 1));
+                    let start = e * width + lo + b - p;
+                    out[e] += dot(&band[start..start + hi + 1 - lo], &y[lo..=hi]);
                 }
                 out
             }
@@ -325,14 +317,19 @@ impl Coupling {
     }
 }
 
+/// Column j of `a` (column-major, as every matrix here is) as a slice.
+fn column<'a>(a: MatRef<'a, f64>, j: usize) -> &'a [f64] {
+    a.col(j)
+        .try_as_col_major()
+        .map(|c| c.as_slice())
+        .expect("column-major matrix")
+}
+
 /// a x (a column-major).
 fn times(a: MatRef<'_, f64>, x: &[f64]) -> Vec<f64> {
     let mut out = vec![0.0; a.nrows()];
     for (j, &xj) in x.iter().enumerate() {
-        let col = a.col(j);
-        out.iter_mut()
-            .enumerate()
-            .for_each(|(i, o)| *o += col[i] * xj);
+        sub_scaled(&mut out, -xj, column(a, j));
     }
     out
 }
@@ -340,21 +337,15 @@ fn times(a: MatRef<'_, f64>, x: &[f64]) -> Vec<f64> {
 /// t ← t − a x.
 fn subtract_times(a: MatRef<'_, f64>, x: &[f64], t: &mut [f64]) {
     for (j, &xj) in x.iter().enumerate() {
-        let col = a.col(j);
-        t.iter_mut()
-            .enumerate()
-            .for_each(|(i, o)| *o -= col[i] * xj);
+        if xj != 0.0 {
+            sub_scaled(t, xj, column(a, j));
+        }
     }
 }
 
 /// aᵀ y.
 fn transpose_times(a: MatRef<'_, f64>, y: &[f64]) -> Vec<f64> {
-    (0..a.ncols())
-        .map(|j| {
-            let col = a.col(j);
-            (0..a.nrows()).map(|i| col[i] * y[i]).sum()
-        })
-        .collect()
+    (0..a.ncols()).map(|j| dot(column(a, j), y)).collect()
 }
 
 /// P = B(I + QW) ≈ Ã and the coupling (module documentation).

@@ -38,6 +38,9 @@ enum BeamDamping {
     Rayleigh(f64, f64),
     /// Per plane, −C over the plane's coordinates, dense, packed.
     Dense([SymPacked; 2]),
+    /// −C of both planes, equal bit for bit (equal EI and mass in both planes): one
+    /// packed triangle, applied to both planes' q̇ in one pass.
+    Shared(SymPacked),
 }
 
 /// One beam's terms (module doc).
@@ -74,11 +77,19 @@ impl BeamTerms {
         let damping = match a.spec.damping {
             Damping::None => BeamDamping::None,
             Damping::Rayleigh(x, y) => BeamDamping::Rayleigh(x, y),
-            Damping::Ratio(_) => BeamDamping::Dense([0, 1].map(|p| {
-                let idx = &f.planes()[p].coords;
-                let c = DMatrix::from_fn(idx.len(), idx.len(), |i, j| a.damping[(idx[i], idx[j])]);
-                SymPacked::from_upper(&c, -1.0)
-            })),
+            Damping::Ratio(_) => {
+                let [c0, c1] = [0, 1].map(|p| {
+                    let idx = &f.planes()[p].coords;
+                    let c =
+                        DMatrix::from_fn(idx.len(), idx.len(), |i, j| a.damping[(idx[i], idx[j])]);
+                    SymPacked::from_upper(&c, -1.0)
+                });
+                if c0 == c1 {
+                    BeamDamping::Shared(c0)
+                } else {
+                    BeamDamping::Dense([c0, c1])
+                }
+            }
         };
         BeamTerms {
             forms: f.clone(),
@@ -93,11 +104,13 @@ impl BeamTerms {
         }
     }
 
-    /// Entries of the dense damping read per evaluation (packed: n_p(n_p + 1)/2 per
-    /// plane; for the choice of engine and `sam check`).
+    /// Entries of the dense damping applied per evaluation (packed: n_p(n_p + 1)/2 per
+    /// plane, whether or not the planes share them; for the choice of engine and `sam
+    /// check`).
     pub(super) fn dense_entries(&self) -> usize {
         match &self.damping {
             BeamDamping::Dense(c) => c.iter().map(SymPacked::stored).sum(),
+            BeamDamping::Shared(c) => 2 * c.stored(),
             _ => 0,
         }
     }
@@ -122,18 +135,22 @@ impl BeamTerms {
         let k = self.forms.stiffness_band();
         let zero = T::from(0.0);
         let mut work = self.forms.work::<T>();
-        let longest = self.forms.planes().iter().map(|p| p.coords.len()).max();
-        let mut buf = vec![zero; 3 * longest.unwrap_or(0)];
-        for (p, pc) in self.forms.planes().iter().enumerate() {
-            let np = pc.coords.len();
-            let (qp, rest) = buf.split_at_mut(np);
-            let (qdp, rest) = rest.split_at_mut(np);
-            let y = &mut rest[..np];
+        let planes = self.forms.planes();
+        let [n0, n1] = [0, 1].map(|p| planes[p].coords.len());
+        // Per plane: q_p, q̇_p and the plane's sum y_p, side by side.
+        let mut buf = vec![zero; 3 * (n0 + n1)];
+        let (first, second) = buf.split_at_mut(3 * n0);
+        fn split<T>(b: &mut [T], np: usize) -> (&mut [T], &mut [T], &mut [T]) {
+            let (qp, rest) = b.split_at_mut(np);
+            let (qdp, y) = rest.split_at_mut(np);
+            (qp, qdp, y)
+        }
+        let mut per_plane = [split(first, n0), split(second, n1)];
+        for (p, (pc, (qp, qdp, y))) in planes.iter().zip(per_plane.iter_mut()).enumerate() {
             for (i, &c) in pc.coords.iter().enumerate() {
                 qp[i] = q[self.offset + c];
                 qdp[i] = qd[self.offset + c];
             }
-            y.fill(zero);
             let ei = self.ei_nm2[p];
             let on_q = [(&self.w0, c0), (&self.w1, c1), (k, T::from(-ei))]; // (51)
             match &self.damping {
@@ -142,7 +159,7 @@ impl BeamTerms {
                     let groups: [BandGroup<'_, T>; 2] = [(qp, &on_q), (qdp, &on_qd)];
                     self.forms.apply_add(p, &groups, &mut work, y); // (50), (51)
                 }
-                BeamDamping::None | BeamDamping::Dense(_) => {
+                BeamDamping::None | BeamDamping::Dense(_) | BeamDamping::Shared(_) => {
                     let groups: [BandGroup<'_, T>; 1] = [(qp, &on_q)];
                     self.forms.apply_add(p, &groups, &mut work, y); // (51)
                 }
@@ -150,6 +167,12 @@ impl BeamTerms {
             if let BeamDamping::Dense(c) = &self.damping {
                 c[p].mul_add(qdp, y); // (50), −C q̇
             }
+        }
+        if let BeamDamping::Shared(c) = &self.damping {
+            let [(_, qd0, y0), (_, qd1, y1)] = &mut per_plane;
+            c.mul_add_pair(qd0, y0, qd1, y1); // (50), −C q̇
+        }
+        for (pc, (_, _, y)) in planes.iter().zip(per_plane.iter()) {
             for (&c, v) in pc.coords.iter().zip(y.iter()) {
                 out[self.offset + c] += *v;
             }
