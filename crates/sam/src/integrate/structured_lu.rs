@@ -318,7 +318,7 @@ impl Coupling {
 }
 
 /// Column j of `a` (column-major, as every matrix here is) as a slice.
-fn column<'a>(a: MatRef<'a, f64>, j: usize) -> &'a [f64] {
+fn column(a: MatRef<'_, f64>, j: usize) -> &[f64] {
     a.col(j)
         .try_as_col_major()
         .map(|c| c.as_slice())
