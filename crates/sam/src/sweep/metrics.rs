@@ -310,7 +310,9 @@ fn simulate(
             return Ok(Run::Output(e));
         }
     }
-    result.map_err(|e| e.to_string())?;
+    // A failed case says what made its steps small and what to do, as `sam run` does.
+    result
+        .map_err(|e| crate::advice::explained(e, &linear.time_scales(), &settings).to_string())?;
     if !complete {
         return Ok(Run::Stopped);
     }
