@@ -64,7 +64,7 @@ class System:
         """{"t_end": s, "dt": s, "rtol": ..., "atol": ..., "method": "auto"|"dop853"|"bdf"|"esdirk34"|"kvaerno5"}
         from the file."""
     def describe(self) -> str:
-        """What `sam check` prints."""
+        """What `sam check` prints on stdout, its verdict line included."""
     def check_work(
         self,
         t_end: Optional[float] = None,

@@ -39,9 +39,13 @@ def test_method_keyword_reaches_the_integrator():
 
 
 def test_describe_is_sam_check(sam_bin):
+    # The whole of check's stdout: describe() used to stop before the engine, stability,
+    # method and verdict lines (reviewer's R25).
     done = run_cli(sam_bin, "check", str(PAPER_EXAMPLE))
     described = sam.System.from_file(PAPER_EXAMPLE).describe()
-    assert done.stdout.startswith(described)
+    assert done.stdout == described
+    assert "linear engine" in described and "method" in described
+    assert described.splitlines()[-1].startswith("check            OK: ready to integrate")
 
 
 def test_table_and_pandas(short_run):

@@ -218,14 +218,17 @@ impl System {
         Ok(d)
     }
 
-    /// What ``sam check`` prints: the input echo and the derived quantities at q = 0
-    /// (S*, Ĩ, M̃, h̃_r, U and the simple-spin test).
-    fn describe(&self) -> String {
-        format!(
-            "{}\n{}",
-            sam::report::echo(&self.inner),
-            sam::report::derived(&self.inner)
-        )
+    /// What ``sam check`` prints on stdout: the input echo, the derived quantities at
+    /// q = 0 (S*, Ĩ, M̃, h̃_r, U and the simple-spin test), the linear engine, the
+    /// stability verdicts, the integration method and the verdict line (``check  OK: …`` or
+    /// ``NOT READY: …``; ``check_work()`` raises where it says NOT READY).
+    fn describe(&self, py: Python<'_>) -> String {
+        let system = &self.inner;
+        py.detach(|| {
+            let mut text = sam::check::details(system);
+            text.push_str(&sam::check::Verdict::of(system).render());
+            text
+        })
     }
 
     /// ``sam check``'s verdict: raises ``sam.WorkError`` (with the message and the numbers

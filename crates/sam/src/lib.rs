@@ -42,6 +42,7 @@ pub mod advice;
 pub mod appendage;
 pub mod attitude;
 pub mod beam;
+pub mod check;
 pub mod compare;
 pub mod engine;
 pub mod equilibrium;
