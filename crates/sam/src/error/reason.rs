@@ -235,6 +235,46 @@ pub enum Reason {
         /// The moments, kg m².
         moments_kgm2: [f64; 3],
     },
+    /// The central principal moments of S are positive, but the smallest is negligible
+    /// next to the largest: the inertia is singular to working precision.
+    MomentsSingular {
+        /// The moments, kg m².
+        moments_kgm2: [f64; 3],
+        /// Smallest over largest.
+        ratio: f64,
+        /// What contributes most to the inertia, e.g. `appendages[1] (boom_a)`.
+        dominant: String,
+        /// Its share of the trace of Ĩ, 0..1.
+        share: f64,
+    },
+    /// A body's mass properties overflow double precision (a position, mass or inertia too
+    /// large): checked before the tests of definiteness, which would see NaN.
+    MassOverflow {
+        /// Which quantity is not finite, e.g. "Ĩ (the inertia of S for S*)".
+        quantity: &'static str,
+        /// Its non-finite value (inf or NaN).
+        value: f64,
+        /// The body's figures that overflow, e.g. "m_R |g^R|² ≈ 5.3e401 kg m²".
+        cause: String,
+    },
+    /// q(0) is beyond the linear model's reach: |A_r q_r| is not smaller than |Ĩ| there.
+    OutsideLinearModel {
+        /// The coordinate q_r.
+        name: String,
+        /// q_r(0) as written.
+        value: f64,
+        /// Largest |eigenvalue| of Ĩ^(-1/2) (A_r q_r(0)) Ĩ^(-1/2).
+        ratio: f64,
+        /// The smallest eigenvalue of Ĩ + A_r q_r(0), kg m², if not positive.
+        smallest_kgm2: Option<f64>,
+    },
+    /// An initial value makes ω(0)², H(0)² or the kinetic energy overflow.
+    InitialOverflow {
+        /// The value, e.g. "ω(0) = [1e200, 0.1, 0] rad/s".
+        value: String,
+        /// The quantity that overflows, e.g. "|ω(0)|²".
+        quantity: &'static str,
+    },
     /// Integration settings.
     Settings(SettingsError),
     /// `integration.method` names no method.
@@ -575,6 +615,62 @@ impl fmt::Display for Reason {
                 "the central principal moments of inertia of S at q = 0 ({} kg m²) \
                  must all be positive",
                 nums(d)
+            ),
+            MomentsSingular {
+                moments_kgm2: d,
+                ratio,
+                dominant,
+                share,
+            } => write!(
+                f,
+                "the central principal moments of S at q = 0 are {} kg m²: the smallest is {} \
+                 of the largest, below 1e-12, so the inertia is singular to working precision; \
+                 {dominant} makes {:.1} % of the trace of Ĩ",
+                nums(d),
+                crate::units::small(*ratio),
+                100.0 * share
+            ),
+            MassOverflow {
+                quantity,
+                value,
+                cause,
+            } => write!(
+                f,
+                "makes the mass properties of S at q = 0 overflow: {quantity} is not finite \
+                 ({value}): {cause} exceeds double precision (1.8e308)"
+            ),
+            OutsideLinearModel {
+                name,
+                value,
+                ratio,
+                smallest_kgm2,
+            } => {
+                write!(
+                    f,
+                    "{name}(0) = {} is beyond the linear model: ",
+                    crate::units::written(*value)
+                )?;
+                match smallest_kgm2 {
+                    Some(l) => write!(
+                        f,
+                        "Ĩ + A_r q_r at q(0) is not positive definite (smallest eigenvalue {} \
+                         kg m²)",
+                        num(*l, 4)
+                    )?,
+                    None if ratio.is_finite() => {
+                        write!(f, "A_r q_r at q(0) is {} times Ĩ", num(*ratio, 3))?
+                    }
+                    None => write!(f, "A_r q_r at q(0) overflows")?,
+                }
+                write!(
+                    f,
+                    "; the model holds while |A_r q_r| ≪ |Ĩ| (docs/input.md, \"Limits\")"
+                )
+            }
+            InitialOverflow { value, quantity } => write!(
+                f,
+                "{value} is too large to compute with: {quantity} overflows double \
+                 precision (beyond 1.8e308)"
             ),
             Settings(e) => write!(f, "{e}"),
             UnknownMethod { found } => write!(

@@ -11,13 +11,16 @@
 //! The checks, in the order [`System::from_raw`] runs them: parameters and coordinates
 //! (`parameters`), each body (`bodies`, one file per input form), the forces
 //! ([`crate::forces`]), the integration settings ([`crate::integrate::Integration`]), then
-//! the quantities at q = 0 ([`tilde`]) and the principal axes (`axes`).
+//! the quantities at q = 0 ([`tilde`]: finite, principal axes (`axes`), moments positive and
+//! not negligible, U positive definite), and last the initial values against the model's
+//! reach (`initial`: q(0) within the linear model, ω(0) and q̇(0) without overflow).
 
 mod appendages;
 mod axes;
 mod bodies;
 pub(crate) mod fields;
 pub(crate) mod finite;
+mod initial;
 mod parameters;
 pub mod tilde;
 
@@ -201,17 +204,31 @@ impl System {
             )
         })?;
 
+        let origins = origins(raw, &appendages);
         let (b_rotation, tilde) = tilde::derive(
             &ctx,
             n,
             &bodies,
             &forces,
             &appendages,
+            &origins,
             raw.align_b_to_principal_axes,
             &names,
         )?;
         // ω(0) was given in the file's axes.
         let omega0_rad_s = b_rotation.map_or(omega0, |r| r.transpose() * omega0);
+        initial::check_initial(
+            &ctx,
+            &tilde,
+            &initial::Initial {
+                names: &names,
+                own: raw.coordinates.len(),
+                q0: &q0,
+                q0_dot: &q0_dot,
+                omega_rad_s: omega0_rad_s,
+                omega_file_rad_s: omega0,
+            },
+        )?;
         Ok(System {
             source: file.to_string(),
             title: raw.title.clone(),
@@ -386,6 +403,29 @@ impl System {
             appendages: Vec::new(),
         }
     }
+}
+
+/// Where each body of the checked list was given: the file's bodies, then the appendages'
+/// mass points, in the order [`System::from_raw`] pushes them.
+fn origins(raw: &RawSystem, appendages: &[Appendage]) -> Vec<tilde::Origin> {
+    let position = match raw.form {
+        crate::input::Form::Functions => "position",
+        crate::input::Form::Constants => "g",
+    };
+    let own = raw.bodies.iter().enumerate().map(|(k, b)| tilde::Origin {
+        item: fields::item("bodies", k, &b.name),
+        position,
+        appendage: false,
+    });
+    let points = appendages.iter().enumerate().flat_map(|(k, a)| {
+        let item = fields::item("appendages", k, &a.spec.name);
+        a.points.iter().map(move |_| tilde::Origin {
+            item: item.clone(),
+            position: "length",
+            appendage: true,
+        })
+    });
+    own.chain(points).collect()
 }
 
 /// Each body's jet at q = 0, appendage points without g_{,rs} ([`System::jets_at_rest`]).

@@ -163,12 +163,15 @@ pub(super) fn derive(
     bodies: &[Body],
     forces: &Forces,
     appendages: &[Appendage],
+    origins: &[Origin],
     align: bool,
     names: &[String],
 ) -> Result<(Option<Mat3>, Tilde)> {
     let mut tilde = Tilde::of(n, bodies, appendages, None, forces);
-    // Sizes out of all physical scale (a length of 1e160 m) overflow: named as such, before
-    // a check of the values they spoil would blame the geometry.
+    // Sizes out of all physical scale (a length of 1e160 m) overflow: named as such, by the
+    // body at fault where one is, before a check of the values they spoil would blame the
+    // geometry.
+    check_finite(ctx, &tilde, bodies, origins, n)?;
     let m = &tilde.mass;
     let overflowed = [
         (
@@ -187,7 +190,7 @@ pub(super) fn derive(
             "the coordinates' mass matrix M̃",
             m.m.iter().all(|x| x.is_finite()),
         ),
-        ("U = M̃ − h̃·Ĩ⁻¹h̃", tilde.u.iter().all(|x| x.is_finite())),
+        // U is left out: it is NaN whenever Ĩ is singular, which the moments' test names.
     ];
     if let Some((quantity, _)) = overflowed.iter().find(|(_, finite)| !finite) {
         return Err(ctx.err("bodies", Reason::NotFiniteAtRest { quantity }));
@@ -204,11 +207,23 @@ pub(super) fn derive(
         tilde = Tilde::of(n, bodies, appendages, rotation.as_ref(), forces);
     }
     let d = tilde.mass.inertia.diagonal();
-    if d.iter().any(|&x| x <= 1e-12 * scale) {
+    if d.iter().any(|&x| x <= 0.0) {
         return Err(ctx.err(
             "bodies",
             Reason::MomentsNotPositive {
                 moments_kgm2: [d[0], d[1], d[2]],
+            },
+        ));
+    }
+    if d.iter().any(|&x| x <= MOMENT_RELATIVE_TOLERANCE * scale) {
+        let (field, dominant, share) = dominant_body(&tilde, bodies, origins, rotation.as_ref());
+        return Err(ctx.err(
+            field,
+            Reason::MomentsSingular {
+                moments_kgm2: [d[0], d[1], d[2]],
+                ratio: d.min() / scale,
+                dominant,
+                share,
             },
         ));
     }
@@ -219,6 +234,183 @@ pub(super) fn derive(
         check_u(ctx, &tilde.u, &tilde.mass.m, names)?;
     }
     Ok((rotation, tilde))
+}
+
+/// Smallest central principal moment of S, relative to the largest, below which the
+/// inertia counts as singular to working precision.
+pub const MOMENT_RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// Where a body of [`super::System::bodies`] was given in the file, for messages.
+#[derive(Debug, Clone)]
+pub(super) struct Origin {
+    /// Its item, e.g. `bodies[2] (P)` or `appendages[1] (boom_a)`.
+    pub item: String,
+    /// The field of its position: `position`, `g`, or `length` for an appendage's point.
+    pub position: &'static str,
+    /// Whether it is a mass point of an appendage (whose mass and positions follow from
+    /// the appendage's length and mass per length).
+    pub appendage: bool,
+}
+
+impl Origin {
+    fn position_field(&self) -> String {
+        format!("{}.{}", self.item, self.position)
+    }
+
+    fn inertia_field(&self) -> String {
+        if self.appendage {
+            self.position_field()
+        } else {
+            format!("{}.inertia", self.item)
+        }
+    }
+}
+
+/// The first non-finite tilde quantity: which, and its value.
+fn first_not_finite(t: &Tilde) -> Option<(&'static str, f64)> {
+    let m = &t.mass;
+    fn bad(mut it: impl Iterator<Item = f64>) -> Option<f64> {
+        it.find(|x| !x.is_finite())
+    }
+    let candidates: [(&'static str, Option<f64>); 5] = [
+        (
+            "Ĩ (the inertia of S for S*)",
+            bad(m.inertia.iter().copied()),
+        ),
+        (
+            "Ĩ_{,r} (its derivatives)",
+            bad(m.inertia_r.iter().flat_map(|a| a.iter().copied())),
+        ),
+        (
+            "h̃_r (the paper's (61))",
+            bad(m.h.iter().flat_map(|h| h.iter().copied())),
+        ),
+        ("M̃ (the paper's (55))", bad(m.m.iter().copied())),
+        ("U (the paper's (49))", bad(t.u.iter().copied())),
+    ];
+    candidates
+        .into_iter()
+        .find_map(|(what, v)| v.map(|v| (what, v)))
+}
+
+/// `10^log10` written as `5.3e401` (a figure that would overflow as an `f64`).
+fn power_of_ten(log10: f64) -> String {
+    let e = log10.floor();
+    format!("{:.1}e{e}", 10f64.powf(log10 - e))
+}
+
+/// Refuses mass properties that overflow (a position of 1e200 m makes m |g|² infinite),
+/// naming the first body whose own contribution overflows, before the tests of
+/// definiteness, which would only see NaN.
+fn check_finite(
+    ctx: &Ctx<'_>,
+    tilde: &Tilde,
+    bodies: &[Body],
+    origins: &[Origin],
+    n: usize,
+) -> Result<()> {
+    let Some((quantity, value)) = first_not_finite(tilde) else {
+        return Ok(());
+    };
+    let needs = Needs {
+        inertia_rs: false,
+        m_s: false,
+    };
+    let finite = |p: &MassProperties| {
+        p.inertia.iter().all(|x| x.is_finite())
+            && p.inertia_r.iter().all(|a| a.iter().all(|x| x.is_finite()))
+            && p.h.iter().all(|h| h.iter().all(|x| x.is_finite()))
+            && p.m.iter().all(|x| x.is_finite())
+    };
+    for (b, origin) in bodies.iter().zip(origins) {
+        let mut jet = jets_at_rest(std::slice::from_ref(b), None, n);
+        let (mass_kg, inertia, _) = jet[0].clone();
+        // Translational part alone: the mass at its position.
+        jet[0].1 = Mat3::zeros();
+        let translation = MassProperties::from_jets(n, &jet, needs);
+        let (field, cause) = if !finite(&translation) {
+            let j = &jet[0].2;
+            let g_m = j.g.amax();
+            let g_r = j.g_r.iter().map(|v| v.amax()).fold(0.0, f64::max);
+            let (symbol, size, unit) = if g_m >= g_r {
+                ("|g^R|", g_m, " m")
+            } else {
+                ("|∂g^R/∂q|", g_r, "")
+            };
+            let cause = format!(
+                "m_R {symbol}² ≈ {} kg m² (m_R = {} kg, {symbol} = {}{unit})",
+                power_of_ten(mass_kg.log10() + 2.0 * size.log10()),
+                crate::units::num(mass_kg, 7),
+                crate::units::written(size)
+            );
+            (origin.position_field(), cause)
+        } else {
+            jet[0].1 = inertia;
+            if finite(&MassProperties::from_jets(n, &jet, needs)) {
+                continue;
+            }
+            let cause = format!(
+                "its inertia ({} kg m²), rotated and summed,",
+                crate::units::written(inertia.amax())
+            );
+            (origin.inertia_field(), cause)
+        };
+        return Err(ctx.err(
+            field,
+            Reason::MassOverflow {
+                quantity,
+                value,
+                cause,
+            },
+        ));
+    }
+    Err(ctx.err(
+        "bodies",
+        Reason::MassOverflow {
+            quantity,
+            value,
+            cause: "the sum of the bodies' contributions".to_string(),
+        },
+    ))
+}
+
+/// The item that gives the largest share of the trace of Ĩ (each body's m_R |g^R − g*|²
+/// twice plus its own moments, summed by item), its field and the share: what makes the
+/// largest moments, when the smallest is negligible next to them.
+fn dominant_body(
+    tilde: &Tilde,
+    bodies: &[Body],
+    origins: &[Origin],
+    rotation: Option<&Mat3>,
+) -> (String, String, f64) {
+    let jets = jets_at_rest(bodies, rotation, tilde.mass.n);
+    let centre = tilde.mass.mass_centre_m;
+    let mut shares: Vec<(&Origin, f64, f64)> = Vec::new();
+    for ((m, inertia, jet), origin) in jets.iter().zip(origins) {
+        let translation = 2.0 * m * (jet.g - centre).norm_squared();
+        let own = inertia.trace();
+        match shares.iter_mut().find(|s| s.0.item == origin.item) {
+            Some(s) => {
+                s.1 += translation;
+                s.2 += own;
+            }
+            None => shares.push((origin, translation, own)),
+        }
+    }
+    let total = tilde.mass.inertia.trace().max(f64::MIN_POSITIVE);
+    let Some(&(origin, translation, own)) = shares
+        .iter()
+        .max_by(|a, b| (a.1 + a.2).total_cmp(&(b.1 + b.2)))
+    else {
+        return ("bodies".to_string(), "no body".to_string(), 0.0);
+    };
+    let field = if translation >= own {
+        origin.position_field()
+    } else {
+        origin.inertia_field()
+    };
+    let share = ((translation + own) / total).min(1.0);
+    (field, origin.item.clone(), share)
 }
 
 /// Smallest eigenvalue of U, relative to the coordinates' own masses, below which U counts
