@@ -176,3 +176,39 @@ fn val_quiet_run_prints_the_summary_alone() {
         text(&loud.stdout)[title.len()..]
     );
 }
+
+#[test]
+fn err_initial_values_beyond_reach_are_refused_before_a_run_starts() {
+    // The reviewer's R1 and R2: `sam check` said "OK: ready to integrate" and `sam run`
+    // wrote a row with H_mag = inf, or blamed stiffness after one row.
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "omega.toml",
+            "omega = [1.0, 0.1, 0.0]",
+            "omega = [1e200, 0.1, 0.0]",
+            "field `initial.omega`: ω(0) = [1e200, 0.1, 0] rad/s is too large to compute with",
+        ),
+        (
+            "x0.toml",
+            "initial = 0.0",
+            "initial = 1e10",
+            "field `coordinates[1] (x).initial`: x(0) = 1e10 is beyond the linear model",
+        ),
+    ];
+    for (name, from, to, expected) in cases {
+        let toml = sam::problems::NUTATION_DAMPER.replace(from, to);
+        std::fs::write(dir.path().join(name), toml).unwrap();
+        for args in [vec!["check", name], vec!["run", name, "-o", "t.csv"]] {
+            let cmd = args[0];
+            let out = sam_fails(&args, dir.path());
+            let err = text(&out.stderr);
+            assert!(
+                err.starts_with(&format!("error: {name}: {expected}")),
+                "{cmd}: {err}"
+            );
+            assert!(!text(&out.stdout).contains("ready to integrate"), "{cmd}");
+        }
+        assert!(!dir.path().join("t.csv").exists() && !dir.path().join("t.csv.partial").exists());
+    }
+}

@@ -266,13 +266,15 @@ impl Origin {
     }
 }
 
-/// The first non-finite tilde quantity: which, and its value.
+/// The first non-finite sum of the bodies' contributions (Ĩ, Ĩ_{,r}, h̃_r, M̃): which, and
+/// its value. U is left out: it is NaN whenever Ĩ is singular, which the test of the
+/// moments names.
 fn first_not_finite(t: &Tilde) -> Option<(&'static str, f64)> {
     let m = &t.mass;
     fn bad(mut it: impl Iterator<Item = f64>) -> Option<f64> {
         it.find(|x| !x.is_finite())
     }
-    let candidates: [(&'static str, Option<f64>); 5] = [
+    let candidates: [(&'static str, Option<f64>); 4] = [
         (
             "Ĩ (the inertia of S for S*)",
             bad(m.inertia.iter().copied()),
@@ -286,7 +288,6 @@ fn first_not_finite(t: &Tilde) -> Option<(&'static str, f64)> {
             bad(m.h.iter().flat_map(|h| h.iter().copied())),
         ),
         ("M̃ (the paper's (55))", bad(m.m.iter().copied())),
-        ("U (the paper's (49))", bad(t.u.iter().copied())),
     ];
     candidates
         .into_iter()
