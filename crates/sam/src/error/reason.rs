@@ -239,11 +239,11 @@ pub enum Reason {
     /// next to the largest: the inertia is singular to working precision.
     MomentsSingular {
         /// The moments, kg m².
-        moments_kgm2: [f64; 3],
+        moments_kgm2: Box<[f64; 3]>,
         /// Smallest over largest.
         ratio: f64,
         /// What contributes most to the inertia, e.g. `appendages[1] (boom_a)`.
-        dominant: String,
+        dominant: Box<str>,
         /// Its share of the trace of Ĩ, 0..1.
         share: f64,
     },
@@ -255,18 +255,18 @@ pub enum Reason {
         /// Its non-finite value (inf or NaN).
         value: f64,
         /// The body's figures that overflow, e.g. "m_R |g^R|² ≈ 5.3e401 kg m²".
-        cause: String,
+        cause: Box<str>,
     },
     /// q(0) is beyond the linear model's reach: |A_r q_r| is not smaller than |Ĩ| there.
     OutsideLinearModel {
         /// The coordinate q_r.
-        name: String,
+        name: Box<str>,
         /// q_r(0) as written.
         value: f64,
         /// Largest |eigenvalue| of Ĩ^(-1/2) (A_r q_r(0)) Ĩ^(-1/2).
         ratio: f64,
-        /// The smallest eigenvalue of Ĩ + A_r q_r(0), kg m², if not positive.
-        smallest_kgm2: Option<f64>,
+        /// The smallest eigenvalue of Ĩ + A_r q_r(0), kg m² (NaN if it overflows).
+        smallest_kgm2: f64,
     },
     /// An initial value makes ω(0)², H(0)² or the kinetic energy overflow.
     InitialOverflow {
@@ -650,17 +650,17 @@ impl fmt::Display for Reason {
                     "{name}(0) = {} is beyond the linear model: ",
                     crate::units::written(*value)
                 )?;
-                match smallest_kgm2 {
-                    Some(l) => write!(
+                if *smallest_kgm2 <= 0.0 {
+                    write!(
                         f,
                         "Ĩ + A_r q_r at q(0) is not positive definite (smallest eigenvalue {} \
                          kg m²)",
-                        num(*l, 4)
-                    )?,
-                    None if ratio.is_finite() => {
-                        write!(f, "A_r q_r at q(0) is {} times Ĩ", num(*ratio, 3))?
-                    }
-                    None => write!(f, "A_r q_r at q(0) overflows")?,
+                        num(*smallest_kgm2, 4)
+                    )?
+                } else if ratio.is_finite() {
+                    write!(f, "A_r q_r at q(0) is {} times Ĩ", num(*ratio, 3))?
+                } else {
+                    write!(f, "A_r q_r at q(0) overflows")?
                 }
                 write!(
                     f,

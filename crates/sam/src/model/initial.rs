@@ -62,7 +62,7 @@ pub(super) fn check_initial(ctx: &Ctx<'_>, tilde: &Tilde, init: &Initial<'_>) ->
         let part = m.inertia_r[r] * q;
         a += part;
         let size = (s * part * s).amax();
-        if worst.is_none_or(|(_, w)| !(size <= w)) {
+        if worst.is_none_or(|(_, w)| size > w || size.is_nan()) {
             worst = Some((r, size));
         }
     }
@@ -73,17 +73,17 @@ pub(super) fn check_initial(ctx: &Ctx<'_>, tilde: &Tilde, init: &Initial<'_>) ->
         } else {
             f64::INFINITY
         };
-        if !(rho < 1.0) {
+        if rho >= 1.0 || rho.is_nan() {
             let inertia = m.inertia + a;
-            let smallest = inertia
-                .iter()
-                .all(|x| x.is_finite())
-                .then(|| SymmetricEigen::new(inertia).eigenvalues.min())
-                .filter(|l| *l <= 0.0);
+            let smallest = if inertia.iter().all(|x| x.is_finite()) {
+                SymmetricEigen::new(inertia).eigenvalues.min()
+            } else {
+                f64::NAN
+            };
             return Err(ctx.err(
                 init.field(r, false),
                 Reason::OutsideLinearModel {
-                    name: init.names[r].clone(),
+                    name: init.names[r].as_str().into(),
                     value: init.q0[r],
                     ratio: rho,
                     smallest_kgm2: smallest,
@@ -197,7 +197,7 @@ mod tests {
             Reason::OutsideLinearModel {
                 value,
                 ratio,
-                smallest_kgm2: Some(l),
+                smallest_kgm2: l,
                 ..
             } => assert!(value == 30.0 && ratio > 1.0 && l < 0.0, "{ratio} {l}"),
             r => panic!("{r:?}"),
@@ -223,8 +223,8 @@ mod tests {
         let (field, reason) = refusal(radial("1e5"));
         assert_eq!(field, "coordinates[1] (x).initial");
         assert!(
-            matches!(reason, Reason::OutsideLinearModel { ratio, smallest_kgm2: None, .. }
-                if ratio > 100.0),
+            matches!(reason, Reason::OutsideLinearModel { ratio, smallest_kgm2, .. }
+                if ratio > 100.0 && smallest_kgm2 > 0.0),
             "{reason:?}"
         );
         assert!(reason.to_string().contains("times Ĩ"), "{reason}");

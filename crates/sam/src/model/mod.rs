@@ -207,7 +207,6 @@ impl System {
         let origins = origins(raw, &appendages);
         let (b_rotation, tilde) = tilde::derive(
             &ctx,
-            n,
             &bodies,
             &forces,
             &appendages,

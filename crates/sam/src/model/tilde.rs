@@ -159,7 +159,6 @@ impl fmt::Display for SimpleSpin {
 /// of B onto the principal axes, if `align` asked for one and it was needed.
 pub(super) fn derive(
     ctx: &Ctx<'_>,
-    n: usize,
     bodies: &[Body],
     forces: &Forces,
     appendages: &[Appendage],
@@ -167,6 +166,7 @@ pub(super) fn derive(
     align: bool,
     names: &[String],
 ) -> Result<(Option<Mat3>, Tilde)> {
+    let n = names.len();
     let mut tilde = Tilde::of(n, bodies, appendages, None, forces);
     // Sizes out of all physical scale (a length of 1e160 m) overflow: named as such, by the
     // body at fault where one is, before a check of the values they spoil would blame the
@@ -220,9 +220,9 @@ pub(super) fn derive(
         return Err(ctx.err(
             field,
             Reason::MomentsSingular {
-                moments_kgm2: [d[0], d[1], d[2]],
+                moments_kgm2: Box::new([d[0], d[1], d[2]]),
                 ratio: d.min() / scale,
-                dominant,
+                dominant: dominant.into(),
                 share,
             },
         ));
@@ -361,7 +361,7 @@ fn check_finite(
             Reason::MassOverflow {
                 quantity,
                 value,
-                cause,
+                cause: cause.into(),
             },
         ));
     }
@@ -370,7 +370,7 @@ fn check_finite(
         Reason::MassOverflow {
             quantity,
             value,
-            cause: "the sum of the bodies' contributions".to_string(),
+            cause: "the sum of the bodies' contributions".into(),
         },
     ))
 }
