@@ -229,8 +229,8 @@ pub enum Reason {
         /// The quantity, e.g. "the central inertia Ĩ of S".
         quantity: &'static str,
     },
-    /// A central principal moment of S is not positive (or, all positive, one is lost in
-    /// the round-off of the largest: below 1e-12 of it).
+    /// A central principal moment of S is not positive (all positive, one below 1e-12 of
+    /// the largest: [`Reason::MomentsSingular`]).
     MomentsNotPositive {
         /// The moments, kg m².
         moments_kgm2: [f64; 3],
@@ -594,22 +594,6 @@ impl fmt::Display for Reason {
                  1e320 kg m².\nA parameter is out of all physical scale: give lengths, masses \
                  and stiffnesses in SI units of a physical size"
             ),
-            MomentsNotPositive { moments_kgm2: d } if d.iter().all(|x| *x > 0.0) => {
-                let largest = d.iter().copied().fold(0.0, f64::max);
-                let smallest = d.iter().copied().fold(f64::INFINITY, f64::min);
-                write!(
-                    f,
-                    "the central principal moments of inertia of S at q = 0 ({} kg m²) are \
-                     {} orders of magnitude apart: the smallest, {} kg m², is lost in the \
-                     round-off of the largest (sam needs each above 1e-12 of the largest).\n\
-                     Sizes that far apart come from a parameter out of physical scale (a \
-                     length of 1e29 m, a mass of 1e40 kg): check the parameters' values and \
-                     units",
-                    nums(d),
-                    (largest / smallest).log10().floor(),
-                    num(smallest, 7)
-                )
-            }
             MomentsNotPositive { moments_kgm2: d } => write!(
                 f,
                 "the central principal moments of inertia of S at q = 0 ({} kg m²) \
@@ -625,7 +609,7 @@ impl fmt::Display for Reason {
                 f,
                 "the central principal moments of S at q = 0 are {} kg m²: the smallest is {} \
                  of the largest, below 1e-12, so the inertia is singular to working precision; \
-                 {dominant} makes {:.1} % of the trace of Ĩ",
+                 {dominant} makes {:.1} % of the trace of Ĩ: check its values and units",
                 nums(d),
                 crate::units::small(*ratio),
                 100.0 * share
