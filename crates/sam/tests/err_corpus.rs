@@ -183,3 +183,38 @@ fn err_long_expression_under_the_cap_echoes_one_short_line() {
         &["forces.potential", "unexpected character `?`"],
     );
 }
+
+/// The total n is capped (docs/input.md, "Limits"), counted before anything n²-sized is
+/// formed: 6000 `[[coordinates]]` took 17 s and 5.1 GB before the cap just to say that
+/// the first moves no mass; now the list's length alone refuses them. At the cap, a file
+/// whose extra coordinates no geometry mentions is refused by name lookup, naming the
+/// first of them.
+#[test]
+fn err_too_many_coordinates_refused_by_counting() {
+    use sam::model::MAX_COORDINATES;
+    let many = |count: usize| -> String {
+        let mut extra = String::new();
+        for k in 0..count {
+            extra.push_str(&format!("[[coordinates]]\nname = \"q{k}\"\n\n"));
+        }
+        BASE.replacen("[[bodies]]\n", &format!("{extra}[[bodies]]\n"), 1)
+    };
+    check_refusal(
+        &many(6000),
+        "many.toml",
+        &[
+            "field `coordinates`: 6001 [[coordinates]] entries: n = 6001 coordinates in all"
+                .to_string(),
+            format!("at most n = {MAX_COORDINATES}"),
+        ],
+    );
+    // At the cap exactly: counted in, then refused by name, before the mass properties.
+    check_refusal(
+        &many(MAX_COORDINATES - 1),
+        "many.toml",
+        &[
+            "field `coordinates[2] (q0)`",
+            "`q0` moves no mass: no body's position, rotations or orientation_matrix mentions it",
+        ],
+    );
+}

@@ -331,13 +331,22 @@ fn err_u_not_positive_definite() {
         "[[bodies]]\nname = \"W\"",
         "[[coordinates]]\nname = \"y\"\n\n[[bodies]]\nname = \"W\"",
     );
+    // No geometry mentions it: refused by name lookup, before the mass properties.
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[2] (y)");
+    assert!(
+        matches!(&reason, Reason::MentionedNowhere { name } if name == "y"),
+        "{reason:?}"
+    );
+    assert!(message(&text).contains("(49)"));
+    // Mentioned, but nothing moves with it: M̃_rr = 0, found in the mass properties.
+    let text = text.replace("position = [\"x\", \"a\", 0]", "position = [\"x + 0*y\", \"a\", 0]");
     let (field, reason) = input_error(&text);
     assert_eq!(field, "coordinates[2] (y)");
     assert!(
         matches!(&reason, Reason::MovesNoMass { name, m_rr } if name == "y" && *m_rr == 0.0),
         "{reason:?}"
     );
-    assert!(message(&text).contains("(49)"));
     // Two coordinates that move the same mass the same way: U is singular, and the
     // message names both.
     let text = F

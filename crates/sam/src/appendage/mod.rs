@@ -75,6 +75,24 @@ pub struct BeamSpec {
     pub modes: Option<usize>,
 }
 
+impl BeamSpec {
+    /// The number of coordinates [`Appendage::build`] makes of this spec, known before it
+    /// forms any matrix: the kept modes, or per node two deflections (lumped mass) or two
+    /// deflections and two slopes (consistent mass).
+    pub fn coordinate_count(&self) -> usize {
+        match self.modes {
+            Some(k) => k,
+            None => {
+                let per_node = match self.mass_model {
+                    MassModel::Lumped => 2,
+                    MassModel::Consistent => 4,
+                };
+                self.elements.saturating_mul(per_node)
+            }
+        }
+    }
+}
+
 /// A mass point whose position is a polynomial of degree two in q, fixed orientation:
 /// g(q) = g0 + Σ_r g_r q_r + `quadratic_direction` ½ qᵀ Q q, with Q the point's
 /// foreshortening form, kept by its beam ([`BeamForms`]) rather than per point.

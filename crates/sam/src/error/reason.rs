@@ -332,6 +332,25 @@ pub enum Reason {
         /// M̃_rr.
         m_rr: f64,
     },
+    /// A coordinate of the file that no body's geometry mentions: it moves no mass, seen
+    /// by name lookup alone, before any mass property is formed.
+    MentionedNowhere {
+        /// The coordinate.
+        name: String,
+    },
+    /// More coordinates in all than sam takes ([`crate::model::MAX_COORDINATES`]).
+    TooManyCoordinates {
+        /// Where they come from, e.g. "6000 [[coordinates]] entries" or "12
+        /// [[coordinates]] entries and appendage `a` (500 consistent elements: 2000
+        /// coordinates)".
+        parts: String,
+        /// Their number so far (refused as soon as it passes the cap).
+        n: usize,
+        /// The cap.
+        max: usize,
+        /// Whether appendages make some of them (the message then suggests modes).
+        appendages: bool,
+    },
     /// U of (49) is singular: some coordinates move no independent mass.
     NoIndependentMass(Box<MasslessCombination>),
     /// An `[[appendages]]` field is wrong (the reason is specific to the appendage).
@@ -452,6 +471,26 @@ impl fmt::Display for Reason {
                 f,
                 "U (the paper's (49)) is not positive definite: `{name}` moves no mass \
                  (M̃_rr = {m_rr:.3e}): no body's position or orientation depends on it"
+            ),
+            MentionedNowhere { name } => write!(
+                f,
+                "U (the paper's (49)) is not positive definite: `{name}` moves no mass: no \
+                 body's position, rotations or orientation_matrix mentions it"
+            ),
+            TooManyCoordinates {
+                parts,
+                n,
+                max,
+                appendages,
+            } => write!(
+                f,
+                "{parts}: n = {n} coordinates in all; sam takes at most n = {max} \
+                 (docs/input.md, \"Limits\"){}",
+                if *appendages {
+                    "; keep a few modes (`modes`) or use fewer elements"
+                } else {
+                    ""
+                }
             ),
             NoIndependentMass(c) => write!(
                 f,

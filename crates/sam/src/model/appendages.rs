@@ -35,6 +35,8 @@ pub(crate) fn check_appendages(
     let number = |e: &RawExpr, field: &str| ctx.number(e, field);
     let err = |field: &str, reason: String| ctx.err(field, msg(reason));
     let mut taken: Vec<String> = names.to_vec();
+    let mut tally = super::limits::Tally::new(names.len());
+    let mut specs = Vec::with_capacity(raw.appendages.len());
     let mut out = Vec::with_capacity(raw.appendages.len());
     for (k, a) in raw.appendages.iter().enumerate() {
         let f = format!("appendages[{}] ({})", k + 1, a.name);
@@ -82,6 +84,31 @@ pub(crate) fn check_appendages(
             ));
         }
         let spec = crate::appendage::check::check(a, &f, &number, &err)?;
+        // The total n is capped before the beam's matrices and modes are formed.
+        let (field, how) = match spec.modes {
+            Some(k) => ("modes", format!("{k} modes")),
+            None => (
+                "elements",
+                format!(
+                    "{} {} elements",
+                    spec.elements,
+                    match spec.mass_model {
+                        crate::beam::MassModel::Lumped => "lumped",
+                        crate::beam::MassModel::Consistent => "consistent",
+                    }
+                ),
+            ),
+        };
+        tally.add(
+            ctx,
+            &format!("{f}.{field}"),
+            format!("appendage `{}` ({how}", a.name),
+            spec.coordinate_count(),
+        )?;
+        specs.push((f, spec));
+    }
+    // Built once all are counted: the finite-element models and modes cost O(N³).
+    for (f, spec) in specs {
         let built = Appendage::build(&spec, taken.len()).map_err(|reason| {
             let field = if spec.modes.is_some() {
                 "modes"

@@ -21,9 +21,11 @@ mod bodies;
 pub(crate) mod fields;
 pub(crate) mod finite;
 mod initial;
+mod limits;
 mod parameters;
 pub mod tilde;
 
+pub use limits::MAX_COORDINATES;
 pub use tilde::{SimpleSpin, SpinImbalance, Tilde};
 
 use crate::appendage::{Appendage, PolynomialGeometry};
@@ -99,6 +101,8 @@ impl System {
 
     /// Checks raw input.
     pub fn from_raw(raw: &RawSystem, file: &str) -> Result<System> {
+        // The size first, by counting (docs/input.md, "Limits").
+        limits::check_file_coordinates(raw, file)?;
         let params = parameters::resolve_parameters(raw, file)?;
         let ctx = Ctx { file, params };
         let coords = parameters::check_coordinates(&ctx, raw)?;
@@ -166,6 +170,9 @@ impl System {
                 });
             }
         }
+        // The bodies checked, a coordinate no geometry mentions is seen by name lookup,
+        // before any mass property is formed.
+        limits::check_mentioned(&ctx, raw)?;
         let mut forces = check_forces(&ctx, raw, &names, &rate_vars)?;
         if let Forces::Functions {
             dissipation,

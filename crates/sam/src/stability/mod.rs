@@ -127,6 +127,11 @@ pub enum StabilityError {
 /// per axis on one core).
 pub const MAX_N: usize = 1000;
 
+// The model refuses n > MAX_COORDINATES when the file is read, before anything n²-sized is
+// formed (docs/input.md, "Limits"), so no system too large for the analysis is ever built;
+// a cap above MAX_N would need the analysis's own check before the model is built.
+const _: () = assert!(crate::model::MAX_COORDINATES <= MAX_N);
+
 /// Most coordinates for which the exact model is linearized too (its Jacobian takes 2n + 3
 /// dual evaluations of its jets; the exact lumped boom's O(n⁴) at n = 400 took minutes).
 pub const MAX_N_EXACT: usize = 400;
