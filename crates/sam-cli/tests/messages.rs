@@ -210,5 +210,72 @@ fn err_initial_values_beyond_reach_are_refused_before_a_run_starts() {
             assert!(!text(&out.stdout).contains("ready to integrate"), "{cmd}");
         }
         assert!(!dir.path().join("t.csv").exists() && !dir.path().join("t.csv.partial").exists());
+
+/// Control characters of the input never reach the terminal or a file raw (docs/input.md):
+/// a terminal escape in the title, a body's name, an expression, a method's name or an
+/// appendage's field is refused
+/// with the character shown escaped, by `sam check` and by `sam run --plot`, and no byte
+/// below 0x20 but `\n` and `\t` is written to stdout, stderr or an output file.
+#[test]
+fn err_control_characters_of_the_input_are_shown_escaped() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = sam::problems::NUTATION_DAMPER;
+    let boom = sam::problems::boom(4, "lumped", "damping_ratio = 0.01", 1.0, 0.1);
+    let cases = [
+        (
+            "expression.toml",
+            base.replace("mass = \"m_P\"", "mass = \"m_P\\u001b[2J\""),
+            "`m_P<U+001B>[2J`: unexpected character `<U+001B>`",
+        ),
+        (
+            "method.toml",
+            base.replace(
+                "[integration]\n",
+                "[integration]\nmethod = \"bdf\\u0007\\r\"\n",
+            ),
+            "bdf<U+0007><U+000D>",
+        ),
+        (
+            "title.toml",
+            base.replace(
+                "title = \"",
+                "title = \"a\\u001b[31mRED\\u0007\\r\\noverwrite ",
+            ),
+            "<U+001B>",
+        ),
+        (
+            "body.toml",
+            base.replace("name = \"P\"", "name = \"P\\u001b[2J\""),
+            "<U+001B>",
+        ),
+        (
+            "mass.toml",
+            boom.replace("mass = \"lumped\"", "mass = \"lumped\\u001b[31m\""),
+            "lumped<U+001B>[31m",
+        ),
+    ];
+    let clean = |what: &str, bytes: &[u8]| {
+        let raw = bytes
+            .iter()
+            .find(|&&b| b < 0x20 && b != b'\n' && b != b'\t');
+        assert!(raw.is_none(), "{what}: raw byte {raw:?} in {}", text(bytes));
+    };
+    for (name, body, shown) in &cases {
+        assert!(body.contains("\\u00"), "{name}: the case was not made");
+        std::fs::write(dir.path().join(name), body).unwrap();
+        for args in [
+            vec!["check", name],
+            vec!["run", name, "-o", "x.csv", "--plot", "x.svg"],
+        ] {
+            let out = sam_fails(&args, dir.path());
+            clean(name, &out.stdout);
+            clean(name, &out.stderr);
+            assert!(text(&out.stderr).contains(shown), "{}", text(&out.stderr));
+        }
+        for output in ["x.csv", "x.svg", "x.csv.partial"] {
+            if let Ok(bytes) = std::fs::read(dir.path().join(output)) {
+                clean(output, &bytes);
+            }
+        }
     }
 }

@@ -340,7 +340,10 @@ fn err_u_not_positive_definite() {
     );
     assert!(message(&text).contains("(49)"));
     // Mentioned, but nothing moves with it: M̃_rr = 0, found in the mass properties.
-    let text = text.replace("position = [\"x\", \"a\", 0]", "position = [\"x + 0*y\", \"a\", 0]");
+    let text = text.replace(
+        "position = [\"x\", \"a\", 0]",
+        "position = [\"x + 0*y\", \"a\", 0]",
+    );
     let (field, reason) = input_error(&text);
     assert_eq!(field, "coordinates[2] (y)");
     assert!(

@@ -30,16 +30,23 @@ pub enum SamError {
         /// The most sam reads.
         max_bytes: u64,
     },
-    /// The file is not valid TOML, or does not have the documented layout.
-    #[error("{file}: {message}")]
+    /// The file is not valid TOML, or does not have the documented layout. Control
+    /// characters of the message (echoed from the file) are shown escaped.
+    #[error("{file}: {}", escape_controls(message))]
     Syntax {
         /// The file.
         file: String,
         /// The parser's message (with line and column).
         message: String,
     },
-    /// A field has a wrong value.
-    #[error("{file}: field `{field}`: {reason}")]
+    /// A field has a wrong value. Control characters of the field's path or of the reason
+    /// (a value echoed from the file: an expression, a method's name) are shown escaped,
+    /// never written raw to a terminal or a file (docs/input.md).
+    #[error(
+        "{file}: field `{}`: {}",
+        escape_controls(field),
+        escape_controls(&reason.to_string())
+    )]
     Input {
         /// The file.
         file: String,
