@@ -338,7 +338,7 @@ pub enum Reason {
         /// The coordinate.
         name: String,
     },
-    /// More coordinates in all than sam takes ([`crate::model::MAX_COORDINATES`]).
+    /// More coordinates in all than sam takes, [`crate::model::MAX_COORDINATES`].
     TooManyCoordinates {
         /// Where they come from, e.g. "6000 [[coordinates]] entries" or "12
         /// [[coordinates]] entries and appendage `a` (500 consistent elements: 2000
@@ -346,8 +346,6 @@ pub enum Reason {
         parts: String,
         /// Their number so far (refused as soon as it passes the cap).
         n: usize,
-        /// The cap.
-        max: usize,
         /// Whether appendages make some of them (the message then suggests modes).
         appendages: bool,
     },
@@ -480,12 +478,12 @@ impl fmt::Display for Reason {
             TooManyCoordinates {
                 parts,
                 n,
-                max,
                 appendages,
             } => write!(
                 f,
-                "{parts}: n = {n} coordinates in all; sam takes at most n = {max} \
+                "{parts}: n = {n} coordinates in all; sam takes at most n = {} \
                  (docs/input.md, \"Limits\"){}",
+                crate::model::MAX_COORDINATES,
                 if *appendages {
                     "; keep a few modes (`modes`) or use fewer elements"
                 } else {

@@ -33,7 +33,6 @@ pub(crate) fn check_file_coordinates(raw: &RawSystem, file: &str) -> Result<()> 
             reason: Reason::TooManyCoordinates {
                 parts: format!("{n} [[coordinates]] entries"),
                 n,
-                max: MAX_COORDINATES,
                 appendages: false,
             },
         });
@@ -79,7 +78,6 @@ impl Tally {
                 Reason::TooManyCoordinates {
                     parts,
                     n: self.n,
-                    max: MAX_COORDINATES,
                     appendages: true,
                 },
             ));
