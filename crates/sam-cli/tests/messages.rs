@@ -210,6 +210,8 @@ fn err_initial_values_beyond_reach_are_refused_before_a_run_starts() {
             assert!(!text(&out.stdout).contains("ready to integrate"), "{cmd}");
         }
         assert!(!dir.path().join("t.csv").exists() && !dir.path().join("t.csv.partial").exists());
+    }
+}
 
 /// Control characters of the input never reach the terminal or a file raw (docs/input.md):
 /// a terminal escape in the title, a body's name, an expression, a method's name or an
