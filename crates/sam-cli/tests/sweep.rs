@@ -522,3 +522,49 @@ fn val_model_both_matches_sam_compare_tables() {
         last[w]
     );
 }
+
+/// A grid with one value on an axis is a line plot over the other (each case a point),
+/// a 1 x 1 grid one point per metric, and a sweep whose cases all failed is refused
+/// instead of drawn as empty axes (reviewer's R31: the 3 x 1 heat map had no cells and
+/// lost a case; 1 x 1 was a blank frame; all-failed gave empty panels and exit 0).
+#[test]
+fn err_degenerate_grids_are_drawn_and_all_failed_is_refused() {
+    let dir = setup("");
+    let d = dir.path();
+    let write = |name: &str, vary: &str| {
+        let body = format!("system = \"system.toml\"\nt_end = 5.0\n[vary]\n{vary}\n");
+        std::fs::write(d.join(name), body).unwrap();
+    };
+    write("g31.toml", "mu = [5.0, 50.0, 500.0]\nsigma = [1.0]");
+    write("one.toml", "mu = [5.0]\nsigma = [1.0]");
+    write("fail.toml", "m_P = [-1.0, -2.0]");
+    // Five metric panels, one circle per case in each.
+    for (file, cases) in [("g31", 3), ("one", 1)] {
+        let fig = format!("{file}.svg");
+        let args = [
+            "sweep",
+            &format!("{file}.toml"),
+            "-o",
+            &format!("{file}.csv"),
+        ];
+        sam_ok(&[&args[..], &["--plot", &fig]].concat(), d);
+        let svg = text(&read(d, &fig));
+        assert_eq!(svg.matches("<circle").count(), 5 * cases, "{file}");
+        let n = if cases == 1 { "1 case" } else { "3 cases" };
+        assert!(
+            svg.contains(&format!("{file}.toml: {n} (sigma = 1)")),
+            "{file}"
+        );
+    }
+    let out = sam(
+        &["sweep", "fail.toml", "-o", "fail.csv", "--plot", "fail.svg"],
+        d,
+    );
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--plot fail.svg: not drawn: no case finished: all 2 failed"),
+        "{err}"
+    );
+    assert!(!d.join("fail.svg").exists() && d.join("fail.csv").exists());
+}

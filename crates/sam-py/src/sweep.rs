@@ -28,9 +28,9 @@ fn sweep_error(err: SweepError) -> PyErr {
             input_error(&file, Some(&field), &offer.to_string(), message)
         }
         SweepError::Sam(e) => to_py(e),
-        SweepError::Resume { file, reason } | SweepError::Merge { file, reason } => {
-            input_error(&file, None, &reason, message)
-        }
+        SweepError::Resume { file, reason }
+        | SweepError::Merge { file, reason }
+        | SweepError::NoPlot { file, reason } => input_error(&file, None, &reason, message),
         SweepError::Threads { .. } => PyRuntimeError::new_err(message),
         SweepError::TooManyThreads { .. } => PyValueError::new_err(message),
     }

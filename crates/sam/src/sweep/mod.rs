@@ -165,6 +165,14 @@ pub enum SweepError {
     /// system file does not pass its checks, or an output cannot be written.
     #[error(transparent)]
     Sam(#[from] crate::SamError),
+    /// A sweep plot is not drawn: no case finished, or none gives a finite value to plot.
+    #[error("--plot {file}: not drawn: {reason}")]
+    NoPlot {
+        /// The figure asked for.
+        file: String,
+        /// Why there is nothing to draw.
+        reason: String,
+    },
     /// An existing table cannot be resumed.
     #[error("{file}: {reason}")]
     Resume {

@@ -5,12 +5,20 @@
 //! - anything else (Monte Carlo, or more grid variables): a histogram of every metric, with
 //!   its P50 and P99 marked.
 //!
-//! Failed cases (empty cells) are left out. Text uses the font bundled with [`crate::plot`].
+//! A grid variable with a single value is not an axis: it is named in the title, and the
+//! plot is that of the other variables (a 3 × 1 grid is a line plot over the three values,
+//! a 1 × 1 grid one point per metric). Failed cases (empty cells) are left out; a table with
+//! no finished case, or no finite value to draw, is refused ([`SweepError::NoPlot`]) rather
+//! than drawn as empty axes. Axis ticks are chosen here (at most [`MAX_TICKS`], labelled
+//! with as many digits as keep them apart), so no label repeats. Text uses the font bundled
+//! with [`crate::plot`].
 
 use super::table::{metric_columns, percentile, SweepTable};
 use super::{SweepError, SweepPlan, VarKind};
-use crate::plot::draw::{range, register_font, tick_format, FONT};
+use crate::plot::draw::{register_font, FONT};
 use crate::plot::FIGURE_SIZE;
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -37,26 +45,254 @@ pub enum Kind {
     Histograms,
 }
 
-/// The plot `plan`'s shape calls for.
-pub fn kind(plan: &SweepPlan) -> Kind {
-    let grids: Vec<(String, Vec<f64>)> = plan
-        .vars
+/// The grid variables of `plan` and their values.
+fn grids(plan: &SweepPlan) -> Vec<(String, Vec<f64>)> {
+    plan.vars
         .iter()
         .filter_map(|v| match &v.kind {
             VarKind::Grid(values) => Some((v.name.clone(), values.clone())),
             VarKind::Draw(_) => None,
         })
-        .collect();
-    match (plan.has_draws(), grids.as_slice()) {
-        (false, [(name, values)]) => Kind::Line {
+        .collect()
+}
+
+/// The plot `plan`'s shape calls for. Grid variables with a single value are not axes;
+/// a grid of single values only is a line plot of one point.
+pub fn kind(plan: &SweepPlan) -> Kind {
+    let grids = grids(plan);
+    let varying: Vec<&(String, Vec<f64>)> = grids.iter().filter(|g| g.1.len() > 1).collect();
+    match (plan.has_draws(), varying.as_slice(), grids.first()) {
+        (false, [(name, values)], _) => Kind::Line {
             var: name.clone(),
             log: is_geometric(values),
         },
-        (false, [x, y]) => Kind::Heat {
-            x: x.clone(),
-            y: y.clone(),
+        (false, [x, y], _) => Kind::Heat {
+            x: (*x).clone(),
+            y: (*y).clone(),
+        },
+        (false, [], Some((name, _))) => Kind::Line {
+            var: name.clone(),
+            log: false,
         },
         _ => Kind::Histograms,
+    }
+}
+
+/// `1 case`, `N cases`.
+fn cases(n: usize) -> String {
+    format!("{n} case{}", if n == 1 { "" } else { "s" })
+}
+
+/// The figure's title: the file, the cases, and the grid variables held at one value
+/// (those that are not an axis).
+fn title(plan: &SweepPlan, table: &SweepTable) -> String {
+    let shown = match kind(plan) {
+        Kind::Line { var, .. } => vec![var],
+        Kind::Heat { x, y } => vec![x.0, y.0],
+        Kind::Histograms => Vec::new(),
+    };
+    let fixed: Vec<String> = grids(plan)
+        .into_iter()
+        .filter(|(name, values)| values.len() == 1 && !shown.contains(name))
+        .map(|(name, values)| format!("{name} = {}", grid_labels(&values)[0]))
+        .collect();
+    let mut t = format!("{}: {}", plan.file, cases(table.rows.len()));
+    if !fixed.is_empty() {
+        t.push_str(&format!(" ({})", fixed.join(", ")));
+    }
+    t
+}
+
+/// Why nothing can be drawn from `table`, if so: no case finished, or none of the
+/// `metrics` drawn has a finite value.
+fn nothing_to_draw(table: &SweepTable, metrics: &[String]) -> Option<String> {
+    let status = table.header.iter().position(|h| h == "status");
+    let ok = table
+        .rows
+        .iter()
+        .filter(|r| status.and_then(|k| r.get(k)).is_some_and(|s| s == "ok"))
+        .count();
+    if ok == 0 {
+        let n = table.rows.len();
+        return Some(match n {
+            0 => "the table has no case".to_string(),
+            1 => "its only case failed (the reason is in the `error` column)".to_string(),
+            _ => format!(
+                "no case finished: all {n} failed (their reasons are in the `error` column)"
+            ),
+        });
+    }
+    let finite = metrics.iter().any(|m| {
+        table
+            .column(m)
+            .is_some_and(|c| c.iter().any(|v| v.is_finite()))
+    });
+    (!finite).then(|| {
+        format!(
+            "no finished case gives a finite value of {}",
+            metrics
+                .iter()
+                .map(|m| format!("`{m}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })
+}
+
+/// A linear axis `lo..hi` whose ticks are given ([`ticks`], or the one value it shows).
+#[derive(Clone)]
+struct Axis {
+    inner: RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+fn axis(lo: f64, hi: f64, ticks: Vec<f64>) -> Axis {
+    Axis {
+        inner: (lo..hi).into(),
+        ticks,
+    }
+}
+
+impl Ranged for Axis {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+impl ValueFormatter<f64> for Axis {
+    fn format(value: &f64) -> String {
+        format!("{value:e}")
+    }
+}
+
+/// Most ticks on an axis.
+pub const MAX_TICKS: usize = 8;
+
+/// An axis range around the finite `values`, padded by 5 % of their span; a single value
+/// (or values equal to nine digits) by 5 % of its size (1 about zero). `None` without a
+/// finite value.
+fn axis_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    const LIMIT: f64 = 1e300;
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .map(|v| v.clamp(-LIMIT, LIMIT))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        return None;
+    }
+    let size = lo.abs().max(hi.abs());
+    let span = hi - lo;
+    let pad = if span > 1e-9 * size {
+        0.05 * span
+    } else if size > 0.0 {
+        0.05 * size
+    } else {
+        1.0
+    };
+    Some((lo - pad, hi + pad))
+}
+
+/// Ticks of `lo..hi`: the multiples in it of the smallest step 1, 2 or 5 × 10^k that
+/// gives at most [`MAX_TICKS`].
+fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return vec![lo];
+    }
+    let decade = 10f64.powf((span / MAX_TICKS as f64).log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0, 20.0]
+        .iter()
+        .map(|m| m * decade)
+        .find(|s| (span / s).floor() + 1.0 <= MAX_TICKS as f64)
+        .unwrap_or(50.0 * decade);
+    let (first, last) = ((lo / step).ceil() as i64, (hi / step).floor() as i64);
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Labels of `values`, one each, with the fewest digits (fixed, or powers of ten for very
+/// large or small values) that keep distinct values apart.
+fn labels(values: &[f64]) -> Vec<String> {
+    let size = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scientific = size >= 1e5 || (size > 0.0 && size < 1e-3);
+    let distinct =
+        |l: &[String]| (0..l.len()).all(|i| (0..i).all(|j| l[i] != l[j] || values[i] == values[j]));
+    for digits in 0..=16 {
+        let l: Vec<String> = values
+            .iter()
+            .map(|&v| {
+                let v = if v.abs() < 1e-12 * size { 0.0 } else { v };
+                if scientific {
+                    format!("{v:.digits$e}")
+                } else {
+                    format!("{v:.digits$}")
+                }
+            })
+            .collect();
+        if distinct(&l) {
+            return l;
+        }
+    }
+    values.iter().map(|v| format!("{v:e}")).collect()
+}
+
+/// `v` to four significant digits: `17.88`, `0.001467`, `1.599e-9`.
+fn value_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor();
+    if (-3.0..5.0).contains(&e) {
+        let decimals = (3.0 - e) as usize;
+        let text = format!("{v:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// Labels of grid values (distinct, as the values are): four significant digits, or in
+/// full where those would make two alike.
+fn grid_labels(values: &[f64]) -> Vec<String> {
+    let short: Vec<String> = values.iter().map(|&v| value_label(v)).collect();
+    let alike = (0..short.len()).any(|i| (0..i).any(|j| short[i] == short[j]));
+    if alike {
+        values.iter().map(|v| format!("{v}")).collect()
+    } else {
+        short
+    }
+}
+
+/// A formatter showing `ticks` with [`labels`], a single tick to four digits (other
+/// values, none drawn, in full).
+fn tick_labeller(ticks: &[f64]) -> impl Fn(&f64) -> String {
+    let names = match ticks {
+        [one] => vec![value_label(*one)],
+        _ => labels(ticks),
+    };
+    let ticks = ticks.to_vec();
+    move |v: &f64| {
+        ticks
+            .iter()
+            .position(|t| t == v)
+            .map_or_else(|| format!("{v:e}"), |k| names[k].clone())
     }
 }
 
@@ -91,7 +327,17 @@ pub fn write(
             io: std::io::Error::other(format!("drawing the plot: {reason}")),
         })
     };
-    let title = format!("{}: {} cases", plan.file, table.rows.len());
+    let drawn = match kind(plan) {
+        Kind::Heat { .. } => vec![metric.to_string()],
+        _ => numeric_metrics(plan),
+    };
+    if let Some(reason) = nothing_to_draw(table, &drawn) {
+        return Err(SweepError::NoPlot {
+            file: path.display().to_string(),
+            reason,
+        });
+    }
+    let title = title(plan, table);
     register_font();
     match crate::plot::Format::of(path)? {
         crate::plot::Format::Svg => {
@@ -171,22 +417,29 @@ where
         .filter(|p| p.0.is_finite() && p.1.is_finite())
         .collect();
     points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (x0, x1) = range(points.iter().map(|p| p.0));
-    let (y0, y1) = range(points.iter().map(|p| p.1));
+    let (Some((x0, x1)), Some((y0, y1))) = (
+        axis_range(points.iter().map(|p| p.0)),
+        axis_range(points.iter().map(|p| p.1)),
+    ) else {
+        return empty_panel(area, metric);
+    };
+    let (x_ticks, y_ticks) = (
+        axis_ticks(&points, x0, x1, |p| p.0),
+        axis_ticks(&points, y0, y1, |p| p.1),
+    );
+    let (x_format, y_format) = (tick_labeller(&x_ticks), tick_labeller(&y_ticks));
     let mut chart = ChartBuilder::on(area)
         .caption(metric, (FONT, 18))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(axis(x0, x1, x_ticks), axis(y0, y1, y_ticks))
         .map_err(e)?;
     let x_desc = if log {
         format!("log10({var})")
     } else {
         var.to_string()
     };
-    let y_format = tick_format(y0, y1);
-    let x_format = tick_format(x0, x1);
     chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -227,11 +480,36 @@ fn viridis(f: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-fn short(v: f64) -> String {
-    format!("{v:.4}")
-        .trim_end_matches('0')
-        .trim_end_matches('.')
-        .to_string()
+/// The ticks of an axis `lo..hi` over `points`: the one value if they all share it
+/// (to the digits of [`axis_range`]), else [`ticks`].
+fn axis_ticks(
+    points: &[(f64, f64)],
+    lo: f64,
+    hi: f64,
+    of: impl Fn(&(f64, f64)) -> f64,
+) -> Vec<f64> {
+    match points.first() {
+        Some(p) if axis_range(std::iter::once(of(p))) == Some((lo, hi)) => vec![of(p)],
+        _ => ticks(lo, hi),
+    }
+}
+
+/// A panel of `metric` with no finite value: its caption and a note, no invented axes.
+fn empty_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, metric: &str) -> Draw
+where
+    DB::ErrorType: 'static,
+{
+    let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        format!("{metric}: no finite value"),
+        (w as i32 / 2, h as i32 / 2),
+        (FONT, 16)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+    ))
+    .map_err(e)
 }
 
 fn heat_map<DB: DrawingBackend>(
@@ -256,34 +534,37 @@ where
     let cells: Vec<(usize, usize, f64)> = (0..zcol.len())
         .filter_map(|r| Some((at(xs, xcol[r])?, at(ys, ycol[r])?, zcol[r])))
         .collect();
-    let finite: Vec<f64> = cells
+    let (lo, hi) = cells
         .iter()
         .map(|c| c.2)
         .filter(|z| z.is_finite())
-        .collect();
-    let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let (lo, hi) = if lo.is_finite() {
-        (lo, hi.max(lo + 1e-300))
-    } else {
-        (0.0, 1.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| {
+            (a.min(z), b.max(z))
+        });
+    // Where a value sits on the colour scale (the middle when all are equal).
+    let shade = |z: f64| {
+        if hi > lo {
+            (z - lo) / (hi - lo)
+        } else {
+            0.5
+        }
     };
     let (map_area, bar_area) = area.split_horizontally(area.dim_in_pixel().0 as i32 - 160);
-    let (nx, ny) = (xs.len() as i32, ys.len() as i32);
+    let (nx, ny) = (xs.len(), ys.len());
+    // Cell (i, j) is the square i..i + 1, j..j + 1; its value's tick sits at its centre.
+    let centres = |n: usize| (0..n).map(|i| i as f64 + 0.5).collect::<Vec<f64>>();
     let mut chart = ChartBuilder::on(&map_area)
         .caption(format!("{metric} over {x_name} and {y_name}"), (FONT, 20))
         .margin(16)
         .x_label_area_size(50)
         .y_label_area_size(90)
-        .build_cartesian_2d((0..nx - 1).into_segmented(), (0..ny - 1).into_segmented())
+        .build_cartesian_2d(
+            axis(0.0, nx as f64, centres(nx)),
+            axis(0.0, ny as f64, centres(ny)),
+        )
         .map_err(e)?;
-    let label = |values: &[f64], v: &SegmentValue<i32>| match v {
-        SegmentValue::CenterOf(i) => values
-            .get(*i as usize)
-            .map(|x| short(*x))
-            .unwrap_or_default(),
-        _ => String::new(),
-    };
+    let (x_names, y_names) = (grid_labels(xs), grid_labels(ys));
+    let label = |names: &[String], v: &f64| names.get(*v as usize).cloned().unwrap_or_default();
     chart
         .configure_mesh()
         .disable_mesh()
@@ -291,21 +572,19 @@ where
         .y_desc(y_name.as_str())
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 15))
-        .x_labels(xs.len())
-        .y_labels(ys.len())
-        .x_label_formatter(&|v| label(xs, v))
-        .y_label_formatter(&|v| label(ys, v))
+        .x_label_formatter(&|v| label(&x_names, v))
+        .y_label_formatter(&|v| label(&y_names, v))
         .draw()
         .map_err(e)?;
-    let seg = |i: usize| SegmentValue::Exact(i as i32);
     chart
         .draw_series(cells.iter().map(|&(i, j, z)| {
             let color = if z.is_finite() {
-                viridis((z - lo) / (hi - lo))
+                viridis(shade(z))
             } else {
                 RGBColor(200, 200, 200)
             };
-            Rectangle::new([(seg(i), seg(j)), (seg(i + 1), seg(j + 1))], color.filled())
+            let (i, j) = (i as f64, j as f64);
+            Rectangle::new([(i, j), (i + 1.0, j + 1.0)], color.filled())
         }))
         .map_err(e)?;
     if cells.len() <= 100 {
@@ -316,14 +595,11 @@ where
                 } else {
                     "failed".into()
                 };
-                let dark = z.is_finite() && (z - lo) / (hi - lo) > 0.6;
+                let dark = z.is_finite() && shade(z) > 0.6;
                 let color = if dark { BLACK } else { WHITE };
                 Text::new(
                     text,
-                    (
-                        SegmentValue::CenterOf(i as i32),
-                        SegmentValue::CenterOf(j as i32),
-                    ),
+                    (i as f64 + 0.5, j as f64 + 0.5),
                     (FONT, 13)
                         .into_font()
                         .color(&color)
@@ -332,15 +608,19 @@ where
             }))
             .map_err(e)?;
     }
-    // The colour bar.
+    // The colour bar (one colour, padded, when all values are equal).
+    let Some((b0, b1)) = axis_range([lo, hi].into_iter()) else {
+        return Err("no finite value to draw".into());
+    };
+    let bar_ticks = if hi > lo { ticks(b0, b1) } else { vec![lo] };
+    let format = tick_labeller(&bar_ticks);
     let mut bar = ChartBuilder::on(&bar_area)
         .margin_top(60)
         .margin_bottom(66)
         .margin_right(10)
         .y_label_area_size(80)
-        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .build_cartesian_2d(0.0..1.0, axis(b0, b1, bar_ticks))
         .map_err(e)?;
-    let format = tick_format(lo, hi);
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
@@ -351,8 +631,13 @@ where
     let steps = 100;
     bar.draw_series((0..steps).map(|k| {
         let (a, b) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-        let (za, zb) = (lo + a * (hi - lo), lo + b * (hi - lo));
-        Rectangle::new([(0.0, za), (1.0, zb)], viridis(a).filled())
+        let (za, zb) = (b0 + a * (b1 - b0), b0 + b * (b1 - b0));
+        let colour = if hi > lo {
+            viridis(shade((za + zb) / 2.0))
+        } else {
+            viridis(0.5)
+        };
+        Rectangle::new([(0.0, za), (1.0, zb)], colour.filled())
     }))
     .map_err(e)?;
     Ok(())
@@ -368,7 +653,9 @@ where
 {
     let e = |err: DrawingAreaErrorKind<DB::ErrorType>| err.to_string();
     let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-    let (x0, x1) = range(v.iter().copied());
+    let Some((x0, x1)) = axis_range(v.iter().copied()) else {
+        return empty_panel(area, metric);
+    };
     let bins = ((v.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
     let width = (x1 - x0) / bins as f64;
     let mut counts = vec![0usize; bins];
@@ -382,14 +669,19 @@ where
         (Some(a), Some(b)) => format!("{metric}: P50 {a:.4e}, P99 {b:.4e}"),
         _ => format!("{metric}: no values"),
     };
+    let x_ticks = ticks(x0, x1);
+    let x_format = tick_labeller(&x_ticks);
+    let count_ticks: Vec<f64> = ticks(0.0, top)
+        .into_iter()
+        .filter(|c| c.fract() == 0.0)
+        .collect();
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (FONT, 16))
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, 0.0..top)
+        .build_cartesian_2d(axis(x0, x1, x_ticks), axis(0.0, top, count_ticks))
         .map_err(e)?;
-    let x_format = tick_format(x0, x1);
     chart
         .configure_mesh()
         .x_desc(metric)
@@ -430,4 +722,48 @@ where
         .draw()
         .map_err(e)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No axis shows two equal labels, whatever its range: a span of 1e-8 about 15 once
+    /// gave nine labels "1.52e1" (reviewer's R31).
+    #[test]
+    fn regress_tick_labels_never_repeat() {
+        for (lo, hi) in [
+            (0.0, 1.0),
+            (15.2, 15.200_000_01),
+            (-3e-12, 7e-12),
+            (1e5, 1.000_01e5),
+            (4.75, 5.25),
+            (0.0, 1.1),
+            (-1e300, 1e300),
+        ] {
+            let t = ticks(lo, hi);
+            assert!(!t.is_empty() && t.len() <= MAX_TICKS, "{lo}..{hi}: {t:?}");
+            assert!(t.iter().all(|v| (lo..=hi).contains(v)), "{lo}..{hi}: {t:?}");
+            let l = labels(&t);
+            for i in 0..l.len() {
+                for j in 0..i {
+                    assert_ne!(l[i], l[j], "{lo}..{hi}: {l:?}");
+                }
+            }
+        }
+    }
+
+    /// A single value gets a real range around it (not 1e-12 of it) and its own label.
+    #[test]
+    fn regress_a_single_value_is_padded_and_labelled_once() {
+        assert_eq!(axis_range([5.0].into_iter()), Some((4.75, 5.25)));
+        assert_eq!(axis_range([0.0, 0.0].into_iter()), Some((-1.0, 1.0)));
+        assert_eq!(axis_range([f64::NAN].into_iter()), None);
+        let show = tick_labeller(&[17.879_118]);
+        assert_eq!(show(&17.879_118), "17.88");
+        assert_eq!(value_label(0.001_467_3), "0.001467");
+        assert_eq!(value_label(1.598_98e-9), "1.599e-9");
+        assert_eq!(grid_labels(&[5.0, 50.0, 500.0]), ["5", "50", "500"]);
+        assert_eq!(grid_labels(&[1.0, 1.000_01]), ["1", "1.00001"]);
+    }
 }
