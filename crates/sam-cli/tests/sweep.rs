@@ -568,3 +568,27 @@ fn err_degenerate_grids_are_drawn_and_all_failed_is_refused() {
     );
     assert!(!d.join("fail.svg").exists() && d.join("fail.csv").exists());
 }
+
+/// Rerunning a table with another `--rtol` is refused as changed options, not changed files,
+/// and names only the files that exist for deletion (reviewer's R17: "… or its system file
+/// changed since … delete OUT.csv" for an OUT.csv that did not exist).
+#[test]
+fn err_resume_under_other_options_names_the_options_and_existing_files() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    sam_ok(&["sweep", "sweep.toml", "-o", "g.csv"], d);
+    let out = sam(&["sweep", "sweep.toml", "-o", "g.csv", "--rtol", "1e-8"], d);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("was started with other integrator options")
+            && err.contains("rtol = 1e-8")
+            && err.contains("the files are unchanged"),
+        "{err}"
+    );
+    assert!(
+        err.contains("delete g.csv and g.csv.sweep") && !err.contains("g.csv.partial"),
+        "{err}"
+    );
+    assert!(!err.contains("system file changed"), "{err}");
+}

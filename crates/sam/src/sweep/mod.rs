@@ -137,6 +137,31 @@ impl SweepPlan {
     }
 }
 
+/// `sha256:…` of the sweep file and its system file alone (the plan's hash without the
+/// `--rtol/--atol/--method` of [`SweepPlan::with_tolerances`]), so that a refused resume can
+/// tell changed files from changed options.
+fn files_hash(plan: &SweepPlan) -> String {
+    use sha2::{Digest, Sha256};
+    let mut hasher = Sha256::new();
+    hasher.update(plan.text.as_bytes());
+    hasher.update([0u8]);
+    hasher.update(plan.system_text.as_bytes());
+    format!("sha256:{:x}", hasher.finalize())
+}
+
+/// The integrator options every case runs with, as a resume refusal shows them:
+/// `rtol = 1e-8, atol = 1e-9, method = auto` (`as in the system file` for those not set).
+fn integration_options(plan: &SweepPlan) -> String {
+    let i = &plan.base.integration;
+    let or_file = |v: Option<String>| v.unwrap_or_else(|| "as in the system file".into());
+    format!(
+        "rtol = {}, atol = {}, method = {}",
+        or_file(i.rtol.map(|v| format!("{v:e}"))),
+        or_file(i.atol.map(|v| format!("{v:e}"))),
+        or_file(i.method.clone())
+    )
+}
+
 /// Why a sweep cannot run. Each names the file (and field) at fault.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
@@ -336,7 +361,9 @@ pub fn run(
     use rayon::prelude::*;
     let pool = thread_pool(options.threads, "--threads")?;
     let range = options.shard.range(plan.len());
-    let sidecar = store::sidecar_for(&plan.file, &plan.hash, options.shard, plan.len());
+    let mut sidecar = store::sidecar_for(&plan.file, &plan.hash, options.shard, plan.len());
+    sidecar.files = Some(files_hash(plan));
+    sidecar.options = Some(integration_options(plan));
     let output = store::Output::open(&options.out, table::header_line(plan), &sidecar)?;
     let resumed = output.done_count();
     let resumed_from = output.resumed_from().to_path_buf();

@@ -40,6 +40,13 @@ pub struct Sidecar {
     pub shard: String,
     /// Cases in the whole sweep (all shards).
     pub total_cases: usize,
+    /// Hash of the sweep file and its system file alone (without the options), so that a
+    /// refused resume can say which changed; absent in sidecars of older sams and merges.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub files: Option<String>,
+    /// The integrator options the cases ran with (`rtol = …, atol = …, method = …`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub options: Option<String>,
 }
 
 fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
@@ -141,16 +148,27 @@ impl Output {
         if had_side {
             let old = read_sidecar(&side)?;
             if old.hash != sidecar.hash {
-                return Err(refuse(format!(
-                    "was started by a different sweep: {} or its system file changed since (hash \
-                     {} then, {} now). To start over, delete {}, {} and {}; or write to another -o",
-                    old.sweep,
-                    old.hash,
-                    sidecar.hash,
-                    out.display(),
-                    partial.display(),
-                    side.display()
-                )));
+                // Only the files that are there are named for deletion.
+                let there: Vec<String> = [out, partial.as_path(), side.as_path()]
+                    .iter()
+                    .filter(|p| p.exists())
+                    .map(|p| p.display().to_string())
+                    .collect();
+                let delete = format!("To start over, delete {}", there.join(" and "));
+                let same_files = old.files.is_some() && old.files == sidecar.files;
+                return Err(refuse(match (&old.options, &sidecar.options) {
+                    (Some(then), Some(now)) if same_files => format!(
+                        "was started with other integrator options (--rtol, --atol, --method): \
+                         {then} then, {now} now (the files are unchanged). Rerun with the \
+                         options it was started with to resume; {delete}; or write to another -o",
+                        delete = delete.replacen("To start", "to start", 1),
+                    ),
+                    _ => format!(
+                        "was started by a different sweep: {} or its system file changed since \
+                         (hash {} then, {} now). {delete}; or write to another -o",
+                        old.sweep, old.hash, sidecar.hash
+                    ),
+                }));
             }
             if old.shard != sidecar.shard || old.total_cases != sidecar.total_cases {
                 return Err(refuse(format!(
@@ -325,6 +343,8 @@ pub fn sidecar_for(sweep: &str, hash: &str, shard: Shard, total_cases: usize) ->
         hash: hash.to_string(),
         shard: shard.to_string(),
         total_cases,
+        files: None,
+        options: None,
     }
 }
 
@@ -424,7 +444,10 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
     let side = sidecar_path(out);
     write_sidecar(
         &side,
-        &sidecar_for(&s0.sweep, &s0.hash, Shard::ALL, s0.total_cases),
+        &Sidecar {
+            shard: Shard::ALL.to_string(),
+            ..s0.clone()
+        },
     )?;
     crate::output::write_atomic(out, &bytes)?;
     Ok(total)
