@@ -143,26 +143,3 @@ omega3 = [0.0, 1.0]
     let line = String::from_utf8(table::row_line(&p, &sam::sweep::run_case(&p, 0))).unwrap();
     assert!(line.contains(",unstable,"), "{line}");
 }
-
-/// A case that stops the integrator gets the advice `sam run` gives (noticed with the
-/// reviewer's #8: its error cell had the integrator's reason alone). A damper of
-/// mu = -1e5 N s/m feeds energy in at 2000 1/s; forced past the estimate, the state overflows.
-#[test]
-fn regress_a_failed_case_carries_the_advice_of_sam_run() {
-    let p = plan(
-        r#"
-system = "nutation_damper.toml"
-t_end = 5.0
-[vary]
-mu = [-1.0e5]
-"#,
-    );
-    let row = sam::sweep::run_case_forced(&p, 0, true);
-    let error = row.outcome.expect_err("the state overflows");
-    assert!(
-        error.contains("the state is no longer finite")
-            && error.contains("The model's fastest rate")
-            && !error.contains('\n'),
-        "{error}"
-    );
-}

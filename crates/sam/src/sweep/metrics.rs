@@ -310,9 +310,7 @@ fn simulate(
             return Ok(Run::Output(e));
         }
     }
-    // A failed case says what made its steps small and what to do, as `sam run` does.
-    result
-        .map_err(|e| crate::advice::explained(e, &linear.time_scales(), &settings).to_string())?;
+    result.map_err(|e| e.to_string())?;
     if !complete {
         return Ok(Run::Stopped);
     }
