@@ -198,7 +198,11 @@ fn val_sweep_tolerances_reach_every_case_and_guard_resume() {
     // A table started under one tolerance is not resumed under another.
     let o = sweep(&["--rtol", "1e-12", "-o", "loose.csv"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(text(&o.stderr).contains("was started by a different sweep"));
+    assert!(
+        text(&o.stderr).contains("was started with other integrator options"),
+        "{}",
+        text(&o.stderr)
+    );
     // Bad values name the option and the system file.
     let o = sweep(&["--atol", "-1", "-o", "bad.csv"]);
     assert_eq!(o.status.code(), Some(1));

@@ -12,7 +12,7 @@ mod common;
 use common::{example, system};
 use nalgebra::Complex;
 use sam::model::System;
-use sam::stability::{analyse, reduced_jacobian, Options, StabilityError, Verdict, MAX_N};
+use sam::stability::{analyse, reduced_jacobian, Options, Verdict, MAX_N};
 
 fn about(axis: usize) -> Options {
     Options {
@@ -154,7 +154,8 @@ fn val_large_boom_major_axis_spin_is_asymptotically_stable_as_the_energy_sink_ru
 }
 
 /// Two opposite booms of 251 elements each (n = 1004; one appendage takes at most 500).
-fn two_booms() -> System {
+/// Two 251-element booms: n = 1004, one boom beyond `large_boom`'s 1000.
+fn two_booms_text() -> String {
     let one = sam::problems::boom(251, "lumped", "damping_ratio = 0.01", 1.0, 0.1);
     let (head, tail) = one
         .split_once("[initial]")
@@ -166,24 +167,21 @@ fn two_booms() -> System {
         .replace("name = \"boom\"", "name = \"boom2\"")
         .replace("root = [0, 0.8, 0]", "root = [0, -0.8, 0]")
         .replace("direction = [0, 1, 0]", "direction = [0, -1, 0]");
-    system(&format!("{head}{other}[initial]{tail}"))
+    format!("{head}{other}[initial]{tail}")
 }
 
 #[test]
 fn err_stability_beyond_max_n_is_refused_naming_the_file_and_the_limit() {
-    let s = two_booms();
-    let e = analyse(&s, &Options::default()).unwrap_err();
-    assert_eq!(
-        e,
-        StabilityError::TooLarge {
-            file: s.source().to_string(),
-            n: 1004,
-            max: MAX_N
-        }
-    );
+    // Since the cap on the total n (sam::model::MAX_COORDINATES = 1000, ≤ MAX_N by a
+    // compile-time assertion), such a model is refused when the file is read, by counting
+    // its appendages' coordinates: stability never builds a model it would refuse.
+    let e = System::from_toml_str(&two_booms_text(), "test.toml").unwrap_err();
     let text = e.to_string();
     assert!(
-        text.contains("n ≤ 1000") && text.contains(s.source()),
+        text.starts_with("test.toml: field `appendages[2] (boom2).elements`")
+            && text.contains("n = 1004")
+            && text.contains(&sam::model::MAX_COORDINATES.to_string()),
         "{text}"
     );
+    assert!(sam::model::MAX_COORDINATES <= MAX_N);
 }
