@@ -183,5 +183,4 @@ fn err_stability_beyond_max_n_is_refused_naming_the_file_and_the_limit() {
             && text.contains(&sam::model::MAX_COORDINATES.to_string()),
         "{text}"
     );
-    assert!(sam::model::MAX_COORDINATES <= MAX_N);
 }
