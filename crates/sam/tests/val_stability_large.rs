@@ -12,7 +12,7 @@ mod common;
 use common::{example, system};
 use nalgebra::Complex;
 use sam::model::System;
-use sam::stability::{analyse, reduced_jacobian, Options, Verdict, MAX_N};
+use sam::stability::{analyse, reduced_jacobian, Options, Verdict};
 
 fn about(axis: usize) -> Options {
     Options {
