@@ -73,6 +73,33 @@ fn regress_thread_count_does_not_change_the_table() {
     ));
 }
 
+/// A sweep file's unknown field lists the sweep fields; it was told "this looks like a
+/// sweep file: run it with `sam sweep FILE`", which is what the user did. A system file
+/// given to `sam sweep` is named as one (reviewer's R8).
+#[test]
+fn err_sweep_files_unknown_fields_and_system_files_are_told_apart() {
+    let dir = setup(&format!("colour = 1\n{MONTE_CARLO}"));
+    let d = dir.path();
+    let out = sam(&["sweep", "sweep.toml", "-o", "t.csv"], d);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("field `colour`: is not a field sam knows here (the fields here are: system")
+            && !err.contains("run it with `sam sweep FILE`"),
+        "{err}"
+    );
+    let out = sam(&["sweep", "system.toml", "-o", "t.csv"], d);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(
+            "system.toml: field `bodies`: is a system file's field: system.toml is a \
+                      system file, not a sweep file"
+        ),
+        "{err}"
+    );
+}
+
 /// `--threads 100000` once started 100,000 threads (a load of 2,900 on 2 cores) before
 /// the first case; RAYON_NUM_THREADS had the same effect. Both are refused up front now.
 #[test]

@@ -57,7 +57,36 @@ const GRID_KEYS: [&str; 4] = ["from", "to", "n", "log"];
 const DRAW_KEYS: [&str; 2] = ["normal", "uniform"];
 
 fn parse(text: &str, file: &str) -> Result<RawSweep, SweepError> {
-    crate::input::read::parse(text, file).map_err(SweepError::from)
+    crate::input::read::parse(text, file).map_err(|e| as_sweep_file(e, file))
+}
+
+/// A sweep file's unknown field, said as a sweep file's (reviewer's R8): the reader's hint
+/// "this looks like a sweep file: run it with `sam sweep`" is for a sweep file given where a
+/// system file belongs, so here the sweep fields are listed instead; and a system file
+/// given to `sam sweep` (its unknown field is `bodies` or `coordinates`) is named as one.
+fn as_sweep_file(mut e: SamError, file: &str) -> SweepError {
+    use crate::error::{LayoutProblem, Reason};
+    if let SamError::Input {
+        field,
+        reason: Reason::Layout(layout),
+        ..
+    } = &mut e
+    {
+        if let LayoutProblem::UnknownField { sweep_file, .. } = &mut layout.problem {
+            if field == "bodies" || field == "coordinates" || field == "appendages" {
+                return SweepError::Field {
+                    file: file.to_string(),
+                    field: field.clone(),
+                    reason: format!(
+                        "is a system file's field: {file} is a system file, not a sweep file; \
+                         `sam sweep` takes a sweep file whose `system` names it (docs/sweep.md)"
+                    ),
+                };
+            }
+            *sweep_file = false;
+        }
+    }
+    SweepError::from(e)
 }
 
 fn peek_system(text: &str, file: &str) -> Result<String, SweepError> {
