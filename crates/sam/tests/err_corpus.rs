@@ -218,3 +218,45 @@ fn err_too_many_coordinates_refused_by_counting() {
         ],
     );
 }
+
+/// Names of parameters, coordinates and appendages are capped at
+/// [`sam::error::MAX_NAME_CHARS`] characters, like body names: a 90,000-character
+/// coordinate name was accepted (`sam run` would write it as a column header), and the
+/// same name given twice echoed all 90,000 characters in the "used twice" message.
+#[test]
+fn err_long_names_refused_with_a_short_echo() {
+    use sam::error::MAX_NAME_CHARS;
+    let long = "x".repeat(90_000);
+    let at_cap = "x".repeat(MAX_NAME_CHARS);
+    let over = format!("{} characters long", MAX_NAME_CHARS + 1);
+    // A coordinate: once (refused), and twice (refused by its length, not echoed).
+    let once = BASE.replace("name = \"x\"", &format!("name = \"{long}\""));
+    check_refusal(
+        &once,
+        "long.toml",
+        &["coordinates[1] (xxx", "90000 characters long"],
+    );
+    let dup = BASE.replacen(
+        "[[coordinates]]\n",
+        &format!("[[coordinates]]\nname = \"{long}\"\n\n[[coordinates]]\nname = \"{long}\"\n\n[[coordinates]]\n"),
+        1,
+    );
+    check_refusal(&dup, "dup.toml", &["90000 characters long"]);
+    // A parameter: its field label is cut too.
+    let param = BASE.replace(
+        "m_W = ",
+        &format!("{}x = 1\nm_W = ", "x".repeat(MAX_NAME_CHARS)),
+    );
+    check_refusal(&param, "param.toml", &["parameters.xxx", over.as_str()]);
+    // An appendage.
+    let booms = include_str!("../../../examples/spinning_booms.toml");
+    let boom = booms.replace("\"boom_a\"", &format!("\"{long}\""));
+    check_refusal(
+        &boom,
+        "boom.toml",
+        &["appendages[1] (xxx", "90000 characters long"],
+    );
+    // At the cap, a name is fine.
+    let text = BASE.replace("m_W = ", &format!("{at_cap} = 1\nm_W = "));
+    assert!(System::from_toml_str(&text, "cap.toml").is_ok());
+}

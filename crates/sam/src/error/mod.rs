@@ -293,7 +293,7 @@ mod reason;
 pub use layout::{escape_controls, has_rust_words, Layout, LayoutProblem, RUST_WORDS};
 pub use reason::{
     is_usable_body_name, unusable_name, MasslessCombination, Reason, BODY_NAME_RULE,
-    MAX_BODY_NAME_CHARS, MAX_LABEL_CHARS, NAME_RULE,
+    MAX_BODY_NAME_CHARS, MAX_LABEL_CHARS, MAX_NAME_CHARS, NAME_RULE,
 };
 
 /// Why a file of `bytes` (None: a stream) is not read, `max_bytes` the most sam reads.

@@ -15,9 +15,14 @@ fn at_q(q: &Option<Vec<f64>>) -> String {
     }
 }
 
+/// Longest name of a parameter, a coordinate or an appendage, characters (as for bodies:
+/// the name heads a table column and is echoed in messages).
+pub const MAX_NAME_CHARS: usize = 100;
+
 /// The rule for names of parameters, coordinates and appendages (docs/input.md).
 pub const NAME_RULE: &str = "a name starts with an ASCII letter (a-z, A-Z) or _ and goes on \
-     with ASCII letters, digits 0-9 and _, and is not a function of the expressions or pi";
+     with ASCII letters, digits 0-9 and _, is at most 100 characters long, and is not a \
+     function of the expressions or pi";
 
 /// `c` as a message shows it: a control character (a line break too) by its code point.
 fn shown_char(c: char) -> String {
@@ -56,6 +61,9 @@ pub fn unusable_name(name: &str) -> String {
         .find(|&(k, c)| !(c.is_ascii_alphabetic() || c == '_' || (k > 0 && c.is_ascii_digit())))
     {
         _ if name.is_empty() => "is empty".to_string(),
+        _ if name.chars().count() > MAX_NAME_CHARS => {
+            format!("`{shown}` is {} characters long", name.chars().count())
+        }
         Some((0, c)) if c.is_ascii_digit() => format!("`{shown}` starts with a digit"),
         Some((_, c)) => format!("`{shown}` has the character `{}`", shown_char(c)),
         None => format!("`{shown}` is reserved by the expressions"),

@@ -39,7 +39,7 @@ pub(crate) fn check_appendages(
     let mut specs = Vec::with_capacity(raw.appendages.len());
     let mut out = Vec::with_capacity(raw.appendages.len());
     for (k, a) in raw.appendages.iter().enumerate() {
-        let f = format!("appendages[{}] ({})", k + 1, a.name);
+        let f = super::fields::item("appendages", k, &a.name);
         if !super::parameters::is_usable_name(&a.name) {
             return Err(ctx.err(
                 format!("{f}.name"),

@@ -7,13 +7,22 @@ use crate::expr::{is_reserved, names_in, one_line};
 use crate::input::{RawExpr, RawSystem};
 use std::collections::HashMap;
 
-/// Whether `name` can name a parameter or a coordinate: an identifier that is not one of
-/// the expression language's reserved names.
+/// Whether `name` can name a parameter or a coordinate: an identifier of at most
+/// [`MAX_NAME_CHARS`](crate::error::MAX_NAME_CHARS) characters that is not one of the
+/// expression language's reserved names.
 pub(crate) fn is_usable_name(name: &str) -> bool {
+    if name.len() > crate::error::MAX_NAME_CHARS {
+        return false;
+    }
     let mut chars = name.chars();
     let identifier = matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
     identifier && !is_reserved(name)
+}
+
+/// A name that may be unusable (long, with control characters) as a field label shows it.
+fn shown_name(name: &str) -> String {
+    crate::error::escape_controls(&one_line(name, 40))
 }
 
 /// Resolves parameters that may refer to each other, in any order.
@@ -29,7 +38,7 @@ pub(crate) fn resolve_parameters(raw: &RawSystem, file: &str) -> Result<HashMap<
     for name in raw.parameters.keys() {
         if !is_usable_name(name) {
             return Err(ctx.err(
-                format!("parameters.{name}"),
+                format!("parameters.{}", shown_name(name)),
                 Reason::UnusableParameterName { name: name.clone() },
             ));
         }
