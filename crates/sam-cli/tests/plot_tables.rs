@@ -135,3 +135,20 @@ fn val_plot_warns_of_values_beyond_the_axes_and_values_not_drawn() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(text(&out.stderr), "");
 }
+
+/// A row longer than the line cap (2 MB of digits after a good header) is refused at
+/// the cap, naming its line.
+#[test]
+fn err_plot_of_a_row_over_the_line_cap_names_its_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let lines = table(dir.path());
+    let long = format!("{}\n{}{}\n", lines[0], lines[1], "7".repeat(2_000_000));
+    std::fs::write(dir.path().join("long.csv"), long).expect("write");
+    let out = sam_fails(&["plot", "long.csv", "-o", "x.png"], dir.path());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("long.csv, line 2: the line is longer than 1048576 bytes"),
+        "{err}"
+    );
+    assert!(!dir.path().join("x.png").exists());
+}

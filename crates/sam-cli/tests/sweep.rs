@@ -180,6 +180,36 @@ fn regress_shards_merged_equal_one_run_byte_for_byte() {
         text(&out.stderr)
     );
     assert!(!d.join("bad.csv").exists());
+    // A part with garbage after its rows (a torn tail; 2 GB of NULs was read whole and
+    // merged without a word): refused, by its length when it is too long to be one.
+    let part2 = read(d, "part2.csv");
+    let merge_damaged = |tail: &[u8]| {
+        let mut damaged = part2.clone();
+        damaged.extend_from_slice(tail);
+        std::fs::write(d.join("part2.csv"), damaged).unwrap();
+        let out = sam(
+            &[
+                "sweep",
+                "--merge",
+                "-o",
+                "bad.csv",
+                "part1.csv",
+                "part2.csv",
+                "part3.csv",
+            ],
+            d,
+        );
+        assert!(!out.status.success());
+        assert!(!d.join("bad.csv").exists());
+        text(&out.stderr)
+    };
+    let err = merge_damaged(b"4,ok,1.2");
+    assert!(
+        err.contains("part2.csv: has 8 bytes after its last whole row: it is damaged"),
+        "{err}"
+    );
+    let err = merge_damaged(&vec![0u8; 2_000_000]);
+    assert!(err.contains("cases can be ("), "{err}");
 }
 
 #[test]

@@ -4,7 +4,9 @@
 //!
 //! A table that is not one of sam's, or a row that is torn or holds something that is not
 //! a number, is refused with a [`SamError::Table`] naming the file, the line and what is
-//! wrong ([`TableProblem`]).
+//! wrong ([`TableProblem`]). A line longer than [`MAX_TABLE_LINE_BYTES`] (a file of NUL
+//! bytes, `/dev/zero`, a binary file) is refused when the reader reaches that length, so
+//! no line is ever held whole in memory beyond the cap.
 
 use crate::engine::Row;
 use crate::error::{Result, SamError};
@@ -12,8 +14,13 @@ use crate::jet::Vec3;
 use crate::output::EXACT_COLUMNS;
 use std::fmt;
 use std::fs::File;
-use std::io::BufReader;
+use std::io::{BufReader, Read};
 use std::path::Path;
+
+/// Longest line of a table sam reads back, bytes (1 MiB). A row of sam's holds
+/// 11 + 2n (+ 5) numbers of at most 25 characters each, and its header names of at most
+/// 100 characters: under 220 kB at the cap of 1000 coordinates.
+pub const MAX_TABLE_LINE_BYTES: usize = 1 << 20;
 
 /// What is wrong with a table read back.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +55,8 @@ pub enum TableProblem {
         /// Rows in the table.
         rows: u64,
     },
+    /// A line is longer than [`MAX_TABLE_LINE_BYTES`].
+    LineTooLong,
 }
 
 impl fmt::Display for TableProblem {
@@ -80,6 +89,12 @@ impl fmt::Display for TableProblem {
                  plot was written",
                 crate::units::count(*rows, "row", "rows")
             ),
+            LineTooLong => write!(
+                f,
+                "the line is longer than {} bytes: not a sam table (sam's lines are under \
+                 220 kB)",
+                MAX_TABLE_LINE_BYTES
+            ),
         }
     }
 }
@@ -88,7 +103,7 @@ impl fmt::Display for TableProblem {
 #[derive(Debug)]
 pub struct TableReader {
     file: String,
-    reader: csv::Reader<BufReader<File>>,
+    reader: csv::Reader<LineCapped<BufReader<File>>>,
     record: csv::ByteRecord,
     header: Vec<String>,
     coordinates: Vec<String>,
@@ -112,7 +127,7 @@ impl TableReader {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
-            .from_reader(BufReader::with_capacity(1 << 16, opened));
+            .from_reader(LineCapped::new(BufReader::with_capacity(1 << 16, opened)));
         let mut record = csv::ByteRecord::new();
         let got = reader
             .read_byte_record(&mut record)
@@ -287,8 +302,68 @@ fn read_error(file: &str, e: csv::Error) -> SamError {
         csv::ErrorKind::Io(io) => io,
         _ => std::io::Error::other("not readable as CSV"),
     };
+    if let Some(LineTooLong { line }) = io.get_ref().and_then(|e| e.downcast_ref()) {
+        return SamError::Table {
+            file: file.to_string(),
+            line: Some(*line),
+            problem: TableProblem::LineTooLong,
+        };
+    }
     SamError::Read {
         file: file.to_string(),
         io,
+    }
+}
+
+/// A line of a table over [`MAX_TABLE_LINE_BYTES`]: the error [`LineCapped`] reads.
+#[derive(Debug, thiserror::Error)]
+#[error("line {line} is longer than {MAX_TABLE_LINE_BYTES} bytes")]
+struct LineTooLong {
+    /// The line (1: the header).
+    line: u64,
+}
+
+/// A reader that fails once a line grows beyond [`MAX_TABLE_LINE_BYTES`], so the CSV
+/// reader above it never buffers more than that for one record.
+#[derive(Debug)]
+struct LineCapped<R> {
+    inner: R,
+    /// Bytes since the last line break.
+    since_break: usize,
+    /// The line being read (1: the first).
+    line: u64,
+}
+
+impl<R> LineCapped<R> {
+    fn new(inner: R) -> Self {
+        LineCapped {
+            inner,
+            since_break: 0,
+            line: 1,
+        }
+    }
+}
+
+impl<R: Read> Read for LineCapped<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let got = self.inner.read(buf)?;
+        let too_long =
+            |line| std::io::Error::new(std::io::ErrorKind::InvalidData, LineTooLong { line });
+        // Bytes of the current line so far, and where it starts in this read.
+        let mut length = self.since_break;
+        let mut from = 0;
+        for (k, _) in buf[..got].iter().enumerate().filter(|(_, &b)| b == b'\n') {
+            if length + (k - from) > MAX_TABLE_LINE_BYTES {
+                return Err(too_long(self.line));
+            }
+            self.line += 1;
+            length = 0;
+            from = k + 1;
+        }
+        self.since_break = length + (got - from);
+        if self.since_break > MAX_TABLE_LINE_BYTES {
+            return Err(too_long(self.line));
+        }
+        Ok(got)
     }
 }

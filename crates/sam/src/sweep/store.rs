@@ -78,7 +78,7 @@ fn read_err(path: &Path, io: std::io::Error) -> SweepError {
 
 /// Reads a sidecar file.
 pub fn read_sidecar(path: &Path) -> Result<Sidecar, SweepError> {
-    let text = std::fs::read_to_string(path).map_err(|io| read_err(path, io))?;
+    let text = crate::input::read::read_text(path, &path.display().to_string())?;
     toml::from_str(&text).map_err(|e| SamError::syntax(&path.display().to_string(), &e).into())
 }
 
@@ -348,6 +348,35 @@ pub fn sidecar_for(sweep: &str, hash: &str, shard: Shard, total_cases: usize) ->
     }
 }
 
+/// Longest line of a sweep table's row, bytes: far above what [`row_line`] writes (the
+/// case's numbers and a one-line error), it bounds what [`merge`] reads of a part.
+///
+/// [`row_line`]: super::table::row_line
+const MAX_ROW_BYTES: u64 = 64 * 1024;
+
+/// The bytes of the finished shard table `part` of `cases` cases, refused without being
+/// read if it is longer than its header and rows can be ([`MAX_ROW_BYTES`] each): a part
+/// with gigabytes of garbage after its rows was read whole.
+fn read_part(part: &Path, cases: usize) -> Result<Vec<u8>, SweepError> {
+    let most = MAX_ROW_BYTES.saturating_mul(cases as u64 + 1);
+    let len = std::fs::metadata(part)
+        .map_err(|io| read_err(part, io))?
+        .len();
+    if len > most {
+        return Err(SweepError::Merge {
+            file: part.display().to_string(),
+            reason: format!(
+                "is {} long, more than a table of {} can be ({}): it is damaged; rerun \
+                 that shard",
+                crate::units::count(len, "byte", "bytes"),
+                crate::units::count(cases as u64, "case", "cases"),
+                crate::units::count(most, "byte", "bytes"),
+            ),
+        });
+    }
+    std::fs::read(part).map_err(|io| read_err(part, io))
+}
+
 /// Joins the shard tables `parts` into `out`, byte for byte what one run of the whole
 /// sweep writes; returns the number of cases. Every shard 1..N must be given once, each
 /// complete, all of the same sweep.
@@ -384,8 +413,18 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
         }
         let s = read_sidecar(&side)?;
         let shard = Shard::parse(&s.shard).map_err(|r| bad(&side, format!("shard: {r}")))?;
-        let bytes = std::fs::read(part).map_err(|io| read_err(part, io))?;
-        let (header, rows, _) = split_lines(&bytes, part)?;
+        let range = shard.range(s.total_cases);
+        let bytes = read_part(part, range.len())?;
+        let (header, rows, whole) = split_lines(&bytes, part)?;
+        if whole < bytes.len() {
+            return Err(bad(
+                part,
+                format!(
+                    "has {} after its last whole row: it is damaged; rerun that shard",
+                    crate::units::count((bytes.len() - whole) as u64, "byte", "bytes")
+                ),
+            ));
+        }
         match &first {
             None => first = Some((s.clone(), header.clone())),
             Some((s0, h0)) => {
@@ -420,7 +459,6 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
                 format!("is shard {} again (so is {})", s.shard, other.display()),
             ));
         }
-        let range = shard.range(s.total_cases);
         if rows.len() != range.len() || rows.iter().any(|(i, _)| !range.contains(i)) {
             return Err(bad(
                 part,
