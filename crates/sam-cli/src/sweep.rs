@@ -33,7 +33,10 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
     let inputs = [file.as_path(), Path::new(&plan.system_file)];
     check_file("-o", &out, &inputs)?;
     if let Some(dir) = &args.tables {
-        sam::target::check_folder("--tables", dir, &[], &inputs)?;
+        // Every case's table (and its .partial) is checked: none may be an input.
+        let names = sam::sweep::case_table_names(&plan, shard.range(plan.len()));
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        sam::target::check_folder("--tables", dir, &names, &inputs)?;
     }
     check_plot_args(&plan, args, &inputs)?;
     if let Some(p) = &args.plot {

@@ -649,3 +649,32 @@ fn err_resume_under_other_options_names_the_options_and_existing_files() {
     );
     assert!(!err.contains("system file changed"), "{err}");
 }
+
+/// `--tables DIR` writes `DIR/case_I.csv` (through `case_I.csv.partial`) for every case:
+/// when the system file lay in DIR under such a name, it was overwritten with case 0's
+/// motion (or, named `case_0.csv.partial`, streamed over and renamed away). Every case's
+/// names are now checked against the inputs before any case runs.
+#[test]
+fn err_case_tables_never_replace_an_input() {
+    for name in ["case_0.csv", "case_1.csv.partial"] {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::create_dir(d.join("t")).unwrap();
+        copy_example("nutation_damper.toml", &d.join("t"), name);
+        let sweep = format!("system = \"t/{name}\"\nt_end = 10.0\n[vary]\nmu = [1.0, 2.0]\n");
+        std::fs::write(d.join("sweep.toml"), sweep).unwrap();
+        let before = std::fs::read(d.join("t").join(name)).unwrap();
+        let out = sam(&["sweep", "sweep.toml", "-o", "s.csv", "--tables", "t"], d);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains("--tables"), "{name}: {err}");
+        assert!(err.contains(&format!("t/{name}")), "{name}: {err}");
+        assert!(err.contains("is the input file"), "{name}: {err}");
+        assert_eq!(
+            std::fs::read(d.join("t").join(name)).unwrap(),
+            before,
+            "{name}"
+        );
+        assert!(!d.join("s.csv").exists() && !d.join("s.csv.partial").exists());
+    }
+}

@@ -131,12 +131,21 @@ pub fn run_case_with(
 
 /// Where case `index`'s motion tables go.
 fn table_paths(plan: &SweepPlan, dir: &Path, index: usize, width: usize) -> Vec<PathBuf> {
+    table_names(plan, index, width)
+        .into_iter()
+        .map(|name| dir.join(name))
+        .collect()
+}
+
+/// The file names of case `index`'s motion tables (`--tables`), its number written with
+/// `width` digits.
+pub fn table_names(plan: &SweepPlan, index: usize, width: usize) -> Vec<String> {
     match plan.model {
         ModelChoice::Both => ["linear", "exact"]
             .iter()
-            .map(|m| dir.join(format!("case_{index:0width$}_{m}.csv")))
+            .map(|m| format!("case_{index:0width$}_{m}.csv"))
             .collect(),
-        _ => vec![dir.join(format!("case_{index:0width$}.csv"))],
+        _ => vec![format!("case_{index:0width$}.csv")],
     }
 }
 

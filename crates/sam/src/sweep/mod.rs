@@ -260,6 +260,21 @@ pub fn run_chunk_forced(
         .collect()
 }
 
+/// Digits of a case's number in the names of its `--tables` files: enough for the last.
+fn table_width(plan: &SweepPlan) -> usize {
+    plan.len().saturating_sub(1).to_string().len()
+}
+
+/// The file names `--tables DIR` writes in DIR for the cases `range` of `plan`, so that
+/// they can be checked before any case runs (none may be an input:
+/// [`crate::target::check_folder`]).
+pub fn case_table_names(plan: &SweepPlan, range: std::ops::Range<usize>) -> Vec<String> {
+    let width = table_width(plan);
+    range
+        .flat_map(|index| metrics::table_names(plan, index, width))
+        .collect()
+}
+
 /// Most worker threads a sweep starts per core of the machine: cases are CPU-bound, so
 /// more threads than cores only add memory and switching (`--threads 100000` once started
 /// 100,000 threads and brought a 2-core machine to a load of 2,900).
@@ -374,7 +389,7 @@ pub fn run(
         })?;
     }
     let state = Mutex::new((output, resumed, None::<SweepError>));
-    let width = plan.len().saturating_sub(1).to_string().len();
+    let width = table_width(plan);
     progress(resumed, range.len());
     let case_options = CaseOptions {
         force: options.force,
