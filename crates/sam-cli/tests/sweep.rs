@@ -678,3 +678,32 @@ fn err_case_tables_never_replace_an_input() {
         assert!(!d.join("s.csv").exists() && !d.join("s.csv.partial").exists());
     }
 }
+
+/// `stability = true` on a case at rest (ω(0) = 0): the case ran and kept its figures, but
+/// failed as a whole on "the spin rate must be a positive number". Now its verdict is
+/// `at_rest`, its other figures are kept, and a spinning case beside it is analysed.
+#[test]
+fn val_a_case_at_rest_keeps_its_figures_with_stability() {
+    let sweep = r#"
+system = "system.toml"
+t_end = 10.0
+stability = true
+[vary]
+omega1 = [0.0, 1.0]
+omega2 = [0.0]
+"#;
+    let dir = setup(sweep);
+    let d = dir.path();
+    sam_ok(&["sweep", "sweep.toml", "-o", "s.csv"], d);
+    let csv = String::from_utf8(read(d, "s.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let cells = |row: usize| -> Vec<&str> { lines[row].split(',').collect() };
+    let (status, stability, alpha) = (col("status"), col("stability"), col("alpha_final_deg"));
+    assert_eq!(cells(1)[status], "ok", "{csv}");
+    assert_eq!(cells(1)[stability], "at_rest", "{csv}");
+    assert!(!cells(1)[alpha].is_empty(), "{csv}");
+    assert_eq!(cells(2)[status], "ok", "{csv}");
+    assert_eq!(cells(2)[stability], "unstable", "{csv}");
+}

@@ -344,12 +344,17 @@ fn simulate(
 
 /// The verdict on the simple spin about the principal axis nearest ω(0), at |ω(0)|
 /// ([`crate::stability::analyse`]), as the table writes it, and its e-folding time, s.
+/// A case at rest (ω(0) = 0) has no spin to analyse: `at_rest`, and its motion's figures
+/// are kept (before, the whole case failed on the spin rate).
 pub fn stability_of(system: &System) -> Result<(String, Option<f64>), String> {
     use crate::stability::{analyse, nearest_axis, Options, Outcome};
     let options = Options {
         axis: Some(nearest_axis(system)),
         spin_rad_s: None,
     };
+    if system.omega0_rad_s().norm() == 0.0 {
+        return Ok(("at_rest".to_string(), None));
+    }
     let report = analyse(system, &options).map_err(|e| e.to_string())?;
     Ok(match report.axes.first().map(|a| &a.outcome) {
         Some(Outcome::Analysed(s)) => (s.verdict.token(), s.efold_s()),
