@@ -3,7 +3,9 @@
 //! whole), created fresh (a symbolic link of that name is never followed, a stale one is
 //! replaced), never an input, and cut back to whole rows when a write fails (a full disk;
 //! here the file-size limit RLIMIT_FSIZE makes the writes fail, as ENOSPC does, without
-//! mounting anything), with a message naming the rows kept. Real child processes.
+//! mounting anything), with a message naming the rows kept. A finished table stays held
+//! while sam draws its plot or page from it (a second writer is refused then too).
+//! Real child processes.
 
 mod common;
 
@@ -119,6 +121,115 @@ fn err_a_second_compare_into_the_same_folder_is_refused_and_the_first_finishes_w
     assert_eq!(names_in(&dir.path().join("c")), ["exact.csv", "linear.csv"]);
     for table in ["linear.csv", "exact.csv"] {
         assert_eq!(whole_rows(&dir.path().join("c").join(table), 1.0), 30_001);
+    }
+}
+
+/// Starts `sam args` in `dir`, waits until `finished` (a table renamed into place)
+/// exists, and freezes sam there with SIGSTOP, before `drawn` (its plot or page) exists:
+/// caught between finishing the table and drawing from it. Returns the frozen child.
+fn freeze_between(args: &[&str], dir: &Path, finished: &Path, drawn: &Path) -> Child {
+    let child = sam_command(args, dir).spawn().expect("sam starts");
+    common::wait_until(
+        &format!("{} never appeared", finished.display()),
+        Duration::from_secs(100),
+        Duration::from_millis(1),
+        || finished.exists(),
+    );
+    send(&child, libc::SIGSTOP);
+    let stat = format!("/proc/{}/stat", child.id());
+    common::wait_until(
+        "sam never stopped",
+        Duration::from_secs(10),
+        Duration::from_millis(1),
+        || {
+            std::fs::read_to_string(&stat)
+                .is_ok_and(|s| s.rsplit(')').next().is_some_and(|r| r.trim_start().starts_with('T')))
+        },
+    );
+    assert!(
+        !drawn.exists(),
+        "{} was drawn before sam could be frozen: give it a longer table",
+        drawn.display()
+    );
+    child
+}
+
+/// Lets the frozen `child` go on and checks it ends with 0.
+fn thaw(child: Child) {
+    send(&child, libc::SIGCONT);
+    let out = child.wait_with_output().expect("sam ends");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// The race the lead's note left: `run --plot` drew from `OUT.csv` after releasing its
+/// lock, so a second run finishing meanwhile replaced the table under the plot. The first
+/// run, frozen between renaming its table and drawing the plot, still holds the table: a
+/// second run to the same output is refused, naming it, and leaves nothing; the table is
+/// the first run's, and so is the plot.
+#[test]
+fn err_a_run_writing_the_output_another_draws_its_plot_from_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = nutation_damper();
+    let first = freeze_between(
+        &[
+            "run", &file, "-q", "-o", "s.csv", "--plot", "s.png", "--t-end", "2000", "--dt",
+            "0.02",
+        ],
+        dir.path(),
+        &dir.path().join("s.csv"),
+        &dir.path().join("s.png"),
+    );
+    let table = std::fs::read(dir.path().join("s.csv")).expect("the first table");
+    let second = sam_fails(
+        &["run", &file, "-q", "-o", "s.csv", "--t-end", "1", "--dt", "0.1"],
+        dir.path(),
+    );
+    let err = text(&second.stderr);
+    assert!(
+        err.contains(&format!(
+            "s.csv: cannot write: another sam (process {}) is still drawing its plot or report \
+             from it; wait for that run to end (or stop it), or choose another output",
+            first.id()
+        )),
+        "{err}"
+    );
+    assert_eq!(names_in(dir.path()), ["s.csv"], "the second run left nothing");
+    thaw(first);
+    assert_eq!(names_in(dir.path()), ["s.csv", "s.png"]);
+    assert!(std::fs::read(dir.path().join("s.csv")).expect("table") == table);
+    assert_eq!(whole_rows(&dir.path().join("s.csv"), 0.02), 100_001);
+}
+
+/// The same for `sam report`: frozen between its finished tables and its page, it holds
+/// them; a second report into the folder is refused and the page is the first's.
+#[test]
+fn err_a_report_into_the_folder_another_draws_its_page_from_is_refused() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = nutation_damper();
+    let rep = dir.path().join("rep");
+    let first = freeze_between(
+        &["report", &file, "-q", "-o", "rep", "--t-end", "2000", "--dt", "0.02"],
+        dir.path(),
+        &rep.join("exact.csv"),
+        &rep.join("report.html"),
+    );
+    let second = sam_fails(
+        &["report", &file, "-q", "-o", "rep", "--t-end", "1", "--dt", "0.1"],
+        dir.path(),
+    );
+    let err = text(&second.stderr);
+    assert!(
+        err.contains(&format!(
+            "rep/linear.csv: cannot write: another sam (process {}) is still drawing its plot \
+             or report from it",
+            first.id()
+        )),
+        "{err}"
+    );
+    thaw(first);
+    assert_eq!(names_in(&rep), ["exact.csv", "linear.csv", "report.html"]);
+    for table in ["linear.csv", "exact.csv"] {
+        assert_eq!(whole_rows(&rep.join(table), 0.02), 100_001);
     }
 }
 

@@ -4,7 +4,9 @@
 //! plot of the run is drawn from the table once it is written
 //! ([`crate::plot::run_figure_of_table`]), so it holds no rows either.
 //!
-//! When the run completes the table is renamed to `OUT.csv`. When [`Control::stop`] ends
+//! When the run completes the table is renamed to `OUT.csv`, and its lock kept while the
+//! [`Streamed`] lives ([`Streamed::hold`]), so that no other sam replaces it under the
+//! plot. When [`Control::stop`] ends
 //! it (an interrupt) or the integrator gives up, the rows computed so far stay in
 //! `OUT.csv.partial` (only whole rows) and `OUT.csv` is not written.
 
@@ -14,7 +16,7 @@ use crate::integrate::{stream, Control, Flow, Integration, Stats};
 use crate::model::System;
 use crate::plot::Envelope;
 use crate::summary::{Accumulator, Summary};
-use crate::table_file::TableFile;
+use crate::table_file::{Hold, TableFile};
 use std::path::{Path, PathBuf};
 
 /// What a streamed run did.
@@ -28,6 +30,10 @@ pub struct Streamed {
     pub table: PathBuf,
     /// Whether the run reached t_end (and the table was renamed to `OUT.csv`).
     pub complete: bool,
+    /// The lock of the complete table, kept while this lives (or a clone of it), so a
+    /// plot drawn from `OUT.csv` is drawn from these rows: another sam writing the same
+    /// output is refused meanwhile ([`TableFile::finish_held`]).
+    pub hold: Hold,
 }
 
 /// Integrates `engine` (the equations of `system`, with `settings`) into the table `out`
@@ -66,16 +72,17 @@ pub fn to_table(
         }
     };
     let complete = stats.stopped_at_s.is_none();
-    let table = if complete {
-        table.finish()?
+    let (table, hold) = if complete {
+        table.finish_held()?
     } else {
-        table.keep_partial()?
+        (table.keep_partial()?, Hold::none())
     };
     Ok(Streamed {
         summary: summary.finish(),
         stats,
         table,
         complete,
+        hold,
     })
 }
 

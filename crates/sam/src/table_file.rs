@@ -19,6 +19,12 @@
 //! written, so a second sam writing the same output is refused before it starts, naming
 //! the first; a `.partial` left by a stopped or killed run (whose lock died with it) is
 //! replaced.
+//!
+//! The lock outlives the rename: [`TableFile::finish_held`] renames the finished table to
+//! `OUT.csv` and hands back a [`Hold`] that keeps the lock on it, now under its final
+//! name, while the command draws a plot or a report page from it. [`claim`] refuses a
+//! second sam whose output's final file is so held, so nobody replaces `OUT.csv` under a
+//! plot being drawn from it.
 
 use crate::engine::Row;
 use crate::error::{Result, SamError};
@@ -71,6 +77,27 @@ impl TableFile {
             path: partial.clone(),
             io: std::io::Error::other(e),
         })?;
+        TableFile::with_header(out, partial, file, &header, exact)
+    }
+
+    /// Creates `OUT.csv.partial` as [`TableFile::create`] does, for a table of other rows
+    /// than a run's (a design chart's): `header` is its first line, newline included, and
+    /// rows are appended as whole lines ([`TableFile::write_line`]).
+    pub fn create_lines(out: &Path, header: &str) -> Result<TableFile> {
+        let partial = partial_path(out);
+        let (file, _) = claim(&partial, true)?;
+        TableFile::with_header(out, partial, file, header.as_bytes(), false)
+    }
+
+    /// The table `out` written through `file` (open on `partial`, new and empty), its
+    /// first line `header`.
+    fn with_header(
+        out: &Path,
+        partial: PathBuf,
+        file: File,
+        header: &[u8],
+        exact: bool,
+    ) -> Result<TableFile> {
         let mut t = TableFile {
             out: out.to_path_buf(),
             partial,
@@ -82,7 +109,7 @@ impl TableFile {
             bytes_kept: 0,
             last_flush: Instant::now(),
         };
-        t.buffer.extend_from_slice(&header);
+        t.buffer.extend_from_slice(header);
         if let Err(e) = t.flush() {
             // Not even the header fits: nothing worth keeping.
             let _ = std::fs::remove_file(&t.partial);
@@ -122,6 +149,16 @@ impl TableFile {
         Ok(())
     }
 
+    /// Appends one row already formatted (a table made by [`TableFile::create_lines`]):
+    /// `line` is a whole line, its newline included, and reaches the file at once, in one
+    /// `write` (such rows come slowly, a design chart's point each, and one may be the last
+    /// for minutes).
+    pub fn write_line(&mut self, line: &str) -> Result<()> {
+        self.buffer.extend_from_slice(line.as_bytes());
+        self.rows += 1;
+        self.flush()
+    }
+
     /// Sends the gathered rows to the file, in one `write` of whole lines. If the write
     /// fails (a full disk), the file is cut back to the rows it held before, and the rows
     /// gathered are dropped.
@@ -151,7 +188,15 @@ impl TableFile {
     }
 
     /// The table is complete: flushes it and renames `OUT.csv.partial` to `OUT.csv`.
-    pub fn finish(mut self) -> Result<PathBuf> {
+    pub fn finish(self) -> Result<PathBuf> {
+        self.finish_held().map(|(path, _)| path)
+    }
+
+    /// [`TableFile::finish`], keeping the lock on the finished `OUT.csv` until the
+    /// returned [`Hold`] (and every clone of it) is dropped: meanwhile another sam writing
+    /// the same output is refused ([`claim`]), so a plot or a page drawn from `OUT.csv`
+    /// is drawn from this table.
+    pub fn finish_held(mut self) -> Result<(PathBuf, Hold)> {
         self.flush().map_err(|e| self.kept(e))?;
         std::fs::rename(&self.partial, &self.out).map_err(|io| {
             if std::fs::symlink_metadata(&self.partial).is_err() {
@@ -167,7 +212,10 @@ impl TableFile {
                 write_error(&self.out, io)
             }
         })?;
-        Ok(self.out)
+        let hold = Hold {
+            _file: Some(std::sync::Arc::new(self.file)),
+        };
+        Ok((self.out, hold))
     }
 
     /// The run stopped early: flushes what was written and keeps it as `OUT.csv.partial`
@@ -242,6 +290,23 @@ impl TableFile {
             pos = start;
         }
         Err(std::io::Error::other("fewer lines than rows"))
+    }
+}
+
+/// The lock on a finished table, kept under its final name ([`TableFile::finish_held`]):
+/// while it (or a clone) lives, another sam writing the same output is refused. Dropping
+/// the last clone releases it. [`Hold::none`] holds nothing (a table that was not
+/// finished).
+#[derive(Debug, Clone, Default)]
+pub struct Hold {
+    /// The finished table, open and locked (never read: it is held for its lock).
+    _file: Option<std::sync::Arc<File>>,
+}
+
+impl Hold {
+    /// A hold of nothing.
+    pub fn none() -> Hold {
+        Hold { _file: None }
     }
 }
 
@@ -328,8 +393,9 @@ fn write_error(path: &Path, io: std::io::Error) -> SamError {
     }
 }
 
-/// The error of a `.partial` file that another running sam holds.
-fn busy(path: &Path, holder: Option<u32>) -> SamError {
+/// The error of a `.partial` file that another running sam holds (`doing`: "is writing
+/// it"), or of a finished output it still holds ("is still drawing from it").
+fn busy(path: &Path, holder: Option<u32>, doing: &str) -> SamError {
     let who = match holder {
         Some(pid) => format!("another sam (process {pid})"),
         None => "another sam".to_string(),
@@ -339,11 +405,44 @@ fn busy(path: &Path, holder: Option<u32>) -> SamError {
         std::io::Error::new(
             std::io::ErrorKind::WouldBlock,
             format!(
-                "{who} is writing it; wait for that run to end (or stop it), or choose another \
+                "{who} {doing}; wait for that run to end (or stop it), or choose another \
                  output"
             ),
         ),
     )
+}
+
+/// What another sam is doing with the finished output it holds.
+const DRAWING: &str = "is still drawing its plot or report from it";
+
+/// The output `partial` stands for (`OUT.csv.partial` → `OUT.csv`).
+fn target_of(partial: &Path) -> Option<PathBuf> {
+    let name = partial.file_name()?.to_str()?.strip_suffix(".partial")?;
+    (!name.is_empty()).then(|| partial.with_file_name(name))
+}
+
+/// Refuses `partial` when its output's final file (`OUT.csv`) is held by another sam
+/// that finished it and still draws from it ([`TableFile::finish_held`]). Only a regular
+/// file is looked at (never followed if a link); one that cannot be opened holds nothing.
+fn target_free(partial: &Path) -> Result<()> {
+    let Some(target) = target_of(partial) else {
+        return Ok(());
+    };
+    match std::fs::symlink_metadata(&target) {
+        Ok(m) if m.is_file() => {}
+        _ => return Ok(()),
+    }
+    // Opened to read only, to take its lock for a moment: nothing is written to it.
+    let Ok(file) = File::open(&target) else {
+        return Ok(());
+    };
+    match file.try_lock() {
+        Err(std::fs::TryLockError::WouldBlock) => {
+            Err(busy(&target, lock_holder(&file), DRAWING))
+        }
+        // Taken (and released when `file` closes), or a file system without locks.
+        Ok(()) | Err(std::fs::TryLockError::Error(_)) => Ok(()),
+    }
 }
 
 /// Takes `partial` (an output's `NAME.partial`) for this process: opens it and holds an
@@ -359,6 +458,10 @@ fn busy(path: &Path, holder: Option<u32>) -> SamError {
 /// - A regular file nobody holds (left by a stopped or killed run; a lock dies with its
 ///   process): with `replace`, removed and a fresh file created; otherwise returned
 ///   locked, as it is → [`Found::Stale`] (a sweep resumes it).
+/// - Whatever it is, refused while the output's final file (`OUT.csv`) is held by the sam
+///   that finished it and still draws a plot or a page from it ([`TableFile::finish_held`]):
+///   "another sam … is still drawing its plot or report from it" (a partial file created
+///   for the claim is removed).
 ///
 /// The lock is re-checked against the name after it is taken (the file may have been
 /// renamed into place or replaced in between), and the claim retried if they differ.
@@ -372,7 +475,15 @@ pub fn claim(partial: &Path, replace: bool) -> Result<(File, Found)> {
             .open(partial)
         {
             Ok(file) => match locked(&file) {
-                Ok(()) if still_named(&file, partial) => return Ok((file, Found::Fresh)),
+                Ok(()) if still_named(&file, partial) => {
+                    // Ours; refused (and removed) while another sam still draws from the
+                    // output it finished under the final name.
+                    if let Err(e) = target_free(partial) {
+                        let _ = std::fs::remove_file(partial);
+                        return Err(e);
+                    }
+                    return Ok((file, Found::Fresh));
+                }
                 // Taken by another sam in between, or renamed away: look again.
                 Ok(()) | Err(Held) => continue,
             },
@@ -417,14 +528,14 @@ pub fn claim(partial: &Path, replace: bool) -> Result<(File, Found)> {
         }
         match locked(&file) {
             Ok(()) if !still_named(&file, partial) => continue,
-            Ok(()) if !replace => return Ok((file, Found::Stale)),
+            Ok(()) if !replace => return target_free(partial).map(|()| (file, Found::Stale)),
             // Ours now, and stale: removed (the lock held until then), then created anew.
             Ok(()) => match std::fs::remove_file(partial) {
                 Ok(()) => continue,
                 Err(io) if io.kind() == std::io::ErrorKind::NotFound => continue,
                 Err(io) => return Err(werr(io)),
             },
-            Err(Held) => return Err(busy(partial, lock_holder(&file))),
+            Err(Held) => return Err(busy(partial, lock_holder(&file), "is writing it")),
         }
     }
     Err(werr(std::io::Error::other(
@@ -472,6 +583,58 @@ mod tests {
         // Its lock died with it: now stale, kept for a sweep, replaced for a table.
         assert_eq!(claim(&partial, false).expect("stale").1, Found::Stale);
         assert_eq!(claim(&partial, true).expect("replaced").1, Found::Fresh);
+    }
+
+    #[test]
+    fn err_a_finished_table_held_for_its_plot_refuses_a_second_writer() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path().join("s.csv");
+        let names = ["x".to_string()];
+        let mut first = TableFile::create(&out, &names, false).expect("first");
+        first.write_row(&row(0.0)).expect("row");
+        let (path, hold) = first.finish_held().expect("finished");
+        assert_eq!(path, out);
+        let held = hold.clone();
+        drop(hold);
+        // Another writer of the same output, and an atomic write of it, are refused while
+        // a clone of the hold lives; neither leaves a partial file behind.
+        let err = TableFile::create(&out, &names, false)
+            .expect_err("held")
+            .to_string();
+        assert!(
+            err.ends_with(&format!(
+                "s.csv: cannot write: another sam (process {}) is still drawing its plot or \
+                 report from it; wait for that run to end (or stop it), or choose another \
+                 output",
+                std::process::id()
+            )),
+            "{err}"
+        );
+        assert!(crate::output::write_atomic(&out, b"x\n").is_err());
+        assert!(!crate::output::partial_path(&out).exists());
+        assert!(std::fs::read_to_string(&out).expect("kept").starts_with("t,"));
+        drop(held);
+        let second = TableFile::create(&out, &names, false).expect("free once dropped");
+        second.finish().expect("second");
+        let lines = std::fs::read_to_string(&out).expect("second table").lines().count();
+        assert_eq!(lines, 1, "the second table, header only");
+    }
+
+    #[test]
+    fn regress_line_tables_hold_their_header_and_whole_lines() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path().join("c.csv");
+        let mut t = TableFile::create_lines(&out, "a,b\n").expect("create");
+        for k in 0..3 {
+            t.write_line(&format!("{k},{k}\n")).expect("line");
+        }
+        assert_eq!(t.rows(), 3);
+        let (partial, rows) = t.keep_whole_rows();
+        assert_eq!(rows, 3);
+        assert_eq!(
+            std::fs::read_to_string(partial).expect("kept"),
+            "a,b\n0,0\n1,1\n2,2\n"
+        );
     }
 
     #[test]

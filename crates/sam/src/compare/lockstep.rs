@@ -16,7 +16,7 @@ use crate::error::Result;
 use crate::integrate::{stream, Control, Flow, Integration, Stats};
 use crate::model::System;
 use crate::summary::{Accumulator, Summary};
-use crate::table_file::TableFile;
+use crate::table_file::{Hold, TableFile};
 use std::path::{Path, PathBuf};
 
 /// Rows the first model may run ahead of the second (the channel between them).
@@ -99,6 +99,10 @@ pub struct PairRun {
     pub tables: [PathBuf; 2],
     /// Whether both runs reached t_end (and the tables were renamed into place).
     pub complete: bool,
+    /// The locks of the complete tables, kept while this lives (or a clone of it), so a
+    /// plot or page drawn from them is drawn from these rows: another sam writing the same
+    /// tables is refused meanwhile ([`crate::table_file::TableFile::finish_held`]).
+    pub hold: [Hold; 2],
 }
 
 impl PairRun {
@@ -173,10 +177,15 @@ pub fn to_tables(
         }
     };
     let complete = step.pairs == settings.rows();
-    let tables = if complete {
-        [linear_file.finish()?, exact_file.finish()?]
+    let (tables, hold) = if complete {
+        let (l, hl) = linear_file.finish_held()?;
+        let (e, he) = exact_file.finish_held()?;
+        ([l, e], [hl, he])
     } else {
-        [linear_file.keep_partial()?, exact_file.keep_partial()?]
+        (
+            [linear_file.keep_partial()?, exact_file.keep_partial()?],
+            [Hold::none(), Hold::none()],
+        )
     };
     let [l, e] = summaries;
     Ok(PairRun {
@@ -186,5 +195,6 @@ pub fn to_tables(
         rows,
         tables,
         complete,
+        hold,
     })
 }

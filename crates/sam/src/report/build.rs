@@ -7,7 +7,9 @@
 //! The tables stream to `DIR/linear.csv` and `DIR/exact.csv` through `.partial` files as
 //! the runs go, as `sam run`'s do, and the figures are drawn from those tables as they
 //! stream back ([`crate::plot::run_figure_of_table`]), so memory does not grow with the
-//! number of rows. Every run is made within [`Options::max_steps`]
+//! number of rows. The tables' locks are kept, under their final names, until the page is
+//! written, so no other sam replaces a table while a figure is drawn from it
+//! ([`crate::table_file::TableFile::finish_held`]). Every run is made within [`Options::max_steps`]
 //! and polls the caller's stop flag: a stop (SIGINT or SIGTERM in the CLI) ends the report
 //! at a whole row, keeps the partial tables and writes no page ([`Report::page`]).
 
@@ -22,6 +24,7 @@ use crate::model::System;
 use crate::output::write_atomic;
 use crate::plot::{compare_figure_of_tables, run_figure_of_table, to_svg, TableStats};
 use crate::summary::{wrap, Summary};
+use crate::table_file::Hold;
 use crate::units::coordinate_units;
 use crate::{Result, SamError};
 use std::path::{Path, PathBuf};
@@ -70,6 +73,9 @@ struct Motion {
     tables: Vec<PathBuf>,
     rows: u64,
     complete: bool,
+    /// The complete tables' locks, held until the page is written: the figures are drawn
+    /// from these tables, and no other sam may replace them meanwhile.
+    _hold: Vec<Hold>,
 }
 
 impl Report {
@@ -253,6 +259,7 @@ fn motion(
             tables: pair.tables.to_vec(),
             rows: pair.rows,
             complete: pair.complete,
+            _hold: pair.hold.to_vec(),
         })
     } else {
         let mut tell = |t: f64| progress(Model::Linear, t);
@@ -274,6 +281,7 @@ fn motion(
             tables: vec![run.table],
             rows: run.stats.rows,
             complete: run.complete,
+            _hold: vec![run.hold],
         })
     }
 }
