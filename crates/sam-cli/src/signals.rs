@@ -3,10 +3,14 @@
 //! whole row and sam exits with 130 (SIGINT) or 143 (SIGTERM), saying what was kept.
 //! `sam run` keeps its partial table `OUT.csv.partial`; `sam compare` and `sam report`
 //! keep both partial tables and write no plot, verdict or page (nothing hidden). A second
-//! signal of the same kind ends the program at once with the same code. `sam stability`,
-//! which writes nothing until its work is done, ends at the first signal ([`AtOnce`]); so
-//! do `run`, `compare` and `report` while they load the file and set up the engine (seconds
-//! on a 1000-coordinate model, before any output exists), until they begin integrating.
+//! signal of the same kind ends the program at once with the same code. `sam stability`
+//! ends at the first signal ([`AtOnce`]): a single analysis writes nothing until it is
+//! done, and a design chart (`--vary`), whose points are appended to `CHART.csv.partial`
+//! as they finish, in order, keeps the points finished in it (the watcher takes the
+//! table, so no row is half written, and says how many of the N points are kept). So do
+//! `run`, `compare` and `report` end at once while they load the file and set up the
+//! engine (seconds on a 1000-coordinate model, before any output exists), until they begin
+//! integrating.
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::flag;
@@ -97,6 +101,15 @@ impl AtOnce {
     /// Installs the handlers and starts the watcher; `stopped` is the message's end,
     /// after "interrupted by SIGINT: ".
     pub fn install(stopped: String) -> std::io::Result<AtOnce> {
+        AtOnce::install_with(move || stopped.clone())
+    }
+
+    /// [`AtOnce::install`], the message's end made by `stopped` when the signal comes (it
+    /// may put in order what was written so far, and say what is kept: it runs on the
+    /// watcher thread, and the program ends when it returns).
+    pub fn install_with(
+        stopped: impl Fn() -> String + Send + 'static,
+    ) -> std::io::Result<AtOnce> {
         let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
         let writing = Arc::new(std::sync::Mutex::new(false));
         let seen = Arc::clone(&writing);
@@ -112,7 +125,7 @@ impl AtOnce {
                     .lock()
                     .unwrap_or_else(std::sync::PoisonError::into_inner);
                 if !*writing {
-                    eprintln!("interrupted by {name}: {stopped}");
+                    eprintln!("interrupted by {name}: {}", stopped());
                     std::process::exit(code);
                 }
             }

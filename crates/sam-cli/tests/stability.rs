@@ -214,3 +214,65 @@ fn err_chart_of_a_parameter_named_like_a_column_is_refused() {
     );
     assert!(!dir.path().join("c.csv").exists());
 }
+
+/// A chart whose interior point fails its checks (P's mass (m_P − 5)² is 0 at m_P = 5;
+/// the corners 1 and 10 pass) keeps the points before it, in order, in the partial table,
+/// and says so; no `c.csv`, no plot.
+#[test]
+fn err_a_failing_chart_point_keeps_the_points_before_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text_of = std::fs::read_to_string(example("nutation_damper.toml")).unwrap();
+    let broken = text_of.replace("mass = \"m_P\"", "mass = \"(m_P - 5)^2\"");
+    assert_ne!(broken, text_of);
+    std::fs::write(dir.path().join("kink.toml"), broken).unwrap();
+    let out = common::sam_fails(
+        &[
+            "stability",
+            "kink.toml",
+            "--vary",
+            "m_P=1..10:10",
+            "-o",
+            "c.csv",
+            "--plot",
+            "c.png",
+        ],
+        dir.path(),
+    );
+    assert_eq!(
+        text(&out.stderr),
+        "error: kink.toml: field `bodies[2] (P).mass`: must be positive, found 0 (at the \
+         chart's point m_P = 5)\nThe chart's first 4 of 10 points finished are kept in \
+         c.csv.partial\n"
+    );
+    assert_eq!(common::names_in(dir.path()), ["c.csv.partial", "kink.toml"]);
+    let kept = std::fs::read_to_string(dir.path().join("c.csv.partial")).unwrap();
+    let lines: Vec<&str> = kept.lines().collect();
+    assert_eq!(lines[0], "m_P,max_re,efold_s,verdict");
+    let first: Vec<&str> = lines[1..].iter().map(|l| &l[..2]).collect();
+    assert_eq!(first, ["1,", "2,", "3,", "4,"]);
+    assert!(kept.ends_with("unstable\n"), "{kept}");
+}
+
+/// A chart refused at a corner, before any point is finished, leaves nothing.
+#[test]
+fn err_a_chart_failing_at_a_corner_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let out = common::sam_fails(
+        &[
+            "stability",
+            f.to_str().unwrap(),
+            "--vary",
+            "m_P=-1..10:10",
+            "-o",
+            "c.csv",
+        ],
+        dir.path(),
+    );
+    assert!(
+        text(&out.stderr).contains("(at the chart's point m_P = -1)"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(common::names_in(dir.path()).is_empty());
+}

@@ -3,7 +3,8 @@
 //! Each point of the grid is the system file with some parameters (or initial conditions,
 //! or the spin rate `spin`) replaced ([`crate::overrides`]), checked again like any file,
 //! and analysed about one axis ([`super::analyse`]). The points are independent and run on
-//! all cores (rayon). A range is written `NAME=LO..HI:N` (N values, evenly spaced) or
+//! all cores (rayon), taken in order, so that they can be handed on (to the table being
+//! written) in order as they finish ([`chart_streamed`]). A range is written `NAME=LO..HI:N` (N values, evenly spaced) or
 //! `NAME=LO..HI:N:log` (geometrically spaced).
 //!
 //! ```
@@ -20,8 +21,10 @@ use crate::error::SamError;
 use crate::input::RawSystem;
 use crate::model::System;
 use crate::overrides::{apply_all, OverrideError, Target};
-use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::fmt::Write;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 
 /// The name that varies the spin rate Ω (rad/s) rather than a field of the file.
 pub const SPIN: &str = "spin";
@@ -79,6 +82,9 @@ pub enum ChartError {
     /// The analysis cannot be made (spin rate, axis).
     #[error(transparent)]
     Stability(#[from] StabilityError),
+    /// The chart's table could not be written ([`chart_streamed`]'s sink failed).
+    #[error(transparent)]
+    Table(SamError),
 }
 
 /// "FILE: field `F`: reason (at the chart's point m_P = -1)".
@@ -220,6 +226,27 @@ pub fn chart(
     axis: Option<usize>,
     spin_rad_s: Option<f64>,
 ) -> Result<Chart, ChartError> {
+    chart_streamed(raw, file, ranges, axis, spin_rad_s, &mut |_| Ok(()))
+}
+
+/// A chart's point handed on as soon as it, and every point before it, is done.
+pub type Sink<'a> = dyn FnMut(&ChartPoint) -> crate::Result<()> + Send + 'a;
+
+/// [`chart`], handing each point to `sink` in the order of [`Chart::points`] as soon as
+/// it and every point before it are analysed (`sam stability --vary` appends each to its
+/// table, [`Chart::csv_row`]). The points run in parallel but are taken in order, so
+/// what `sink` has been given is always the grid's first points, however the work is
+/// stopped. A point that fails (or a `sink` that fails, [`ChartError::Table`]) ends the
+/// chart: no point after it is begun, the ones before it are finished and handed on,
+/// and its error is returned.
+pub fn chart_streamed(
+    raw: &RawSystem,
+    file: &str,
+    ranges: &[Range],
+    axis: Option<usize>,
+    spin_rad_s: Option<f64>,
+    sink: &mut Sink<'_>,
+) -> Result<Chart, ChartError> {
     if ranges.is_empty() || ranges.len() > 2 {
         return Err(ChartError::Ranges(format!(
             "a chart varies one or two quantities, {} given",
@@ -288,16 +315,103 @@ pub fn chart(
     for &c in &corners {
         point(&grid[c])?;
     }
-    let points = grid
-        .par_iter()
-        .map(point)
-        .collect::<Result<Vec<_>, ChartError>>()?;
+    let points = in_order(&grid, &point, sink)?;
     Ok(Chart {
         title: base.title().to_string(),
         axis,
         ranges: ranges.to_vec(),
         points,
     })
+}
+
+/// The points finished, and what is waiting for the points before it.
+struct Ordered<'s, 'a> {
+    /// The next point to hand on.
+    next: usize,
+    /// Points done ahead of `next` (at most about one per thread).
+    waiting: BTreeMap<usize, ChartPoint>,
+    /// The points handed on, in order.
+    points: Vec<ChartPoint>,
+    /// The first point that failed (by index), with its error.
+    failed: Option<(usize, ChartError)>,
+    sink: &'s mut Sink<'a>,
+}
+
+impl Ordered<'_, '_> {
+    /// Records `result` of point `k` and hands on every point now in order.
+    fn done(&mut self, k: usize, result: Result<ChartPoint, ChartError>) {
+        match result {
+            Ok(p) => {
+                self.waiting.insert(k, p);
+            }
+            Err(e) => self.fail(k, e),
+        }
+        let end = self.failed.as_ref().map_or(usize::MAX, |(f, _)| *f);
+        while self.next < end {
+            let Some(p) = self.waiting.remove(&self.next) else {
+                break;
+            };
+            if let Err(e) = (self.sink)(&p) {
+                let at = self.next;
+                self.fail(at, ChartError::Table(e));
+                break;
+            }
+            self.points.push(p);
+            self.next += 1;
+        }
+    }
+
+    /// Keeps the failure of the earliest point.
+    fn fail(&mut self, k: usize, e: ChartError) {
+        if self.failed.as_ref().is_none_or(|(f, _)| k < *f) {
+            self.failed = Some((k, e));
+        }
+    }
+}
+
+/// Analyses every point of `grid` on all cores, taking the points in order (each thread
+/// takes the next one not yet begun), and hands them to `sink` in order; see
+/// [`chart_streamed`].
+fn in_order(
+    grid: &[Vec<f64>],
+    point: &(dyn Fn(&Vec<f64>) -> Result<ChartPoint, ChartError> + Sync),
+    sink: &mut Sink<'_>,
+) -> Result<Vec<ChartPoint>, ChartError> {
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let ordered = Mutex::new(Ordered {
+        next: 0,
+        waiting: BTreeMap::new(),
+        points: Vec::with_capacity(grid.len()),
+        failed: None,
+        sink,
+    });
+    let work = || loop {
+        if failed.load(Ordering::Relaxed) {
+            break;
+        }
+        let k = next.fetch_add(1, Ordering::Relaxed);
+        let Some(values) = grid.get(k) else {
+            break;
+        };
+        let result = point(values);
+        let mut o = ordered.lock().unwrap_or_else(PoisonError::into_inner);
+        o.done(k, result);
+        if o.failed.is_some() {
+            failed.store(true, Ordering::Relaxed);
+        }
+    };
+    let threads = rayon::current_num_threads().clamp(1, grid.len().max(1));
+    rayon::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|_| work());
+        }
+    });
+    let o = ordered.into_inner().unwrap_or_else(PoisonError::into_inner);
+    match o.failed {
+        Some((_, e)) => Err(e),
+        None => Ok(o.points),
+    }
 }
 
 fn describe(ranges: &[Range], values: &[f64]) -> String {
@@ -350,31 +464,126 @@ impl Chart {
     /// critical or marginal) and `verdict` (`unstable`, `asymptotically_stable`,
     /// `critical`, `marginal`, or `no_simple_spin`).
     pub fn to_csv(&self) -> String {
+        let mut s = Chart::csv_header(&self.ranges);
+        for p in &self.points {
+            s.push_str(&Chart::csv_row(p));
+        }
+        s
+    }
+
+    /// The table's first line (newline included): the ranges' names, then
+    /// [`CHART_COLUMNS`].
+    pub fn csv_header(ranges: &[Range]) -> String {
         let mut s = String::new();
-        for r in &self.ranges {
+        for r in ranges {
             let _ = write!(s, "{},", r.name);
         }
         s.push_str(&CHART_COLUMNS.join(","));
         s.push('\n');
-        for p in &self.points {
-            for v in &p.values {
-                let _ = write!(s, "{v},");
-            }
-            let efold = match (p.verdict, p.efold_s) {
-                (None, _) => "nan".to_string(),
-                (Some(_), None) => "inf".to_string(),
-                (Some(_), Some(t)) => format!("{t:.9e}"),
-            };
-            let verdict = p
-                .verdict
-                .map_or("no_simple_spin".to_string(), |v| v.token());
-            let _ = writeln!(s, "{:.9e},{efold},{verdict}", p.max_re_per_s);
+        s
+    }
+
+    /// The table's line of point `p` (newline included), as [`Chart::to_csv`] writes it.
+    pub fn csv_row(p: &ChartPoint) -> String {
+        let mut s = String::new();
+        for v in &p.values {
+            let _ = write!(s, "{v},");
         }
+        let efold = match (p.verdict, p.efold_s) {
+            (None, _) => "nan".to_string(),
+            (Some(_), None) => "inf".to_string(),
+            (Some(_), Some(t)) => format!("{t:.9e}"),
+        };
+        let verdict = p
+            .verdict
+            .map_or("no_simple_spin".to_string(), |v| v.token());
+        let _ = writeln!(s, "{:.9e},{efold},{verdict}", p.max_re_per_s);
         s
     }
 
     /// Writes [`Chart::to_csv`] to `path`, atomically.
     pub fn write_csv(&self, path: &std::path::Path) -> crate::Result<()> {
         crate::output::write_atomic(path, self.to_csv().as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{in_order, ChartError, ChartPoint};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    fn at(values: &[f64]) -> ChartPoint {
+        ChartPoint {
+            values: values.to_vec(),
+            max_re_per_s: values[0],
+            efold_s: None,
+            verdict: None,
+        }
+    }
+
+    /// 300 points whose work shrinks with their index, so later points finish first:
+    /// they are still handed on in order.
+    #[test]
+    fn regress_points_are_handed_on_in_order_however_they_finish() {
+        let grid: Vec<Vec<f64>> = (0..300).map(|k| vec![k as f64]).collect();
+        let point = |v: &Vec<f64>| -> Result<ChartPoint, ChartError> {
+            std::thread::sleep(std::time::Duration::from_micros(300 - v[0] as u64));
+            Ok(at(v))
+        };
+        let mut seen = Vec::new();
+        let points = in_order(&grid, &point, &mut |p| {
+            seen.push(p.values[0]);
+            Ok(())
+        })
+        .expect("chart");
+        let order: Vec<f64> = (0..300).map(f64::from).collect();
+        assert_eq!(seen, order);
+        assert_eq!(points.iter().map(|p| p.values[0]).collect::<Vec<_>>(), order);
+    }
+
+    /// A point that fails ends the chart: every point before it is handed on, none after
+    /// it, few are begun after it, and its error is returned.
+    #[test]
+    fn err_a_failing_point_keeps_the_points_before_it_and_begins_few_after() {
+        let grid: Vec<Vec<f64>> = (0..1000).map(|k| vec![k as f64]).collect();
+        let begun = AtomicUsize::new(0);
+        let point = |v: &Vec<f64>| -> Result<ChartPoint, ChartError> {
+            begun.fetch_add(1, Ordering::Relaxed);
+            if v[0] == 100.0 {
+                return Err(ChartError::Ranges("point 100 fails".into()));
+            }
+            Ok(at(v))
+        };
+        let mut seen = Vec::new();
+        let err = in_order(&grid, &point, &mut |p| {
+            seen.push(p.values[0]);
+            Ok(())
+        })
+        .expect_err("fails");
+        assert_eq!(err.to_string(), "point 100 fails");
+        assert_eq!(seen, (0..100).map(f64::from).collect::<Vec<_>>());
+        let threads = rayon::current_num_threads();
+        assert!(begun.load(Ordering::Relaxed) <= 101 + threads, "{begun:?}");
+    }
+
+    /// A sink that fails (a full disk) ends the chart with its error.
+    #[test]
+    fn err_a_failing_sink_ends_the_chart_with_its_error() {
+        let grid: Vec<Vec<f64>> = (0..50).map(|k| vec![k as f64]).collect();
+        let point = |v: &Vec<f64>| -> Result<ChartPoint, ChartError> { Ok(at(v)) };
+        let mut n = 0;
+        let err = in_order(&grid, &point, &mut |_| {
+            n += 1;
+            if n == 10 {
+                return Err(crate::SamError::Write {
+                    path: "c.csv.partial".into(),
+                    io: std::io::Error::other("disk full"),
+                });
+            }
+            Ok(())
+        })
+        .expect_err("fails");
+        assert!(matches!(err, ChartError::Table(_)), "{err}");
+        assert_eq!(n, 10);
     }
 }
