@@ -107,9 +107,7 @@ impl AtOnce {
     /// [`AtOnce::install`], the message's end made by `stopped` when the signal comes (it
     /// may put in order what was written so far, and say what is kept: it runs on the
     /// watcher thread, and the program ends when it returns).
-    pub fn install_with(
-        stopped: impl Fn() -> String + Send + 'static,
-    ) -> std::io::Result<AtOnce> {
+    pub fn install_with(stopped: impl Fn() -> String + Send + 'static) -> std::io::Result<AtOnce> {
         let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
         let writing = Arc::new(std::sync::Mutex::new(false));
         let seen = Arc::clone(&writing);

@@ -142,8 +142,11 @@ fn freeze_between(args: &[&str], dir: &Path, finished: &Path, drawn: &Path) -> C
         Duration::from_secs(10),
         Duration::from_millis(1),
         || {
-            std::fs::read_to_string(&stat)
-                .is_ok_and(|s| s.rsplit(')').next().is_some_and(|r| r.trim_start().starts_with('T')))
+            std::fs::read_to_string(&stat).is_ok_and(|s| {
+                s.rsplit(')')
+                    .next()
+                    .is_some_and(|r| r.trim_start().starts_with('T'))
+            })
         },
     );
     assert!(
@@ -172,8 +175,7 @@ fn err_a_run_writing_the_output_another_draws_its_plot_from_is_refused() {
     let file = nutation_damper();
     let first = freeze_between(
         &[
-            "run", &file, "-q", "-o", "s.csv", "--plot", "s.png", "--t-end", "2000", "--dt",
-            "0.02",
+            "run", &file, "-q", "-o", "s.csv", "--plot", "s.png", "--t-end", "2000", "--dt", "0.02",
         ],
         dir.path(),
         &dir.path().join("s.csv"),
@@ -181,7 +183,9 @@ fn err_a_run_writing_the_output_another_draws_its_plot_from_is_refused() {
     );
     let table = std::fs::read(dir.path().join("s.csv")).expect("the first table");
     let second = sam_fails(
-        &["run", &file, "-q", "-o", "s.csv", "--t-end", "1", "--dt", "0.1"],
+        &[
+            "run", &file, "-q", "-o", "s.csv", "--t-end", "1", "--dt", "0.1",
+        ],
         dir.path(),
     );
     let err = text(&second.stderr);
@@ -193,7 +197,11 @@ fn err_a_run_writing_the_output_another_draws_its_plot_from_is_refused() {
         )),
         "{err}"
     );
-    assert_eq!(names_in(dir.path()), ["s.csv"], "the second run left nothing");
+    assert_eq!(
+        names_in(dir.path()),
+        ["s.csv"],
+        "the second run left nothing"
+    );
     thaw(first);
     assert_eq!(names_in(dir.path()), ["s.csv", "s.png"]);
     assert!(std::fs::read(dir.path().join("s.csv")).expect("table") == table);
@@ -208,13 +216,17 @@ fn err_a_report_into_the_folder_another_draws_its_page_from_is_refused() {
     let file = nutation_damper();
     let rep = dir.path().join("rep");
     let first = freeze_between(
-        &["report", &file, "-q", "-o", "rep", "--t-end", "2000", "--dt", "0.02"],
+        &[
+            "report", &file, "-q", "-o", "rep", "--t-end", "2000", "--dt", "0.02",
+        ],
         dir.path(),
         &rep.join("exact.csv"),
         &rep.join("report.html"),
     );
     let second = sam_fails(
-        &["report", &file, "-q", "-o", "rep", "--t-end", "1", "--dt", "0.1"],
+        &[
+            "report", &file, "-q", "-o", "rep", "--t-end", "1", "--dt", "0.1",
+        ],
         dir.path(),
     );
     let err = text(&second.stderr);

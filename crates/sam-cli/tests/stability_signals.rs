@@ -69,7 +69,11 @@ fn chart_prefix(dir: &Path) -> usize {
         let cells: Vec<&str> = line.split(',').collect();
         assert_eq!(cells.len(), 5, "row {k} is whole: {line}");
         let value = |c: &str| -> f64 { c.parse().unwrap_or_else(|_| panic!("row {k}: {line}")) };
-        assert_eq!((value(cells[0]), value(cells[1])), (s, m), "row {k} out of order");
+        assert_eq!(
+            (value(cells[0]), value(cells[1])),
+            (s, m),
+            "row {k} out of order"
+        );
         assert!(value(cells[2]).is_finite(), "row {k}: {line}");
         assert_eq!(cells[4], "unstable", "row {k}: {line}");
         rows += 1;
@@ -106,7 +110,11 @@ fn chart_stopped(signal: libc::c_int, name: &str, code: i32) {
         || common::file_len(&partial) > 2000,
     );
     let (rc, stdout, stderr, took) = stop(child, signal, Duration::ZERO);
-    assert_eq!(rc, Some(code), "the chart was not stopped: {stderr}{stdout}");
+    assert_eq!(
+        rc,
+        Some(code),
+        "the chart was not stopped: {stderr}{stdout}"
+    );
     assert!(stdout.is_empty(), "{stdout}");
     assert!(took < Duration::from_secs(20), "took {took:?}");
     assert_eq!(names_in(dir.path()), ["c.csv.partial"], "no c.csv, no plot");

@@ -437,9 +437,7 @@ fn target_free(partial: &Path) -> Result<()> {
         return Ok(());
     };
     match file.try_lock() {
-        Err(std::fs::TryLockError::WouldBlock) => {
-            Err(busy(&target, lock_holder(&file), DRAWING))
-        }
+        Err(std::fs::TryLockError::WouldBlock) => Err(busy(&target, lock_holder(&file), DRAWING)),
         // Taken (and released when `file` closes), or a file system without locks.
         Ok(()) | Err(std::fs::TryLockError::Error(_)) => Ok(()),
     }
@@ -612,11 +610,16 @@ mod tests {
         );
         assert!(crate::output::write_atomic(&out, b"x\n").is_err());
         assert!(!crate::output::partial_path(&out).exists());
-        assert!(std::fs::read_to_string(&out).expect("kept").starts_with("t,"));
+        assert!(std::fs::read_to_string(&out)
+            .expect("kept")
+            .starts_with("t,"));
         drop(held);
         let second = TableFile::create(&out, &names, false).expect("free once dropped");
         second.finish().expect("second");
-        let lines = std::fs::read_to_string(&out).expect("second table").lines().count();
+        let lines = std::fs::read_to_string(&out)
+            .expect("second table")
+            .lines()
+            .count();
         assert_eq!(lines, 1, "the second table, header only");
     }
 

@@ -538,7 +538,10 @@ mod tests {
         .expect("chart");
         let order: Vec<f64> = (0..300).map(f64::from).collect();
         assert_eq!(seen, order);
-        assert_eq!(points.iter().map(|p| p.values[0]).collect::<Vec<_>>(), order);
+        assert_eq!(
+            points.iter().map(|p| p.values[0]).collect::<Vec<_>>(),
+            order
+        );
     }
 
     /// A point that fails ends the chart: every point before it is handed on, none after
