@@ -37,6 +37,12 @@ pub fn cmd_sweep(args: &SweepArgs) -> Result<()> {
         let names = sam::sweep::case_table_names(&plan, shard.range(plan.len()));
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
         sam::target::check_folder("--tables", dir, &names, &inputs)?;
+        // Nor may -o be one of them (the sweep would wait on its own table's lock).
+        if let Some(name) = out.file_name().and_then(|n| n.to_str()) {
+            if names.contains(&name) {
+                sam::target::check_distinct(&[("-o", &out), ("--tables", &dir.join(name))])?;
+            }
+        }
     }
     check_plot_args(&plan, args, &inputs)?;
     if let Some(p) = &args.plot {

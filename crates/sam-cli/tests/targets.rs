@@ -439,3 +439,64 @@ fn err_a_virtual_file_system_is_named_not_called_missing() {
     ];
     refused_everywhere(dir.path(), &cases);
 }
+
+/// A target named with sam's own suffixes: `-o cl.csv.partial` beside a running
+/// `-o cl.csv` replaced that run's table (its final rename took the running run's
+/// partial), and `-o vs.csv.sweep` a running sweep's record. Both are refused before work
+/// on every command, as is a name whose `NAME.partial` the file system cannot hold (it
+/// passed, and `--plot` failed after the work).
+#[test]
+fn err_sam_suffixes_and_names_too_long_for_their_partial_are_refused_before_work() {
+    let dir = setup();
+    let p = dir.path();
+    // (A plot's name must end in .png or .svg, which is checked first.)
+    let not_plots = |target, reason| -> Vec<(Vec<&str>, String)> {
+        let cases: Vec<_> = file_cases(target, reason)
+            .into_iter()
+            .filter(|(a, _)| !a.contains(&"--plot") && a[0] != "plot")
+            .collect();
+        assert_eq!(cases.len(), 3);
+        cases
+    };
+    refused_everywhere(
+        p,
+        &not_plots(
+            "cl.csv.partial",
+            "ends in `.partial`, the suffix sam gives a table or figure while it is written",
+        ),
+    );
+    refused_everywhere(
+        p,
+        &not_plots(
+            "vs.csv.sweep",
+            "ends in `.sweep`, the suffix sam gives a sweep's record",
+        ),
+    );
+    let long = format!("{}.svg", "p".repeat(249));
+    refused_as_file_target(
+        p,
+        &long,
+        "the name is too long: sam writes it first as `NAME.partial`, a name of 261 bytes",
+    );
+}
+
+/// `sam sweep -o DIR/case_0.csv --tables DIR`: the table and case 0's motion table are one
+/// file; the sweep waited on its own lock mid-run and blamed "another sam".
+#[test]
+fn err_sweep_output_that_is_a_case_table_is_refused_before_work() {
+    let dir = setup();
+    let p = dir.path();
+    let cases = vec![(
+        vec![
+            "sweep",
+            "sweep.toml",
+            "-q",
+            "-o",
+            "d/case_0.csv",
+            "--tables",
+            "d",
+        ],
+        "--tables d/case_0.csv: is also the path given to -o".to_string(),
+    )];
+    refused_everywhere(p, &cases);
+}

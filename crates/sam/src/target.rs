@@ -87,6 +87,28 @@ pub enum Problem {
         /// The input it names.
         input: PathBuf,
     },
+    /// The target's name ends in a suffix sam gives its own files: `.partial` (a table
+    /// being written, perhaps by a running sam) or `.sweep` (a sweep's record).
+    #[error(
+        "ends in `{suffix}`, the suffix sam gives {what}; writing there could replace \
+         another run's file: choose a name without it"
+    )]
+    SamSuffix {
+        /// `.partial` or `.sweep`.
+        suffix: &'static str,
+        /// What sam's files of that suffix are.
+        what: &'static str,
+    },
+    /// The target's `NAME.partial` (written first, then renamed) is too long a name for
+    /// the file system.
+    #[error(
+        "the name is too long: sam writes it first as `NAME.partial`, a name of {bytes} \
+         bytes, and file systems allow {MAX_NAME_BYTES}; choose a shorter name"
+    )]
+    NameTooLong {
+        /// Bytes of the `.partial` file's name.
+        bytes: usize,
+    },
     /// Another output of the same command names the same file.
     #[error("is also the path given to {other}; each output needs its own file")]
     SameAsOther {
@@ -269,6 +291,28 @@ fn partial_itself(path: &Path, inputs: &[&Path]) -> Result<(), (PathBuf, Problem
     Err((partial, problem))
 }
 
+/// Longest file name of the file systems sam writes to (Linux's NAME_MAX), bytes.
+pub const MAX_NAME_BYTES: usize = 255;
+
+/// The checks of a target's file name: not one of sam's own suffixes ([`Problem::SamSuffix`]),
+/// and short enough that its `NAME.partial` can be created ([`Problem::NameTooLong`]).
+fn own_name(name: &std::ffi::OsStr) -> Result<(), Problem> {
+    let text = name.to_string_lossy();
+    for (suffix, what) in [
+        (".partial", "a table or figure while it is written"),
+        (".sweep", "a sweep's record beside its table"),
+    ] {
+        if text.ends_with(suffix) {
+            return Err(Problem::SamSuffix { suffix, what });
+        }
+    }
+    let bytes = name.len() + ".partial".len();
+    if bytes > MAX_NAME_BYTES {
+        return Err(Problem::NameTooLong { bytes });
+    }
+    Ok(())
+}
+
 /// Checks, before any work, that the file `path` (named by `option`) can be written and may
 /// be replaced: its folder exists and can be written to, and it is absent or a regular file
 /// that is none of `inputs` (and so is its `NAME.partial`, [`partial_itself`]).
@@ -281,9 +325,10 @@ pub fn check_file(option: &str, path: &Path, inputs: &[&Path]) -> Result<(), Tar
     if path.as_os_str() == "-" {
         return Err(error(Problem::Dash));
     }
-    if path.file_name().is_none() {
+    let Some(name) = path.file_name() else {
         return Err(error(Problem::NoFileName));
-    }
+    };
+    own_name(name).map_err(error)?;
     writable_folder(folder_of(path)).map_err(error)?;
     file_itself(path, inputs).map_err(error)?;
     partial_itself(path, inputs).map_err(|(partial, problem)| TargetError {
@@ -338,6 +383,7 @@ pub fn check_folder(
     }
     for name in files {
         let path = dir.join(name);
+        own_name(std::ffi::OsStr::new(name)).map_err(|p| error(&path, p))?;
         file_itself(&path, inputs).map_err(|p| error(&path, p))?;
         partial_itself(&path, inputs).map_err(|(partial, p)| error(&partial, p))?;
     }
