@@ -36,7 +36,9 @@ fn val_stability_prints_each_axis_with_its_verdict() {
     );
     let s = text(&one.stdout);
     assert!(s.contains("verdict: critical"), "{s}");
-    assert!(s.contains("linear theory is inconclusive"), "{s}");
+    // Folded at 80 columns: the fold may fall inside the phrase.
+    let words = s.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(words.contains("linear theory is inconclusive"), "{s}");
     assert!(!s.contains("axis b1"), "{s}");
 }
 

@@ -9,7 +9,9 @@ use sam::stability::{Outcome, StabilityError, StabilityReport};
 pub fn stability_error(file: &str, err: StabilityError) -> PyErr {
     let message = err.to_string();
     match &err {
-        StabilityError::SpinRate { file, .. } => {
+        StabilityError::SpinRate { file, .. }
+        | StabilityError::SpinOutOfRange { file, .. }
+        | StabilityError::Unresolved { file, .. } => {
             let reason = message
                 .strip_prefix(&format!("{file}: "))
                 .unwrap_or(&message)

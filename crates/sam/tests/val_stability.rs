@@ -225,7 +225,13 @@ fn val_damper_not_excited_at_linear_order_leaves_the_spin_critical() {
         .iter()
         .filter(|m| m.label == "x")
         .all(|m| m.eigenvalue.re < 0.0));
-    assert!(report.render().contains("linear theory is inconclusive"));
+    // The text is folded at 80 columns; the fold may fall inside the phrase.
+    let text = report
+        .render()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(text.contains("linear theory is inconclusive"), "{text}");
 }
 
 #[test]
@@ -419,16 +425,130 @@ fn err_chart_point_failure_names_the_check_once() {
     );
 }
 
-/// `--spin` beside `--vary spin=…` was ignored at every point without a word (R11).
+/// `--spin` beside `--vary spin=…` was ignored at every point without a word (R11); the
+/// refusal says what to do, not what sam once did.
 #[test]
 fn err_chart_spin_given_twice_is_refused() {
     use sam::stability::chart::{chart, parse_raw, Range};
     let raw = parse_raw(sam::problems::NUTATION_DAMPER, "nutation_damper.toml").unwrap();
     let spin = Range::parse("spin=0.1..1:5").unwrap();
     let err = chart(&raw, "nutation_damper.toml", &[spin], Some(0), Some(2.0)).unwrap_err();
-    assert!(
-        err.to_string()
-            .contains("--spin and --vary spin=… both set"),
-        "{err}"
+    assert_eq!(
+        err.to_string(),
+        "--spin and --vary spin=… both set the spin rate Ω: give one (drop --spin to chart \
+         over the range of spin, or drop spin from --vary to analyse at the one rate of --spin)"
     );
+}
+
+/// The paper's damper at Ω = 1e10 rad/s: the nutation about b1 grows at +0.19483 1/s, the
+/// rate it has at 1e5 rad/s (it tends to a limit as the spin grows) and the exact model's,
+/// against |λ| = 5.5e9 1/s. The zero tolerance was 1e-9 |λ| = 5.5 1/s, and this growth,
+/// computed to 9 digits, was called "critical" (reviewer's R5).
+#[test]
+fn regress_fast_spin_growth_is_not_called_zero() {
+    let sys = system(sam::problems::NUTATION_DAMPER);
+    let at = |spin: f64| {
+        let r = analyse(&sys, &options(0, spin)).unwrap();
+        r.axes[0].spectrum().unwrap().clone()
+    };
+    let (fast, slower) = (at(1e10), at(1e5));
+    assert_eq!(fast.verdict, Verdict::Unstable);
+    assert!(
+        (fast.max_re_per_s - 0.19483).abs() < 1e-5,
+        "{}",
+        fast.max_re_per_s
+    );
+    assert!((fast.max_re_per_s - slower.max_re_per_s).abs() < 1e-8);
+    let exact_re = fast.exact.as_ref().unwrap()[0].re;
+    assert!((fast.max_re_per_s - exact_re).abs() < 1e-8, "{exact_re}");
+    // The tolerance is the shift-invert bound, far below the growth.
+    assert!(
+        fast.zero_tolerance_per_s < 1e-3,
+        "{}",
+        fast.zero_tolerance_per_s
+    );
+    let text = analyse(&sys, &options(0, 1e10)).unwrap().render();
+    assert!(text.contains("Ω = 1e10 rad/s"), "{text}");
+}
+
+/// The paper's example keeps its verdicts: b1 and b2 unstable (the energy sink), b3 unstable
+/// at |ω(0)| (the centrifugal pull just beats the spring) and critical at 1 rad/s.
+#[test]
+fn val_paper_example_verdicts_are_unchanged_by_the_tolerance() {
+    let sys = system(sam::problems::NUTATION_DAMPER);
+    let r = analyse(&sys, &Options::default()).unwrap();
+    let verdicts: Vec<Verdict> = r
+        .axes
+        .iter()
+        .map(|a| a.spectrum().unwrap().verdict)
+        .collect();
+    assert_eq!(verdicts, vec![Verdict::Unstable; 3]);
+    let b3 = r.axes[2].spectrum().unwrap();
+    assert!(
+        (b3.max_re_per_s - 2.2524e-8).abs() < 1e-11,
+        "{}",
+        b3.max_re_per_s
+    );
+    let at_1 = analyse(&sys, &options(2, 1.0)).unwrap();
+    assert_eq!(at_1.axes[0].spectrum().unwrap().verdict, Verdict::Critical);
+}
+
+/// A slow spin whose real part is resolved is judged by it, and one whose real part is
+/// below its bound is critical; Ω is printed in powers of ten, not `0.0000000` (R5).
+#[test]
+fn val_slow_spin_real_part_is_judged_by_its_bound() {
+    let sys = system(sam::problems::NUTATION_DAMPER);
+    let r = analyse(&sys, &options(0, 1e-3)).unwrap();
+    let sp = r.axes[0].spectrum().unwrap();
+    assert_eq!(sp.verdict, Verdict::Unstable);
+    // The exact model, another code path, agrees with the growth to 1e-6 of it.
+    let exact_re = sp.exact.as_ref().unwrap()[0].re;
+    assert!(
+        (sp.max_re_per_s - exact_re).abs() < 1e-6 * exact_re,
+        "{exact_re}"
+    );
+    let r = analyse(&sys, &options(0, 1e-8)).unwrap();
+    assert_eq!(r.axes[0].spectrum().unwrap().verdict, Verdict::Critical);
+    assert!(r.render().contains("Ω = 1e-8 rad/s"), "{}", r.render());
+}
+
+/// Spin rates double precision cannot analyse are refused, naming the rate as written and
+/// the range or what to do (R5): at 1e-300 the verdict was "critical (|Re λ| < 1.3e286)".
+#[test]
+fn err_spin_rates_beyond_double_precision_are_refused() {
+    let sys = system(sam::problems::NUTATION_DAMPER);
+    let refused = |spin: f64| analyse(&sys, &options(0, spin)).unwrap_err().to_string();
+    for tiny in [1e-300, 5e-324, 1e-160] {
+        let e = refused(tiny);
+        assert!(
+            e.contains(&format!(
+                "the spin rate {} rad/s",
+                sam::units::written(tiny)
+            )) && e.contains(
+                "below the smallest normal number; give a rate from 1.5e-154 to 1.3e154 rad/s"
+            ),
+            "{e}"
+        );
+    }
+    let e = refused(1e160);
+    assert!(e.contains("above the largest number"), "{e}");
+    let e = refused(1e16);
+    assert!(
+        e.contains("the spin rate 1e16 rad/s")
+            && e.contains(
+                "more than 1/ε = 4.5e15 times the model's fastest internal rate (2.069 1/s"
+            )
+            && e.contains("give a rate below 9.3e15 rad/s"),
+        "{e}"
+    );
+    for slow in [1e-20, 1e-150] {
+        let e = refused(slow);
+        assert!(
+            e.contains(&format!("at Ω = {} rad/s", sam::units::written(slow)))
+                && e.contains("the modes of the spin about b1 span |λ| from")
+                && e.contains("more than double precision resolves")
+                && e.contains("the fastest is about 2.069 1/s"),
+            "{e}"
+        );
+    }
 }

@@ -273,8 +273,9 @@ pub fn chart_streamed(
     }
     if spin_rad_s.is_some() && ranges.iter().any(|r| r.name == SPIN) {
         return Err(ChartError::Ranges(
-            "--spin and --vary spin=… both set the spin rate Ω: give one (the --spin was \
-             ignored at every point)"
+            "--spin and --vary spin=… both set the spin rate Ω: give one (drop --spin to \
+             chart over the range of spin, or drop spin from --vary to analyse at the one \
+             rate of --spin)"
                 .to_string(),
         ));
     }

@@ -32,11 +32,19 @@ pub const FALLBACK_SHIFT: [f64; 2] = [0.012_345_678_9, -0.037_139_428_5];
 /// for its inverse to be trusted: the next shift is tried.
 pub const AT_SHIFT: f64 = 1e-6;
 
-/// A real part counts as zero when |Re λ| ≤ [`RELATIVE_TOLERANCE`] · max(|λ|, Ω) (a
-/// damping ratio zero to 1e-9, the tolerance of sam's earlier unshifted path relative to
-/// each mode instead of the fastest), or when it is within (E1)'s error with κ taken as
-/// [`CONDITION_ALLOWANCE`]: [`CONDITION_ALLOWANCE`] ε_mach |λ − σ|² |(J − σI)⁻¹|_F.
-pub const RELATIVE_TOLERANCE: f64 = 1e-9;
+/// A real part counts as zero when it is within (E1)'s error with κ taken as
+/// [`CONDITION_ALLOWANCE`]: |Re λ| ≤ [`CONDITION_ALLOWANCE`] ε_mach |λ − σ|² |(J − σI)⁻¹|_F.
+///
+/// The bound is what limits the accuracy of λ through the inverse; it is never below
+/// [`CONDITION_ALLOWANCE`] ε_mach |λ − σ| (|(J − σI)⁻¹| ≥ 1/min|λ − σ|). sam once also
+/// took every |Re λ| ≤ 1e-9 max(|λ|, Ω) as zero, a damping ratio of 1e-9: at a fast spin
+/// |λ| is the gyroscopic frequency, and Re λ = 0.19 1/s of the paper's damper at
+/// Ω = 1e10 rad/s, computed to 9 digits, was called zero (reviewer's R5).
+///
+/// The bound also says when the spectrum is beyond double precision: when the fastest
+/// mode's bound exceeds [`UNRESOLVED`] |λ − σ| (the modes' sizes span more than about
+/// 3e11), [`eigenpairs`]'s caller refuses the spin.
+pub const UNRESOLVED: f64 = 1e-3;
 
 /// κ allowed for in (E1). Measured on a 200-element lumped boom (|λ| up to 8.8e4 rad/s),
 /// the fastest modes' shift-invert eigenvalues differ from the balanced unshifted ones
@@ -52,14 +60,30 @@ pub(super) struct Eigenpairs {
     pub vectors: Option<DMatrix<Complex<f64>>>,
     /// Below this |Re λ_i| (1/s) the real part of λ_i counts as zero.
     pub tolerances: Vec<f64>,
+    /// The largest relative error bound, max_i (E1)_i / |λ_i − σ|, with the λ_i of that
+    /// mode and the λ nearest the shift: above [`UNRESOLVED`] the fast modes carry few
+    /// digits.
+    pub resolution: Resolution,
+}
+
+/// How well the shift-invert resolves the spectrum: the largest relative error bound and
+/// the two eigenvalues that make it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Resolution {
+    /// max_i (E1)_i / |λ_i − σ|.
+    pub relative_bound: f64,
+    /// |λ| of the mode farthest from the shift, 1/s.
+    pub fastest_per_s: f64,
+    /// |λ| of the mode nearest the shift, 1/s.
+    pub slowest_per_s: f64,
 }
 
 /// Why no eigenvalues were found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) struct NoConvergence;
 
-/// The eigenpairs of `j` (spin rate `omega_rad_s` sets the scale of the shift and of the
-/// tolerance floor); eigenvectors only if `vectors`.
+/// The eigenpairs of `j` (spin rate `omega_rad_s` sets the scale of the shift);
+/// eigenvectors only if `vectors`.
 pub(super) fn eigenpairs(
     j: &DMatrix<f64>,
     omega_rad_s: f64,
@@ -71,6 +95,11 @@ pub(super) fn eigenpairs(
             values: Vec::new(),
             vectors: vectors.then(|| DMatrix::zeros(0, 0)),
             tolerances: Vec::new(),
+            resolution: Resolution {
+                relative_bound: 0.0,
+                fastest_per_s: 0.0,
+                slowest_per_s: 0.0,
+            },
         });
     }
     let (balanced, d) = balance(j);
@@ -112,14 +141,25 @@ pub(super) fn eigenpairs(
             let (a, b) = (lambda[a], lambda[b]);
             b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im))
         });
+        let shift = Complex::new(sigma, 0.0);
         let tolerance = |l: Complex<f64>| {
-            let shifted = (l - Complex::new(sigma, 0.0)).norm_sqr() * norm_inv;
-            let e1 = CONDITION_ALLOWANCE * f64::EPSILON * shifted; // (E1)
-            (RELATIVE_TOLERANCE * l.norm().max(omega_rad_s)).max(e1)
+            CONDITION_ALLOWANCE * f64::EPSILON * (l - shift).norm_sqr() * norm_inv
+            // (E1)
+        };
+        let by_distance =
+            |a: &Complex<f64>, b: &Complex<f64>| (a - shift).norm().total_cmp(&(b - shift).norm());
+        let far = lambda.iter().copied().max_by(by_distance);
+        let near = lambda.iter().copied().min_by(by_distance);
+        let resolution = Resolution {
+            // (E1) / |λ − σ| grows with |λ − σ|: the farthest mode has the largest.
+            relative_bound: far.map_or(0.0, |l| tolerance(l) / (l - shift).norm()),
+            fastest_per_s: far.map_or(0.0, |l| l.norm()),
+            slowest_per_s: near.map_or(0.0, |l| l.norm()),
         };
         return Ok(Eigenpairs {
             values: order.iter().map(|&i| lambda[i]).collect(),
             tolerances: order.iter().map(|&i| tolerance(lambda[i])).collect(),
+            resolution,
             vectors: u.map(|v| DMatrix::from_fn(dim, dim, |r, c| v[(r, order[c])])),
         });
     }

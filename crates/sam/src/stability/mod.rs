@@ -27,8 +27,11 @@
 //! internal modes, found by shift-invert through faer's dense eigendecomposition
 //! (`stability/eigen.rs`: accurate for the slow modes near the imaginary axis even when the fastest
 //! boom modes are 10¹¹ times faster). Each real part is judged against its own tolerance
-//! (zero to working precision: |Re λ| ≤ 1e-9 max(|λ|, Ω), or within the error bound
-//! (E1) of `stability/eigen.rs`, 16 ε |λ|² |J⁻¹|_F, which matters only for the fastest modes):
+//! (zero to working precision: within the error bound (E1) of `stability/eigen.rs`,
+//! 16 ε |λ − σ|² |(J − σI)⁻¹|_F, never below 16 ε |λ − σ|). A spin rate double precision
+//! cannot analyse is refused: Ω² not a normal number, Ω above 1/ε times the model's fastest
+//! internal rate, or modes so far apart in size that (E1) leaves the fastest without
+//! [`UNRESOLVED`] accuracy.
 //!
 //! - **unstable**: some Re λ > 0;
 //! - **asymptotically stable**: every Re λ < 0 (only possible with dissipation);
@@ -71,7 +74,7 @@ mod render;
 use crate::exact::ExactModel;
 use crate::linear::LinearModel;
 use crate::model::{SimpleSpin, System};
-pub use eigen::{AT_SHIFT, CONDITION_ALLOWANCE, FALLBACK_SHIFT, RELATIVE_TOLERANCE};
+pub use eigen::{AT_SHIFT, CONDITION_ALLOWANCE, FALLBACK_SHIFT, UNRESOLVED};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// What to analyse.
@@ -95,6 +98,51 @@ pub enum StabilityError {
         rate: f64,
         /// Where it came from: the option, or |ω(0)| of the file.
         origin: String,
+    },
+    /// The spin rate is a positive number, but one the analysis cannot be made at in double
+    /// precision: Ω² is not a normal number, or Ω is more than 1/ε times the model's
+    /// fastest internal rate.
+    #[error(
+        "{file}: the spin rate {} rad/s ({origin}) is beyond what double precision can \
+         analyse: {why}", crate::units::written(*rate)
+    )]
+    SpinOutOfRange {
+        /// The system file.
+        file: String,
+        /// The rate, rad/s.
+        rate: f64,
+        /// Where it came from: the option, or |ω(0)| of the file.
+        origin: String,
+        /// Why, and what rate to give.
+        why: String,
+    },
+    /// The modes span more sizes than the shift-invert resolves: the fastest mode's error
+    /// bound (E1) exceeds [`UNRESOLVED`] of its size.
+    #[error(
+        "{file}: at Ω = {} rad/s ({origin}) the modes of the spin about b{axis} span |λ| \
+         from {} to {} 1/s, more than double precision resolves (the error bound of the \
+         fastest is {relative_bound:.2e} times its size, above {UNRESOLVED:.0e}): no verdict \
+         can be drawn; {advice}",
+        crate::units::written(*rate), crate::units::num(*slowest_per_s, 4),
+        crate::units::num(*fastest_per_s, 4)
+    )]
+    Unresolved {
+        /// The system file.
+        file: String,
+        /// The rate, rad/s.
+        rate: f64,
+        /// Where it came from.
+        origin: String,
+        /// The axis, 1, 2 or 3.
+        axis: usize,
+        /// |λ| of the mode nearest the shift, 1/s.
+        slowest_per_s: f64,
+        /// |λ| of the mode farthest from it, 1/s.
+        fastest_per_s: f64,
+        /// The fastest mode's (E1) / |λ − σ|.
+        relative_bound: f64,
+        /// What to do.
+        advice: String,
     },
     /// The axis is not 0, 1 or 2.
     #[error("the axis must be 1, 2 or 3 (b1, b2, b3), found {0}")]
@@ -195,8 +243,8 @@ pub struct Spectrum {
     /// |cᵀJ| / (|c| |J|) before the reduction: how exactly |H| is conserved (≈ 1e-16).
     pub conservation_residual: f64,
     /// Below this |Re λ| (1/s) the real part of the mode that decided the verdict counts as
-    /// zero (each mode has its own: [`RELATIVE_TOLERANCE`] · max(|λ|, Ω), or the error
-    /// bound of the shift-invert eigensolver if larger, (E1) in `stability/eigen.rs`).
+    /// zero (each mode has its own: the error bound of the shift-invert eigensolver, (E1)
+    /// in `stability/eigen.rs`, [`CONDITION_ALLOWANCE`] ε |λ − σ|² |(J − σI)⁻¹|_F).
     pub zero_tolerance_per_s: f64,
 }
 
@@ -318,6 +366,15 @@ pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, St
             origin,
         });
     }
+    let internal = internal_rate_per_s(system);
+    if let Some(why) = spin_out_of_range(omega, internal) {
+        return Err(StabilityError::SpinOutOfRange {
+            file: system.source().to_string(),
+            rate: omega,
+            origin,
+            why,
+        });
+    }
     let axes: Vec<usize> = match options.axis {
         Some(k) if k < 3 => vec![k],
         Some(k) => return Err(StabilityError::Axis(k + 1)),
@@ -355,9 +412,21 @@ pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, St
                         Err(reason) => Outcome::NoSpin { reason },
                         Ok(()) => Outcome::Analysed(Box::new(
                             spectrum(system, &linear, exact.as_ref(), k, omega, dissipation)
-                                .map_err(|_| StabilityError::NoConvergence {
-                                    file: system.source().to_string(),
-                                    axis: k + 1,
+                                .map_err(|e| match e {
+                                    Failure::NoConvergence => StabilityError::NoConvergence {
+                                        file: system.source().to_string(),
+                                        axis: k + 1,
+                                    },
+                                    Failure::Unresolved(r) => StabilityError::Unresolved {
+                                        file: system.source().to_string(),
+                                        rate: omega,
+                                        origin: origin.clone(),
+                                        axis: k + 1,
+                                        slowest_per_s: r.slowest_per_s,
+                                        fastest_per_s: r.fastest_per_s,
+                                        relative_bound: r.relative_bound,
+                                        advice: unresolved_advice(internal),
+                                    },
                                 })?,
                         )),
                     },
@@ -373,6 +442,71 @@ pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, St
         coordinates: system.coordinates().to_vec(),
         axes: reports,
     })
+}
+
+/// The model's fastest internal rate at zero spin, 1/s, from the diagonals: the largest of
+/// √|Ṽ_,rr / U_rr|, √|D̃_r,r / U_rr| and |D̃_r,ṙ / U_rr| (0 without coordinates or forces).
+fn internal_rate_per_s(system: &System) -> f64 {
+    let t = system.tilde();
+    let f = &t.forces;
+    (0..system.n())
+        .map(|r| {
+            let m = t.u[(r, r)];
+            let k = (f.v_rs[(r, r)] / m).abs().sqrt();
+            let d_q = (f.d_rs[(r, r)] / m).abs().sqrt();
+            let d_qdot = (f.d_rsdot[(r, r)] / m).abs();
+            k.max(d_q).max(d_qdot)
+        })
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// Why a positive, finite Ω cannot be analysed in double precision (`internal`: the model's
+/// fastest internal rate, [`internal_rate_per_s`]), or None if it can.
+///
+/// - Ω² must be a normal number: the centrifugal terms are Ω², and a subnormal Ω² (from
+///   Ω < 1.5e-154) has lost digits or is zero.
+/// - Ω at most `internal` / ε: above, the stiffness and damping terms are below the
+///   round-off of the spin's own (Ω, Ω²), so no real part they make can be resolved.
+fn spin_out_of_range(omega: f64, internal: f64) -> Option<String> {
+    let (low, high) = (f64::MIN_POSITIVE.sqrt(), f64::MAX.sqrt());
+    if !(low..=high).contains(&omega) {
+        return Some(format!(
+            "its square, which the centrifugal terms are made of, is {}; give a rate from \
+             {} to {} rad/s",
+            if omega < low {
+                "below the smallest normal number"
+            } else {
+                "above the largest number"
+            },
+            crate::units::num(low, 2),
+            crate::units::num(high, 2)
+        ));
+    }
+    let top = internal / f64::EPSILON;
+    (internal > 0.0 && omega > top).then(|| {
+        format!(
+            "it is more than 1/ε = {} times the model's fastest internal rate ({} 1/s, from \
+             the diagonals of Ṽ_,rs, D̃ and U), so the stiffness and damping are below the \
+             round-off of the spin's own terms and no real part they make can be resolved; \
+             give a rate below {} rad/s",
+            crate::units::num(1.0 / f64::EPSILON, 2),
+            crate::units::num(internal, 4),
+            crate::units::num(top, 2)
+        )
+    })
+}
+
+/// What to do when the spectrum is not resolved ([`StabilityError::Unresolved`]).
+fn unresolved_advice(internal: f64) -> String {
+    if internal > 0.0 {
+        format!(
+            "give a spin rate nearer the model's internal rates (the fastest is about {} 1/s)",
+            crate::units::num(internal, 4)
+        )
+    } else {
+        "give a spin rate nearer 1 rad/s".to_string()
+    }
 }
 
 fn axis_kind(i: &[f64; 3], k: usize) -> &'static str {
@@ -410,17 +544,33 @@ fn spin_exists(system: &System, k: usize, omega: f64) -> Result<(), String> {
         return Ok(());
     }
     let mut reason = format!(
-        "no simple spin about b{} at Ω = {omega:.7} rad/s: the paper's (23) fails ({}), so q = 0 \
+        "no simple spin about b{} at Ω = {} rad/s: the paper's (23) fails ({}), so q = 0 \
          is not an equilibrium of the internal equations while spinning",
         k + 1,
+        render::rate(omega),
         failures.join("; ")
     );
     if let SimpleSpin::OnlyAt { omega_rad_s } = system.tilde().simple_spin_about(k) {
         reason.push_str(&format!(
-            "; (23) holds at Ω = {omega_rad_s:.7} rad/s (give that rate)"
+            "; (23) holds at Ω = {} rad/s (give that rate)",
+            render::rate(omega_rad_s)
         ));
     }
     Err(reason)
+}
+
+/// Why a spectrum was not found.
+enum Failure {
+    /// The eigensolver did not converge.
+    NoConvergence,
+    /// The modes span more sizes than the shift-invert resolves.
+    Unresolved(eigen::Resolution),
+}
+
+impl From<eigen::NoConvergence> for Failure {
+    fn from(_: eigen::NoConvergence) -> Self {
+        Failure::NoConvergence
+    }
 }
 
 /// The reduced spectrum of the spin about b_k at Ω (which (23) says exists).
@@ -431,10 +581,14 @@ fn spectrum(
     k: usize,
     omega: f64,
     dissipation: bool,
-) -> Result<Spectrum, eigen::NoConvergence> {
+) -> Result<Spectrum, Failure> {
     let lin = jacobian::linear(linear, system, k, omega);
     let j_lin = jacobian::reduce(&lin);
     let pairs = eigen::eigenpairs(&j_lin, omega, true)?;
+    let bound = pairs.resolution.relative_bound;
+    if bound > UNRESOLVED || bound.is_nan() {
+        return Err(Failure::Unresolved(pairs.resolution));
+    }
     let ev_lin = &pairs.values;
     let scale = ev_lin.iter().map(|l| l.norm()).fold(omega, f64::max);
     let mut residual = lin.residual;
@@ -486,7 +640,7 @@ fn spectrum(
 /// The verdict from eigenvalues (by decreasing real part) and each one's zero tolerance,
 /// and the tolerance of the mode that decided it.
 fn verdict(ev: &[Complex<f64>], tol: &[f64], dissipation: bool, omega: f64) -> (Verdict, f64) {
-    let floor = RELATIVE_TOLERANCE * omega;
+    let floor = CONDITION_ALLOWANCE * f64::EPSILON * omega;
     let growing = ev.iter().zip(tol).find(|(l, t)| l.re > **t);
     let zero = ev
         .iter()

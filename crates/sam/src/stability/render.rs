@@ -18,8 +18,8 @@ impl StabilityReport {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "stability of the simple spins, Ω = {:.7} rad/s ({})",
-            self.spin_rad_s,
+            "stability of the simple spins, Ω = {} rad/s ({})",
+            rate(self.spin_rad_s),
             if self.dissipation {
                 "dissipation present"
             } else {
@@ -136,6 +136,16 @@ impl AxisReport {
             Outcome::NoSpin { .. } => format!("{head}: no simple spin at this rate"),
             Outcome::Analysed(sp) => format!("{head}: {}", short(sp)),
         }
+    }
+}
+
+/// A spin rate Ω: 7 decimals from 1e-3 to 1e7 rad/s (`1.0049876`), else 8 significant
+/// digits in powers of ten (`1e-300`, `1.2345679e10`): never `0.0000000` for a tiny rate.
+pub(super) fn rate(omega_rad_s: f64) -> String {
+    if (1e-3..1e7).contains(&omega_rad_s.abs()) {
+        format!("{omega_rad_s:.7}")
+    } else {
+        crate::units::num(omega_rad_s, 8)
     }
 }
 
