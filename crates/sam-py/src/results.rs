@@ -343,13 +343,19 @@ impl Comparison {
         self.inner.threshold_deg
     }
 
-    /// First time |Δα| exceeded the threshold, s, or None.
+    /// First time |Δα| exceeded its value at t = 0 by more than the threshold, s, or None.
     #[getter]
     fn first_exceed_s(&self) -> Option<f64> {
         self.inner.first_exceed_s
     }
 
-    /// Whether |Δα| stayed within the threshold over the whole run.
+    /// α_lin − α_exact at t = 0, deg (second order in q(0)).
+    #[getter]
+    fn initial_dalpha_deg(&self) -> f64 {
+        self.inner.initial_dalpha_deg
+    }
+
+    /// Whether |Δα| stayed within the threshold beyond its value at t = 0 over the run.
     #[getter]
     fn trustworthy(&self) -> bool {
         self.inner.first_exceed_s.is_none()

@@ -158,6 +158,44 @@ fn val_paper_claim_linear_within_0_2_deg_of_exact() {
     assert!(c.verdict().contains("trustworthy"));
 }
 
+/// The paper's damper started at x(0) = 0.8 m: the two α differ by 0.207° at t = 0, before
+/// any motion, because the linear model's inertia lacks the terms of second order in q(0)
+/// (halving x(0) quarters the offset). `compare` called that start "NOT trustworthy beyond
+/// t = 0 s" (reviewer's R30); the motion is judged by how far |Δα| grows beyond its
+/// value at t = 0, and the verdict says why the two differ at the start.
+#[test]
+fn val_compare_judges_the_motion_beyond_the_initial_offset() {
+    let started_at = |x0: &str| {
+        let s = system(&with_line(NUTATION_DAMPER, "initial", x0));
+        sam::compare::Comparison::run(&s, 0.2, &mut |_, _| {}).unwrap()
+    };
+    let (c, half) = (started_at("0.8"), started_at("0.4"));
+    let offset = c.initial_dalpha_deg;
+    assert!((offset + 0.2067).abs() < 1e-3, "Δα(0) = {offset}");
+    // Second order in q(0): a quarter at half the deflection (to 10 %: higher orders).
+    let ratio = offset / half.initial_dalpha_deg;
+    assert!((ratio - 4.0).abs() < 0.4, "ratio {ratio}");
+    // The motion departs later: |Δα| passes 0.207 + 0.2 deg at t = 130 s, on the way to
+    // its maximum near t = 186 s.
+    let t = c.first_exceed_s.expect("the motion departs");
+    assert!((100.0..=170.0).contains(&t), "first exceedance at {t} s");
+    assert!(c.max_dalpha_deg > 0.4 && c.max_dalpha_deg - offset.abs() > 0.2);
+    let v = c.verdict();
+    assert!(v.contains("NOT trustworthy beyond t = 1"), "{v}");
+    assert!(
+        v.contains("At t = 0 the linear model's alpha differs by 0.2067473 deg before any motion")
+            && v.contains("without the terms of second order in the initial deflection q(0)"),
+        "{v}"
+    );
+    // The paper's own start (x(0) = 0) shows no offset and keeps its verdict.
+    let paper = started_at("0.0");
+    assert!(paper.initial_dalpha_deg.abs() < 1e-9);
+    assert!(paper.verdict().starts_with(
+        "verdict: the linearized model is trustworthy for this motion: its alpha stays within"
+    ));
+    assert!(!paper.verdict().contains("At t = 0"));
+}
+
 /// Ratio of the linear-vs-exact difference max |Δq| (and of the relative difference
 /// max|Δq| / max|q|) between a disturbance scaled by k and by k/10.
 fn convergence_ratios(

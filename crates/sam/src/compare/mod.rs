@@ -2,7 +2,15 @@
 //!
 //! Both models are integrated on the same grid with the same tolerances; the comparison
 //! reports the largest differences in α, q_r and q̇_r and the first time |Δα| exceeds a
-//! threshold (default 0.2°, the paper's figure for its example).
+//! threshold (default 0.2°, the paper's figure for its example) beyond its value at t = 0.
+//!
+//! The two α already differ at t = 0 when q(0) ≠ 0: the linear model's inertia is
+//! Ĩ + A_r q_r, without the terms of second order in q, so its H and α at the start are
+//! not the exact ones (0.207° for the paper's damper started at x(0) = 0.8 m). That offset
+//! is the linearization's definition, not its motion, and it fades as q does; the motion
+//! is judged by how far |Δα(t)| grows beyond |Δα(0)| ([`Differences::excess_deg`]), and
+//! the offset is reported beside it (reviewer's R30: the verdict had been "NOT trustworthy
+//! beyond t = 0 s", before any motion).
 //!
 //! The differences are accumulated row pair by row pair ([`Differences`]), so they need
 //! none of the rows in memory: [`lockstep`] runs the two models side by side over the
@@ -50,8 +58,13 @@ pub struct Differences {
     pub max_dq_dot: Vec<f64>,
     /// The threshold used, deg.
     pub threshold_deg: f64,
-    /// First time |Δα| exceeded the threshold, if it did.
+    /// First time |Δα| exceeded its value at t = 0 by more than the threshold
+    /// ([`Differences::excess_deg`]), if it did.
     pub first_exceed_s: Option<f64>,
+    /// α_lin − α_exact at the first pair of rows (t = 0), deg: second order in q(0).
+    pub initial_dalpha_deg: f64,
+    /// Whether a pair of rows was taken yet.
+    started: bool,
     /// Time of the last pair of rows, s.
     pub t_end_s: f64,
 }
@@ -66,19 +79,38 @@ impl Differences {
             max_dq_dot: vec![0.0; coordinates],
             threshold_deg,
             first_exceed_s: None,
+            initial_dalpha_deg: 0.0,
+            started: false,
             t_end_s: 0.0,
         }
+    }
+
+    /// How far |Δα| may grow beyond |Δα(0)| before the motion counts as not followed: the
+    /// threshold; the first time it does is [`Differences::first_exceed_s`].
+    pub fn excess_deg(&self, dalpha_deg: f64) -> f64 {
+        dalpha_deg.abs() - self.initial_dalpha_deg.abs()
+    }
+
+    /// Whether the offset at t = 0 is worth a word: at least 1e-3 of the threshold (the
+    /// paper's example starts at 2e-15°).
+    pub fn initial_offset_shown(&self) -> bool {
+        self.initial_dalpha_deg.abs() >= 1e-3 * self.threshold_deg
     }
 
     /// Takes the next pair of rows (the linear model's `a`, the exact model's `b`, at the
     /// same time).
     pub fn push(&mut self, a: &Row, b: &Row) {
-        let d = (a.alpha_deg - b.alpha_deg).abs();
+        let signed = a.alpha_deg - b.alpha_deg;
+        if !self.started {
+            self.started = true;
+            self.initial_dalpha_deg = signed;
+        }
+        let d = signed.abs();
         if d > self.max_dalpha_deg {
             self.max_dalpha_deg = d;
             self.max_dalpha_time_s = a.t_s;
         }
-        if d > self.threshold_deg && self.first_exceed_s.is_none() {
+        if self.excess_deg(d) > self.threshold_deg && self.first_exceed_s.is_none() {
             self.first_exceed_s = Some(a.t_s);
         }
         for (r, (m, m_dot)) in self.max_dq.iter_mut().zip(&mut self.max_dq_dot).enumerate() {
@@ -127,7 +159,24 @@ impl Differences {
             line(&format!("max |delta {name}|"), with_unit(dq, u));
             line(&format!("max |delta {name}_dot|"), with_unit(dq_dot, u_dot));
         }
-        let threshold = format!("|delta alpha| > {}", with_unit(self.threshold_deg, "deg"));
+        if self.initial_offset_shown() {
+            line(
+                "delta alpha at t = 0",
+                format!(
+                    "{} (second order in q(0))",
+                    with_unit(self.initial_dalpha_deg, "deg")
+                ),
+            );
+        }
+        let threshold = if self.initial_offset_shown() {
+            format!(
+                "|delta alpha| > {} + {}",
+                crate::units::num(self.initial_dalpha_deg.abs(), 7),
+                with_unit(self.threshold_deg, "deg")
+            )
+        } else {
+            format!("|delta alpha| > {}", with_unit(self.threshold_deg, "deg"))
+        };
         match self.first_exceed_s {
             Some(t) => line(&threshold, format!("first at t = {}", with_unit(t, "s"))),
             None => line(&threshold, "never".into()),
@@ -135,10 +184,14 @@ impl Differences {
         out
     }
 
-    /// The one-sentence verdict (one line; [`crate::summary::wrap`] folds it for a terminal).
+    /// The verdict (one line; [`crate::summary::wrap`] folds it for a terminal): one
+    /// sentence, and one more on the offset at t = 0 when it is shown.
     pub fn verdict(&self) -> String {
         let deg = |x: f64| with_unit(x, "deg");
         let s = |x: f64| with_unit(x, "s");
+        if self.initial_offset_shown() {
+            return self.verdict_with_offset();
+        }
         match self.first_exceed_s {
             None => format!(
                 "verdict: the linearized model is trustworthy for this motion: its alpha stays \
@@ -151,6 +204,42 @@ impl Differences {
                 "verdict: the linearized model is NOT trustworthy beyond t = {}: |delta alpha| \
                  exceeds {} there (max {} at t = {}); use the exact model or a smaller \
                  disturbance.",
+                s(t),
+                deg(self.threshold_deg),
+                deg(self.max_dalpha_deg),
+                s(self.max_dalpha_time_s)
+            ),
+        }
+    }
+}
+
+impl Differences {
+    /// [`Differences::verdict`] when the two α differ at t = 0 by a visible amount.
+    fn verdict_with_offset(&self) -> String {
+        let deg = |x: f64| with_unit(x, "deg");
+        let s = |x: f64| with_unit(x, "s");
+        let offset = deg(self.initial_dalpha_deg.abs());
+        let why = format!(
+            "At t = 0 the linear model's alpha differs by {offset} before any motion: its \
+             inertia is Ĩ + A_r q_r, without the terms of second order in the initial \
+             deflection q(0), so its H and alpha at the start are not the exact ones; the \
+             motion is judged by how far |delta alpha| grows beyond that."
+        );
+        match self.first_exceed_s {
+            None => format!(
+                "verdict: the linearized model is trustworthy for this motion: over 0..{} its \
+                 alpha never differs from the exact equations' by more than {} (the \
+                 threshold) beyond their difference at t = 0 (max |delta alpha| {} at \
+                 t = {}). {why}",
+                s(self.t_end_s),
+                deg(self.threshold_deg),
+                deg(self.max_dalpha_deg),
+                s(self.max_dalpha_time_s),
+            ),
+            Some(t) => format!(
+                "verdict: the linearized model is NOT trustworthy beyond t = {}: |delta alpha| \
+                 exceeds its value at t = 0 by more than {} there (max {} at t = {}); use the \
+                 exact model or a smaller disturbance. {why}",
                 s(t),
                 deg(self.threshold_deg),
                 deg(self.max_dalpha_deg),
