@@ -107,3 +107,58 @@ fn err_non_finite_value_and_short_omega() {
         "f.toml: field `initial.omega` has 2 components, so `omega3` cannot be set"
     );
 }
+
+/// A t_end or dt below the smallest normal double is refused, naming the option (or the
+/// file's key) and the number in powers of ten: `--t-end 5e-324 --dt 5e-324` ran one step
+/// and then blamed "the motion may be singular" (reviewer's R6). A dt below the round-off
+/// of t over t_end (t + dt == t) is refused by the grid's row limit, also in powers of ten.
+#[test]
+fn err_subnormal_and_unresolvable_dt_are_refused_naming_the_option() {
+    use sam::overrides::SettingsOverrides;
+    let refused = |t_end: Option<f64>, dt: Option<f64>| {
+        let system = sam::model::System::from_toml_str(NUTATION_DAMPER, "f.toml").unwrap();
+        let o = SettingsOverrides {
+            t_end_s: t_end,
+            dt_s: dt,
+            ..Default::default()
+        };
+        o.apply(system).unwrap_err().to_string()
+    };
+    let why = "(the smallest normal double), found 5e-324 s: a subnormal number carries \
+               fewer digits than a double, and the integrator's fractions of a step of that \
+               size round away";
+    assert_eq!(
+        refused(Some(5e-324), Some(5e-324)),
+        format!("f.toml: --t-end must be at least 2.2e-308 s {why}")
+    );
+    assert_eq!(
+        refused(None, Some(5e-324)),
+        format!("f.toml: --dt must be at least 2.2e-308 s {why}")
+    );
+    assert!(refused(Some(1e-310), Some(1e-310)).starts_with(
+        "f.toml: --t-end must be at least 2.2e-308 s (the smallest normal double), found 1e-310 s"
+    ));
+    // The smallest normal numbers are accepted.
+    let system = sam::model::System::from_toml_str(NUTATION_DAMPER, "f.toml").unwrap();
+    let o = SettingsOverrides {
+        t_end_s: Some(1e-300),
+        dt_s: Some(1e-300),
+        ..Default::default()
+    };
+    assert!(o.apply(system).is_ok());
+    // t + dt == t at t = t_end: refused as too many rows, in powers of ten.
+    let e = refused(Some(1e4), Some(1e-13));
+    assert!(
+        e.starts_with("f.toml: --t-end = 10000 s with --dt = 1e-13 s gives 1.0e17 output rows"),
+        "{e}"
+    );
+    // From the file, its key is named.
+    let text = with_line(NUTATION_DAMPER, "dt", "5e-324");
+    let e = sam::model::System::from_toml_str(&text, "f.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("integration.dt") && e.contains("must be at least 2.2e-308 s"),
+        "{e}"
+    );
+}

@@ -101,6 +101,23 @@ pub enum SettingsError {
         /// Its value.
         value: f64,
     },
+    /// t_end or dt is a subnormal number (below 2.2e-308 s): it carries fewer digits than a
+    /// double, and the integrator's step fractions of it (h/2, c_i h) round to other
+    /// numbers or to zero (`--t-end 5e-324 --dt 5e-324` ran one step and then failed,
+    /// blaming a singular motion).
+    #[error(
+        "must be at least {} s (the smallest normal double), found {} s: a subnormal number \
+         carries fewer digits than a double, and the integrator's fractions of a step of \
+         that size round away",
+        crate::units::num(f64::MIN_POSITIVE, 2),
+        crate::units::written(*value)
+    )]
+    Subnormal {
+        /// t_end or dt.
+        setting: Setting,
+        /// Its value, s.
+        value: f64,
+    },
     /// The relative tolerance is outside what DOP853 in double precision can honour.
     #[error(
         "must lie between {RTOL_MIN:.0e} and {RTOL_MAX:.0e}, found {} (below, round-off \
@@ -155,7 +172,8 @@ impl SettingsError {
     /// The setting at fault.
     pub fn setting(&self) -> Setting {
         match self {
-            SettingsError::NotPositive { setting, .. } => *setting,
+            SettingsError::NotPositive { setting, .. }
+            | SettingsError::Subnormal { setting, .. } => *setting,
             SettingsError::RtolOutOfRange { .. } => Setting::Rtol,
             SettingsError::AtolTooLarge { .. } => Setting::Atol,
             SettingsError::DtLongerThanEnd { .. } => Setting::Dt,
@@ -198,6 +216,11 @@ impl Integration {
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(SettingsError::NotPositive { setting, value });
+            }
+        }
+        for (setting, value) in [(Setting::TEnd, self.t_end_s), (Setting::Dt, self.dt_s)] {
+            if value < f64::MIN_POSITIVE {
+                return Err(SettingsError::Subnormal { setting, value });
             }
         }
         if !(RTOL_MIN..=RTOL_MAX).contains(&self.rtol) {
