@@ -54,74 +54,17 @@ impl Divergence {
     /// The divergence of `system` from q = 0, if V has no minimum there.
     pub fn of(system: &System) -> Option<Divergence> {
         let t = system.tilde();
-        let n = system.n();
-        if n == 0 {
-            return None;
-        }
-        let k = (&t.forces.v_rs + t.forces.v_rs.transpose()) * 0.5;
-        if !k.iter().all(|x| x.is_finite()) || k.iter().all(|&x| x == 0.0) {
-            return None;
-        }
-        // Cheap first test (Sylvester's law of inertia): K + τ s U is positive definite
-        // exactly when every λ exceeds −τ s; only a failure pays for the eigenvalues.
-        let scale = (0..n)
-            .map(|r| (k[(r, r)] / t.u[(r, r)]).abs())
-            .fold(system.omega0_rad_s().norm_squared(), f64::max);
-        let shifted = &k + &t.u * (NEGATIVE_RELATIVE_TOLERANCE * scale);
-        if shifted.iter().all(|x| x.is_finite()) && shifted.cholesky().is_some() {
-            return None;
-        }
-        let chol = t.u.clone().cholesky()?;
-        let l = chol.l();
-        // L⁻¹ K L⁻ᵀ: the same eigenvalues as K v = λ U v, symmetric.
-        let right = l.solve_lower_triangular(&k)?; // L⁻¹ K
-        let a = l.solve_lower_triangular(&right.transpose())?; // L⁻¹ (L⁻¹ K)ᵀ = L⁻¹ K L⁻ᵀ
-        let a = (&a + a.transpose()) * 0.5;
-        let eig = SymmetricEigen::new(a);
-        let (j, &lambda) = eig
-            .eigenvalues
-            .iter()
-            .enumerate()
-            .min_by(|x, y| x.1.total_cmp(y.1))?;
-        let scale = eig.eigenvalues.amax().max(scale);
-        if lambda.is_nan() || lambda >= -NEGATIVE_RELATIVE_TOLERANCE * scale {
-            return None;
-        }
-        // v = L⁻ᵀ y in the coordinates' own units.
-        let y = DMatrix::from_column_slice(n, 1, eig.eigenvectors.column(j).as_slice());
-        let v = l.tr_solve_upper_triangular(&y)?;
-        let big = v.amax();
+        let floor = system.omega0_rad_s().norm_squared();
+        let (lambda, v) = most_negative(&t.forces.v_rs, &t.u, floor, NEGATIVE_RELATIVE_TOLERANCE)?;
         let names = system.coordinates();
-        let parts: Vec<usize> = (0..n).filter(|&r| v[r].abs() > 1e-3 * big).collect();
-        let (direction, stiffness) = match parts.as_slice() {
-            [r] => {
-                let unit = crate::units::coordinate_units(system)[*r];
-                let per = match unit {
-                    crate::units::Unit::Metre => "N/m",
-                    crate::units::Unit::Radian => "N m/rad",
-                };
-                (
-                    names[*r].clone(),
-                    Some(format!("{} {per}", num(k[(*r, *r)], 4))),
-                )
-            }
-            _ => {
-                let mut sorted = parts.clone();
-                sorted.sort_by(|&a, &b| v[b].abs().total_cmp(&v[a].abs()));
-                let shown: Vec<String> = sorted
-                    .iter()
-                    .take(4)
-                    .map(|&r| format!("{:+.3}·{}", v[r] / big, names[r]))
-                    .collect();
-                let more = sorted.len().saturating_sub(4);
-                let tail = if more > 0 {
-                    format!(" … ({more} more coordinates)")
-                } else {
-                    String::new()
-                };
-                (format!("{}{tail}", shown.join(" ")), None)
-            }
-        };
+        let stiffness = single_coordinate(&v).map(|r| {
+            let per = match crate::units::coordinate_units(system)[r] {
+                crate::units::Unit::Metre => "N/m",
+                crate::units::Unit::Radian => "N m/rad",
+            };
+            format!("{} {per}", num(t.forces.v_rs[(r, r)], 4))
+        });
+        let direction = direction_text(&v, names);
         Some(Divergence {
             lambda_1_s2: lambda,
             rate_1_s: (-lambda).sqrt(),
@@ -225,6 +168,42 @@ fn generalized_eigen(a: &DMatrix<f64>, u: &DMatrix<f64>) -> Option<(DVector<f64>
     let eig = SymmetricEigen::new(m);
     let v = l.tr_solve_upper_triangular(&eig.eigenvectors)?; // L⁻ᵀ Y
     Some((eig.eigenvalues, v))
+}
+
+/// The most negative eigenvalue λ of A v = λ U v (A the symmetric part of `a`) and its
+/// eigenvector v (in the coordinates' units), when λ < −τ·scale, scale the largest of
+/// |A_rr / U_rr|, `floor` and |λ|'s (τ = `tolerance`; smaller is round-off). None for
+/// n = 0, an A not finite or zero, or no such λ; a cheap Cholesky of A + τ·scale·U
+/// (Sylvester's law of inertia: positive definite exactly when every λ > −τ·scale)
+/// spares the eigenvalues when it succeeds. Shared by [`Divergence`] (A = Ṽ_,rs) and
+/// [`Antidamping`] (A = −D̃_r,ṡ).
+fn most_negative(
+    a: &DMatrix<f64>,
+    u: &DMatrix<f64>,
+    floor: f64,
+    tolerance: f64,
+) -> Option<(f64, DVector<f64>)> {
+    let n = a.nrows();
+    let a = (a + a.transpose()) * 0.5;
+    if n == 0 || !a.iter().all(|x| x.is_finite()) || a.iter().all(|&x| x == 0.0) {
+        return None;
+    }
+    let scale = (0..n)
+        .map(|r| (a[(r, r)] / u[(r, r)]).abs())
+        .fold(floor, f64::max);
+    let shifted = &a + u * (tolerance * scale);
+    if shifted.iter().all(|x| x.is_finite()) && shifted.cholesky().is_some() {
+        return None;
+    }
+    let (lambda, v) = generalized_eigen(&a, u)?;
+    let (j, &l) = lambda
+        .iter()
+        .enumerate()
+        .min_by(|x, y| x.1.total_cmp(y.1))?;
+    if l.is_nan() || l >= -tolerance * lambda.amax().max(scale) {
+        return None;
+    }
+    Some((l, v.column(j).into_owned()))
 }
 
 /// The unit of a generalized force on coordinate `r` ("N", or "N m" for an angle), and of
@@ -368,27 +347,9 @@ impl Antidamping {
     /// The antidamping of `system`, if its damping matrix has a negative eigenvalue.
     pub fn of(system: &System) -> Option<Antidamping> {
         let t = system.tilde();
-        let n = system.n();
-        if n == 0 {
-            return None;
-        }
-        let c = -(&t.forces.d_rsdot + t.forces.d_rsdot.transpose()) * 0.5;
-        if !c.iter().all(|x| x.is_finite()) || c.iter().all(|&x| x == 0.0) {
-            return None;
-        }
-        let scale = (0..n)
-            .map(|r| (c[(r, r)] / t.u[(r, r)]).abs())
-            .fold(system.omega0_rad_s().norm(), f64::max);
-        let shifted = &c + &t.u * (ANTIDAMPING_RELATIVE_TOLERANCE * scale);
-        if shifted.iter().all(|x| x.is_finite()) && shifted.cholesky().is_some() {
-            return None;
-        }
-        let (sigma, v) = generalized_eigen(&c, &t.u)?;
-        let (j, &s) = sigma.iter().enumerate().min_by(|x, y| x.1.total_cmp(y.1))?;
-        if s.is_nan() || s >= -ANTIDAMPING_RELATIVE_TOLERANCE * sigma.amax().max(scale) {
-            return None;
-        }
-        let dir: DVector<f64> = v.column(j).into_owned();
+        let c = -&t.forces.d_rsdot;
+        let floor = system.omega0_rad_s().norm();
+        let (s, dir) = most_negative(&c, &t.u, floor, ANTIDAMPING_RELATIVE_TOLERANCE)?;
         let names = system.coordinates();
         let functions = matches!(system.forces(), crate::forces::Forces::Functions { .. });
         let single = single_coordinate(&dir);
