@@ -185,9 +185,87 @@ fn err_a_whole_number_out_of_range_names_the_range() {
     assert!(
         err.starts_with(
             "error: sweep.toml: field `cases`: the whole number 99999999999999999999999 is \
-             out of range: this field takes a whole number from -9223372036854775808 to \
-             9223372036854775807"
+             out of range: this field takes a whole number from 1 to 10000000"
         ),
         "{err}"
     );
+}
+
+#[test]
+fn err_sweep_values_are_echoed_as_written_and_ranges_are_the_fields_own() {
+    // Reviewer's R9 and the same class: a count of float round-off digits, a seed told the
+    // range of i64 (negative seeds included), "must be two numbers" of two numbers, and
+    // serde's wrapper of a spanned value in the field's path.
+    let draw = "cases = 2\nseed = 1\n";
+    for (body, expected) in [
+        (
+            "[vary]\nmu = { from = 1, to = 2, n = 10000000 }\nsigma = { from = 1, to = 2, n = \
+             10000000 }\na = { from = 1, to = 2, n = 10000000 }\nm_P = { from = 1, to = 2, n = \
+             10000000 }\nL1 = { from = 1, to = 2, n = 10000000 }\n",
+            "field `vary`: gives more cases than a sweep may have (10000000 at most; this one \
+             gives 1e35:",
+        ),
+        (
+            "cases = 2\nseed = 18446744073709551615\n[vary]\nmu = { uniform = [1, 2] }\n",
+            "field `seed`: the whole number 18446744073709551615 is out of range: this field \
+             takes a whole number from 0 to 9223372036854775807",
+        ),
+        (
+            "cases = 2\nseed = -1\n[vary]\nmu = { uniform = [1, 2] }\n",
+            "field `seed`: must be a whole number from 0 to 9223372036854775807, found -1",
+        ),
+        (
+            "[vary]\nmu = { uniform = [0, inf] }\n",
+            "field `vary.mu`: `uniform` must be two finite numbers [LO, HI], found [0, inf]",
+        ),
+        (
+            "[vary]\nmu = { normal = [1.0] }\n",
+            "field `vary.mu`: `normal` must be two numbers [MEAN, SD], found a list of 1 number",
+        ),
+        (
+            "[vary]\nmu = { from = 1e300, to = 1e200, n = 3 }\n",
+            "field `vary.mu`: empty range: from (1e300) must be less than to (1e200)",
+        ),
+        (
+            "[vary]\nmu = [50.0, \"2*a\"]\n",
+            "field `vary.mu`: a list must hold finite numbers only; item 2 is the text \"2*a\"",
+        ),
+        (
+            "[vary]\nmu = { from = 1, to = 2, n = 3.0 }\n",
+            "field `vary.mu`: `n` must be a whole number (the number of points), found the \
+             number 3.0",
+        ),
+        (
+            "[vary]\nmu = { from = 1, to = 2, n = 99999999999999999999999 }\n",
+            "field `vary.mu.n`: the whole number 99999999999999999999999 is out of range: this \
+             field takes a whole number from 2 to 10000000",
+        ),
+        (
+            "[vary]\nmu = [1, 99999999999999999999999]\n",
+            "field `vary.mu[2]`: the whole number 99999999999999999999999 is beyond the whole \
+             numbers a TOML file holds",
+        ),
+        (
+            "[vary]\n\"m\\u001bP\" = [1.0]\n",
+            "field `vary.m<U+001B>P`: system.toml: `m<U+001B>P` is neither a parameter",
+        ),
+    ] {
+        let body = if body.starts_with("cases") {
+            body.to_string()
+        } else if body.contains("uniform") || body.contains("normal") {
+            format!("{draw}{body}")
+        } else {
+            body.to_string()
+        };
+        let dir = setup(&format!("system = \"system.toml\"\nt_end = 20.0\n{body}"));
+        let err = refused(dir.path(), &[]);
+        assert!(
+            err.starts_with(&format!("error: sweep.toml: {expected}")),
+            "{body}\n---\n{err}"
+        );
+        assert!(
+            !err.contains("serde") && !err.contains('\u{1b}'),
+            "{body}\n---\n{err}"
+        );
+    }
 }

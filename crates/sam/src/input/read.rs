@@ -184,6 +184,9 @@ fn layout_error(
     let mut list_of_tables = None;
     for segment in path.iter() {
         match segment {
+            // The wrapper of a value read with its place in the file (`toml::Spanned`,
+            // a sweep's `[vary]` entries): not a field of the file.
+            Segment::Map { key } if key.starts_with("$__serde_spanned") => {}
             Segment::Map { key } => {
                 // A field inside a list item (`bodies[1].mass`): the item is a table, as
                 // it should be; a wrong value there is that field's, not the list's.
@@ -329,7 +332,8 @@ fn either(words: &[String]) -> String {
 /// The whole numbers a field of serde's integer type `expected` holds, in words.
 fn whole_number_range(expected: &str) -> Option<&'static str> {
     Some(match expected {
-        "i64" => "-9223372036854775808 to 9223372036854775807",
+        // A whole number read as any TOML value: TOML's whole numbers are 64-bit.
+        "i64" | "any valid TOML value" => "-9223372036854775808 to 9223372036854775807",
         "u64" | "usize" => "0 to 18446744073709551615",
         "i32" => "-2147483648 to 2147483647",
         "u32" => "0 to 4294967295",
@@ -382,12 +386,23 @@ fn plain_found(unexpected: &str) -> String {
     }
 }
 
+/// A TOML float as the file writes it: `3.0`, not `3` (a whole number is another kind of
+/// value there), powers of ten for large and small magnitudes (`1e300`).
+fn toml_float(x: f64) -> String {
+    let text = crate::units::written(x);
+    if x.is_finite() && !text.contains(['.', 'e']) {
+        format!("{text}.0")
+    } else {
+        text
+    }
+}
+
 /// The TOML value `v` as a user wrote it, briefly.
-fn describe(v: &Value) -> String {
+pub(crate) fn describe(v: &Value) -> String {
     match v {
         Value::String(s) => format!("the text \"{}\"", one_line(s, 40)),
         Value::Integer(i) => format!("the whole number {i}"),
-        Value::Float(x) => format!("the number {x}"),
+        Value::Float(x) => format!("the number {}", toml_float(*x)),
         Value::Boolean(b) => b.to_string(),
         Value::Datetime(d) => format!(
             "the TOML date {} (a date without quotes; write it in quotes)",

@@ -40,6 +40,7 @@ pub mod table;
 pub use cases::{Case, Dist, Shard, Var, VarKind};
 pub use metrics::{run_case, run_case_forced, run_case_with, CaseOptions, CaseRow, Metrics};
 
+use crate::error::escape_controls;
 use crate::input::RawSystem;
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -165,8 +166,9 @@ fn integration_options(plan: &SweepPlan) -> String {
 /// Why a sweep cannot run. Each names the file (and field) at fault.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    /// A field of the sweep file has a wrong value.
-    #[error("{file}: field `{field}`: {reason}")]
+    /// A field of the sweep file has a wrong value. Control characters (of a `[vary]`
+    /// name, a key) are shown escaped, as in every input error.
+    #[error("{file}: field `{}`: {}", escape_controls(field), escape_controls(reason))]
     Field {
         /// The sweep file.
         file: String,
@@ -176,7 +178,11 @@ pub enum SweepError {
         reason: String,
     },
     /// A varied name is not in the system file.
-    #[error("{file}: field `{field}`: {offer}")]
+    #[error(
+        "{file}: field `{}`: {}",
+        escape_controls(field),
+        escape_controls(&offer.to_string())
+    )]
     Name {
         /// The sweep file.
         file: String,

@@ -72,6 +72,25 @@ fn as_sweep_file(mut e: SamError, file: &str) -> SweepError {
         ..
     } = &mut e
     {
+        // A whole number beyond TOML's 64 bits, said with the range the field takes
+        // (reviewer's R9: a seed was told the range of i64, negative numbers included).
+        if let LayoutProblem::OutOfRange { found, range } = &mut layout.problem {
+            match whole_number_range(field) {
+                Some(r) => *range = r,
+                None if field.starts_with("vary.") => {
+                    return SweepError::Field {
+                        file: file.to_string(),
+                        field: field.clone(),
+                        reason: format!(
+                            "the whole number {found} is beyond the whole numbers a TOML \
+                             file holds ({range}); write a value this large with an \
+                             exponent, e.g. 1e23"
+                        ),
+                    }
+                }
+                None => {}
+            }
+        }
         if let LayoutProblem::UnknownField { sweep_file, .. } = &mut layout.problem {
             if field == "bodies" || field == "coordinates" || field == "appendages" {
                 return SweepError::Field {
@@ -87,6 +106,19 @@ fn as_sweep_file(mut e: SamError, file: &str) -> SweepError {
         }
     }
     SweepError::from(e)
+}
+
+/// Largest seed: a TOML whole number is at most i64::MAX.
+const MAX_SEED: i64 = i64::MAX;
+
+/// The whole numbers a sweep file's field takes, in words (None: not a whole-number field).
+fn whole_number_range(field: &str) -> Option<String> {
+    match field {
+        "seed" => Some(format!("0 to {MAX_SEED}")),
+        "cases" => Some(format!("1 to {MAX_CASES}")),
+        f if f.starts_with("vary.") && f.ends_with(".n") => Some(format!("2 to {MAX_CASES}")),
+        _ => None,
+    }
 }
 
 fn peek_system(text: &str, file: &str) -> Result<String, SweepError> {
@@ -150,7 +182,10 @@ impl SweepPlan {
             if !(a.is_finite() && a > 0.0 && a < 180.0) {
                 return Err(field(
                     "alpha_threshold_deg",
-                    format!("must be an angle between 0 and 180 degrees, found {a}"),
+                    format!(
+                        "must be an angle between 0 and 180 degrees, found {}",
+                        crate::units::written(a)
+                    ),
                 ));
             }
         }
@@ -190,7 +225,10 @@ impl SweepPlan {
                 ))
             }
             (true, Some(n)) if n < 1 => {
-                return Err(field("cases", format!("must be at least 1, found {n}")))
+                return Err(field(
+                    "cases",
+                    format!("must be a whole number from 1 to {MAX_CASES}, found {n}"),
+                ))
             }
             (true, Some(n)) if n as u64 > MAX_CASES as u64 => {
                 return Err(field(
@@ -213,11 +251,16 @@ impl SweepPlan {
             match (draws, raw.seed) {
                 (true, None) => return Err(field(
                     "seed",
-                    "draws need a `seed` (an integer >= 0) so that every case can be reproduced"
-                        .into(),
+                    format!(
+                        "draws need a `seed` (a whole number from 0 to {MAX_SEED}) so that \
+                         every case can be reproduced"
+                    ),
                 )),
                 (true, Some(s)) if s < 0 => {
-                    return Err(field("seed", format!("must be an integer >= 0, found {s}")))
+                    return Err(field(
+                        "seed",
+                        format!("must be a whole number from 0 to {MAX_SEED}, found {s}"),
+                    ))
                 }
                 (true, Some(s)) => Some(s as u64),
                 (false, Some(_)) => {
@@ -247,8 +290,10 @@ impl SweepPlan {
                 "vary",
                 format!(
                     "gives more cases than a sweep may have ({MAX_CASES} at most; this one gives \
-                     {count:.0}: the grids' sizes multiplied, times `cases`); split it into \
-                     several sweeps"
+                     {}: the grids' sizes multiplied, times `cases`); split it into several \
+                     sweeps",
+                    // Powers of ten beyond 10⁷ (1e35, not 35 digits of round-off).
+                    crate::units::num(count, 3)
                 ),
             ));
         }
@@ -378,11 +423,44 @@ fn number(v: &toml::Value) -> Option<f64> {
     }
 }
 
+/// `x` as written in the file, for echoing it in a message.
+fn w(x: f64) -> String {
+    crate::units::written(x)
+}
+
+/// A TOML value as the file gives it, briefly, for "found …".
+fn found(v: &toml::Value) -> String {
+    crate::input::read::describe(v)
+}
+
 fn finite_pair(v: &toml::Value, key: &str, what: &str) -> Result<(f64, f64), String> {
     let pair: Option<Vec<f64>> = v.as_array().and_then(|a| a.iter().map(number).collect());
     match pair.as_deref() {
         Some([a, b]) if a.is_finite() && b.is_finite() => Ok((*a, *b)),
-        _ => Err(format!("`{key}` must be two numbers [{what}]")),
+        // Two numbers, one of them inf or nan (reviewer's R9: it was told "must be two
+        // numbers").
+        Some([a, b]) => Err(format!(
+            "`{key}` must be two finite numbers [{what}], found [{}, {}]",
+            w(*a),
+            w(*b)
+        )),
+        Some(numbers) => Err(format!(
+            "`{key}` must be two numbers [{what}], found a list of {}",
+            crate::units::count(numbers.len() as u64, "number", "numbers")
+        )),
+        None => Err(format!(
+            "`{key}` must be two numbers [{what}], found {}",
+            match v.as_array() {
+                Some(items) => format!(
+                    "a list holding {}",
+                    items.iter().find(|x| number(x).is_none()).map_or_else(
+                        || "something else".to_string(),
+                        found
+                    )
+                ),
+                None => found(v),
+            }
+        )),
     }
 }
 
@@ -393,18 +471,28 @@ fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
             if items.is_empty() {
                 return Err("empty list: give at least one value".into());
             }
-            let values: Option<Vec<f64>> = items.iter().map(number).collect();
-            return match values {
-                Some(v) if v.iter().all(|x| x.is_finite()) => Ok(VarKind::Grid(v)),
-                _ => Err("a list must hold finite numbers only".into()),
+            let bad = items
+                .iter()
+                .enumerate()
+                .find(|(_, x)| !number(x).is_some_and(f64::is_finite));
+            return match bad {
+                None => Ok(VarKind::Grid(items.iter().filter_map(number).collect())),
+                Some((k, x)) => Err(format!(
+                    "a list must hold finite numbers only; item {} is {}",
+                    k + 1,
+                    match number(x) {
+                        Some(v) => format!("the number {}", w(v)),
+                        None => found(x),
+                    }
+                )),
             };
         }
         toml::Value::Table(t) => t,
         other => {
             return Err(format!(
                 "must be a list of values, {{ from, to, n }}, {{ normal = [MEAN, SD] }} or \
-                 {{ uniform = [LO, HI] }}, found the {} {other}",
-                other.type_str()
+                 {{ uniform = [LO, HI] }}, found {}",
+                found(other)
             ))
         }
     };
@@ -413,7 +501,9 @@ fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
         .find(|k| !GRID_KEYS.contains(&k.as_str()) && !DRAW_KEYS.contains(&k.as_str()))
     {
         return Err(format!(
-            "unknown key `{k}`; a range has from, to, n (and log), a draw has normal or uniform"
+            "unknown key `{}`; a range has from, to, n (and log), a draw has normal or \
+             uniform",
+            crate::expr::one_line(k, 40)
         ));
     }
     let grid = GRID_KEYS.iter().any(|k| table.contains_key(*k));
@@ -437,7 +527,9 @@ fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
             let (mean, sd) = finite_pair(v, kind, "MEAN, SD")?;
             if sd < 0.0 {
                 return Err(format!(
-                    "normal = [{mean}, {sd}]: the standard deviation SD must not be negative"
+                    "normal = [{}, {}]: the standard deviation SD must not be negative",
+                    w(mean),
+                    w(sd)
                 ));
             }
             Ok(VarKind::Draw(Dist::Normal { mean, sd }))
@@ -445,7 +537,9 @@ fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
             let (lo, hi) = finite_pair(v, kind, "LO, HI")?;
             if lo >= hi {
                 return Err(format!(
-                    "uniform = [{lo}, {hi}]: empty range, LO must be less than HI"
+                    "uniform = [{}, {}]: empty range, LO must be less than HI",
+                    w(lo),
+                    w(hi)
                 ));
             }
             Ok(VarKind::Draw(Dist::Uniform { lo, hi }))
@@ -457,22 +551,30 @@ fn var_kind(value: &toml::Value) -> Result<VarKind, String> {
 /// The values of `{ from, to, n, log }`.
 fn range(table: &toml::Table) -> Result<Vec<f64>, String> {
     let get = |k: &str| -> Result<f64, String> {
-        match table.get(k).map(number) {
-            Some(Some(x)) if x.is_finite() => Ok(x),
-            Some(_) => Err(format!("`{k}` must be a finite number")),
+        match table.get(k) {
+            Some(v) => match number(v) {
+                Some(x) if x.is_finite() => Ok(x),
+                Some(x) => Err(format!("`{k}` must be a finite number, found {}", w(x))),
+                None => Err(format!("`{k}` must be a finite number, found {}", found(v))),
+            },
             None => Err(format!("a range needs from, to and n; `{k}` is missing")),
         }
     };
     let (from, to) = (get("from")?, get("to")?);
     let n = match table.get("n") {
         Some(toml::Value::Integer(n)) => *n,
-        Some(_) => return Err("`n` must be an integer (the number of points)".into()),
+        Some(v) => {
+            return Err(format!(
+                "`n` must be a whole number (the number of points), found {}",
+                found(v)
+            ))
+        }
         None => return Err("a range needs from, to and n; `n` is missing".into()),
     };
     let log = match table.get("log") {
         None => false,
         Some(toml::Value::Boolean(b)) => *b,
-        Some(_) => return Err("`log` must be true or false".into()),
+        Some(v) => return Err(format!("`log` must be true or false, found {}", found(v))),
     };
     if n > MAX_CASES as i64 {
         return Err(format!(
@@ -481,16 +583,19 @@ fn range(table: &toml::Table) -> Result<Vec<f64>, String> {
     }
     if n < 2 {
         return Err(format!(
-            "n = {n}: a range needs n >= 2 points (for one value write a list, `[{from}]`)"
+            "n = {n}: a range needs n >= 2 points (for one value write a list, `[{}]`)",
+            w(from)
         ));
     }
     if from >= to {
         return Err(format!(
-            "empty range: from ({from}) must be less than to ({to})"
+            "empty range: from ({}) must be less than to ({})",
+            w(from),
+            w(to)
         ));
     }
     if log && from <= 0.0 {
-        return Err(format!("log = true needs from > 0, found {from}"));
+        return Err(format!("log = true needs from > 0, found {}", w(from)));
     }
     let n = usize::try_from(n).map_err(|_| "`n` is too large".to_string())?;
     let last = (n - 1) as f64;
