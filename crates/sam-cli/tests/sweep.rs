@@ -707,3 +707,46 @@ omega2 = [0.0]
     assert_eq!(cells(2)[status], "ok", "{csv}");
     assert_eq!(cells(2)[stability], "unstable", "{csv}");
 }
+
+/// A table whose sidecar cannot be matched is refused in words that fit what the sidecar
+/// records: a sidecar of an older sam (no `files` or `options`) was told "FILE or its
+/// system file changed since" whatever changed; one of this sam whose files changed (the
+/// options the same) names the files, not the options.
+#[test]
+fn err_a_resume_refusal_says_what_the_sidecar_can_tell() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    sam_ok(&["sweep", "sweep.toml", "-o", "g.csv"], d);
+    // The files changed, the options not.
+    std::fs::write(d.join("sweep.toml"), GRID.replace("n = 3", "n = 4")).unwrap();
+    let out = sam(&["sweep", "sweep.toml", "-o", "g.csv"], d);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("g.csv: was started by a different sweep: sweep.toml or its system file changed since it was started (hash of the files sha256:")
+            && !err.contains("options"),
+        "{err}"
+    );
+    // A sidecar as sams before the files' own hash wrote it: the options under the same
+    // hash, so which changed cannot be told, and the message says so.
+    let side = d.join("g.csv.sweep");
+    let old: String = std::fs::read_to_string(&side)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("files") && !l.starts_with("options"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&side, old).unwrap();
+    let out = sam(&["sweep", "sweep.toml", "-o", "g.csv", "--rtol", "1e-8"], d);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(
+            "g.csv: cannot be matched with this sweep: g.csv.sweep records one hash of the \
+             files and the integrator options together"
+        ) && err.contains("either sweep.toml or its system file changed since it was started, or it ran under other --rtol, --atol or --method")
+            && err.contains("delete g.csv and g.csv.sweep;")
+            && !err.contains("g.csv.partial"),
+        "{err}"
+    );
+}

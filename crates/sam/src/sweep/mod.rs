@@ -168,7 +168,11 @@ fn integration_options(plan: &SweepPlan) -> String {
 pub enum SweepError {
     /// A field of the sweep file has a wrong value. Control characters (of a `[vary]`
     /// name, a key) are shown escaped, as in every input error.
-    #[error("{file}: field `{}`: {}", escape_controls(field), escape_controls(reason))]
+    #[error(
+        "{file}: field `{}`: {}",
+        escape_controls(field),
+        escape_controls(reason)
+    )]
     Field {
         /// The sweep file.
         file: String,

@@ -247,27 +247,28 @@ impl SweepPlan {
             }
             (false, None) => 1,
         };
-        let seed =
-            match (draws, raw.seed) {
-                (true, None) => return Err(field(
+        let seed = match (draws, raw.seed) {
+            (true, None) => {
+                return Err(field(
                     "seed",
                     format!(
                         "draws need a `seed` (a whole number from 0 to {MAX_SEED}) so that \
                          every case can be reproduced"
                     ),
-                )),
-                (true, Some(s)) if s < 0 => {
-                    return Err(field(
-                        "seed",
-                        format!("must be a whole number from 0 to {MAX_SEED}, found {s}"),
-                    ))
-                }
-                (true, Some(s)) => Some(s as u64),
-                (false, Some(_)) => {
-                    return Err(field("seed", "is only for draws (normal, uniform)".into()))
-                }
-                (false, None) => None,
-            };
+                ))
+            }
+            (true, Some(s)) if s < 0 => {
+                return Err(field(
+                    "seed",
+                    format!("must be a whole number from 0 to {MAX_SEED}, found {s}"),
+                ))
+            }
+            (true, Some(s)) => Some(s as u64),
+            (false, Some(_)) => {
+                return Err(field("seed", "is only for draws (normal, uniform)".into()))
+            }
+            (false, None) => None,
+        };
 
         let sizes = vars.iter().filter_map(|v| match &v.kind {
             VarKind::Grid(values) => Some(values.len()),
@@ -453,10 +454,10 @@ fn finite_pair(v: &toml::Value, key: &str, what: &str) -> Result<(f64, f64), Str
             match v.as_array() {
                 Some(items) => format!(
                     "a list holding {}",
-                    items.iter().find(|x| number(x).is_none()).map_or_else(
-                        || "something else".to_string(),
-                        found
-                    )
+                    items
+                        .iter()
+                        .find(|x| number(x).is_none())
+                        .map_or_else(|| "something else".to_string(), found)
                 ),
                 None => found(v),
             }

@@ -155,20 +155,10 @@ impl Output {
                     .map(|p| p.display().to_string())
                     .collect();
                 let delete = format!("To start over, delete {}", there.join(" and "));
-                let same_files = old.files.is_some() && old.files == sidecar.files;
-                return Err(refuse(match (&old.options, &sidecar.options) {
-                    (Some(then), Some(now)) if same_files => format!(
-                        "was started with other integrator options (--rtol, --atol, --method): \
-                         {then} then, {now} now (the files are unchanged). Rerun with the \
-                         options it was started with to resume; {delete}; or write to another -o",
-                        delete = delete.replacen("To start", "to start", 1),
-                    ),
-                    _ => format!(
-                        "was started by a different sweep: {} or its system file changed since \
-                         (hash {} then, {} now). {delete}; or write to another -o",
-                        old.sweep, old.hash, sidecar.hash
-                    ),
-                }));
+                return Err(refuse(format!(
+                    "{}. {delete}; or write to another -o",
+                    unmatched(&old, sidecar, &side)
+                )));
             }
             if old.shard != sidecar.shard || old.total_cases != sidecar.total_cases {
                 return Err(refuse(format!(
@@ -333,6 +323,55 @@ impl Output {
         }
         std::fs::rename(&partial, &self.out).map_err(|io| write_err(&self.out, io))?;
         Ok(bytes)
+    }
+}
+
+/// Why the table whose sidecar `old` (at `side`) records another hash than this sweep's
+/// (`now`) is not resumed, as precisely as `old` allows: the options alone, the files
+/// alone, or both, when it records the files' own hash; when it does not (a sidecar of a
+/// sam before 2026-12-22, or one that never held it), that either may have changed.
+fn unmatched(old: &Sidecar, now: &Sidecar, side: &Path) -> String {
+    let files = if old.sweep == now.sweep {
+        format!(
+            "{} or its system file changed since it was started",
+            old.sweep
+        )
+    } else {
+        format!(
+            "it was started by {}, and {} or its system file differs from it",
+            old.sweep, now.sweep
+        )
+    };
+    let options = match (&old.options, &now.options) {
+        (Some(then), Some(now)) => Some((then, now, then != now)),
+        _ => None,
+    };
+    match (&old.files, &now.files, options) {
+        (Some(a), Some(b), Some((then, now, true))) if a == b => format!(
+            "was started with other integrator options (--rtol, --atol, --method): {then} \
+             then, {now} now (the files are unchanged). Rerun with the options it was started \
+             with to resume"
+        ),
+        (Some(a), Some(b), Some((then, now, true))) if a != b => format!(
+            "was started by a different sweep: {files}, and its integrator options were \
+             other: {then} then, {now} now"
+        ),
+        (Some(a), Some(b), _) if a != b => format!(
+            "was started by a different sweep: {files} (hash of the files {a} then, {b} now)"
+        ),
+        (None, _, _) => format!(
+            "cannot be matched with this sweep: {} records one hash of the files and the \
+             integrator options together ({} then, {} now; an older sam wrote it), so either \
+             {files}, or it ran under other --rtol, --atol or --method. Rerun with the files \
+             and options it was started with to resume",
+            side.display(),
+            old.hash,
+            now.hash
+        ),
+        _ => format!(
+            "was started by a different sweep (hash {} then, {} now)",
+            old.hash, now.hash
+        ),
     }
 }
 
