@@ -152,3 +152,90 @@ fn err_plot_of_a_row_over_the_line_cap_names_its_line() {
     );
     assert!(!dir.path().join("x.png").exists());
 }
+
+#[test]
+fn err_plot_shows_control_characters_of_a_table_escaped() {
+    // A header naming a column with an escape sequence or a carriage return is no table of
+    // sam's (its names are letters, digits and _): refused with the name escaped. A cell
+    // holding one is named escaped too, and a --title holding one is drawn escaped: no raw
+    // control character reaches the terminal or the SVG (where it breaks the XML).
+    let dir = tempfile::tempdir().expect("tempdir");
+    let lines = table(dir.path());
+    for (name, shown) in [("x\u{1b}[31m", "x<U+001B>[31m"), ("\"x\r\"", "x<U+000D>")] {
+        let mut header: Vec<String> = lines[0].split(',').map(str::to_string).collect();
+        header[11] = name.to_string();
+        header[12] = format!("{name}_dot");
+        let mut bad = lines.clone();
+        bad[0] = header.join(",");
+        let err = plot_error(dir.path(), &bad);
+        assert_eq!(
+            err.trim(),
+            format!(
+                "error: bad.csv, line 1: not a sam table: the name of column 12, `{shown}`, \
+                 holds a control character (sam names its columns with letters, digits and _ \
+                 only)"
+            ),
+            "{err:?}"
+        );
+    }
+    let bad = with_cells(&lines, &[3], "1\u{1b}[2J\u{7}");
+    let err = plot_error(dir.path(), &bad);
+    assert!(
+        err.contains("bad.csv, line 2: column omega1: `1<U+001B>[2J<U+0007>` is not a number"),
+        "{err:?}"
+    );
+    assert!(!err.contains('\u{1b}') && !err.contains('\u{7}'), "{err:?}");
+    let out = sam(
+        &[
+            "plot",
+            "t.csv",
+            "-o",
+            "t.svg",
+            "--title",
+            "a\u{1b}[31mb\u{7}",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let svg = std::fs::read_to_string(dir.path().join("t.svg")).expect("svg");
+    assert!(!svg.contains('\u{1b}') && !svg.contains('\u{7}'));
+    assert!(
+        svg.contains("a&lt;U+001B&gt;[31mb&lt;U+0007&gt;"),
+        "title not drawn escaped"
+    );
+}
+
+#[test]
+fn err_plot_with_the_system_file_of_another_system_warns() {
+    // Reviewer's R12: a table of the paper's example (coordinate x) plotted with the hinged
+    // panel's file (coordinate theta) was drawn without a word, its q_r axis in SI terms.
+    let dir = tempfile::tempdir().expect("tempdir");
+    table(dir.path());
+    let panel = example("hinged_panel.toml");
+    let panel = panel.to_str().expect("utf-8 path");
+    let out = sam(
+        &["plot", "t.csv", "-o", "t.svg", "--system", panel],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(dir.path().join("t.svg").exists());
+    assert_eq!(
+        text(&out.stderr),
+        format!(
+            "warning: t.csv is not a table of {panel}: {panel} has no coordinate for its \
+             columns x, x_dot (its coordinates: theta); its q_r are labelled in SI terms (m \
+             or rad), not in {panel}'s units\n"
+        )
+    );
+    // With its own system's file: no warning, and q_r in the file's units.
+    let own = example("nutation_damper.toml");
+    let own = own.to_str().expect("utf-8 path");
+    let out = sam(
+        &["plot", "t.csv", "-o", "t.svg", "--system", own],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stderr), "");
+    let svg = std::fs::read_to_string(dir.path().join("t.svg")).expect("svg");
+    assert!(svg.contains("q_r (m)"), "q_r not in the file's units");
+}

@@ -32,6 +32,15 @@ pub enum TableProblem {
     },
     /// After `eps_sq` the columns are not pairs `NAME, NAME_dot`.
     ColumnsNotPaired,
+    /// A column's name holds a control character (an escape sequence, a carriage return):
+    /// sam names its columns with letters, digits and `_` only, so the table is not one
+    /// of sam's, and the name is not drawn into a figure's legend.
+    ControlInHeader {
+        /// The column, 1-based.
+        column: usize,
+        /// Its name, control characters (line breaks too) escaped, cut to 60 characters.
+        name: String,
+    },
     /// A row has more or fewer cells than the header.
     WrongColumnCount {
         /// Cells in the row.
@@ -78,9 +87,19 @@ impl fmt::Display for TableProblem {
                      cut short or damaged"
                 )
             }
-            NotANumber { column, cell } => {
-                write!(f, "column {column}: `{cell}` is not a number")
-            }
+            ControlInHeader { column, name } => write!(
+                f,
+                "not a sam table: the name of column {column}, `{name}`, holds a control \
+                 character (sam names its columns with letters, digits and _ only)"
+            ),
+            // The cell is the file's text: its control characters are shown escaped, never
+            // written raw to the terminal (as in every input error).
+            NotANumber { column, cell } => write!(
+                f,
+                "column {}: `{}` is not a number",
+                crate::error::escape_controls(column),
+                crate::error::escape_controls(cell)
+            ),
             Empty => write!(f, "the file is empty (no header, no rows)"),
             NoRows => write!(f, "the table has a header but no rows"),
             NothingToDraw { rows } => write!(
@@ -148,6 +167,19 @@ impl TableReader {
             .iter()
             .map(|c| String::from_utf8_lossy(c).into_owned())
             .collect();
+        if let Some((k, name)) = header
+            .iter()
+            .enumerate()
+            .find(|(_, h)| h.chars().any(char::is_control))
+        {
+            return Err(table_error(TableProblem::ControlInHeader {
+                column: k + 1,
+                name: crate::expr::one_line(
+                    &crate::error::escape_controls(&name.replace('\n', "<U+000A>")),
+                    60,
+                ),
+            }));
+        }
         let fixed = crate::output::header(&[], false);
         if header.len() < fixed.len() || header[..fixed.len()] != fixed[..] {
             return Err(table_error(TableProblem::NotASamTable {

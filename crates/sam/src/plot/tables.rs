@@ -160,8 +160,8 @@ fn unrelated(tables: &[Start<'_>]) -> Option<String> {
             return Some(format!(
                 "{label} and {first_label} are tables of different systems (coordinates {} \
                  vs {}): their curves are overlaid but do not compare",
-                names_or_none(t.coordinates),
-                names_or_none(first.coordinates)
+                few(t.coordinates),
+                few(first.coordinates)
             ));
         }
         if let (Some(w), Some(w0)) = (t.omega0, first.omega0) {
@@ -204,6 +204,7 @@ pub fn plot_tables(
     title: Option<&str>,
 ) -> crate::Result<Option<String>> {
     super::Format::of(output)?;
+    let system_file = system;
     let system = system.map(crate::model::System::from_file).transpose()?;
     let mut read = Vec::with_capacity(paths.len());
     for path in paths {
@@ -233,7 +234,9 @@ pub fn plot_tables(
                 .collect::<Vec<_>>()
                 .join(" vs ")
         },
-        str::to_string,
+        // A title given by the caller is drawn as text: its control characters are shown
+        // escaped, never written raw into an SVG (where they break the XML) or a PNG.
+        crate::error::escape_controls,
     );
     let drawn: Vec<Drawn<'_>> = read
         .iter()
@@ -263,10 +266,69 @@ pub fn plot_tables(
         })
         .collect();
     let mut warnings: Vec<String> = unrelated(&starts).into_iter().collect();
+    if let (Some(system), Some(file)) = (&system, system_file) {
+        for (path, (_, s, _)) in paths.iter().zip(&read) {
+            warnings.extend(not_of_system(
+                &path.display().to_string(),
+                &s.coordinates,
+                &file.display().to_string(),
+                system.coordinates(),
+            ));
+        }
+    }
     for (path, (_, s, _)) in paths.iter().zip(&read) {
         warnings.extend(odd_values(&path.display().to_string(), &s.oddities));
     }
     Ok((!warnings.is_empty()).then(|| warnings.join("\n")))
+}
+
+/// A warning for `sam plot --system FILE` when the table at `file` is not a table of that
+/// system: its coordinates (from its `NAME, NAME_dot` columns) are not the system's. Its q_r
+/// are then labelled in SI terms, not in the system's units (reviewer's R12: nothing was
+/// said). Like the warning for tables of different systems, the plot is still drawn.
+fn not_of_system(
+    file: &str,
+    table: &[String],
+    system_file: &str,
+    system: &[String],
+) -> Option<String> {
+    let foreign: Vec<String> = table
+        .iter()
+        .filter(|c| !system.contains(c))
+        .flat_map(|c| [c.clone(), format!("{c}_dot")])
+        .collect();
+    if foreign.is_empty() {
+        // Each coordinate has its unit; a table of some of them is still another system's.
+        return (table.len() < system.len()).then(|| {
+            format!(
+                "{file} is not a table of {system_file}: its coordinates ({}) are only some of \
+                 {system_file}'s ({})",
+                few(table),
+                few(system)
+            )
+        });
+    }
+    Some(format!(
+        "{file} is not a table of {system_file}: {system_file} has no coordinate for its {} \
+         {} (its coordinates: {}); its q_r are labelled in SI terms (m or rad), not in \
+         {system_file}'s units",
+        if foreign.len() == 1 {
+            "column"
+        } else {
+            "columns"
+        },
+        few(&foreign),
+        few(system)
+    ))
+}
+
+/// Names for a warning: all of them up to 8, else the first 8 and how many there are.
+fn few(names: &[String]) -> String {
+    const SHOWN: usize = 8;
+    if names.len() <= SHOWN {
+        return names_or_none(names);
+    }
+    format!("{}, … ({} in all)", names[..SHOWN].join(", "), names.len())
 }
 
 /// The warnings of a table's [`Oddities`], one per kind.
