@@ -225,6 +225,10 @@ pub struct PlotArgs {
     /// The system file the tables came from: labels q_r with each coordinate's unit.
     #[arg(long, value_name = "FILE.toml")]
     pub system: Option<PathBuf>,
+    /// Print nothing on stdout (not the plot's path); warnings and errors still go to
+    /// stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of `sam report`.
@@ -304,6 +308,10 @@ pub struct StabilityArgs {
     /// Also draw the chart (line or heat map with the stability boundary): .png or .svg.
     #[arg(long, value_name = "FIG.png|.svg")]
     pub plot: Option<PathBuf>,
+    /// Print the analysis (or the chart's summary) without the system's title first, as
+    /// `run -q` prints its summary; errors still go to stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// The command line as typed (program name `sam`), quoted where a shell would need it.

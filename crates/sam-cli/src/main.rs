@@ -210,7 +210,9 @@ fn cmd_plot(args: &PlotArgs) -> Result<()> {
     for w in warning.iter().flat_map(|w| w.lines()) {
         eprintln!("{}", terminal::for_stderr(&format!("warning: {w}")));
     }
-    println!("plot             {}", output.display());
+    if !args.quiet {
+        println!("plot             {}", output.display());
+    }
     Ok(())
 }
 

@@ -38,7 +38,9 @@ pub fn cmd_stability(args: &StabilityArgs) -> Result<()> {
     let system = System::from_file(&args.file)?;
     let report = sam::stability::analyse(&system, &options)?;
     signals.writing();
-    println!("{}", system.title());
+    if !args.quiet {
+        println!("{}", system.title());
+    }
     print!("{}", report.render());
     Ok(())
 }
@@ -142,7 +144,9 @@ fn cmd_stability_chart(args: &StabilityArgs, options: &sam::stability::Options) 
     // The lock is kept, under the final name, until the plot is written.
     let (_, _hold) = table.finish_held()?;
     let count = |v: Option<Verdict>| c.points.iter().filter(|p| p.verdict == v).count();
-    println!("{}", c.title);
+    if !args.quiet {
+        println!("{}", c.title);
+    }
     let line = format!(
         "spin about b{}, {}: {} unstable, {} asymptotically stable, {} critical, {} marginal, {} \
          without a simple spin",

@@ -281,3 +281,50 @@ fn err_control_characters_of_the_input_are_shown_escaped() {
         }
     }
 }
+
+#[test]
+fn val_quiet_is_taken_by_plot_and_stability_too() {
+    // Reviewer's R28: `sam plot -q` and `sam stability -q` were refused ("unexpected
+    // argument '-q'") while run, compare, report, sweep and check take it. Quiet, plot prints
+    // nothing on stdout (the plot is written), stability its analysis without the title
+    // (as `run -q` its summary); errors are still printed with exit code 1.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    let run = sam(&["run", f, "--t-end", "2", "-o", "t.csv", "-q"], d);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let title = "Spacecraft with passive nutation damper\n";
+    for flag in ["-q", "--quiet"] {
+        let out = sam(&["plot", "t.csv", "-o", "t.svg", flag], d);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_eq!(text(&out.stdout), "");
+        assert!(d.join("t.svg").exists());
+        std::fs::remove_file(d.join("t.svg")).unwrap();
+
+        let loud = sam(&["stability", f, "--axis", "1"], d);
+        let quiet = sam(&["stability", f, "--axis", "1", flag], d);
+        assert!(quiet.status.success(), "{}", text(&quiet.stderr));
+        assert!(text(&loud.stdout).starts_with(title));
+        assert_eq!(text(&quiet.stdout), text(&loud.stdout)[title.len()..]);
+
+        let chart = ["stability", f, "--vary", "sigma=1..10:2", "-o", "c.csv"];
+        let loud = sam(&chart, d);
+        let quiet = sam(&[&chart[..], &[flag]].concat(), d);
+        assert!(quiet.status.success(), "{}", text(&quiet.stderr));
+        assert!(text(&loud.stdout).starts_with(title));
+        assert_eq!(text(&quiet.stdout), text(&loud.stdout)[title.len()..]);
+    }
+    let out = sam_fails(&["plot", "missing.csv", "-o", "m.svg", "-q"], d);
+    assert!(
+        text(&out.stderr).starts_with("error: missing.csv"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = sam_fails(&["stability", "missing.toml", "-q"], d);
+    assert!(
+        text(&out.stderr).starts_with("error: missing.toml"),
+        "{}",
+        text(&out.stderr)
+    );
+}
