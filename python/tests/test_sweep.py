@@ -143,3 +143,22 @@ def test_regress_tolerances_and_method_as_the_cli(sam_bin, mc_file, tmp_path):
     with pytest.raises(sam.InputError, match="method") as info:
         sam.Sweep.from_file(mc_file, method="rk4")
     assert info.value.field == "method"
+
+
+def test_err_sweep_tolerances_are_named_as_arguments(mc_file):
+    # Sweep.from_file(rtol=-1) said "--rtol must be a positive number": the CLI's option,
+    # where System.run(rtol=-1) says "argument `rtol`".
+    for call in (
+        lambda: sam.Sweep.from_file(mc_file, rtol=-1),
+        lambda: sam.Sweep.from_file(mc_file).with_tolerances(rtol=-1),
+        lambda: sam.Sweep.from_toml(mc_file.read_text(), (mc_file.parent / "nutation_damper.toml").read_text(),
+                                    name=str(mc_file), rtol=-1),
+    ):
+        with pytest.raises(sam.InputError) as info:
+            call()
+        assert str(info.value) == f"{mc_file}: argument `rtol` must be a positive number, found -1"
+        assert info.value.field == "rtol"
+        assert "--" not in str(info.value)
+    with pytest.raises(sam.InputError, match=r"argument `atol` must be at most 1e-2, found 1 ") as info:
+        sam.Sweep.from_file(mc_file, atol=1)
+    assert info.value.field == "atol"

@@ -80,7 +80,22 @@ impl Tolerances {
             method,
             ..sam::overrides::SettingsOverrides::default()
         };
-        plan.with_tolerances(&overrides).map_err(sweep_error)
+        let file = plan.file.clone();
+        plan.with_tolerances(&overrides).map_err(|e| match e {
+            // Named as the argument, as `System.run(rtol=...)` names it: the library's
+            // message names the CLI's option (`--rtol must be ...`).
+            SweepError::Sam(sam::SamError::Settings(e)) => {
+                let setting = e.error.setting();
+                let reason = e.error.to_string();
+                if e.given.get(setting).is_some() {
+                    argument_error(&file, setting.key(), &reason)
+                } else {
+                    let field = format!("integration.{} (from the file)", setting.key());
+                    argument_error(&e.file, &field, &reason)
+                }
+            }
+            other => sweep_error(other),
+        })
     }
 }
 
