@@ -517,3 +517,124 @@ fn err_names() {
         )
     );
 }
+
+#[test]
+fn err_kink_at_q0_is_refused_where_sam_needs_derivatives() {
+    // (field, original line, replacement, message parts)
+    let cases: [(&str, &str, &str, &[&str]); 5] = [
+        (
+            "bodies[2] (P).position[1]",
+            "position = [\"x\", \"a\", 0]",
+            "position = [\"abs(x)\", \"a\", 0]",
+            &[
+                "`abs(x)` has a kink at q = 0 (its argument `x` is 0 there)",
+                "along -x its first derivative is 1",
+                "not the -1 sam would use",
+            ],
+        ),
+        (
+            "bodies[2] (P).position[1]",
+            "position = [\"x\", \"a\", 0]",
+            "position = [\"(x+abs(x))/2\", \"a\", 0]",
+            &["`abs(x)` has a kink", "along -x its first derivative is 0"],
+        ),
+        (
+            // C¹ but not C²: the linear model needs g̃_{,rs}.
+            "bodies[2] (P).position[1]",
+            "position = [\"x\", \"a\", 0]",
+            "position = [\"x + x*abs(x)\", \"a\", 0]",
+            &[
+                "along -x its second derivative is -2",
+                "not the 2 sam would use",
+            ],
+        ),
+        (
+            "forces.potential",
+            "potential = \"sigma*x^2/2\"",
+            "potential = \"sigma*x^2/2 + sigma*x*abs(x)\"",
+            &["`abs(x)` has a kink at q = 0", "second derivative"],
+        ),
+        (
+            // A force that does not vanish to first order on one side.
+            "coordinates[1] (x).dissipation",
+            "dissipation = \"-mu*x_dot\"",
+            "dissipation = \"-mu*abs(x_dot)\"",
+            &[
+                "`abs(x_dot)` has a kink at q = q̇ = 0",
+                "sam needs its first derivatives there",
+            ],
+        ),
+    ];
+    for (field, from, to, parts) in cases {
+        let text = F.replace(from, to);
+        assert_ne!(text, F, "{to}");
+        let (f, reason) = input_error(&text);
+        assert_eq!(f, field, "{to}");
+        assert!(
+            matches!(reason, Reason::KinkAtZero { .. }),
+            "{to}: {reason:?}"
+        );
+        let msg = message(&text);
+        for p in parts {
+            assert!(msg.contains(p), "{to}: `{p}` missing from {msg}");
+        }
+    }
+    // A rotation angle with a kink, and a kink in a second coordinate's direction only.
+    let two = F.replace(
+        "[[bodies]]\nname = \"W\"",
+        "[[coordinates]]\nname = \"y\"\ninitial = 0.0\n\n[[bodies]]\nname = \"W\"",
+    );
+    let text = two.replace(
+        "position = [\"x\", \"a\", 0]",
+        "position = [\"x\", \"a\", 0]\nrotations = [{ axis = 3, angle = \"0.1*(y + abs(x - y))\" }]",
+    );
+    let (f, reason) = input_error(&text);
+    assert_eq!(f, "bodies[2] (P).rotations[1].angle");
+    match reason {
+        Reason::KinkAtZero { kink, .. } => {
+            assert_eq!(
+                (kink.call.as_str(), kink.argument.as_str()),
+                ("abs(x - y)", "x - y")
+            )
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn err_kinks_that_keep_the_derivatives_sam_needs_are_accepted() {
+    // Each is as smooth at q = 0 as its field needs: the value and derivatives sam uses
+    // are those of every side.
+    let two = F.replace(
+        "[[bodies]]\nname = \"W\"",
+        "[[coordinates]]\nname = \"y\"\ninitial = 0.0\n\n[[bodies]]\nname = \"W\"",
+    );
+    for (from, to) in [
+        // C²: |x|³ has first and second derivatives 0 from both sides.
+        ("\"x\", \"a\", 0]", "\"x + abs(x)^3\", \"a\", 0]"),
+        // Smooth: |x²| = x², |x|² = x².
+        ("\"x\", \"a\", 0]", "\"x + abs(x^2) - abs(x)^2\", \"a\", 0]"),
+        // Identically zero.
+        ("\"x\", \"a\", 0]", "\"x + abs(x) - abs(x)\", \"a\", 0]"),
+        // The kink lies at x = 1, away from q = 0.
+        ("\"x\", \"a\", 0]", "\"x\", \"a\", \"abs(x - 1) - 1\"]"),
+        // Quadratic drag: C¹ in q̇, and a dissipation needs only its first derivatives.
+        ("\"-mu*x_dot\"", "\"-mu*x_dot - mu*x_dot*abs(x_dot)\""),
+        // A C² potential.
+        ("\"sigma*x^2/2\"", "\"sigma*x^2/2 + sigma*abs(x)^3\""),
+    ] {
+        let text = F.replace(from, to);
+        assert_ne!(text, F, "{to}");
+        if let Err(e) = System::from_toml_str(&text, "ok.toml") {
+            panic!("{to}: refused: {e}");
+        }
+    }
+    // A product of kinks in different coordinates that vanishes to second order.
+    let text = two.replace(
+        "position = [\"x\", \"a\", 0]",
+        "position = [\"x + abs(x)*abs(y)*x\", \"a\", \"y\"]",
+    );
+    if let Err(e) = System::from_toml_str(&text, "ok.toml") {
+        panic!("refused: {e}");
+    }
+}

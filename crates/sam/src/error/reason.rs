@@ -71,6 +71,22 @@ pub fn unusable_name(name: &str) -> String {
     format!("{why}; {NAME_RULE}")
 }
 
+/// A derivative for a message: plain decimals (up to 4 places, trailing zeros cut) between
+/// 1e-3 and 1e6, powers of ten outside.
+fn plain_number(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        let s = format!("{x:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".to_string()
+        } else {
+            s.to_string()
+        }
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 fn triple(v: &[f64; 3]) -> String {
     format!("[{:.6}, {:.6}, {:.6}]", v[0], v[1], v[2])
 }
@@ -297,6 +313,16 @@ pub enum Reason {
         /// Its value there (infinite or NaN).
         value: f64,
     },
+    /// A kinked function (`abs`) meets its kink at the point where sam needs the
+    /// expression's derivatives, so that they do not exist (docs/input.md, "Kinks").
+    KinkAtZero {
+        /// The kink, with the direction along which a derivative differs.
+        kink: Box<crate::expr::Kink>,
+        /// The point: "q = 0", or "q = q̇ = 0" for a dissipation.
+        point: &'static str,
+        /// The highest derivative sam needs there: 1 (dissipation) or 2.
+        needs: usize,
+    },
     /// A parameter is defined through itself.
     DefinedThroughItself {
         /// The cycle, as `a -> b -> a` (a long one shortened in the middle).
@@ -419,6 +445,25 @@ impl fmt::Display for Reason {
                     "is infinite"
                 }
             ),
+            KinkAtZero { kink, point, needs } => {
+                let which = if kink.order == 1 { "first" } else { "second" };
+                let needs = if *needs == 1 {
+                    "its first derivatives"
+                } else {
+                    "its first and second derivatives"
+                };
+                write!(
+                    f,
+                    "`{}` has a kink at {point} (its argument `{}` is 0 there): along {} its \
+                     {which} derivative is {}, not the {} sam would use; sam needs {needs} \
+                     there to be the same from every side (docs/input.md, \"Kinks\")",
+                    kink.call,
+                    kink.argument,
+                    kink.direction,
+                    plain_number(kink.one_sided),
+                    plain_number(kink.predicted)
+                )
+            }
             DefinedThroughItself { cycle } => write!(f, "is defined through itself: {cycle}"),
             NotOneLine {
                 what,

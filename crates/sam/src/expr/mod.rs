@@ -20,7 +20,8 @@
 //! ```
 //!
 //! Functions: `sin cos tan asin acos atan atan2 sinh cosh tanh sqrt exp ln log10 abs`.
-//! Constant: `pi`.
+//! Constant: `pi`. `abs` has a kink at 0, where dual numbers see one side only; [`kink`]
+//! finds the points where that makes the derivatives sam needs fail to exist.
 //!
 //! There is no limit on nesting depth: the parser ([`parse`](self) module, an
 //! operator-precedence parser with its own heap stack) emits a flat postfix program, and
@@ -40,7 +41,9 @@
 use num_dual::DualNum;
 use std::collections::{BTreeSet, HashMap};
 
+pub mod kink;
 mod parse;
+pub use kink::Kink;
 use std::fmt;
 
 /// Longest expression text sam parses, in characters (docs/input.md, "Limits"). Longer
@@ -266,12 +269,27 @@ pub struct Expr {
     ops: Vec<Op>,
     /// Largest number of operands on the stack while evaluating.
     max_stack: usize,
+    /// The calls of functions with a kink (`abs`), for [`Expr::kink`]; empty for most
+    /// expressions.
+    kinks: Vec<KinkSite>,
+}
+
+/// A call of a function with a kink in the program: the op that applies it and the text
+/// it was written as (for messages).
+#[derive(Debug, Clone, PartialEq)]
+struct KinkSite {
+    /// Index of its [`Op::Call`] in the program.
+    op: usize,
+    /// The call as written, e.g. `abs(x - y)` (compacted to one short line).
+    call: String,
+    /// Its argument as written, e.g. `x - y`.
+    argument: String,
 }
 
 impl Expr {
     /// The expression that is the constant `value`.
     pub fn constant(value: f64) -> Self {
-        Expr::from_ops(vec![Op::Const(value)])
+        Expr::from_ops(vec![Op::Const(value)], Vec::new())
     }
 
     /// Parses `text`, resolving names against `scope`.
@@ -280,7 +298,7 @@ impl Expr {
     }
 
     /// A program known to be well formed (each op finds its operands; one value remains).
-    fn from_ops(ops: Vec<Op>) -> Self {
+    fn from_ops(ops: Vec<Op>, kinks: Vec<KinkSite>) -> Self {
         let mut depth = 0usize;
         let mut max_stack = 0usize;
         for op in &ops {
@@ -293,7 +311,11 @@ impl Expr {
             }
             max_stack = max_stack.max(depth);
         }
-        Expr { ops, max_stack }
+        Expr {
+            ops,
+            max_stack,
+            kinks,
+        }
     }
 
     /// The value at `vars` (indexed by slot), over any dual-number type.
@@ -302,16 +324,26 @@ impl Expr {
     /// If `vars` is shorter than the scope the expression was parsed in; the checked model
     /// always passes full slices.
     pub fn eval<T: DualNum<Primitive = f64> + Copy>(&self, vars: &[T]) -> T {
+        self.eval_with(vars, |_, x: T| x.abs())
+    }
+
+    /// [`Expr::eval`] with `abs(x)` computed as `abs(k, x)`, `k` the index of its op (the
+    /// kink analysis evaluates one-sided derivatives this way).
+    fn eval_with<T, A>(&self, vars: &[T], abs: A) -> T
+    where
+        T: DualNum<Primitive = f64> + Copy,
+        A: FnMut(usize, T) -> T,
+    {
         // Most expressions need a few slots: a short stack costs less to set up.
         if self.max_stack <= 4 {
             let mut stack = [T::from(0.0); 4];
-            run(&self.ops, vars, &mut stack)
+            run(&self.ops, vars, &mut stack, abs)
         } else if self.max_stack <= SMALL_STACK {
             let mut stack = [T::from(0.0); SMALL_STACK];
-            run(&self.ops, vars, &mut stack)
+            run(&self.ops, vars, &mut stack, abs)
         } else {
             let mut stack = vec![T::from(0.0); self.max_stack];
-            run(&self.ops, vars, &mut stack)
+            run(&self.ops, vars, &mut stack, abs)
         }
     }
 
@@ -335,10 +367,15 @@ impl Expr {
     }
 }
 
-/// Runs a postfix program on an operand stack at least `max_stack` long.
-fn run<T: DualNum<Primitive = f64> + Copy>(ops: &[Op], v: &[T], stack: &mut [T]) -> T {
+/// Runs a postfix program on an operand stack at least `max_stack` long; `abs(k, x)`
+/// computes |x| for the op at index k.
+fn run<T, A>(ops: &[Op], v: &[T], stack: &mut [T], mut abs: A) -> T
+where
+    T: DualNum<Primitive = f64> + Copy,
+    A: FnMut(usize, T) -> T,
+{
     let mut sp = 0;
-    for op in ops {
+    for (k, op) in ops.iter().enumerate() {
         match *op {
             Op::Const(c) => {
                 stack[sp] = T::from(c);
@@ -351,6 +388,7 @@ fn run<T: DualNum<Primitive = f64> + Copy>(ops: &[Op], v: &[T], stack: &mut [T])
             Op::Neg => stack[sp - 1] = -stack[sp - 1],
             Op::PowI(n) => stack[sp - 1] = stack[sp - 1].powi(n),
             Op::PowF(p) => stack[sp - 1] = stack[sp - 1].powf(p),
+            Op::Call(Func::Abs) => stack[sp - 1] = abs(k, stack[sp - 1]),
             Op::Call(f) => stack[sp - 1] = f.apply(stack[sp - 1]),
             Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
                 sp -= 1;

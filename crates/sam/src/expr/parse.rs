@@ -6,7 +6,9 @@
 //! folding constant sub-expressions as it goes (a constant operand is always a single
 //! [`Op::Const`] at the end of the program, so folding looks at the last one or two ops).
 
-use super::{Expr, ExprError, ExprErrorKind as Kind, Found, Func, Op, Scope, MAX_EXPRESSION_CHARS};
+use super::{
+    Expr, ExprError, ExprErrorKind as Kind, Found, Func, KinkSite, Op, Scope, MAX_EXPRESSION_CHARS,
+};
 
 /// Longest name or number quoted back in a message, in characters.
 const QUOTE_MAX_CHARS: usize = 40;
@@ -162,6 +164,8 @@ impl Pending {
 #[derive(Default)]
 struct Program {
     ops: Vec<Op>,
+    /// The `abs` calls left in the program (not folded to a constant).
+    kinks: Vec<KinkSite>,
 }
 
 impl Program {
@@ -346,9 +350,15 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
                 match stack.pop() {
                     Some(Pending::Open { call: None, .. }) => {}
                     Some(Pending::Open {
-                        call: Some((Call::One(f), _)),
+                        call: Some((Call::One(f), name_pos)),
                         ..
-                    }) => out.unary(Op::Call(f), |x| f.apply(x)),
+                    }) => {
+                        out.unary(Op::Call(f), |x| f.apply(x));
+                        if f == Func::Abs && out.ops.last() == Some(&Op::Call(f)) {
+                            out.kinks
+                                .push(kink_site(text, out.ops.len() - 1, name_pos, tok.pos));
+                        }
+                    }
                     Some(Pending::Open {
                         call: Some((Call::Atan2, _)),
                         args,
@@ -387,7 +397,32 @@ pub(super) fn parse(text: &str, scope: &Scope<'_>) -> Result<Expr, ExprError> {
         }
         out.emit(top);
     }
-    Ok(Expr::from_ops(out.ops))
+    Ok(Expr::from_ops(out.ops, out.kinks))
+}
+
+/// Longest call or argument text a [`KinkSite`] keeps, in characters.
+const SITE_MAX_CHARS: usize = 60;
+
+/// The call of a kinked function at op `op`, written from byte `name_pos` (its name) to
+/// byte `close_pos` (its `)`).
+fn kink_site(text: &str, op: usize, name_pos: usize, close_pos: usize) -> KinkSite {
+    let call = &text[name_pos..=close_pos];
+    let open = call.find('(').map_or(close_pos, |i| name_pos + i);
+    KinkSite {
+        op,
+        call: compact(call),
+        argument: compact(&text[(open + 1).min(close_pos)..close_pos]),
+    }
+}
+
+/// `text` on one line, its runs of white space made single spaces, cut to
+/// [`SITE_MAX_CHARS`] characters with `…`.
+fn compact(text: &str) -> String {
+    let one: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    match one.char_indices().nth(SITE_MAX_CHARS) {
+        Some((cut, _)) => format!("{}…", &one[..cut]),
+        None => one,
+    }
 }
 
 /// Emits every operator above the innermost `(`, leaving the `(` on the stack.

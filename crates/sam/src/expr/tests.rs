@@ -241,3 +241,48 @@ fn over_long_texts_are_refused_whole() {
         ExprErrorKind::TooLong { .. }
     ));
 }
+
+#[test]
+fn kinks_are_found_where_one_side_differs_to_the_order_asked() {
+    let names: Vec<String> = ["x", "y"].iter().map(|s| s.to_string()).collect();
+    let kink = |t: &str, order: usize| {
+        parse(t, &[("a", 1.0)], &["x", "y"])
+            .unwrap()
+            .kink(&[0.0, 0.0], &[0, 1], &names, order)
+    };
+    let k = kink("abs(x)", 1).expect("a kink");
+    assert_eq!((k.call.as_str(), k.argument.as_str()), ("abs(x)", "x"));
+    assert_eq!((k.order, k.direction.as_str()), (1, "-x"));
+    assert_eq!((k.one_sided, k.predicted), (1.0, -1.0));
+    // C¹, not C²: refused for order 2 only.
+    assert!(kink("x*abs(x)", 1).is_none());
+    assert_eq!(kink("x*abs(x)", 2).map(|k| k.order), Some(2));
+    // As smooth as asked, or away from the point, or constant.
+    for smooth in [
+        "abs(x)^3",
+        "abs(x^2)",
+        "abs(x)^2",
+        "abs(x) - abs(x)",
+        "abs(x - a)",
+        "abs(a - 2)*x",
+        "abs(cos(x))",
+    ] {
+        assert!(kink(smooth, 2).is_none(), "{smooth}");
+    }
+    // Two coordinates: |x+y| - |x-y| is 0 along y, where the one branch gives 2.
+    let k = kink("abs(x + y) - abs(x - y)", 1).expect("a kink");
+    assert_eq!(
+        (k.direction.as_str(), k.one_sided, k.predicted),
+        ("y", 0.0, 2.0)
+    );
+    // The site to blame, among several with a zero argument.
+    let k = kink("abs(y)^3 + abs(  x\n - y )", 1).expect("a kink");
+    assert_eq!(
+        (k.call.as_str(), k.argument.as_str()),
+        ("abs( x - y )", "x - y")
+    );
+    // A variable outside the slots asked for is not a direction.
+    let e = parse("abs(y)", &[], &["x", "y"]).unwrap();
+    assert!(e.kink(&[0.0, 0.0], &[0], &names, 2).is_none());
+    assert!(e.kink(&[0.0, 1.0], &[0, 1], &names, 2).is_none());
+}

@@ -72,6 +72,32 @@ pub(crate) fn check_body_jet(
     Ok(())
 }
 
+/// Refuses a kink of `e` (over the variables `vars`, all zero at `point`) where sam needs
+/// its derivatives up to `order` in the first `slots` variables: a kinked `abs` whose
+/// argument is 0 at q = 0 (docs/input.md, "Kinks").
+pub(crate) fn check_kinks(
+    ctx: &Ctx<'_>,
+    field: &str,
+    e: &Expr,
+    vars: &[String],
+    slots: usize,
+    order: usize,
+    point: &'static str,
+) -> Result<()> {
+    let slot_list: Vec<usize> = (0..slots).collect();
+    match e.kink(&vec![0.0; vars.len()], &slot_list, vars, order) {
+        None => Ok(()),
+        Some(kink) => Err(ctx.err(
+            field,
+            Reason::KinkAtZero {
+                kink: Box::new(kink),
+                point,
+                needs: order,
+            },
+        )),
+    }
+}
+
 /// Checks V (over q) or D_r (over q and q̇: `rate_vars`) at q = q̇ = 0: value, gradient
 /// and, for V, the Hessian.
 pub(crate) fn check_function(
@@ -105,5 +131,9 @@ pub(crate) fn check_function(
             }
         }
     }
-    Ok(())
+    // V needs its second derivatives in q at q = 0 (Ṽ_,rs), D_r its first in q and q̇.
+    match second {
+        true => check_kinks(ctx, field, e, rate_vars, vars, 2, "q = 0"),
+        false => check_kinks(ctx, field, e, rate_vars, vars, 1, "q = q̇ = 0"),
+    }
 }

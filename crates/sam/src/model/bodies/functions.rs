@@ -37,7 +37,7 @@ pub(super) fn geometry(
     }
     let mut position = Vec::with_capacity(3);
     for (i, p) in pos.iter().enumerate() {
-        position.push(ctx.expr(p, names, &index(&field, i))?);
+        position.push(smooth_expr(ctx, p, names, &index(&field, i))?);
     }
     let orientation = orientation(ctx, b, f, names)?;
     let mut deps = BTreeSet::new();
@@ -82,6 +82,20 @@ pub(super) fn geometry(
     Ok(geom)
 }
 
+/// An expression of the geometry over the coordinates `names`, refused if it has a kink at
+/// q = 0: the model needs its first and second derivatives there (Table 1's g̃_{,rs} and
+/// β̃_{,rs}).
+fn smooth_expr(
+    ctx: &Ctx<'_>,
+    raw: &crate::input::RawExpr,
+    names: &[String],
+    field: &str,
+) -> Result<Expr> {
+    let e = ctx.expr(raw, names, field)?;
+    crate::model::finite::check_kinks(ctx, field, &e, names, names.len(), 2, "q = 0")?;
+    Ok(e)
+}
+
 /// β^R(q): fixed, a sequence of body-fixed rotations, or a matrix of expressions.
 fn orientation(ctx: &Ctx<'_>, b: &RawBody, f: &str, names: &[String]) -> Result<Orientation> {
     Ok(match (&b.rotations, &b.orientation_matrix) {
@@ -101,7 +115,7 @@ fn orientation(ctx: &Ctx<'_>, b: &RawBody, f: &str, names: &[String]) -> Result<
                 if !(1..=3).contains(&rot.axis) {
                     return Err(ctx.err(format!("{at}.axis"), Reason::NotAnAxis { axis: rot.axis }));
                 }
-                let angle = ctx.expr(&rot.angle, names, &format!("{at}.angle"))?;
+                let angle = smooth_expr(ctx, &rot.angle, names, &format!("{at}.angle"))?;
                 out.push((rot.axis as usize - 1, angle));
             }
             Orientation::Rotations(out)
@@ -113,7 +127,7 @@ fn orientation(ctx: &Ctx<'_>, b: &RawBody, f: &str, names: &[String]) -> Result<
             let mut rows: Vec<[Expr; 3]> = Vec::with_capacity(3);
             for (i, row) in m.iter().enumerate() {
                 let at = index(&format!("{f}.orientation_matrix"), i);
-                let e = |j: usize| ctx.expr(&row[j], names, &index(&at, j));
+                let e = |j: usize| smooth_expr(ctx, &row[j], names, &index(&at, j));
                 rows.push([e(0)?, e(1)?, e(2)?]);
             }
             let arr: [[Expr; 3]; 3] = [rows[0].clone(), rows[1].clone(), rows[2].clone()];
