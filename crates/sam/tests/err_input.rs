@@ -638,3 +638,48 @@ fn err_kinks_that_keep_the_derivatives_sam_needs_are_accepted() {
         panic!("refused: {e}");
     }
 }
+
+#[test]
+fn err_coordinate_that_moves_mass_only_at_second_order_is_named_as_such() {
+    let two = F.replace(
+        "[[bodies]]\nname = \"W\"",
+        "[[coordinates]]\nname = \"y\"\n\n[[bodies]]\nname = \"W\"",
+    );
+    // P depends on y, at second order only: M̃_yy = 0 (it was told "no body's position or
+    // orientation depends on it").
+    let text = two.replace(
+        "position = [\"x\", \"a\", 0]",
+        "position = [\"x + y^2\", \"a\", 0]",
+    );
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[2] (y)");
+    assert!(
+        matches!(&reason, Reason::NoFirstOrderMass { name, body, second_order: true, .. }
+            if name == "y" && body == "bodies[2] (P)"),
+        "{reason:?}"
+    );
+    let msg = message(&text);
+    assert!(
+        msg.contains("bodies[2] (P) depends on it only at second order (its first derivatives at q = 0 vanish), so the linear model gives it no mass"),
+        "{msg}"
+    );
+    assert!(!msg.contains("no body's position"), "{msg}");
+    // P (a particle) turned by y: it depends on y at first order, but carries no inertia.
+    let text = two.replace(
+        "position = [\"x\", \"a\", 0]",
+        "position = [\"x\", \"a\", 0]\nrotations = [{ axis = 3, angle = \"y\" }]",
+    );
+    let (field, reason) = input_error(&text);
+    assert_eq!(field, "coordinates[2] (y)");
+    assert!(
+        matches!(
+            &reason,
+            Reason::NoFirstOrderMass {
+                second_order: false,
+                ..
+            }
+        ),
+        "{reason:?}"
+    );
+    assert!(message(&text).contains("bodies[2] (P) depends on it, but carries no mass or inertia"));
+}

@@ -366,6 +366,20 @@ pub enum Reason {
         /// M̃_rr.
         m_rr: f64,
     },
+    /// A coordinate that a body's geometry depends on, but that moves no mass at q = 0 to
+    /// first order (M̃_rr = 0).
+    NoFirstOrderMass {
+        /// The coordinate.
+        name: String,
+        /// M̃_rr.
+        m_rr: f64,
+        /// The first body that depends on it, e.g. `bodies[2] (P)`.
+        body: String,
+        /// Whether the body depends on it only at second order (its first derivatives at
+        /// q = 0 vanish); otherwise it does at first order but carries no mass or inertia
+        /// along it.
+        second_order: bool,
+    },
     /// A coordinate of the file that no body's geometry mentions: it moves no mass, seen
     /// by name lookup alone, before any mass property is formed.
     MentionedNowhere {
@@ -522,6 +536,27 @@ impl fmt::Display for Reason {
                 f,
                 "U (the paper's (49)) is not positive definite: `{name}` moves no mass \
                  (M̃_rr = {m_rr:.3e}): no body's position or orientation depends on it"
+            ),
+            NoFirstOrderMass {
+                name,
+                m_rr,
+                body,
+                second_order: true,
+            } => write!(
+                f,
+                "U (the paper's (49)) is not positive definite: `{name}` moves no mass at \
+                 q = 0 (M̃_rr = {m_rr:.3e}): {body} depends on it only at second order (its \
+                 first derivatives at q = 0 vanish), so the linear model gives it no mass; \
+                 redefine the coordinate so that it moves something to first order"
+            ),
+            NoFirstOrderMass {
+                name, m_rr, body, ..
+            } => write!(
+                f,
+                "U (the paper's (49)) is not positive definite: `{name}` moves no mass at \
+                 q = 0 (M̃_rr = {m_rr:.3e}): {body} depends on it, but carries no mass or \
+                 inertia along it (a particle turned by it, or a body turned about an axis of no \
+                 moment)"
             ),
             MentionedNowhere { name } => write!(
                 f,

@@ -7,7 +7,7 @@ use super::{axes, jets_at_rest, Body};
 use crate::appendage::Appendage;
 use crate::error::{MasslessCombination, Reason, Result};
 use crate::forces::{ForceTildes, Forces};
-use crate::jet::Mat3;
+use crate::jet::{Mat3, Vec3};
 use crate::mass::{MassProperties, Needs};
 use nalgebra::{DMatrix, SymmetricEigen};
 use std::fmt;
@@ -231,7 +231,8 @@ pub(super) fn derive(
         return Err(ctx.err("forces.v_rs", Reason::HessianNotSymmetric));
     }
     if n > 0 {
-        check_u(ctx, &tilde.u, &tilde.mass.m, names)?;
+        let at_fault = |r: usize| dependence(bodies, origins, rotation.as_ref(), n, r);
+        check_u(ctx, &tilde.u, &tilde.mass.m, names, at_fault)?;
     }
     Ok((rotation, tilde))
 }
@@ -414,6 +415,37 @@ fn dominant_body(
     (field, origin.item.clone(), share)
 }
 
+/// The first body whose geometry at q = 0 depends on coordinate `r` and whether only at
+/// second order: (its item, true) if its first derivatives in q_r vanish but a second
+/// derivative does not, (its item, false) if a first derivative does not vanish (the body
+/// then moves no mass with it: a particle turned by q_r); None if none depends on q_r.
+fn dependence(
+    bodies: &[Body],
+    origins: &[Origin],
+    rotation: Option<&Mat3>,
+    n: usize,
+    r: usize,
+) -> Option<(String, bool)> {
+    let jets = jets_at_rest(bodies, rotation, n);
+    let mut second = None;
+    for ((_, _, jet), origin) in jets.iter().zip(origins) {
+        let Some(a) = jet.deps.iter().position(|&d| d == r) else {
+            continue;
+        };
+        let nonzero3 = |v: &Vec3| v.iter().any(|x| *x != 0.0);
+        let nonzero33 = |m: &Mat3| m.iter().any(|x| *x != 0.0);
+        if nonzero3(&jet.g_r[a]) || nonzero33(&jet.beta_r[a]) {
+            return Some((origin.item.clone(), false));
+        }
+        let bends =
+            (0..jet.deps.len()).any(|b| nonzero3(&jet.g_rs[a][b]) || nonzero33(&jet.beta_rs[a][b]));
+        if bends && second.is_none() {
+            second = Some((origin.item.clone(), true));
+        }
+    }
+    second
+}
+
 /// Smallest eigenvalue of U, relative to the coordinates' own masses, below which U counts
 /// as singular (a coordinate, or a combination of them, moves no independent mass).
 pub const U_RELATIVE_TOLERANCE: f64 = 1e-9;
@@ -427,16 +459,29 @@ pub const U_RELATIVE_TOLERANCE: f64 = 1e-9;
 /// when every eigenvalue exceeds τ (Sylvester's law of inertia): O(n³/3), no
 /// eigendecomposition. Only when it fails are the eigenvalues formed, to name the
 /// combination.
-fn check_u(ctx: &Ctx<'_>, u: &DMatrix<f64>, m: &DMatrix<f64>, names: &[String]) -> Result<()> {
+///
+/// A coordinate with M̃_rr = 0 is named with what `dependence` finds of the bodies'
+/// dependence on it.
+fn check_u(
+    ctx: &Ctx<'_>,
+    u: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+    names: &[String],
+    dependence: impl Fn(usize) -> Option<(String, bool)>,
+) -> Result<()> {
     let n = names.len();
     if let Some(r) = (0..n).find(|&r| !(m[(r, r)] > 0.0 && m[(r, r)].is_finite())) {
-        return Err(ctx.err(
-            item("coordinates", r, &names[r]),
-            Reason::MovesNoMass {
-                name: names[r].clone(),
-                m_rr: m[(r, r)],
+        let (name, m_rr) = (names[r].clone(), m[(r, r)]);
+        let reason = match dependence(r) {
+            Some((body, second_order)) if m_rr == 0.0 => Reason::NoFirstOrderMass {
+                name,
+                m_rr,
+                body,
+                second_order,
             },
-        ));
+            _ => Reason::MovesNoMass { name, m_rr },
+        };
+        return Err(ctx.err(item("coordinates", r, &names[r]), reason));
     }
     let d = DMatrix::from_fn(
         n,
