@@ -10,8 +10,9 @@ use sam::engine::Engine;
 use sam::exact::ExactModel;
 use sam::integrate::Control;
 use sam::linear::LinearModel;
+use sam::model::Models;
 use sam::model::System;
-use sam::overrides::load;
+use sam::overrides::load_for;
 use sam::target::check_file;
 use sam::units::coordinate_units as units;
 use sam::work::Estimate;
@@ -46,7 +47,12 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         "the run was being set up; nothing was computed and {} was not written",
         out.display()
     ))?;
-    let system = load(&args.file, &args.overrides.settings())?;
+    // The exact model alone has no reach in q(0) (the linear model's limit, docs/input.md).
+    let models = match args.model {
+        Model::Linear => Models::Both,
+        Model::Exact => Models::ExactOnly,
+    };
+    let system = load_for(&args.file, &args.overrides.settings(), models)?;
     check_file("-o", &out, &[&args.file])?;
     crate::check_plot(args.plot.as_deref(), &[&args.file], &[("-o", &out)])?;
     // Built before echoing, so that a constants file asked for the exact model fails first.

@@ -283,6 +283,7 @@ fn err_control_characters_of_the_input_are_shown_escaped() {
 }
 
 #[test]
+<<<<<<< HEAD
 fn val_quiet_is_taken_by_plot_and_stability_too() {
     // Reviewer's R28: `sam plot -q` and `sam stability -q` were refused ("unexpected
     // argument '-q'") while run, compare, report, sweep and check take it. Quiet, plot prints
@@ -326,5 +327,52 @@ fn val_quiet_is_taken_by_plot_and_stability_too() {
         text(&out.stderr).starts_with("error: missing.toml"),
         "{}",
         text(&out.stderr)
+    );
+}
+
+#[test]
+fn err_q0_beyond_the_linear_model_is_refused_for_it_but_runs_in_the_exact_model() {
+    // The reach of q(0) is the linear model's (docs/input.md, "Limits"): `sam run --model
+    // exact` was refused with it too. x(0) = 30 m on the paper's damper now runs there
+    // (the exact inertia stays positive definite), while check, a linear run and compare
+    // still refuse it, pointing to the exact model.
+    let dir = tempfile::tempdir().unwrap();
+    let toml = sam::problems::NUTATION_DAMPER.replace("initial = 0.0", "initial = 30.0");
+    std::fs::write(dir.path().join("x30.toml"), toml).unwrap();
+    for args in [
+        vec!["check", "x30.toml"],
+        vec!["run", "x30.toml", "-o", "l.csv"],
+        vec!["compare", "x30.toml", "-o", "c.csv"],
+    ] {
+        let err = text(&sam_fails(&args, dir.path()).stderr);
+        assert!(
+            err.contains("x(0) = 30 is beyond the linear model"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            err.contains("`sam run --model exact` runs it"),
+            "{args:?}: {err}"
+        );
+    }
+    let out = sam(
+        &[
+            "run", "x30.toml", "--model", "exact", "--t-end", "20", "-o", "e.csv",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let table = std::fs::read_to_string(dir.path().join("e.csv")).unwrap();
+    assert_eq!(table.lines().count(), 1 + 21, "header and rows t = 0..20 s");
+    // Still refused when the exact mass properties at q(0) overflow, naming the field.
+    let toml = sam::problems::NUTATION_DAMPER.replace("initial = 0.0", "initial = 1e200");
+    std::fs::write(dir.path().join("huge.toml"), toml).unwrap();
+    let args = ["run", "huge.toml", "--model", "exact", "-o", "h.csv"];
+    let err = text(&sam_fails(&args, dir.path()).stderr);
+    assert!(
+        err.starts_with(
+            "error: huge.toml: field `coordinates[1] (x).initial`: q(0) = 1e200 is too large \
+             to compute with: the inertia of S at q(0) overflows"
+        ),
+        "{err}"
     );
 }

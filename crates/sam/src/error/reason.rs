@@ -773,7 +773,8 @@ impl fmt::Display for Reason {
                 }
                 write!(
                     f,
-                    "; the model holds while |A_r q_r| ≪ |Ĩ| (docs/input.md, \"Limits\")"
+                    "; the model holds while |A_r q_r| ≪ |Ĩ| (docs/input.md, \"Limits\"). The \
+                     exact model has no such limit: `sam run --model exact` runs it"
                 )
             }
             InitialOverflow { value, quantity } => write!(

@@ -17,6 +17,7 @@ use super::fields::{item, Ctx};
 use super::tilde::Tilde;
 use crate::error::{Reason, Result};
 use crate::jet::{Mat3, Vec3};
+use crate::mass::MassProperties;
 use nalgebra::SymmetricEigen;
 
 /// The initial values and where the file gave them.
@@ -48,8 +49,32 @@ impl Initial<'_> {
     }
 }
 
-/// Checks q(0) against the linear model's reach, then ω(0) and q̇(0) for overflow.
-pub(super) fn check_initial(ctx: &Ctx<'_>, tilde: &Tilde, init: &Initial<'_>) -> Result<()> {
+/// Checks q(0) against the linear model's reach, then ω(0) and q̇(0) for overflow. For the
+/// exact model alone (`at_q0`: its mass properties at q(0)) there is no reach: the mass
+/// properties at q(0) must be numbers, and the overflow test uses them.
+pub(super) fn check_initial(
+    ctx: &Ctx<'_>,
+    tilde: &Tilde,
+    at_q0: Option<&MassProperties>,
+    init: &Initial<'_>,
+) -> Result<()> {
+    if let Some(p) = at_q0 {
+        let finite = p.inertia.iter().all(|x| x.is_finite())
+            && p.h.iter().flat_map(|h| h.iter()).all(|x| x.is_finite())
+            && p.m.iter().all(|x| x.is_finite());
+        let q = init.q0;
+        let largest = (0..q.len()).max_by(|&a, &b| q[a].abs().total_cmp(&q[b].abs()));
+        if let (false, Some(r)) = (finite, largest) {
+            return Err(ctx.err(
+                init.field(r, false),
+                Reason::InitialOverflow {
+                    value: format!("q(0) = {}", crate::units::written(q[r])),
+                    quantity: "the inertia of S at q(0)",
+                },
+            ));
+        }
+        return check_overflow(ctx, p, &p.inertia, init);
+    }
     let m = &tilde.mass;
     // Ĩ is diagonal (principal axes) and positive: S = Ĩ^(-1/2).
     let s = Mat3::from_diagonal(&m.inertia.diagonal().map(|x| 1.0 / x.sqrt()));
@@ -91,11 +116,16 @@ pub(super) fn check_initial(ctx: &Ctx<'_>, tilde: &Tilde, init: &Initial<'_>) ->
             ));
         }
     }
-    check_overflow(ctx, tilde, &(m.inertia + a), init)
+    check_overflow(ctx, m, &(m.inertia + a), init)
 }
 
 /// ω(0) and q̇(0) must give |ω|², twice the kinetic energy and |H|² that are numbers.
-fn check_overflow(ctx: &Ctx<'_>, tilde: &Tilde, inertia: &Mat3, init: &Initial<'_>) -> Result<()> {
+fn check_overflow(
+    ctx: &Ctx<'_>,
+    m: &MassProperties,
+    inertia: &Mat3,
+    init: &Initial<'_>,
+) -> Result<()> {
     let w = init.omega_rad_s;
     let f = init.omega_file_rad_s;
     let omega_text = || {
@@ -125,7 +155,6 @@ fn check_overflow(ctx: &Ctx<'_>, tilde: &Tilde, inertia: &Mat3, init: &Initial<'
     if !spin_h.norm_squared().is_finite() {
         return refuse_omega("|H(0)|² = |Ĩ ω(0)|², the angular momentum squared");
     }
-    let m = &tilde.mass;
     let qd = init.q0_dot;
     let Some(r) = (0..qd.len()).max_by(|&a, &b| qd[a].abs().total_cmp(&qd[b].abs())) else {
         return Ok(());
@@ -202,6 +231,43 @@ mod tests {
             } => assert!(value == 30.0 && ratio > 1.0 && l < 0.0, "{ratio} {l}"),
             r => panic!("{r:?}"),
         }
+    }
+
+    #[test]
+    fn err_q0_beyond_the_linear_model_is_accepted_for_the_exact_model_alone() {
+        use crate::model::Models;
+        let exact = |x0: &str| {
+            System::from_toml_str_for(
+                &NUTATION_DAMPER.replace("initial = 0.0", &format!("initial = {x0}")),
+                "e.toml",
+                Models::ExactOnly,
+            )
+        };
+        // Beyond the linear model's reach, and far beyond: the exact inertia at q(0) is
+        // positive definite whatever x(0).
+        for x0 in ["30.0", "1e5", "-1e10"] {
+            assert!(exact(x0).is_ok(), "{x0}");
+        }
+        let text = |e: SamError| e.to_string();
+        let both = damper("initial = 0.0", "initial = 30.0").map_err(text);
+        assert!(both
+            .unwrap_err()
+            .contains("`sam run --model exact` runs it"));
+        // An overflow of the exact mass properties at q(0) is still refused, by its field.
+        let (field, reason) = refusal(exact("1e200"));
+        assert_eq!(field, "coordinates[1] (x).initial");
+        assert!(
+            reason
+                .to_string()
+                .contains("the inertia of S at q(0) overflows"),
+            "{reason}"
+        );
+        // q̇(0) is still checked for overflow (with the mass properties at q(0)).
+        let s = NUTATION_DAMPER
+            .replace("initial = 0.0", "initial = 1e5")
+            .replace("initial_rate = 0.0", "initial_rate = 1e154");
+        let (field, _) = refusal(System::from_toml_str_for(&s, "e.toml", Models::ExactOnly));
+        assert_eq!(field, "coordinates[1] (x).initial_rate");
     }
 
     #[test]

@@ -84,23 +84,51 @@ pub struct System {
     appendages: Vec<Appendage>,
 }
 
+/// The models a system is loaded for. Only the linear model has a reach in q(0)
+/// (docs/input.md, "Limits"): a system loaded for the exact model alone is not refused for
+/// a q(0) beyond it, and its initial values are checked against the exact mass
+/// properties at q(0) instead.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Models {
+    /// Both models (`sam check`, `compare`, `report`, a linear run, …).
+    #[default]
+    Both,
+    /// The exact model only (`sam run --model exact`).
+    ExactOnly,
+}
+
 impl System {
     /// Reads and checks a system file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<System> {
+        System::from_file_for(path, Models::Both)
+    }
+
+    /// Reads and checks a system file for `models`.
+    pub fn from_file_for(path: impl AsRef<Path>, models: Models) -> Result<System> {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text = crate::input::read::read_text(path, &file)?;
-        System::from_toml_str(&text, &file)
+        System::from_toml_str_for(&text, &file, models)
     }
 
     /// Checks a system given as TOML text; `file` names it in messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<System> {
+        System::from_toml_str_for(text, file, Models::Both)
+    }
+
+    /// Checks a system given as TOML text for `models`.
+    pub fn from_toml_str_for(text: &str, file: &str, models: Models) -> Result<System> {
         let raw = RawSystem::from_toml(text, file)?;
-        System::from_raw(&raw, file)
+        System::from_raw_for(&raw, file, models)
     }
 
     /// Checks raw input.
     pub fn from_raw(raw: &RawSystem, file: &str) -> Result<System> {
+        System::from_raw_for(raw, file, Models::Both)
+    }
+
+    /// Checks raw input for `models`.
+    pub fn from_raw_for(raw: &RawSystem, file: &str, models: Models) -> Result<System> {
         // The size first, by counting (docs/input.md, "Limits").
         limits::check_file_coordinates(raw, file)?;
         let params = parameters::resolve_parameters(raw, file)?;
@@ -223,9 +251,18 @@ impl System {
         )?;
         // ω(0) was given in the file's axes.
         let omega0_rad_s = b_rotation.map_or(omega0, |r| r.transpose() * omega0);
+        // The exact model starts from the mass properties at q(0) itself.
+        let at_q0 = (models == Models::ExactOnly).then(|| {
+            let needs = Needs {
+                inertia_rs: false,
+                m_s: false,
+            };
+            MassProperties::from_jets(n, &body_jets(&bodies, b_rotation.as_ref(), &q0), needs)
+        });
         initial::check_initial(
             &ctx,
             &tilde,
+            at_q0.as_ref(),
             &initial::Initial {
                 names: &names,
                 own: raw.coordinates.len(),

@@ -34,7 +34,7 @@
 use crate::input::{RawExpr, RawSystem};
 
 mod settings;
-pub use settings::{load, option, SettingsOverrideError, SettingsOverrides};
+pub use settings::{load, load_for, option, SettingsOverrideError, SettingsOverrides};
 
 /// What an override sets, resolved against one raw system.
 #[derive(Debug, Clone, PartialEq, Eq)]

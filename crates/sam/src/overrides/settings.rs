@@ -74,8 +74,18 @@ impl SettingsOverrides {
 
 /// Reads and checks `file`, then applies `overrides`.
 pub fn load(file: &Path, overrides: &SettingsOverrides) -> crate::Result<System> {
+    load_for(file, overrides, crate::model::Models::Both)
+}
+
+/// [`load`] for `models` (`sam run --model exact`: the exact model only, which has no
+/// reach in q(0); [`crate::model::Models`]).
+pub fn load_for(
+    file: &Path,
+    overrides: &SettingsOverrides,
+    models: crate::model::Models,
+) -> crate::Result<System> {
     overrides
-        .apply(System::from_file(file)?)
+        .apply(System::from_file_for(file, models)?)
         .map_err(|e| crate::SamError::Settings(Box::new(e)))
 }
 
