@@ -292,6 +292,22 @@ pub enum Reason {
         /// The smallest eigenvalue of Ĩ + A_r q_r(0), kg m² (NaN if it overflows).
         smallest_kgm2: f64,
     },
+    /// q̇_r(0) drives q_r, within the oscillation its spring makes of it, beyond the model's
+    /// reach: the linear model's (as for q(0)), or, for the exact model, where the inertia
+    /// of S outgrows Ĩ by more than double precision resolves.
+    RateBeyondReach {
+        /// The coordinate q_r.
+        name: Box<str>,
+        /// q̇_r(0) as written.
+        value: f64,
+        /// The amplitude |q̇_r(0)|·√(M̃_rr/Ṽ_rr).
+        excursion: f64,
+        /// Linear: the largest |eigenvalue| of Ĩ^(-1/2) A_r q_r Ĩ^(-1/2) there; exact: the
+        /// inertia there over Ĩ (∞ if it overflows).
+        ratio: f64,
+        /// Whether the exact model's limit was the one crossed.
+        exact: bool,
+    },
     /// An initial value makes ω(0)², H(0)² or the kinetic energy overflow.
     InitialOverflow {
         /// The value, e.g. "ω(0) = [1e200, 0.1, 0] rad/s".
@@ -776,6 +792,44 @@ impl fmt::Display for Reason {
                     "; the model holds while |A_r q_r| ≪ |Ĩ| (docs/input.md, \"Limits\"). The \
                      exact model has no such limit: `sam run --model exact` runs it"
                 )
+            }
+            RateBeyondReach {
+                name,
+                value,
+                excursion,
+                ratio,
+                exact,
+            } => {
+                write!(
+                    f,
+                    "{name}_dot(0) = {} drives {name} about {} from {name}(0) (the amplitude \
+                     |q̇(0)|·√(M̃_rr/Ṽ_rr) of its spring's oscillation), ",
+                    crate::units::written(*value),
+                    num(*excursion, 3)
+                )?;
+                match (exact, ratio.is_finite()) {
+                    (false, true) => write!(
+                        f,
+                        "where A_r q_r is {} times Ĩ: beyond the linear model, which holds \
+                         while |A_r q_r| ≪ |Ĩ| (docs/input.md, \"Limits\")",
+                        num(*ratio, 3)
+                    ),
+                    (false, false) => write!(
+                        f,
+                        "where A_r q_r overflows: beyond the linear model (docs/input.md, \
+                         \"Limits\")"
+                    ),
+                    (true, true) => write!(
+                        f,
+                        "where the inertia of S is {} times Ĩ: beyond what double precision \
+                         resolves of the spin (docs/input.md, \"Limits\")",
+                        num(*ratio, 3)
+                    ),
+                    (true, false) => write!(
+                        f,
+                        "where the inertia of S overflows (docs/input.md, \"Limits\")"
+                    ),
+                }
             }
             InitialOverflow { value, quantity } => write!(
                 f,

@@ -34,6 +34,8 @@ pub(super) struct Initial<'a> {
     pub omega_rad_s: Vec3,
     /// ω(0) as the file gave it.
     pub omega_file_rad_s: Vec3,
+    /// The inertia of S for S* at a configuration q (the exact model's).
+    pub inertia_at: &'a dyn Fn(&[f64]) -> Mat3,
 }
 
 impl Initial<'_> {
@@ -73,7 +75,13 @@ pub(super) fn check_initial(
                 },
             ));
         }
-        return check_overflow(ctx, p, &p.inertia, init);
+        check_overflow(ctx, p, &p.inertia, init)?;
+        let size = tilde.mass.inertia.diagonal().max();
+        let growth = |q: &[f64]| {
+            let i = (init.inertia_at)(q);
+            i.iter().all(|x| x.is_finite()).then(|| i.amax() / size)
+        };
+        return check_rates(ctx, tilde, Some(&growth), init);
     }
     let m = &tilde.mass;
     // Ĩ is diagonal (principal axes) and positive: S = Ĩ^(-1/2).
@@ -116,7 +124,72 @@ pub(super) fn check_initial(
             ));
         }
     }
-    check_overflow(ctx, m, &(m.inertia + a), init)
+    check_overflow(ctx, m, &(m.inertia + a), init)?;
+    check_rates(ctx, tilde, None, init)
+}
+
+/// Largest |eigenvalue| of Ĩ^(-1/2) (A_r q_r) Ĩ^(-1/2) at `q` (∞ if it overflows).
+fn reach(m: &MassProperties, q: &[f64]) -> f64 {
+    let s = Mat3::from_diagonal(&m.inertia.diagonal().map(|x| 1.0 / x.sqrt()));
+    let mut a = Mat3::zeros();
+    for (r, &x) in q.iter().enumerate() {
+        if x != 0.0 {
+            a += m.inertia_r[r] * x;
+        }
+    }
+    let scaled = s * a * s;
+    if scaled.iter().all(|x| x.is_finite()) {
+        SymmetricEigen::new(scaled).eigenvalues.amax()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// How far q̇_r(0) alone drives q_r from q_r(0): the amplitude |q̇_r(0)|·√(M̃_rr/Ṽ_rr) of the
+/// oscillation its spring makes of it (energy: ½ M̃_rr q̇² = ½ Ṽ_rr a²); None without a
+/// spring (Ṽ_rr ≤ 0) or a rate.
+fn excursion(tilde: &Tilde, r: usize, rate: f64) -> Option<f64> {
+    let k = tilde.forces.v_rs[(r, r)];
+    let m = tilde.mass.m[(r, r)];
+    (rate != 0.0 && k > 0.0 && m > 0.0).then(|| rate.abs() * (m / k).sqrt())
+}
+
+/// q̇(0) must keep the motion where the model can follow it: for the linear model (`exact`
+/// None) within its reach at q(0) ± the excursion of each rate; for the exact model (its
+/// mass properties at q: `exact`) where the inertia of S stays within double precision's
+/// resolution of Ĩ (beyond 2^52 times Ĩ the rigid spin is lost in round-off) and finite.
+fn check_rates(
+    ctx: &Ctx<'_>,
+    tilde: &Tilde,
+    exact: Option<&dyn Fn(&[f64]) -> Option<f64>>,
+    init: &Initial<'_>,
+) -> Result<()> {
+    for (r, &rate) in init.q0_dot.iter().enumerate() {
+        let Some(a) = excursion(tilde, r, rate) else {
+            continue;
+        };
+        for sign in [1.0, -1.0] {
+            let mut q = init.q0.to_vec();
+            q[r] += sign * a;
+            let (ratio, limit) = match exact {
+                None => (reach(&tilde.mass, &q), 1.0),
+                Some(growth) => (growth(&q).unwrap_or(f64::INFINITY), 1.0 / f64::EPSILON),
+            };
+            if ratio >= limit || ratio.is_nan() {
+                return Err(ctx.err(
+                    init.field(r, true),
+                    Reason::RateBeyondReach {
+                        name: init.names[r].as_str().into(),
+                        value: rate,
+                        excursion: a,
+                        ratio,
+                        exact: exact.is_some(),
+                    },
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// ω(0) and q̇(0) must give |ω|², twice the kinetic energy and |H|² that are numbers.
@@ -268,6 +341,38 @@ mod tests {
             .replace("initial_rate = 0.0", "initial_rate = 1e154");
         let (field, _) = refusal(System::from_toml_str_for(&s, "e.toml", Models::ExactOnly));
         assert_eq!(field, "coordinates[1] (x).initial_rate");
+    }
+
+    #[test]
+    fn err_rate_that_drives_q_beyond_the_model_refused_before_work() {
+        use crate::model::Models;
+        // x_dot(0) = 1e150 m/s was accepted (|H|² and the energy are numbers) and the run
+        // then stopped at t = 0 with "the step size fell below round-off".
+        let text =
+            |v: &str| NUTATION_DAMPER.replace("initial_rate = 0.0", &format!("initial_rate = {v}"));
+        let (field, reason) = refusal(System::from_toml_str(&text("1e150"), "d.toml"));
+        assert_eq!(field, "coordinates[1] (x).initial_rate");
+        let msg = reason.to_string();
+        assert!(
+            msg.starts_with("x_dot(0) = 1e150 drives x about 9.95e149 from x(0)"),
+            "{msg}"
+        );
+        assert!(msg.contains("beyond the linear model"), "{msg}");
+        let (field, reason) = refusal(System::from_toml_str_for(
+            &text("1e150"),
+            "d.toml",
+            Models::ExactOnly,
+        ));
+        assert_eq!(field, "coordinates[1] (x).initial_rate");
+        assert!(
+            matches!(reason, Reason::RateBeyondReach { exact: true, ratio, .. } if ratio > 1e290),
+            "{reason:?}"
+        );
+        // The linear model's reach is about 27 m of x: 30 m/s (amplitude 29.9 m) is
+        // beyond it, 10 m/s is not; the exact model takes 1e5 m/s.
+        assert!(System::from_toml_str(&text("30"), "d.toml").is_err());
+        assert!(System::from_toml_str(&text("10"), "d.toml").is_ok());
+        assert!(System::from_toml_str_for(&text("1e5"), "d.toml", Models::ExactOnly).is_ok());
     }
 
     #[test]

@@ -270,6 +270,14 @@ impl System {
                 q0_dot: &q0_dot,
                 omega_rad_s: omega0_rad_s,
                 omega_file_rad_s: omega0,
+                inertia_at: &|q: &[f64]| {
+                    let needs = Needs {
+                        inertia_rs: false,
+                        m_s: false,
+                    };
+                    let jets = body_jets(&bodies, b_rotation.as_ref(), q);
+                    MassProperties::from_jets(n, &jets, needs).inertia
+                },
             },
         )?;
         Ok(System {
