@@ -283,7 +283,6 @@ fn err_control_characters_of_the_input_are_shown_escaped() {
 }
 
 #[test]
-<<<<<<< HEAD
 fn val_quiet_is_taken_by_plot_and_stability_too() {
     // Reviewer's R28: `sam plot -q` and `sam stability -q` were refused ("unexpected
     // argument '-q'") while run, compare, report, sweep and check take it. Quiet, plot prints
