@@ -450,3 +450,46 @@ fn regress_check_of_the_large_boom_is_quick_and_tells_what_each_model_can_do() {
         "{out}"
     );
 }
+
+#[test]
+fn val_a_system_at_rest_says_alpha_is_undefined_and_a_tiny_spin_keeps_its_angle() {
+    // Reviewer's S9: with ω(0) = 0 (H = 0: α, the angle between b1 and H, has no direction)
+    // the summary said "alpha 0 deg ... max alpha 0 deg" and "stability forces 0 times as
+    // many"; with ω(0) = [1e-200, 1e-200, 0] rad/s the sum of squares underflowed, so |H| was
+    // written as 0 and α as 0 instead of the angle of H.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let paper = std::fs::read_to_string(example("nutation_damper.toml")).unwrap();
+    let at = |omega: &str| paper.replace("omega = [1.0, 0.1, 0.0]", omega);
+    std::fs::write(d.join("rest.toml"), at("omega = [0.0, 0.0, 0.0]")).unwrap();
+    std::fs::write(d.join("tiny.toml"), at("omega = [1e-200, 1e-200, 0.0]")).unwrap();
+    std::fs::write(d.join("one.toml"), at("omega = [1.0, 1.0, 0.0]")).unwrap();
+
+    let rest = sam_ok(&["run", "rest.toml", "--t-end", "5", "-o", "r.csv"], d);
+    assert!(
+        rest.contains("alpha            undefined: H_lin(0) = 0 (nothing turns;"),
+        "{rest}"
+    );
+    assert!(!rest.contains("max alpha"), "{rest}");
+    assert!(!rest.contains("0 times as many"), "{rest}");
+    let words = rest.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(words.contains("the motion stays at rest"), "{rest}");
+    fits_80_columns(&rest);
+
+    // The tiny spin's α and |H| are the scaled ones of ω(0) = [1, 1, 0] rad/s.
+    sam_ok(
+        &["run", "tiny.toml", "--t-end", "1", "-o", "t.csv", "-q"],
+        d,
+    );
+    sam_ok(&["run", "one.toml", "--t-end", "1", "-o", "o.csv", "-q"], d);
+    let (_, tiny) = read_table(&d.join("t.csv"));
+    let (_, one) = read_table(&d.join("o.csv"));
+    assert!(tiny[0][1] > 1.0, "alpha at t = 0: {}", tiny[0][1]);
+    assert!(
+        (tiny[0][1] - one[0][1]).abs() < 1e-9,
+        "{} {}",
+        tiny[0][1],
+        one[0][1]
+    );
+    assert!((tiny[0][2] / 1e-200 - one[0][2]).abs() < 1e-9 * one[0][2]);
+}

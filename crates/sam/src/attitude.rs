@@ -53,21 +53,48 @@ pub fn euler_parameter_rates<T: Real>(e: &[T; 4], w: &Vector3<T>) -> [T; 4] {
     ]
 }
 
-/// Angle between b1 and a vector given by its b-components, degrees.
+/// Angle between b1 and a vector given by its b-components, degrees; 0 for the zero
+/// vector, which has no direction (H = 0: nothing turns; the summary says so).
+///
+/// Exact for vectors of any size that double precision holds: `hypot` neither underflows
+/// (|H| ≈ 1e-200 N m s) nor overflows, and atan2 of the transverse and axial parts is
+/// accurate at small and large angles alike.
 pub fn angle_from_b1_deg(v_b: &Vec3) -> f64 {
-    let norm = v_b.norm();
-    if norm == 0.0 {
+    if v_b.iter().all(|x| *x == 0.0) {
         return 0.0;
     }
-    // atan2 of the transverse and axial parts is accurate at small and large angles alike.
-    let transverse = (v_b[1] * v_b[1] + v_b[2] * v_b[2]).sqrt();
-    transverse.atan2(v_b[0]).to_degrees()
+    v_b[1].hypot(v_b[2]).atan2(v_b[0]).to_degrees()
+}
+
+/// |v| without the underflow or overflow of the sum of squares: |H| of a system turning at
+/// 1e-200 rad/s is about 1e-197 N m s, not 0.
+pub fn magnitude(v: &Vec3) -> f64 {
+    let scale = v.amax();
+    if scale == 0.0 || !scale.is_finite() {
+        return v.norm();
+    }
+    scale * (v / scale).norm()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::jet::Mat3;
+
+    #[test]
+    fn val_angle_and_magnitude_of_tiny_and_huge_vectors() {
+        // The sum of squares underflowed: α was 0 and |H| 0 for |H| ≈ 1e-200 N m s.
+        for scale in [1e-200, 1.0, 1e200] {
+            let v = Vec3::new(1.0, 1.0, 0.0) * scale;
+            assert!((angle_from_b1_deg(&v) - 45.0).abs() < 1e-12, "{scale}");
+            assert!(
+                (magnitude(&v) / scale - 2f64.sqrt()).abs() < 1e-15,
+                "{scale}"
+            );
+        }
+        assert_eq!(angle_from_b1_deg(&Vec3::zeros()), 0.0);
+        assert_eq!(magnitude(&Vec3::zeros()), 0.0);
+    }
 
     #[test]
     fn c_is_a_rotation_and_rates_follow_omega() {

@@ -90,7 +90,7 @@ impl Accumulator {
             if row.energy_balance_j.is_some() && row.energy_j.is_some() {
                 s.energy_balance_drift = Some(0.0);
             }
-            s.h_initial_mag = row.h_n.norm();
+            s.h_initial_mag = crate::attitude::magnitude(&row.h_n);
             (row.h_n, s.h_initial_mag, row.energy_balance_j, row.energy_j)
         });
         s.t_end_s = row.t_s;
@@ -189,23 +189,32 @@ impl Summary {
         let deg = |x: f64| with_unit(x, "deg");
         let t = |x: f64| with_unit(x, "s");
         line("model", self.model.to_string());
-        line(
-            "alpha",
-            format!(
-                "{} at t = 0 s, {} at t = {}",
-                deg(self.alpha_initial_deg),
-                deg(self.alpha_final_deg),
-                t(self.t_end_s)
-            ),
-        );
-        line(
-            "max alpha",
-            format!(
-                "{} at t = {}",
-                deg(self.alpha_max_deg),
-                t(self.alpha_max_time_s)
-            ),
-        );
+        if self.h_initial_mag == 0.0 {
+            // Torque-free: H = 0 at t = 0 is H = 0 throughout, and α, the angle between b1
+            // and H, has no direction (the table writes 0).
+            line(
+                "alpha",
+                format!("undefined: {h}(0) = 0 (nothing turns; alpha_deg written as 0)"),
+            );
+        } else {
+            line(
+                "alpha",
+                format!(
+                    "{} at t = 0 s, {} at t = {}",
+                    deg(self.alpha_initial_deg),
+                    deg(self.alpha_final_deg),
+                    t(self.t_end_s)
+                ),
+            );
+            line(
+                "max alpha",
+                format!(
+                    "{} at t = {}",
+                    deg(self.alpha_max_deg),
+                    t(self.alpha_max_time_s)
+                ),
+            );
+        }
         let mut why = Some(", smaller; all in the table");
         for listed in crate::listing::listed(&self.q_max_abs) {
             let r = match listed {

@@ -234,6 +234,15 @@ impl TimeScales {
     /// (following the spin 1.00 rad/s): stability forces 0.0944 times as many (stiff above
     /// 100)".
     pub fn accuracy_text(&self, settings: &Integration) -> String {
+        if self.follow_rate_rad_s() == 0.0 {
+            // At rest: no stiffness ratio to state ("stability forces 0 times as many").
+            return format!(
+                "accuracy at rtol {} asks for steps of about {} s (nothing turns or moves at \
+                 t = 0: the motion stays at rest, and no method takes more than a few steps)",
+                crate::units::num(settings.rtol, 3),
+                sig3(self.explicit_accuracy_step_s(settings)),
+            );
+        }
         format!(
             "accuracy at rtol {} asks for steps of about {} s ({}): stability forces {} times \
              as many (stiff above {})",

@@ -349,7 +349,7 @@ impl Engine for ExactModel {
         Row {
             t_s,
             alpha_deg: angle_from_b1_deg(&eta),
-            h_mag: h_n.norm(),
+            h_mag: crate::attitude::magnitude(&h_n),
             h_n,
             omega: ws.omega,
             eps,

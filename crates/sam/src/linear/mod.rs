@@ -321,7 +321,7 @@ impl Engine for LinearModel {
         Row {
             t_s,
             alpha_deg: angle_from_b1_deg(&h_b),
-            h_mag: h_n.norm(),
+            h_mag: crate::attitude::magnitude(&h_n),
             h_n,
             omega: w,
             eps,
