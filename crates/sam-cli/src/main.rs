@@ -164,15 +164,23 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     );
     println!("{}", sam::summary::method_line(&method));
     if let Some(p) = &args.plot {
-        let fig = sam::plot::compare_figure_of_tables(
-            system.title(),
-            system.date(),
-            [&pair.tables[0], &pair.tables[1]],
-            &pair.table_stats(),
-            c.threshold_deg,
-            &units,
-        )?;
-        sam::plot::write_figure(&fig, p)?;
+        // A signal while the plot is drawn ends sam at once: the tables are kept, whole.
+        let kept = format!(
+            "the tables {} and {} are complete",
+            pair.tables[0].display(),
+            pair.tables[1].display()
+        );
+        signals::plot_at_once(&signals, p, &kept, || {
+            let fig = sam::plot::compare_figure_of_tables(
+                system.title(),
+                system.date(),
+                [&pair.tables[0], &pair.tables[1]],
+                &pair.table_stats(),
+                c.threshold_deg,
+                &units,
+            )?;
+            Ok(sam::plot::render_figure(&fig, p)?)
+        })?;
         println!("plot             {}", p.display());
     }
     println!(

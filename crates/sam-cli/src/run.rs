@@ -1,6 +1,7 @@
 //! `sam run`: the table streamed to `OUT.csv.partial` and renamed when complete, the
 //! summary computed row by row, the plot drawn from the table once it is written, and
-//! SIGINT/SIGTERM stopping the run at a whole row (see [`crate::signals`]).
+//! SIGINT/SIGTERM stopping the run at a whole row, or ending sam at once while the plot is
+//! drawn, the table kept (see [`crate::signals`]).
 
 use crate::args::{Model, RunArgs};
 use crate::signals::{AtOnce, Interrupted, Signals};
@@ -94,38 +95,32 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         .into());
     }
     if let Some(p) = &args.plot {
-        let mut quiet = |_: f64| {};
-        let mut control = Control {
-            max_steps: Estimate::max_steps(force),
-            stop: &stop,
-            progress: &mut quiet,
-        };
-        let rigid = sam::run::rigid_body_alpha(&system, &mut control)?;
-        if let Some((signal, code)) = signals.received() {
-            return Err(Interrupted {
-                code,
-                message: format!(
-                    "interrupted by {signal}: the table {} is complete; the plot was not drawn",
-                    run.table.display()
-                ),
-            }
-            .into());
-        }
-        // Drawn from the table just written, read once (its rows and peaks are known).
-        let stats = sam::plot::TableStats {
-            rows: run.stats.rows,
-            peaks: run.summary.q_max_abs.clone(),
-        };
-        let fig = sam::plot::run_figure_of_table(
-            system.title(),
-            system.date(),
-            &run.table,
-            &stats,
-            &units(&system),
-            model,
-            Some(rigid),
-        )?;
-        sam::plot::write_figure(&fig, p)?;
+        // A signal while the plot is drawn ends sam at once: the table is kept, whole.
+        let kept = format!("the table {} is complete", run.table.display());
+        crate::signals::plot_at_once(&signals, p, &kept, || {
+            let mut quiet = |_: f64| {};
+            let mut control = Control {
+                max_steps: Estimate::max_steps(force),
+                stop: &stop,
+                progress: &mut quiet,
+            };
+            let rigid = sam::run::rigid_body_alpha(&system, &mut control)?;
+            // Drawn from the table just written, read once (its rows and peaks are known).
+            let stats = sam::plot::TableStats {
+                rows: run.stats.rows,
+                peaks: run.summary.q_max_abs.clone(),
+            };
+            let fig = sam::plot::run_figure_of_table(
+                system.title(),
+                system.date(),
+                &run.table,
+                &stats,
+                &units(&system),
+                model,
+                Some(rigid),
+            )?;
+            Ok(sam::plot::render_figure(&fig, p)?)
+        })?;
     }
     print!(
         "{}",

@@ -10,7 +10,8 @@
 //! table, so no row is half written, and says how many of the N points are kept). So do
 //! `run`, `compare` and `report` end at once while they load the file and set up the
 //! engine (seconds on a 1000-coordinate model, before any output exists), until they begin
-//! integrating.
+//! integrating, and `run --plot` and `compare --plot` while they draw the plot from their
+//! finished tables ([`plot_at_once`]: the tables are kept, no plot is written).
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::flag;
@@ -138,4 +139,29 @@ impl AtOnce {
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner) = true;
     }
+}
+
+/// Draws a plot from tables already complete and writes it: a SIGINT or SIGTERM while
+/// `draw` runs (reading the tables back, a rigid-body run, drawing: seconds on a table of
+/// millions of rows, none of it polling a flag) ends sam at once with 130 or 143, saying
+/// `"interrupted by SIGINT: {kept}; the plot was not drawn"`: nothing of the plot exists
+/// yet, not even its `.partial`. One that comes while the drawn bytes are written is let
+/// be, so the plot is written whole. `signals` are the command's flags: a signal that came
+/// before the watcher started, or that stopped `draw`'s rigid-body run before the watcher
+/// ended sam, ends it the same way.
+pub fn plot_at_once(
+    signals: &Signals,
+    plot: &std::path::Path,
+    kept: &str,
+    draw: impl FnOnce() -> anyhow::Result<Vec<u8>>,
+) -> anyhow::Result<()> {
+    let stopped = format!("{kept}; the plot was not drawn");
+    let watcher = AtOnce::install(stopped.clone())?;
+    let check = || signals.check(|signal| format!("interrupted by {signal}: {stopped}"));
+    check()?;
+    let bytes = draw()?;
+    watcher.writing();
+    check()?;
+    sam::output::write_atomic(plot, &bytes)?;
+    Ok(())
 }

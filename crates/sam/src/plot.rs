@@ -402,12 +402,19 @@ pub fn to_svg(fig: &Figure) -> Result<String> {
     draw::svg(fig, FIGURE_SIZE)
 }
 
+/// The figure drawn as the bytes of the file `path` (PNG or SVG, by extension), nothing
+/// written yet: a command can let a signal end it while it draws, and write the bytes
+/// whole once drawn ([`write_figure`] does both).
+pub fn render_figure(fig: &Figure, path: &Path) -> Result<Vec<u8>> {
+    match Format::of(path)? {
+        Format::Svg => Ok(to_svg(fig)?.into_bytes()),
+        Format::Png => draw::png(fig, FIGURE_SIZE, path),
+    }
+}
+
 /// Writes the figure to `path` (PNG or SVG, by extension), atomically.
 pub fn write_figure(fig: &Figure, path: &Path) -> Result<()> {
-    match Format::of(path)? {
-        Format::Svg => write_atomic(path, to_svg(fig)?.as_bytes()),
-        Format::Png => write_atomic(path, &draw::png(fig, FIGURE_SIZE, path)?),
-    }
+    write_atomic(path, &render_figure(fig, path)?)
 }
 
 #[cfg(test)]
