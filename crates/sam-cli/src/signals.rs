@@ -1,6 +1,8 @@
-//! SIGINT and SIGTERM during a run: the handler only sets a flag, which the integrator
-//! polls after every step ([`sam::integrate::Control::stop`]); the run then stops at a
-//! whole row and sam exits with 130 (SIGINT) or 143 (SIGTERM), saying what was kept.
+//! SIGINT, SIGTERM and SIGHUP during a run: the handler only sets a flag, which the
+//! integrator polls after every step ([`sam::integrate::Control::stop`]); the run then
+//! stops at a whole row and sam exits with 130 (SIGINT), 143 (SIGTERM) or 129 (SIGHUP: the
+//! terminal sam ran in was closed, or its ssh connection dropped), saying what was kept.
+//! SIGHUP is taken as SIGTERM is, everywhere below.
 //! `sam run` keeps its partial table `OUT.csv.partial`; `sam compare` and `sam report`
 //! keep both partial tables and write no plot, verdict or page (nothing hidden). A second
 //! signal of the same kind ends the program at once with the same code. `sam stability`
@@ -13,7 +15,7 @@
 //! integrating, and `run --plot` and `compare --plot` while they draw the plot from their
 //! finished tables ([`plot_at_once`]: the tables are kept, no plot is written).
 
-use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 use signal_hook::flag;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -22,38 +24,51 @@ use std::sync::Arc;
 pub struct Signals {
     int: Arc<AtomicBool>,
     term: Arc<AtomicBool>,
+    hup: Arc<AtomicBool>,
 }
 
+/// The signals that stop sam, their names and the exit codes they call for (128 + the
+/// signal's number), in the order [`Signals::received`] reports them.
+const STOPPING: [(i32, &str, u8); 3] = [
+    (SIGINT, "SIGINT", 130),
+    (SIGTERM, "SIGTERM", 143),
+    (SIGHUP, "SIGHUP", 129),
+];
+
 impl Signals {
-    /// Installs the handlers of SIGINT and SIGTERM.
+    /// Installs the handlers of SIGINT, SIGTERM and SIGHUP.
     pub fn install() -> std::io::Result<Signals> {
-        let (int, term) = (
-            Arc::new(AtomicBool::new(false)),
-            Arc::new(AtomicBool::new(false)),
-        );
-        for (signal, seen, code) in [(SIGINT, &int, 130), (SIGTERM, &term, 143)] {
+        let signals = Signals {
+            int: Arc::new(AtomicBool::new(false)),
+            term: Arc::new(AtomicBool::new(false)),
+            hup: Arc::new(AtomicBool::new(false)),
+        };
+        for (seen, (signal, _, code)) in signals.flags().into_iter().zip(STOPPING) {
             // Registered first, so it sees the flag before this signal sets it: a second
             // signal exits at once.
-            flag::register_conditional_shutdown(signal, code, Arc::clone(seen))?;
+            flag::register_conditional_shutdown(signal, i32::from(code), Arc::clone(seen))?;
             flag::register(signal, Arc::clone(seen))?;
         }
-        Ok(Signals { int, term })
+        Ok(signals)
+    }
+
+    /// The flags, in the order of [`STOPPING`].
+    fn flags(&self) -> [&Arc<AtomicBool>; 3] {
+        [&self.int, &self.term, &self.hup]
     }
 
     /// Whether a signal asked the run to stop.
     pub fn stop(&self) -> bool {
-        self.int.load(Ordering::Relaxed) || self.term.load(Ordering::Relaxed)
+        self.received().is_some()
     }
 
     /// The signal received, if any: its name and the exit code it calls for.
     pub fn received(&self) -> Option<(&'static str, u8)> {
-        if self.int.load(Ordering::Relaxed) {
-            Some(("SIGINT", 130))
-        } else if self.term.load(Ordering::Relaxed) {
-            Some(("SIGTERM", 143))
-        } else {
-            None
-        }
+        self.flags()
+            .into_iter()
+            .zip(STOPPING)
+            .find(|(seen, _)| seen.load(Ordering::Relaxed))
+            .map(|(_, (_, name, code))| (name, code))
     }
 }
 
@@ -74,7 +89,7 @@ impl Signals {
 /// A run ended by a signal: `main` exits with `code` after printing the message.
 #[derive(Debug)]
 pub struct Interrupted {
-    /// 130 or 143.
+    /// 130, 143 or 129.
     pub code: u8,
     /// What was kept.
     pub message: String,
@@ -109,15 +124,13 @@ impl AtOnce {
     /// may put in order what was written so far, and say what is kept: it runs on the
     /// watcher thread, and the program ends when it returns).
     pub fn install_with(stopped: impl Fn() -> String + Send + 'static) -> std::io::Result<AtOnce> {
-        let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])?;
+        let mut signals = signal_hook::iterator::Signals::new(STOPPING.map(|s| s.0))?;
         let writing = Arc::new(std::sync::Mutex::new(false));
         let seen = Arc::clone(&writing);
         std::thread::spawn(move || {
             for signal in signals.forever() {
-                let (name, code) = if signal == SIGINT {
-                    ("SIGINT", 130)
-                } else {
-                    ("SIGTERM", 143)
+                let Some(&(_, name, code)) = STOPPING.iter().find(|s| s.0 == signal) else {
+                    continue;
                 };
                 // Held while exiting, so the command cannot begin writing meanwhile.
                 let writing = seen
@@ -125,7 +138,7 @@ impl AtOnce {
                     .unwrap_or_else(std::sync::PoisonError::into_inner);
                 if !*writing {
                     eprintln!("interrupted by {name}: {}", stopped());
-                    std::process::exit(code);
+                    std::process::exit(i32::from(code));
                 }
             }
         });

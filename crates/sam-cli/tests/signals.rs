@@ -246,3 +246,16 @@ fn regress_sigint_stops_report_keeps_partial_tables_exits_130() {
 fn regress_sigterm_stops_report_keeps_partial_tables_exits_143() {
     two_model_run_interrupted("report", libc::SIGTERM, "SIGTERM", 143);
 }
+
+/// Reviewer's S21: SIGHUP (a closed terminal, a dropped ssh connection) killed sam with
+/// the default disposition, leaving the partial table unnamed in any message and torn at
+/// whatever write it reached; it is now taken as SIGTERM is, exiting with 129.
+#[test]
+fn regress_sighup_stops_at_a_whole_row_keeps_the_partial_table_exits_129() {
+    interrupted(libc::SIGHUP, "SIGHUP", 129);
+}
+
+#[test]
+fn regress_sighup_stops_compare_keeps_partial_tables_exits_129() {
+    two_model_run_interrupted("compare", libc::SIGHUP, "SIGHUP", 129);
+}
