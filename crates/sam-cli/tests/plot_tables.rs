@@ -239,3 +239,69 @@ fn err_plot_with_the_system_file_of_another_system_warns() {
     let svg = std::fs::read_to_string(dir.path().join("t.svg")).expect("svg");
     assert!(svg.contains("q_r (m)"), "q_r not in the file's units");
 }
+
+/// The texts of an SVG drawn at the font size (in px) `size`, as plotters writes them (the
+/// size over 1.24, the text on the line after its tag).
+fn svg_texts(svg: &str, size: f64) -> Vec<String> {
+    let tag = format!("font-size=\"{}\"", size / 1.24);
+    let lines: Vec<&str> = svg.lines().collect();
+    lines
+        .windows(2)
+        .filter(|w| w[0].starts_with("<text") && w[0].contains(&tag))
+        .map(|w| w[1].to_string())
+        .collect()
+}
+
+#[test]
+fn regress_plot_of_many_tables_caps_its_legends_and_shortens_its_title() {
+    // Reviewer's S21: `sam plot` of 14 tables drew a title of 14 names joined by "vs"
+    // (cut off on both sides of the figure), legends of up to 56 entries (running off the
+    // bottom of their panels) and legend entries wider than their column.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let lines = table(dir.path());
+    let mut args = vec!["plot".to_string()];
+    for k in 1..=14 {
+        let name = format!("a_rather_long_table_name_number_{k:02}.csv");
+        std::fs::write(dir.path().join(&name), lines.join("\n") + "\n").expect("write");
+        args.push(name);
+    }
+    args.extend(["-o", "many.svg", "-q"].map(String::from));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    sam_ok(&args, dir.path());
+    let svg = std::fs::read_to_string(dir.path().join("many.svg")).expect("svg");
+    let title = svg_texts(&svg, 28.0);
+    assert_eq!(title.len(), 1, "{title:?}");
+    assert!(
+        title[0].starts_with("a_rather_long_table_name_number_01 vs ")
+            && title[0].ends_with('…')
+            && title[0].chars().count() < 110,
+        "{title:?}"
+    );
+    // The legends' entries (the tick labels share their font size).
+    let legend: Vec<String> = svg_texts(&svg, 13.0)
+        .into_iter()
+        .filter(|t| t.starts_with("a_rathe") || t.starts_with('…'))
+        .collect();
+    // q_r: 14 tables of one coordinate; ω: 14 × 3 entries, drift 14 × 2 (the α legend's 14
+    // fit): each legend as many as its panel holds, then how many more.
+    let more: Vec<&String> = legend.iter().filter(|t| t.starts_with("… and ")).collect();
+    assert_eq!(more.len(), 2, "{more:?}");
+    for m in &more {
+        assert!(m.ends_with(" more"), "{m}");
+    }
+    let entries = legend.len() - more.len();
+    assert!(entries < 14 * 7 - 20, "{entries} entries: {legend:?}");
+    for t in &legend {
+        assert!(
+            t.chars().count() <= 45,
+            "wider than the legend's column: {t}"
+        );
+    }
+    // Cut in their middle, the entries still tell the tables and quantities apart.
+    assert!(
+        ["number_14: alpha", "number_14: x", "_01: omega3"]
+            .iter()
+            .all(|end| legend.iter().any(|t| t.ends_with(end))),
+        "{legend:?}"
+    );
+}

@@ -15,7 +15,7 @@ static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
 /// Width of the legend column to the right of each panel's axes, px.
-const LEGEND_WIDTH_PX: u32 = 200;
+const LEGEND_WIDTH_PX: u32 = 250;
 
 /// Tableau-like colours; [`Series::colour`] indexes them (modulo their number).
 pub(super) const PALETTE: [RGBColor; 8] = [
@@ -147,7 +147,15 @@ where
 {
     let e = |err| draw_err(path, err);
     root.fill(&WHITE).map_err(e)?;
-    let body = root.titled(&fig.title, (FONT, 28)).map_err(e)?;
+    let title_style = (FONT, 28).into_font().into_text_style(&root);
+    let title = fit(
+        &root,
+        &fig.title,
+        &title_style,
+        root.dim_in_pixel().0 - 40,
+        Cut::End,
+    );
+    let body = root.titled(&title, title_style).map_err(e)?;
     let rows = fig.panels.len().div_ceil(2).max(1);
     let areas = body.split_evenly((rows, 2));
     for (panel, area) in fig.panels.iter().zip(areas.iter()) {
@@ -243,13 +251,89 @@ where
     Ok(())
 }
 
+/// Most characters of a text [`fit`] measures: more never fit a figure's width.
+const MEASURED_CHARS: usize = 400;
+
+/// Where [`fit`] cuts a text that does not fit.
+#[derive(Clone, Copy)]
+enum Cut {
+    /// Its end: a title.
+    End,
+    /// Its middle, keeping a third of what fits from its start and the rest from its end:
+    /// a legend entry, whose ends tell entries apart ("a_rather_long_ta…number_12:
+    /// alpha").
+    Middle,
+}
+
+/// `text` as drawn in `style` on `area` within `max_px`: whole if it fits, else cut (at
+/// `cut`) to the most characters that fit with an ellipsis in their place (`sam plot` of
+/// many tables titled "a vs b vs c …" ran off both sides of the figure, and a long table
+/// name's legend entry into the next panel). Widths are the font's, as the backend
+/// measures them (about 0.6 of the font size per character if it cannot).
+fn fit<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    style: &TextStyle<'_>,
+    max_px: u32,
+    cut: Cut,
+) -> String {
+    let width = |t: &str| {
+        area.estimate_text_size(t, style).map_or_else(
+            |_| (t.chars().count() as f64 * style.font.get_size() * 0.6) as u32,
+            |(w, _)| w,
+        )
+    };
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() <= MEASURED_CHARS && width(text) <= max_px {
+        return text.to_string();
+    }
+    let kept = |n: usize| {
+        let head = match cut {
+            Cut::End => n,
+            Cut::Middle => n / 3,
+        };
+        let start: String = chars[..head].iter().collect();
+        let end: String = chars[chars.len() - (n - head)..].iter().collect();
+        format!("{}…{}", start.trim_end(), end.trim_start())
+    };
+    // The most characters that fit: `fits` do, `over` do not.
+    let (mut fits, mut over) = (0, chars.len().min(MEASURED_CHARS));
+    while fits + 1 < over {
+        let mid = (fits + over) / 2;
+        if width(&kept(mid)) <= max_px {
+            fits = mid;
+        } else {
+            over = mid;
+        }
+    }
+    kept(fits)
+}
+
 /// The legend: one entry per labelled series, a line sample (dashed if the series is) and
-/// its label, top to bottom, in the column beside the axes.
+/// its label (cut to the column's width in its middle, [`fit`]), top to bottom, in the column beside the
+/// axes; as many as the column's height holds, the last line then saying how many more
+/// there are ("… and 37 more": `sam plot` of many tables ran off the bottom of the panel).
 fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> DrawResult<DB> {
     let top = 44; // below the caption, level with the top of the axes
     let step = 19;
-    let mut y = top;
-    for s in panel.series.iter().filter(|s| !s.label.is_empty()) {
+    let (width, height) = area.dim_in_pixel();
+    let text = (FONT, 13).into_font().color(&BLACK);
+    let label_px = width.saturating_sub(32);
+    let labelled: Vec<&Series> = panel
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .collect();
+    // Lines whose text (13 px, drawn from y − 7) ends within the column.
+    let room = usize::try_from((i64::from(height) - top - 6) / step + 1).unwrap_or(0);
+    let room = room.max(1);
+    let shown = if labelled.len() > room {
+        room - 1
+    } else {
+        labelled.len()
+    };
+    let mut y = top as i32;
+    for s in &labelled[..shown] {
         let style = colour(s).stroke_width(2);
         if s.dashed {
             for x in [2, 14] {
@@ -259,11 +343,15 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel)
             area.draw(&PathElement::new(vec![(2, y), (24, y)], style))?;
         }
         area.draw(&Text::new(
-            s.label.clone(),
+            fit(area, &s.label, &text, label_px, Cut::Middle),
             (30, y - 7),
-            (FONT, 13).into_font().color(&BLACK),
+            text.clone(),
         ))?;
-        y += step;
+        y += step as i32;
+    }
+    if shown < labelled.len() {
+        let more = format!("… and {} more", labelled.len() - shown);
+        area.draw(&Text::new(more, (2, y - 7), text))?;
     }
     Ok(())
 }
