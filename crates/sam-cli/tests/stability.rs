@@ -278,3 +278,41 @@ fn err_a_chart_failing_at_a_corner_leaves_nothing() {
     );
     assert!(common::names_in(dir.path()).is_empty());
 }
+
+#[test]
+fn regress_chart_values_are_written_as_written() {
+    // Reviewer's S10: a chart's value of 1e-300 was written as 300 digits, in the table
+    // (`-0.000…0001`) and in the message naming the point that failed.
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    let out = sam(
+        &["stability", f, "--vary", "mu=-1e-300..1:2", "-o", "c.csv"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("c.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows[0].starts_with("-1e-300,"), "{csv}");
+    assert!(rows[1].starts_with("1,"), "{csv}");
+    let out = sam(
+        &[
+            "stability",
+            f,
+            "--vary",
+            "m_P=-1e-300..1:2",
+            "-o",
+            "m.csv",
+            "--plot",
+            "m.svg",
+        ],
+        dir.path(),
+    );
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("must be positive, found -1e-300 (at the chart's point m_P = -1e-300)"),
+        "{err}"
+    );
+    assert!(err.len() < 400, "{err}");
+}

@@ -21,6 +21,7 @@ use crate::error::SamError;
 use crate::input::RawSystem;
 use crate::model::System;
 use crate::overrides::{apply_all, OverrideError, Target};
+use crate::units::written;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -415,11 +416,13 @@ fn in_order(
     }
 }
 
+/// "mu = 10.5, sigma = 3": the point's values as a person writes them ([`written`]:
+/// `m_P = -1e-300`, where `{v}` wrote 300 digits).
 fn describe(ranges: &[Range], values: &[f64]) -> String {
     ranges
         .iter()
         .zip(values)
-        .map(|(r, v)| format!("{} = {v}", r.name))
+        .map(|(r, &v)| format!("{} = {}", r.name, written(v)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -487,8 +490,9 @@ impl Chart {
     /// The table's line of point `p` (newline included), as [`Chart::to_csv`] writes it.
     pub fn csv_row(p: &ChartPoint) -> String {
         let mut s = String::new();
-        for v in &p.values {
-            let _ = write!(s, "{v},");
+        // As written (`1e-300`, shortest round trip), as the motion tables write numbers.
+        for &v in &p.values {
+            let _ = write!(s, "{},", written(v));
         }
         let efold = match (p.verdict, p.efold_s) {
             (None, _) => "nan".to_string(),

@@ -58,7 +58,8 @@ fn label(r: &Range) -> String {
 fn tick(r: &Range) -> impl Fn(&f64) -> String + '_ {
     move |u: &f64| {
         let v = if r.log { 10f64.powf(*u) } else { *u };
-        format!("{v:.3}")
+        // 4 significant digits (`{v:.3}` wrote 1e300 with 300 digits, 1e-300 as 0.000).
+        crate::units::num(v, 4)
     }
 }
 
@@ -291,4 +292,26 @@ fn boundary(u: &[f64], v: &[f64], f: &dyn Fn(usize, usize) -> f64) -> Vec<[(f64,
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{tick, Range};
+
+    #[test]
+    fn regress_ticks_of_huge_and_tiny_ranges_are_short() {
+        // Reviewer's S10: `{v:.3}` wrote a tick at 1e300 with 300 digits, and 1e-300 as 0.000.
+        let range = |log| Range {
+            name: "k".into(),
+            lo: 1e-300,
+            hi: 1e300,
+            points: 3,
+            log,
+        };
+        let linear = range(false);
+        assert_eq!(tick(&linear)(&1e300), "1e300");
+        assert_eq!(tick(&linear)(&1e-300), "1e-300");
+        assert_eq!(tick(&linear)(&12.5), "12.5");
+        assert_eq!(tick(&range(true))(&-300.0), "1e-300");
+    }
 }
