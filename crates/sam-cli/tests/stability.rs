@@ -316,3 +316,37 @@ fn regress_chart_values_are_written_as_written() {
     );
     assert!(err.len() < 400, "{err}");
 }
+
+#[test]
+fn err_chart_threads_beyond_the_sweeps_cap_are_refused_before_work() {
+    // Reviewer's S17: the chart ran on rayon's global pool, which started as many threads
+    // as RAYON_NUM_THREADS said; it is now built as a sweep's pool is, with its cap.
+    let dir = tempfile::tempdir().unwrap();
+    let f = example("nutation_damper.toml");
+    let f = f.to_str().unwrap();
+    let args = ["stability", f, "--vary", "mu=50..150:6", "-o", "c.csv"];
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(args)
+        .current_dir(dir.path())
+        .env("RAYON_NUM_THREADS", "100000")
+        .output()
+        .unwrap();
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("RAYON_NUM_THREADS 100000: a design chart starts at most")
+            && err.contains("threads here (8 for each of this machine's"),
+        "{err}"
+    );
+    assert!(!dir.path().join("c.csv").exists());
+    assert!(!dir.path().join("c.csv.partial").exists());
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sam"))
+        .args(args)
+        .current_dir(dir.path())
+        .env("RAYON_NUM_THREADS", "2")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("c.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 7, "{csv}");
+}

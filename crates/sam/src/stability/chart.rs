@@ -3,7 +3,7 @@
 //! Each point of the grid is the system file with some parameters (or initial conditions,
 //! or the spin rate `spin`) replaced ([`crate::overrides`]), checked again like any file,
 //! and analysed about one axis ([`super::analyse`]). The points are independent and run on
-//! all cores (rayon), taken in order, so that they can be handed on (to the table being
+//! all cores (rayon; `RAYON_NUM_THREADS` threads if set, capped as a sweep's are), taken in order, so that they can be handed on (to the table being
 //! written) in order as they finish ([`chart_streamed`]). A range is written `NAME=LO..HI:N` (N values, evenly spaced) or
 //! `NAME=LO..HI:N:log` (geometrically spaced).
 //!
@@ -86,6 +86,32 @@ pub enum ChartError {
     /// The chart's table could not be written ([`chart_streamed`]'s sink failed).
     #[error(transparent)]
     Table(SamError),
+    /// The worker threads cannot be started: more asked for (`RAYON_NUM_THREADS`) than
+    /// [`crate::sweep::max_threads`], or the system refused them ([`pool`]).
+    #[error("{0}")]
+    Threads(String),
+}
+
+/// The pool a chart's points run on, built as a sweep's is ([`crate::sweep::thread_pool`]):
+/// `RAYON_NUM_THREADS` workers, else one per core, and more than
+/// [`crate::sweep::max_threads`] refused before any thread starts (rayon's global pool,
+/// used before, started as many as `RAYON_NUM_THREADS` said: 100,000 threads on a 2-core
+/// machine).
+fn pool() -> Result<rayon::ThreadPool, ChartError> {
+    use crate::sweep::{SweepError, MAX_THREADS_PER_CORE};
+    crate::sweep::thread_pool(None, "RAYON_NUM_THREADS").map_err(|e| match e {
+        SweepError::TooManyThreads {
+            threads,
+            limit,
+            cores,
+            ..
+        } => ChartError::Threads(format!(
+            "RAYON_NUM_THREADS {threads}: a design chart starts at most {limit} threads here \
+             ({MAX_THREADS_PER_CORE} for each of this machine's {cores} cores); its points are \
+             CPU-bound, so more threads than cores only slow it"
+        )),
+        other => ChartError::Threads(other.to_string()),
+    })
 }
 
 /// "FILE: field `F`: reason (at the chart's point m_P = -1)".
@@ -295,6 +321,7 @@ pub fn chart_streamed(
     if let Some(k) = axis.filter(|&k| k > 2) {
         return Err(StabilityError::Axis(k + 1).into());
     }
+    let pool = pool()?;
     let base =
         System::from_raw(raw, file).map_err(|error| ChartError::Point { at: None, error })?;
     let axis = axis.unwrap_or_else(|| nearest_axis(&base));
@@ -317,7 +344,7 @@ pub fn chart_streamed(
     for &c in &corners {
         point(&grid[c])?;
     }
-    let points = in_order(&grid, &point, sink)?;
+    let points = pool.install(|| in_order(&grid, &point, sink))?;
     Ok(Chart {
         title: base.title().to_string(),
         axis,
@@ -371,7 +398,7 @@ impl Ordered<'_, '_> {
     }
 }
 
-/// Analyses every point of `grid` on all cores, taking the points in order (each thread
+/// Analyses every point of `grid` on the threads of the current pool ([`pool`]), taking the points in order (each thread
 /// takes the next one not yet begun), and hands them to `sink` in order; see
 /// [`chart_streamed`].
 fn in_order(
