@@ -182,12 +182,20 @@ impl RunArgs {
     }
 }
 
-/// Checks --threshold: a positive number of degrees.
+/// Checks --threshold: a positive number of degrees below 180 (α is an angle from 0° to
+/// 180°, so |Δα| can never exceed 180°, and a threshold of 180 or more would judge every
+/// run trustworthy, however far the models part).
 pub fn check_threshold(deg: f64) -> anyhow::Result<()> {
+    let written = sam::units::written(deg);
     anyhow::ensure!(
         deg.is_finite() && deg > 0.0,
-        "--threshold must be a positive number of degrees, found {}",
-        sam::units::written(deg)
+        "--threshold must be a positive number of degrees, found {written}"
+    );
+    anyhow::ensure!(
+        deg < 180.0,
+        "--threshold must be below 180 (degrees), found {written}: alpha is an angle from 0 \
+         to 180 degrees, so |delta alpha| can never exceed {written} and every run would be \
+         judged trustworthy"
     );
     Ok(())
 }

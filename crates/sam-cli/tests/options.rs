@@ -43,6 +43,16 @@ fn err_negative_option_values_are_checked_not_taken_for_flags() {
             vec!["report", f, "--threshold", "-1"],
             "--threshold must be a positive number of degrees, found -1",
         ),
+        // Reviewer's S22: α is an angle in [0°, 180°], so |Δα| never exceeds 180.
+        (
+            vec!["compare", f, "--threshold", "180"],
+            "--threshold must be below 180 (degrees), found 180: alpha is an angle from 0 to \
+             180 degrees",
+        ),
+        (
+            vec!["report", f, "--threshold", "1e3"],
+            "--threshold must be below 180 (degrees), found 1000:",
+        ),
         (
             vec!["run", f, "--rtol", "-1e-8"],
             "--rtol must be a positive number, found -1e-8",
