@@ -323,6 +323,7 @@ pub fn compare_figure<'a>(
         lin.last().map_or(1.0, |r| r.t_s),
     );
     let delta = Delta {
+        initial_deg: dalpha.first().map_or(0.0, |p| p.1),
         points: dalpha,
         span_s: span,
         threshold_deg: c.threshold_deg,
@@ -330,11 +331,42 @@ pub fn compare_figure<'a>(
     compare_figure_of(title, date, [&lin, &ex], delta, names, units)
 }
 
-/// The Δα panel's curve, the time span of its threshold lines, s, and the threshold, deg.
+/// The Δα panel's curve, the time span of its threshold lines, s, the threshold, deg, and
+/// Δα at the first pair of rows (t = 0), deg.
 struct Delta {
     points: Vec<(f64, f64)>,
     span_s: (f64, f64),
     threshold_deg: f64,
+    initial_deg: f64,
+}
+
+impl Delta {
+    /// The |Δα| beyond which the verdict counts the motion as not followed, deg: the
+    /// threshold beyond |Δα(0)| ([`crate::compare::Differences::excess_deg`]), with the
+    /// caption and legend entry that say so. An offset the terminal does not mention
+    /// ([`crate::compare::Differences::initial_offset_shown`]) is left out.
+    fn band(&self) -> (f64, String, String) {
+        let thr = self.threshold_deg;
+        let mut judged = crate::compare::Differences::new(thr, 0);
+        judged.initial_dalpha_deg = self.initial_deg;
+        if !judged.initial_offset_shown() {
+            return (
+                thr,
+                format!("Linear minus exact (threshold {} deg)", num(thr, 7)),
+                format!("threshold ±{} deg", num(thr, 7)),
+            );
+        }
+        let offset = self.initial_deg.abs();
+        (
+            offset + thr,
+            format!(
+                "Linear minus exact (threshold {} deg beyond |delta alpha(0)| = {} deg)",
+                num(thr, 7),
+                num(offset, 7)
+            ),
+            format!("threshold ±({} + {}) deg", num(offset, 7), num(thr, 7)),
+        )
+    }
 }
 
 /// [`compare_figure`] of the curves of the linear and exact models and their Δα.
@@ -346,7 +378,8 @@ fn compare_figure_of(
     names: &[String],
     units: &[Unit],
 ) -> Figure {
-    let ((t0, t1), thr) = (delta.span_s, delta.threshold_deg);
+    let (t0, t1) = delta.span_s;
+    let (band, caption, label) = delta.band();
     let groups = [
         Group {
             prefix: "linear ".into(),
@@ -373,17 +406,12 @@ fn compare_figure_of(
             ],
         ),
         panel(
-            format!("Linear minus exact (threshold {} deg)", num(thr, 7)),
+            caption,
             "delta alpha (deg)",
             vec![
                 series("alpha_linear - alpha_exact", delta.points, 0, false),
-                series(
-                    format!("threshold ±{} deg", num(thr, 7)),
-                    vec![(t0, thr), (t1, thr)],
-                    1,
-                    true,
-                ),
-                series("", vec![(t0, -thr), (t1, -thr)], 1, true),
+                series(label, vec![(t0, band), (t1, band)], 1, true),
+                series("", vec![(t0, -band), (t1, -band)], 1, true),
             ],
         ),
     ];
@@ -502,5 +530,53 @@ mod tests {
             .flat_map(|s| s.points.iter().map(|p| p.1))
             .collect();
         assert_eq!(lines, [0.2, 0.2, -0.2, -0.2]);
+    }
+
+    #[test]
+    fn regress_the_delta_alpha_band_is_where_the_verdict_judges() {
+        // The paper's damper started at x(0) = 0.8 m: Δα(0) = -0.207°, and the verdict
+        // judges |Δα| beyond it; the band was drawn at ±0.2° around 0, which the curve
+        // started outside of.
+        let text = include_str!("../../../examples/nutation_damper.toml")
+            .replace("initial = 0.0", "initial = 0.8");
+        let system = System::from_toml_str(&text, "nutation_damper.toml").unwrap();
+        let mut settings = *system.integration();
+        settings.t_end_s = 5.0;
+        let lin = integrate(
+            &crate::linear::LinearModel::new(&system),
+            &settings,
+            &mut |_| {},
+        );
+        let exact = crate::exact::ExactModel::new(&system).unwrap();
+        let ex = integrate(&exact, &settings, &mut |_| {});
+        let c = Comparison::of(lin.unwrap(), ex.unwrap(), 0.2);
+        let d0 = c.differences.initial_dalpha_deg;
+        assert!((d0 + 0.207).abs() < 1e-3, "{d0}");
+        let units = crate::units::coordinate_units(&system);
+        let fig = compare_figure("t", None, &c, system.coordinates(), &units);
+        let panel = &fig.panels[1];
+        assert!(
+            panel
+                .caption
+                .contains("threshold 0.2 deg beyond |delta alpha(0)| = 0.2067"),
+            "{}",
+            panel.caption
+        );
+        let band = d0.abs() + 0.2;
+        let lines: Vec<f64> = panel
+            .series
+            .iter()
+            .filter(|s| s.dashed)
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .collect();
+        assert_eq!(lines, [band, band, -band, -band]);
+        assert!(panel.series[1].label.starts_with("threshold ±(0.2067"));
+        // Where the curve leaves the band is where the verdict says it is not followed.
+        let first_out = panel.series[0]
+            .points
+            .iter()
+            .find(|p| p.1.abs() - d0.abs() > 0.2)
+            .map(|p| p.0);
+        assert_eq!(first_out, c.differences.first_exceed_s);
     }
 }

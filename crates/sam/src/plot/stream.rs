@@ -160,6 +160,7 @@ pub fn compare_figure_of_tables(
     let mut delta = Envelope::new(stats.rows);
     let mut rows = [readers[0].blank_row(), readers[1].blank_row()];
     let mut span: Option<(f64, f64)> = None;
+    let mut initial_deg = None;
     loop {
         let [a, b] = &mut rows;
         // The tables were written in lockstep, row for row; a shorter one ends the pairs.
@@ -169,6 +170,7 @@ pub fn compare_figure_of_tables(
         thinners[0].push(a);
         thinners[1].push(b);
         delta.push(a.t_s, a.alpha_deg - b.alpha_deg);
+        initial_deg.get_or_insert(a.alpha_deg - b.alpha_deg);
         span = Some((span.map_or(a.t_s, |s| s.0), a.t_s));
     }
     let [lin, ex] = thinners.map(|t| t.finish(stats.peaks.clone()));
@@ -176,6 +178,7 @@ pub fn compare_figure_of_tables(
         points: delta.finish(),
         span_s: span.unwrap_or((0.0, 1.0)),
         threshold_deg,
+        initial_deg: initial_deg.unwrap_or(0.0),
     };
     Ok(compare_figure_of(
         title,
