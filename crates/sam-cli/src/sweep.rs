@@ -208,7 +208,7 @@ fn merge(args: &SweepArgs) -> Result<()> {
     check_file("-o", out, &inputs)?;
     let plan = match &args.plot {
         Some(_) => {
-            let side = store::read_sidecar(&store::sidecar_path(&args.inputs[0]))?;
+            let side = store::read_part_sidecar(&store::sidecar_path(&args.inputs[0]))?;
             let plan = SweepPlan::from_file(&side.sweep)
                 .with_context(|| format!("reading {} to draw the plot", side.sweep))?;
             check_plot_args(&plan, args, &inputs)?;

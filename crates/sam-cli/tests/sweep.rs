@@ -750,3 +750,62 @@ fn err_a_resume_refusal_says_what_the_sidecar_can_tell() {
         "{err}"
     );
 }
+
+/// A foreign or damaged `OUT.csv.sweep` (another program's JSON or TOML, a record cut
+/// short, random bytes) was refused with the TOML reader's message ("missing field
+/// `hash`", "invalid type"), naming Rust's types. It is told as "not a sam sweep record
+/// (why)", with what to do, and nothing is written.
+#[test]
+fn err_a_foreign_or_damaged_sweep_record_is_named_not_parsed() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    sam_ok(&["sweep", "sweep.toml", "-o", "g.csv", "-q"], d);
+    let record = std::fs::read(d.join("g.csv.sweep")).unwrap();
+    let cut = record.len() - 9;
+    let lost: Vec<u8> = text(&record)
+        .lines()
+        .take(3)
+        .map(|l| format!("{l}\n"))
+        .collect::<String>()
+        .into_bytes();
+    let system = read(d, "system.toml");
+    let cases: [(&str, &[u8], &str); 6] = [
+        (
+            "json",
+            br#"{"sweep": "s.toml", "hash": 1}"#,
+            "line 1 is not TOML",
+        ),
+        ("toml", &system, "it has a field `"),
+        ("cut", &record[..cut], "is cut short"),
+        ("lines lost", &lost, "it has no `shard`"),
+        (
+            "bytes",
+            &[0xff, 0xfe, 0x00, 0x9c, 0x12, 0x80],
+            "it is not text",
+        ),
+        ("empty", b"", "it is empty"),
+    ];
+    for (what, bytes, why) in cases {
+        std::fs::write(d.join("g.csv.sweep"), bytes).unwrap();
+        let out = common::sam_fails(&["sweep", "sweep.toml", "-o", "g.csv"], d);
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("g.csv.sweep: not a sam sweep record (")
+                && err.contains(why)
+                && err.contains("); remove it or choose another -o"),
+            "{what}: {err}"
+        );
+        for rust in [
+            "missing field",
+            "invalid type",
+            "expected",
+            "Sidecar",
+            "usize",
+            "TOML parse",
+        ] {
+            assert!(!err.contains(rust), "{what}: {err}");
+        }
+        assert_eq!(read(d, "g.csv.sweep"), bytes, "{what}");
+        assert!(!d.join("g.csv.partial").exists(), "{what}");
+    }
+}

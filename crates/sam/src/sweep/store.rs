@@ -76,10 +76,107 @@ fn read_err(path: &Path, io: std::io::Error) -> SweepError {
     SweepError::Sam(SamError::read(&path.display().to_string(), io))
 }
 
-/// Reads a sidecar file.
+/// Reads the sidecar `path` of a table being written or resumed (`OUT.csv.sweep`); one that
+/// is not a record sam wrote is refused as "not a sam sweep record (why); remove it or
+/// choose another -o" ([`read_record`]).
 pub fn read_sidecar(path: &Path) -> Result<Sidecar, SweepError> {
-    let text = crate::input::read::read_text(path, &path.display().to_string())?;
-    toml::from_str(&text).map_err(|e| SamError::syntax(&path.display().to_string(), &e).into())
+    read_record(path, "remove it or choose another -o")
+}
+
+/// Reads the sidecar `path` of a finished shard table given to [`merge`]; one that is not
+/// a record sam wrote is refused, advising to rerun that shard.
+pub fn read_part_sidecar(path: &Path) -> Result<Sidecar, SweepError> {
+    read_record(path, "rerun that shard to write its table and record again")
+}
+
+/// Longest sidecar read, bytes: sam writes a few hundred.
+const MAX_RECORD_BYTES: u64 = 64 * 1024;
+
+/// The fields a sidecar has.
+const RECORD_FIELDS: [&str; 6] = ["sweep", "hash", "shard", "total_cases", "files", "options"];
+
+/// Reads a sidecar. A file that cannot be read is a read error; one that is not a record
+/// sam wrote (another program's JSON or TOML, a record cut short, random bytes) is
+/// refused as "`path`: not a sam sweep record (why); `advice`", in the record's words
+/// (never the TOML reader's or Rust's).
+pub fn read_record(path: &Path, advice: &str) -> Result<Sidecar, SweepError> {
+    let file = path.display().to_string();
+    let opened = std::fs::File::open(path).map_err(|io| read_err(path, io))?;
+    let mut bytes = Vec::new();
+    opened
+        .take(MAX_RECORD_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|io| read_err(path, io))?;
+    parse_record(&bytes).map_err(|why| SweepError::Resume {
+        file,
+        reason: format!("not a sam sweep record ({why}); {advice}"),
+    })
+}
+
+/// A sidecar's bytes as a [`Sidecar`], or why they are none, in a few words.
+fn parse_record(bytes: &[u8]) -> Result<Sidecar, String> {
+    use crate::error::escape_controls;
+    if bytes.len() as u64 > MAX_RECORD_BYTES {
+        return Err(format!(
+            "it is longer than {}, and a record is a few lines",
+            crate::units::count(MAX_RECORD_BYTES, "byte", "bytes")
+        ));
+    }
+    let text = std::str::from_utf8(bytes).map_err(|_| "it is not text".to_string())?;
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let at = e.span().map_or(0, |s| s.start).min(text.len());
+        let line = text[..at].matches('\n').count() + 1;
+        // Whole lines that read, and a last line without its end that does not: cut.
+        let whole = &text[..whole_len(text.as_bytes())];
+        let cut =
+            whole.len() < text.len() && whole.parse::<toml::Table>().is_ok_and(|t| !t.is_empty());
+        if cut {
+            let last = whole.matches('\n').count() + 1;
+            format!("its last line, line {last}, is cut short")
+        } else {
+            format!("line {line} is not TOML")
+        }
+    })?;
+    if table.is_empty() {
+        return Err("it is empty".into());
+    }
+    if let Some(k) = table.keys().find(|k| !RECORD_FIELDS.contains(&k.as_str())) {
+        return Err(format!(
+            "it has a field `{}`, which a record has not",
+            escape_controls(k)
+        ));
+    }
+    let text_of = |key: &str| -> Result<Option<String>, String> {
+        match table.get(key) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+            Some(_) => Err(format!("its `{key}` is not text")),
+        }
+    };
+    let needed = |key: &str| -> Result<String, String> {
+        text_of(key)?.ok_or_else(|| format!("it has no `{key}`"))
+    };
+    let (sweep, hash, shard) = (needed("sweep")?, needed("hash")?, needed("shard")?);
+    if Shard::parse(&shard).is_err() {
+        return Err(format!(
+            "its `shard` is \"{}\", not K/N",
+            escape_controls(&shard)
+        ));
+    }
+    let total_cases = match table.get("total_cases") {
+        None => return Err("it has no `total_cases`".into()),
+        Some(toml::Value::Integer(n)) if *n >= 1 => usize::try_from(*n)
+            .map_err(|_| "its `total_cases` is more cases than a sweep has".to_string())?,
+        Some(_) => return Err("its `total_cases` is not a count of cases".into()),
+    };
+    Ok(Sidecar {
+        sweep,
+        hash,
+        shard,
+        total_cases,
+        files: text_of("files")?,
+        options: text_of("options")?,
+    })
 }
 
 fn write_sidecar(path: &Path, s: &Sidecar) -> Result<(), SweepError> {
@@ -450,7 +547,7 @@ pub fn merge(parts: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
                 "is incomplete (its .partial file exists): rerun that shard to finish it".into(),
             ));
         }
-        let s = read_sidecar(&side)?;
+        let s = read_part_sidecar(&side)?;
         let shard = Shard::parse(&s.shard).map_err(|r| bad(&side, format!("shard: {r}")))?;
         let range = shard.range(s.total_cases);
         let bytes = read_part(part, range.len())?;
