@@ -809,3 +809,74 @@ fn err_a_foreign_or_damaged_sweep_record_is_named_not_parsed() {
         assert!(!d.join("g.csv.partial").exists(), "{what}");
     }
 }
+
+/// A sweep resumed with another `--tables` than it was started with (none at first, or
+/// another folder) wrote tables for the cases still to run only: the folder lacked the
+/// tables of the cases finished before, without a word (reviewer's S18). The record keeps
+/// the folder, and such a resume is refused naming both; the same folder by another path
+/// resumes.
+#[test]
+fn err_a_resume_under_other_tables_is_refused_naming_both() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    // An interrupted sweep: the first 3 of its 6 cases in g.csv.partial.
+    let interrupt = |tables: &[&str]| {
+        let mut args = vec!["sweep", "sweep.toml", "-o", "g.csv", "-q"];
+        args.extend(tables);
+        sam_ok(&args, d);
+        let table = text(&read(d, "g.csv"));
+        let kept: String = table.lines().take(4).map(|l| format!("{l}\n")).collect();
+        std::fs::write(d.join("g.csv.partial"), kept).unwrap();
+        std::fs::remove_file(d.join("g.csv")).unwrap();
+    };
+    interrupt(&[]);
+    let partial = read(d, "g.csv.partial");
+    let out = common::sam_fails(&["sweep", "sweep.toml", "-o", "g.csv", "--tables", "t"], d);
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(
+            "g.csv: its 3 finished cases were run without --tables, and this run is with \
+             --tables t: t would lack the tables of the 3 cases finished before. To resume, \
+             rerun without --tables; to start over with --tables t, delete g.csv.partial and \
+             g.csv.sweep"
+        ),
+        "{err}"
+    );
+    assert_eq!(read(d, "g.csv.partial"), partial);
+    assert!(!d.join("g.csv").exists() && !d.join("t").join("case_0.csv").exists());
+    // Resumed as started: done.
+    sam_ok(&["sweep", "sweep.toml", "-o", "g.csv", "-q"], d);
+    for f in ["g.csv", "g.csv.sweep"] {
+        std::fs::remove_file(d.join(f)).unwrap();
+    }
+    // Started with --tables t, resumed with --tables u or none: refused.
+    interrupt(&["--tables", "t"]);
+    let out = common::sam_fails(&["sweep", "sweep.toml", "-o", "g.csv", "--tables", "u"], d);
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("were run with --tables t, and this run is with --tables u: u would lack")
+            && err.contains("To resume, rerun with --tables t; to start over with --tables u"),
+        "{err}"
+    );
+    let out = common::sam_fails(&["sweep", "sweep.toml", "-o", "g.csv"], d);
+    let err = text(&out.stderr);
+    assert!(
+        err.contains(
+            "were run with --tables t, and this run is without --tables: t would lack the \
+             tables of the cases still to run"
+        ),
+        "{err}"
+    );
+    // The same folder by another path resumes, and writes the missing tables.
+    for i in 3..6 {
+        std::fs::remove_file(d.join("t").join(format!("case_{i}.csv"))).unwrap();
+    }
+    let ok = sam_ok(
+        &["sweep", "sweep.toml", "-o", "g.csv", "--tables", "./t"],
+        d,
+    );
+    assert!(ok.contains("resumed          3 cases"), "{ok}");
+    for i in 0..6 {
+        assert!(d.join("t").join(format!("case_{i}.csv")).exists(), "{i}");
+    }
+}

@@ -389,6 +389,7 @@ pub fn run(
     let mut sidecar = store::sidecar_for(&plan.file, &plan.hash, options.shard, plan.len());
     sidecar.files = Some(files_hash(plan));
     sidecar.options = Some(integration_options(plan));
+    sidecar.tables = options.tables.as_ref().map(|d| d.display().to_string());
     let output = store::Output::open(&options.out, table::header_line(plan), &sidecar)?;
     let resumed = output.done_count();
     let resumed_from = output.resumed_from().to_path_buf();

@@ -47,6 +47,9 @@ pub struct Sidecar {
     /// The integrator options the cases ran with (`rtol = …, atol = …, method = …`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub options: Option<String>,
+    /// The `--tables DIR` the cases ran with, as given; absent: none (or an older sam).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tables: Option<String>,
 }
 
 fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
@@ -93,7 +96,15 @@ pub fn read_part_sidecar(path: &Path) -> Result<Sidecar, SweepError> {
 const MAX_RECORD_BYTES: u64 = 64 * 1024;
 
 /// The fields a sidecar has.
-const RECORD_FIELDS: [&str; 6] = ["sweep", "hash", "shard", "total_cases", "files", "options"];
+const RECORD_FIELDS: [&str; 7] = [
+    "sweep",
+    "hash",
+    "shard",
+    "total_cases",
+    "files",
+    "options",
+    "tables",
+];
 
 /// Reads a sidecar. A file that cannot be read is a read error; one that is not a record
 /// sam wrote (another program's JSON or TOML, a record cut short, random bytes) is
@@ -176,6 +187,7 @@ fn parse_record(bytes: &[u8]) -> Result<Sidecar, String> {
         total_cases,
         files: text_of("files")?,
         options: text_of("options")?,
+        tables: text_of("tables")?,
     })
 }
 
@@ -242,8 +254,12 @@ impl Output {
             reason,
         };
         let had_side = side.exists();
-        if had_side {
-            let old = read_sidecar(&side)?;
+        let old = if had_side {
+            Some(read_sidecar(&side)?)
+        } else {
+            None
+        };
+        if let Some(old) = &old {
             if old.hash != sidecar.hash {
                 // Only the files that are there are named for deletion.
                 let there: Vec<String> = [out, partial.as_path(), side.as_path()]
@@ -309,6 +325,9 @@ impl Output {
             for (i, line) in rows {
                 o.done.entry(i).or_insert(line);
             }
+            if let Some(why) = old.as_ref().and_then(|old| other_tables(old, sidecar, &o)) {
+                return Err(refuse(why));
+            }
             // Drop a torn last line; the rows that follow go after the whole ones.
             o.len = whole as u64;
             o.file
@@ -326,6 +345,9 @@ impl Output {
                 )));
             }
             o.done.extend(rows);
+            if let Some(why) = old.as_ref().and_then(|old| other_tables(old, sidecar, &o)) {
+                return Err(abandon(refuse(why)));
+            }
         } else {
             write_sidecar(&side, sidecar).map_err(abandon)?;
         }
@@ -423,6 +445,55 @@ impl Output {
     }
 }
 
+/// Why the finished cases of `o` (run with the `--tables` of the record `old`) are not
+/// resumed with the `--tables` of `now`, if they differ (another folder, or none for
+/// one): a folder would lack the tables of some cases, those finished before or those
+/// still to run. The same folder given as another path (`t`, `./t`) is the same.
+fn other_tables(old: &Sidecar, now: &Sidecar, o: &Output) -> Option<String> {
+    let same = match (&old.tables, &now.tables) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            a == b
+                || matches!(
+                    (std::fs::canonicalize(a), std::fs::canonicalize(b)),
+                    (Ok(x), Ok(y)) if x == y
+                )
+        }
+        _ => false,
+    };
+    if same || o.done.is_empty() {
+        return None;
+    }
+    let n = o.done.len() as u64;
+    let cases = crate::units::count(n, "case", "cases");
+    let with = |t: &Option<String>| match t {
+        Some(dir) => format!("with --tables {dir}"),
+        None => "without --tables".to_string(),
+    };
+    let lacking = match (&old.tables, &now.tables) {
+        (_, Some(b)) => format!("{b} would lack the tables of the {cases} finished before"),
+        (Some(a), None) => format!("{a} would lack the tables of the cases still to run"),
+        (None, None) => String::new(),
+    };
+    let partial = partial_path(&o.out);
+    let side = sidecar_path(&o.out);
+    let there: Vec<String> = [o.out.as_path(), partial.as_path(), side.as_path()]
+        .iter()
+        .filter(|p| p.exists() && (**p != partial.as_path() || o.from == partial))
+        .map(|p| p.display().to_string())
+        .collect();
+    Some(format!(
+        "its {n} finished {} run {}, and this run is {}: {lacking}. To resume, rerun {}; \
+         to start over {}, delete {}",
+        if n == 1 { "case was" } else { "cases were" },
+        with(&old.tables),
+        with(&now.tables),
+        with(&old.tables),
+        with(&now.tables),
+        there.join(" and ")
+    ))
+}
+
 /// Why the table whose sidecar `old` (at `side`) records another hash than this sweep's
 /// (`now`) is not resumed, as precisely as `old` allows: the options alone, the files
 /// alone, or both, when it records the files' own hash; when it does not (a sidecar of a
@@ -481,6 +552,7 @@ pub fn sidecar_for(sweep: &str, hash: &str, shard: Shard, total_cases: usize) ->
         total_cases,
         files: None,
         options: None,
+        tables: None,
     }
 }
 
