@@ -276,9 +276,27 @@ fn err_a_second_identical_sweep_to_the_same_output_is_refused_and_the_first_comp
     let err = text(&second.stderr);
     assert!(
         err.contains(&format!(
-            "g.csv.partial: cannot write: another sam (process {}) is writing it",
+            "g.csv: another sam (process {}) is writing it",
             first.id()
         )),
+        "{err}"
+    );
+    // Another sweep file into the same -o: refused as the same, not told to delete the
+    // running sweep's files as a table of a different sweep (reviewer's S19).
+    std::fs::write(
+        dir.path().join("h.toml"),
+        std::fs::read_to_string(dir.path().join("g.toml"))
+            .expect("sweep")
+            .replace("n = 4", "n = 5"),
+    )
+    .expect("other sweep");
+    let other = sam_fails(&["sweep", "h.toml", "-o", "g.csv", "-q"], dir.path());
+    let err = text(&other.stderr);
+    assert!(
+        err.contains(&format!(
+            "g.csv: another sam (process {}) is writing it; wait for that run to end",
+            first.id()
+        )) && !err.contains("delete"),
         "{err}"
     );
     let out = first.wait_with_output().expect("the first sweep ends");
@@ -292,7 +310,13 @@ fn err_a_second_identical_sweep_to_the_same_output_is_refused_and_the_first_comp
     assert_eq!(cases, ["0", "1", "2", "3"], "{table}");
     assert_eq!(
         names_in(dir.path()),
-        ["g.csv", "g.csv.sweep", "g.toml", "nutation_damper.toml"]
+        [
+            "g.csv",
+            "g.csv.sweep",
+            "g.toml",
+            "h.toml",
+            "nutation_damper.toml"
+        ]
     );
 }
 

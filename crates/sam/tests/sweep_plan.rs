@@ -143,3 +143,28 @@ omega3 = [0.0, 1.0]
     let line = String::from_utf8(table::row_line(&p, &sam::sweep::run_case(&p, 0))).unwrap();
     assert!(line.contains(",unstable,"), "{line}");
 }
+
+/// A sweep whose outputs cannot be made before its first case (here `--tables` under a
+/// regular file) left its record `OUT.csv.sweep` and an empty `OUT.csv.partial` behind
+/// (reviewer's S19): nothing of it is left now.
+#[test]
+fn err_a_sweep_that_cannot_start_leaves_no_record_behind() {
+    let p = plan(MIXED);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("file"), "not a folder").unwrap();
+    let options = RunOptions {
+        out: dir.path().join("out.csv"),
+        shard: Shard::ALL,
+        threads: Some(1),
+        tables: Some(dir.path().join("file").join("tables")),
+        force: false,
+    };
+    let err = run(&p, &options, &|| false, &|_, _| {}).unwrap_err();
+    assert!(err.to_string().contains("file/tables"), "{err}");
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["file"]);
+}

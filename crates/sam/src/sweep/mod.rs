@@ -394,10 +394,15 @@ pub fn run(
     let resumed = output.done_count();
     let resumed_from = output.resumed_from().to_path_buf();
     if let Some(dir) = &options.tables {
-        std::fs::create_dir_all(dir).map_err(|io| crate::SamError::Write {
-            path: dir.clone(),
-            io,
-        })?;
+        if let Err(io) = std::fs::create_dir_all(dir) {
+            // Nothing of the sweep is left behind (its record nor its partial table).
+            output.discard();
+            return Err(crate::SamError::Write {
+                path: dir.clone(),
+                io,
+            }
+            .into());
+        }
     }
     let state = Mutex::new((output, resumed, None::<SweepError>));
     let width = table_width(plan);

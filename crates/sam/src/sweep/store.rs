@@ -232,6 +232,10 @@ pub struct Output {
     file: std::fs::File,
     /// Bytes of whole lines in it (where a failed write is cut back to).
     len: u64,
+    /// Whether this open created the partial file ([`Found::Fresh`]).
+    fresh: bool,
+    /// Whether this open wrote `OUT.csv.sweep` where there was none.
+    wrote_side: bool,
     /// The file the finished cases were read from.
     from: PathBuf,
 }
@@ -259,28 +263,16 @@ impl Output {
         } else {
             None
         };
-        if let Some(old) = &old {
-            if old.hash != sidecar.hash {
-                // Only the files that are there are named for deletion.
-                let there: Vec<String> = [out, partial.as_path(), side.as_path()]
-                    .iter()
-                    .filter(|p| p.exists())
-                    .map(|p| p.display().to_string())
-                    .collect();
-                let delete = format!("To start over, delete {}", there.join(" and "));
-                return Err(refuse(format!(
-                    "{}. {delete}; or write to another -o",
-                    unmatched(&old, sidecar, &side)
-                )));
-            }
-            if old.shard != sidecar.shard || old.total_cases != sidecar.total_cases {
-                return Err(refuse(format!(
-                    "holds shard {} of this sweep, not {}; write each shard to its own -o",
-                    old.shard, sidecar.shard
-                )));
-            }
-        }
-        let (mut file, found) = claim(&partial, false)?;
+        // Only the files that are there are named for deletion.
+        let there: Vec<String> = [out, partial.as_path(), side.as_path()]
+            .iter()
+            .filter(|p| p.exists())
+            .map(|p| p.display().to_string())
+            .collect();
+        // Taken first: a table another sam is writing is refused as that, before its
+        // record is compared (a second sweep of another file was told to delete the
+        // running one's files).
+        let (mut file, found) = claim(&partial, false).map_err(|e| another_writer(e, out))?;
         // Leaves nothing behind when refusing: a partial file created just now is removed.
         let abandon = |e: SweepError| {
             if found == Found::Fresh {
@@ -288,6 +280,21 @@ impl Output {
             }
             e
         };
+        if let Some(old) = &old {
+            if old.hash != sidecar.hash {
+                let delete = format!("To start over, delete {}", there.join(" and "));
+                return Err(abandon(refuse(format!(
+                    "{}. {delete}; or write to another -o",
+                    unmatched(old, sidecar, &side)
+                ))));
+            }
+            if old.shard != sidecar.shard || old.total_cases != sidecar.total_cases {
+                return Err(abandon(refuse(format!(
+                    "holds shard {} of this sweep, not {}; write each shard to its own -o",
+                    old.shard, sidecar.shard
+                ))));
+            }
+        }
         // A partial file nobody holds: the cases a stopped or killed run finished.
         let mut stale = Vec::new();
         if found == Found::Stale {
@@ -308,6 +315,8 @@ impl Output {
             done: BTreeMap::new(),
             file,
             len: 0,
+            fresh: found == Found::Fresh,
+            wrote_side: false,
             from: if resumed || !out.exists() {
                 partial.clone()
             } else {
@@ -350,18 +359,37 @@ impl Output {
             }
         } else {
             write_sidecar(&side, sidecar).map_err(abandon)?;
+            o.wrote_side = !had_side;
         }
         // A new partial table: the header and the cases of a complete OUT.csv (if any),
         // so that what a stop keeps is a resumable table of everything done.
         let mut start = o.header_line.clone();
         o.done.values().for_each(|l| start.extend_from_slice(l));
-        o.file
+        let written = o
+            .file
             .set_len(0)
             .and_then(|()| o.file.seek(SeekFrom::Start(0)))
-            .and_then(|_| o.file.write_all(&start))
-            .map_err(|io| abandon(write_err(&partial, io)))?;
+            .and_then(|_| o.file.write_all(&start));
+        if let Err(io) = written {
+            // Neither the partial table nor a record written for it is left behind.
+            o.discard();
+            return Err(write_err(&partial, io));
+        }
         o.len = start.len() as u64;
         Ok(o)
+    }
+
+    /// Gives up the table before any case ran (a later check failed): removes the partial
+    /// file and the record if this [`Output::open`] created them, so that nothing is left
+    /// behind; a resumed partial table, a complete `OUT.csv` and a record that was there
+    /// before are kept.
+    pub fn discard(self) {
+        if self.fresh {
+            let _ = std::fs::remove_file(partial_path(&self.out));
+        }
+        if self.wrote_side {
+            let _ = std::fs::remove_file(sidecar_path(&self.out));
+        }
     }
 
     /// Whether case `index` is already in the table.
@@ -442,6 +470,23 @@ impl Output {
         }
         std::fs::rename(&partial, &self.out).map_err(|io| write_err(&self.out, io))?;
         Ok(bytes)
+    }
+}
+
+/// A claim of `OUT.csv.partial` refused because another sam holds it, said of the table
+/// the user named (`OUT.csv: another sam (process N) is writing it; ...`), not of the
+/// partial file with "cannot write"; other failures as they are.
+fn another_writer(e: SamError, out: &Path) -> SweepError {
+    match e {
+        SamError::Write { path, io }
+            if io.kind() == std::io::ErrorKind::WouldBlock && path == partial_path(out) =>
+        {
+            SweepError::Resume {
+                file: out.display().to_string(),
+                reason: io.to_string(),
+            }
+        }
+        other => SweepError::Sam(other),
     }
 }
 
