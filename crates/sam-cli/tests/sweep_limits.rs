@@ -151,6 +151,38 @@ fn err_a_bad_t_end_or_dt_of_the_sweep_is_blamed_on_the_sweep_file() {
     }
 }
 
+/// A subnormal t_end or dt of the sweep file is said as the CLI says `--dt 1e-310`, after
+/// the field it is in: it was "field `dt`: t_end must be at least ..." (the field named
+/// dt for t_end's fault, and the key repeated), and a t_end of 1e-300 shorter than the
+/// system file's dt was shown with 300 zeros.
+#[test]
+fn err_a_subnormal_t_end_or_dt_of_the_sweep_is_said_as_the_cli_says_it() {
+    let why = "must be at least 2.2e-308 s (the smallest normal double), found 1e-310 s: a \
+               subnormal number carries fewer digits than a double";
+    for (body, expected) in [
+        ("dt = 1e-310\n", format!("sweep.toml: field `dt`: {why}")),
+        (
+            "t_end = 1e-310\n",
+            format!("sweep.toml: field `t_end`: {why}"),
+        ),
+        (
+            "t_end = 1e-310\ndt = 1e-310\n",
+            format!("sweep.toml: field `t_end`: {why}"),
+        ),
+        (
+            "t_end = 1e-300\n",
+            "sweep.toml: field `t_end`: dt = 1 s is longer than t_end = 1e-300 s".to_string(),
+        ),
+    ] {
+        let dir = setup(&format!(
+            "system = \"system.toml\"\n{body}[vary]\nmu = [50.0]\n"
+        ));
+        let err = refused(dir.path(), &[]);
+        assert!(err.contains(&expected), "{body}\n---\n{err}");
+        assert!(!err.contains("000000"), "{err}");
+    }
+}
+
 #[test]
 fn err_a_sweep_whose_system_is_a_sweep_file_says_so() {
     // It said "this looks like a sweep file: run it with `sam sweep FILE`" of the file

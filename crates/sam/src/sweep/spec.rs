@@ -22,7 +22,7 @@
 use super::cases::{Dist, Var, VarKind, MAX_CASES};
 use super::{ModelChoice, SweepError, SweepPlan};
 use crate::input::RawSystem;
-use crate::integrate::SettingsError;
+use crate::integrate::{Setting, SettingsError};
 use crate::overrides::Target;
 use crate::SamError;
 use serde::Deserialize;
@@ -386,28 +386,39 @@ fn blame_settings(base: &RawSystem, raw: &RawSweep, file: &str) -> Result<(), Sw
     let Err(e) = settings.validate() else {
         return Ok(());
     };
-    let key = match (&e, raw.t_end, raw.dt) {
-        // A value of the system file's own (the sweep's were checked positive above).
-        (
-            SettingsError::NotPositive { .. }
-            | SettingsError::RtolOutOfRange { .. }
-            | SettingsError::AtolTooLarge { .. },
-            _,
-            _,
-        ) => return Ok(()),
-        (_, _, Some(_)) => "dt",
-        (_, Some(_), None) => "t_end",
-        (_, None, None) => return Ok(()),
+    // A fault of one setting is that field's, if the sweep gave it (else the system
+    // file's own value, which its check reports); one of both together (dt longer than
+    // t_end, too many rows) is dt's, else t_end's.
+    let given = |setting: Setting| match setting {
+        Setting::TEnd => raw.t_end.is_some(),
+        Setting::Dt => raw.dt.is_some(),
+        Setting::Rtol | Setting::Atol => false,
     };
+    let key = match &e {
+        SettingsError::NotPositive { setting, .. } | SettingsError::Subnormal { setting, .. } => {
+            if !given(*setting) {
+                return Ok(());
+            }
+            setting.key()
+        }
+        SettingsError::RtolOutOfRange { .. } | SettingsError::AtolTooLarge { .. } => return Ok(()),
+        _ if raw.dt.is_some() => "dt",
+        _ => "t_end",
+    };
+    let written = crate::units::written;
     let reason = match e {
         SettingsError::DtLongerThanEnd { dt_s, t_end_s } => format!(
-            "dt = {dt_s} s is longer than t_end = {t_end_s} s (t_end and dt are the sweep's \
-             where it gives them, else the system file's)"
+            "dt = {} s is longer than t_end = {} s (t_end and dt are the sweep's where it \
+             gives them, else the system file's)",
+            written(dt_s),
+            written(t_end_s)
         ),
         SettingsError::TooManyRows { .. } => format!(
             "{e} (t_end and dt are the sweep's where it gives them, else the system file's)"
         ),
-        other => format!("{} {other}", e.setting().key()),
+        // Said after the field, as the CLI says it after `--dt` (`must be at least …`).
+        SettingsError::NotPositive { .. } | SettingsError::Subnormal { .. } => e.to_string(),
+        other => format!("{} {other}", other.setting().key()),
     };
     Err(SweepError::Field {
         file: file.to_string(),
