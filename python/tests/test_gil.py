@@ -77,3 +77,68 @@ def test_ctrl_c_stops_a_long_run_soon():
     assert "interrupted: stopped on request at t = " in out, out
     # Not a timing test: the run would take minutes; a loaded machine has seconds to spare.
     assert waited < 30, waited
+
+
+def _interrupted(call: str, setup: str = ""):
+    """Runs `call` in a child Python, sends it SIGINT once it started, and returns its
+    output and how long it took to end after the signal."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    script = (
+        "import sys, sam\n"
+        f"{setup}"
+        "print('started', flush=True)\n"
+        "try:\n"
+        f"    {call}\n"
+        "except KeyboardInterrupt as e:\n"
+        "    print('interrupted:', e, flush=True)\n"
+        "    sys.exit(3)\n"
+        "print('finished', flush=True)\n"
+    )
+    child = subprocess.Popen(
+        [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert child.stdout.readline().strip() == "started"
+        time.sleep(0.5)
+        sent = time.perf_counter()
+        os.kill(child.pid, signal.SIGINT)
+        out, err = child.communicate(timeout=60)
+        waited = time.perf_counter() - sent
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert child.returncode == 3, (out, err)
+    # Not a timing test: the work would take minutes; a loaded machine has seconds to spare.
+    assert waited < 30, waited
+    return out
+
+
+def test_err_ctrl_c_stops_a_long_sweep_soon():
+    """SIGINT during sam.sweep() (rayon's threads, the GIL released) was ignored until every
+    case had run: the cases poll a stop flag that the calling thread sets from Python's
+    signals, and KeyboardInterrupt is raised."""
+    text = PAPER_EXAMPLE.read_text()
+    setup = (
+        f"system_text = {text!r}\n"
+        "plan = sam.Sweep.from_toml('system = \"p.toml\"\\nt_end = 1e7\\ndt = 10.0\\n"
+        "[vary]\\nmu = [50.0, 60.0, 70.0, 80.0]\\n', system_text)\n"
+    )
+    out = _interrupted("sam.sweep_table(plan, threads=2, force=True)", setup)
+    assert "interrupted: the sweep was stopped on request: 0 of 4 cases had finished" in out, out
+
+
+def test_err_ctrl_c_stops_a_long_stability_chart_soon():
+    """SIGINT during system.stability_chart() was ignored until every point was analysed:
+    the chart's sink ends it once the calling thread saw the signal."""
+    setup = f"s = sam.System.from_file({str(PAPER_EXAMPLE)!r})\n"
+    out = _interrupted(
+        "s.stability_chart(['sigma=16.68..166.8:1000:log', 'mu=33.36..333.6:1000:log'], axis=3)",
+        setup,
+    )
+    assert "interrupted: the chart was stopped on request: " in out, out
+    assert " of 1000000 points had been analysed; no chart is returned" in out, out

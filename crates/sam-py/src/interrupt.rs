@@ -4,11 +4,15 @@
 //! (`PyErr_CheckSignals`, [`Python::check_signals`]) at most every
 //! [`Interrupt::POLL_MS`] ms, so a run stops at its last whole row soon after Ctrl-C and
 //! raises `KeyboardInterrupt` ([`sam::SamError::Stopped`]), instead of going on to its end.
+//!
+//! Work whose stop checks all run on other threads (a sweep's cases on rayon's workers, a
+//! chart's points) never asks from the calling thread: [`Interrupt::watch`] runs it on a
+//! thread of its own while the calling thread asks.
 
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::thread::ThreadId;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// The stop flag of one call: set once Python has seen a signal whose handler raised.
 #[derive(Debug)]
@@ -66,5 +70,33 @@ impl Interrupt {
             self.seen.store(true, Ordering::Relaxed);
         }
         raised
+    }
+
+    /// Runs `work` on a thread of its own while this thread (the caller's, with the GIL
+    /// released) asks Python for pending signals every [`Interrupt::POLL_MS`] ms, so that
+    /// [`Interrupt::stop`] polled by `work`'s threads turns true soon after Ctrl-C. Returns
+    /// what `work` returns (a panic of `work` goes on here).
+    pub fn watch<T: Send>(&self, work: impl FnOnce() -> T + Send) -> T {
+        let (done, result) = std::sync::mpsc::channel();
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(move || {
+                let _ = done.send(work());
+            });
+            loop {
+                match result.recv_timeout(Duration::from_millis(Self::POLL_MS)) {
+                    Ok(value) => return value,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                        self.stop();
+                    }
+                    // Closed without a value: the worker panicked.
+                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                        let panic = worker.join().err();
+                        std::panic::resume_unwind(
+                            panic.unwrap_or_else(|| Box::new("a worker ended without its result")),
+                        )
+                    }
+                }
+            }
+        })
     }
 }

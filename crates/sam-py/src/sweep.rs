@@ -8,10 +8,14 @@
 //! `sam.sweep` (python/sam/_sweep.py) joins the chunks in case order into the table.
 
 use crate::errors::{argument_error, input_error, to_py, work_error};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use crate::interrupt::Interrupt;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use sam::sweep::{run_case_forced, run_chunk_forced, table, Shard, SweepError, SweepPlan};
+use sam::sweep::{
+    run_case_forced, run_case_with, run_chunk_forced, table, CaseOptions, Shard, SweepError,
+    SweepPlan,
+};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -274,22 +278,49 @@ impl Sweep {
 
     /// The whole table as CSV text, cases run on rayon's threads (``threads``, default
     /// every core) with the GIL released: the bytes ``sam sweep`` writes. ``force`` as in
-    /// ``run_lines``; the sweep's own estimate is :meth:`check_work`'s.
+    /// ``run_lines``; the sweep's own estimate is :meth:`check_work`'s. Ctrl-C stops the
+    /// cases at their next step and raises ``KeyboardInterrupt`` (no table).
     #[pyo3(signature = (threads = None, force = false))]
     fn run_table(&self, py: Python<'_>, threads: Option<i64>, force: bool) -> PyResult<String> {
         let threads = thread_count(threads)?;
         use rayon::prelude::*;
         let plan = &self.plan;
         let pool = sam::sweep::thread_pool(threads, "threads=").map_err(sweep_error)?;
-        let bytes = py.detach(|| {
-            let lines: Vec<(usize, Vec<u8>)> = pool.install(|| {
-                (0..plan.len())
-                    .into_par_iter()
-                    .map(|i| (i, table::row_line(plan, &run_case_forced(plan, i, force))))
-                    .collect()
-            });
-            table::assemble(&table::header_line(plan), lines)
+        let interrupt = Interrupt::new();
+        let stop = || interrupt.stop();
+        let options = CaseOptions {
+            force,
+            stop: &stop,
+            tables: None,
+        };
+        // The cases poll `stop` on rayon's threads; this thread asks Python (Ctrl-C).
+        let (bytes, done) = py.detach(|| {
+            interrupt.watch(|| {
+                let lines: Vec<(usize, Vec<u8>)> = pool.install(|| {
+                    (0..plan.len())
+                        .into_par_iter()
+                        .filter_map(|i| match run_case_with(plan, i, &options) {
+                            Ok(Some(row)) => Some((i, table::row_line(plan, &row))),
+                            // Stopped: not recorded.
+                            Ok(None) => None,
+                            // Without tables nothing is written: as run_case_forced does.
+                            Err(_) => {
+                                Some((i, table::row_line(plan, &run_case_forced(plan, i, force))))
+                            }
+                        })
+                        .collect()
+                });
+                let done = lines.len();
+                (table::assemble(&table::header_line(plan), lines), done)
+            })
         });
+        if interrupt.seen() {
+            return Err(PyKeyboardInterrupt::new_err(format!(
+                "the sweep was stopped on request: {done} of {} cases had finished; no table \
+                 is returned",
+                plan.len()
+            )));
+        }
         Ok(String::from_utf8_lossy(&bytes).into_owned())
     }
 

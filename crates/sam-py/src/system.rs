@@ -5,6 +5,7 @@ use crate::errors::{argument_error, check_memory, check_work, real, to_py, Real}
 use crate::interrupt::Interrupt;
 use crate::results::{Comparison, Run};
 use crate::stability::{axis_index, stability_error, Stability};
+use pyo3::exceptions::PyKeyboardInterrupt;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sam::exact::ExactModel;
@@ -411,10 +412,42 @@ impl System {
             .map_err(|e| chart_error(file, e))?;
         let raw = sam::stability::chart::parse_raw(&self.text, file).map_err(to_py)?;
         let axis = axis_index(file, axis)?;
-        let chart = py
-            .detach(|| sam::stability::chart::chart(&raw, file, &ranges, axis, real(spin)))
-            .map_err(|e| chart_error(file, e))?;
-        Chart::new(chart, file)
+        let interrupt = Interrupt::new();
+        let points: usize = ranges.iter().map(|r| r.points).product();
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        // The points run on the chart's threads; this thread asks Python (Ctrl-C), and the
+        // sink, handed each point in order, ends the chart once a signal was seen.
+        let chart = py.detach(|| {
+            interrupt.watch(|| {
+                let mut sink = |_: &sam::stability::chart::ChartPoint| {
+                    if interrupt.stop() {
+                        // Never shown: the stop is raised as KeyboardInterrupt below.
+                        return Err(SamError::Stopped {
+                            model: sam::engine::Model::Linear,
+                            t_s: 0.0,
+                        });
+                    }
+                    done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    Ok(())
+                };
+                sam::stability::chart::chart_streamed(
+                    &raw,
+                    file,
+                    &ranges,
+                    axis,
+                    real(spin),
+                    &mut sink,
+                )
+            })
+        });
+        if interrupt.seen() {
+            return Err(PyKeyboardInterrupt::new_err(format!(
+                "the chart was stopped on request: {} of {points} points had been analysed; \
+                 no chart is returned",
+                done.load(std::sync::atomic::Ordering::Relaxed)
+            )));
+        }
+        Chart::new(chart.map_err(|e| chart_error(file, e))?, file)
     }
 
     /// Writes the one-page HTML report of ``sam report`` into ``output`` (created if
