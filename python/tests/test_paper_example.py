@@ -77,3 +77,22 @@ def test_val_paper_example_figures():
     eps_sq = c.exact.table["eps_sq"]
     assert float(np.max(np.abs(eps_sq - 1.0))) == pytest.approx(c.exact.eps_norm_drift)
     assert math.isclose(c.linear.table["t"][-1], 2000.0)
+
+
+def test_regress_summaries_are_the_clis_text(sam_bin, tmp_path):
+    """summary() is the text `sam run -q` and `sam compare -q` print, without the lines
+    naming the files written (Python writes none): compare's lacked each model's summary
+    and the method line, run's counted '1 Jacobians' (reviewer's S16)."""
+    def without_files(stdout):
+        return "".join(
+            line for line in stdout.splitlines(keepends=True)
+            if not line.startswith(("table ", "tables "))
+        )
+
+    system = sam.System.from_file(PAPER_EXAMPLE)
+    for method in ["auto", "bdf"]:
+        done = run_cli(sam_bin, "run", str(PAPER_EXAMPLE), "-q", "--t-end", "50",
+                       "--method", method, "-o", str(tmp_path / f"{method}.csv"))
+        assert system.run(t_end=50, method=method).summary() == without_files(done.stdout)
+    done = run_cli(sam_bin, "compare", str(PAPER_EXAMPLE), "-q", "-o", str(tmp_path / "c"))
+    assert system.compare().summary() == without_files(done.stdout)

@@ -129,15 +129,8 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
     let s = run.stats;
     let method = sam::integrate::choose(&settings, &engine.time_scales());
     println!("{}", sam::summary::method_line(&method));
+    print!("{}", sam::summary::steps_line(&s));
     let count = sam::units::count;
-    println!(
-        "steps            {} accepted, {} rejected, {},\n                 {}, {}",
-        s.accepted_steps,
-        s.rejected_steps,
-        count(s.evaluations, "evaluation", "evaluations"),
-        count(s.jacobian_evaluations, "Jacobian", "Jacobians"),
-        count(s.lu_factorizations, "LU factorization", "LU factorizations")
-    );
     println!(
         "table            {} ({})",
         out.display(),

@@ -206,22 +206,27 @@ impl Run {
         self.summary.warnings()
     }
 
-    /// The summary as ``sam run`` prints it.
+    /// The summary as ``sam run`` prints it (without its ``table`` line: nothing is
+    /// written).
     fn summary(&self) -> String {
         let method = self
             .method_line
             .as_ref()
             .map_or(String::new(), |l| format!("{l}\n"));
+        let t = &self.traj;
+        let stats = sam::integrate::Stats {
+            evaluations: t.evaluations,
+            jacobian_evaluations: t.jacobian_evaluations,
+            accepted_steps: t.accepted_steps,
+            rejected_steps: t.rejected_steps,
+            lu_factorizations: t.lu_factorizations,
+            ..sam::integrate::Stats::default()
+        };
         format!(
-            "{}{method}steps            {} accepted, {} rejected, {} evaluations,\n                 \
-             {} Jacobians, {} LU factorizations\n",
+            "{}{method}{}",
             self.summary
                 .render(self.system.coordinates(), &coordinate_units(&self.system)),
-            self.traj.accepted_steps,
-            self.traj.rejected_steps,
-            self.traj.evaluations,
-            self.traj.jacobian_evaluations,
-            self.traj.lu_factorizations
+            sam::summary::steps_line(&stats)
         )
     }
 
@@ -367,14 +372,26 @@ impl Comparison {
         self.inner.verdict()
     }
 
-    /// The differences and the verdict as ``sam compare`` prints them.
-    fn summary(&self) -> String {
-        format!(
-            "{}{}\n",
-            self.inner
-                .render(self.system.coordinates(), &coordinate_units(&self.system)),
-            sam::summary::wrap(&self.inner.verdict(), 80, 9)
-        )
+    /// The summary as ``sam compare`` prints it: each model's, the differences, the
+    /// method and the verdict (without its ``tables`` line: nothing is written).
+    fn summary(&self, py: Python<'_>) -> String {
+        let names = self.system.coordinates();
+        let units = coordinate_units(&self.system);
+        let mut out = String::new();
+        for run in [&self.linear, &self.exact] {
+            out.push_str(&run.borrow(py).summary.render(names, &units));
+            out.push('\n');
+        }
+        out.push_str(&self.inner.render(names, &units));
+        let method = sam::integrate::choose(
+            self.system.integration(),
+            &sam::time_scales::TimeScales::of(&self.system),
+        );
+        out.push_str(&sam::summary::method_line(&method));
+        out.push('\n');
+        out.push_str(&sam::summary::wrap(&self.inner.verdict(), 80, 9));
+        out.push('\n');
+        out
     }
 
     /// Draws both models and their difference to ``path`` (.png or .svg), as

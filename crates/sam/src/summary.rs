@@ -295,6 +295,25 @@ pub fn method_line(choice: &crate::integrate::Choice) -> String {
     )
 }
 
+/// The summary's lines of the integrator's work, as `sam run` prints them (and Python's
+/// `Run.summary()`): "steps            8349 accepted, 196 rejected, 127402 evaluations,"
+/// and, folded, the Jacobians and LU factorizations; each count in the singular for one.
+pub fn steps_line(stats: &crate::integrate::Stats) -> String {
+    use crate::units::count;
+    format!(
+        "steps            {} accepted, {} rejected, {},\n                 {}, {}\n",
+        stats.accepted_steps,
+        stats.rejected_steps,
+        count(stats.evaluations, "evaluation", "evaluations"),
+        count(stats.jacobian_evaluations, "Jacobian", "Jacobians"),
+        count(
+            stats.lu_factorizations,
+            "LU factorization",
+            "LU factorizations"
+        )
+    )
+}
+
 /// `text` folded at spaces into lines of at most `width` characters, every line after the
 /// first indented by `indent` spaces (a word longer than a line stays whole).
 pub fn wrap(text: &str, width: usize, indent: usize) -> String {
