@@ -81,6 +81,7 @@ def test_err_exact_model_of_constants_form(sam_bin):
         ({"t_end": float("nan")}, "t_end"),
         ({"rtol": 0.0}, "rtol"),
         ({"atol": -1e-9}, "atol"),
+        ({"atol": 1e-300}, "atol"),
         ({"dt": 5000.0}, "dt"),
         ({"t_end": 0.5}, "integration.dt (from the file)"),
         ({"method": "rk4"}, "method"),

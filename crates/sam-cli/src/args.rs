@@ -79,7 +79,7 @@ pub struct Tolerances {
     /// file's integration.rtol).
     #[arg(long, value_name = "RTOL", allow_hyphen_values = true)]
     pub rtol: Option<f64>,
-    /// Absolute tolerance of the integrator, positive (overrides the file's
+    /// Absolute tolerance of the integrator, between 1e-30 and 1e-2 (overrides the file's
     /// integration.atol).
     #[arg(long, value_name = "ATOL", allow_hyphen_values = true)]
     pub atol: Option<f64>,

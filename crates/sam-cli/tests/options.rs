@@ -110,6 +110,11 @@ fn err_bad_tolerances_name_the_option_on_every_integrating_command() {
             "--threshold must be a positive number of degrees, found -0.25",
         ),
         (
+            // The reviewer's S3: no lower bound, and 1e-300 stopped at t = 0 blaming round-off.
+            vec!["run", f, "--atol", "1e-300"],
+            "nutation_damper.toml: --atol must be at least 1e-30, found 1e-300",
+        ),
+        (
             vec!["run", f, "--atol", "nan"],
             "--atol must be a finite positive number, found NaN",
         ),

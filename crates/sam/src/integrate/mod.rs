@@ -139,6 +139,18 @@ pub enum SettingsError {
         /// The value given.
         value: f64,
     },
+    /// The absolute tolerance is so small that the error control is purely relative where
+    /// a component crosses zero, and the steps shrink there without end.
+    #[error(
+        "must be at least {ATOL_MIN:.0e}, found {} (below, the error control is purely \
+         relative where q, q̇ or an Euler parameter is near zero, and asks there for an error \
+         far below the component's round-off: the steps shrink until the run crawls or stops)",
+        crate::units::written(*value)
+    )]
+    AtolTooSmall {
+        /// The value given.
+        value: f64,
+    },
     /// The output interval is longer than the run.
     #[error("is longer than t_end ({dt_s} s > {t_end_s} s)")]
     DtLongerThanEnd {
@@ -175,7 +187,9 @@ impl SettingsError {
             SettingsError::NotPositive { setting, .. }
             | SettingsError::Subnormal { setting, .. } => *setting,
             SettingsError::RtolOutOfRange { .. } => Setting::Rtol,
-            SettingsError::AtolTooLarge { .. } => Setting::Atol,
+            SettingsError::AtolTooLarge { .. } | SettingsError::AtolTooSmall { .. } => {
+                Setting::Atol
+            }
             SettingsError::DtLongerThanEnd { .. } => Setting::Dt,
             // The one further from 1 s on a log scale: t_end = 1e13 s with dt = 1 s is a
             // long run, t_end = 2000 s with dt = 1e-10 s a fine grid.
@@ -194,6 +208,11 @@ pub const RTOL_MAX: f64 = 1e-2;
 /// The largest absolute tolerance accepted (as [`RTOL_MAX`]: beyond, the motion is not
 /// worth reading).
 pub const ATOL_MAX: f64 = 1e-2;
+/// The smallest absolute tolerance accepted (docs/integration.md, "Tolerances"): every
+/// state component is an SI quantity of a spacecraft (m, rad, m/s, rad/s) or an Euler
+/// parameter, for which 1e-30 is far below any error that matters, and below it the steps
+/// near a zero crossing shrink with atol (atol 1e-300 crawls).
+pub const ATOL_MIN: f64 = 1e-30;
 
 /// The most output rows a grid may have (t_end / dt), even with `--force`: beyond, k·dt
 /// is no longer resolved in double precision. The work estimate ([`crate::work`]) refuses
@@ -228,6 +247,9 @@ impl Integration {
         }
         if self.atol > ATOL_MAX {
             return Err(SettingsError::AtolTooLarge { value: self.atol });
+        }
+        if self.atol < ATOL_MIN {
+            return Err(SettingsError::AtolTooSmall { value: self.atol });
         }
         if self.dt_s > self.t_end_s {
             return Err(SettingsError::DtLongerThanEnd {

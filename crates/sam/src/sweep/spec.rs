@@ -401,7 +401,9 @@ fn blame_settings(base: &RawSystem, raw: &RawSweep, file: &str) -> Result<(), Sw
             }
             setting.key()
         }
-        SettingsError::RtolOutOfRange { .. } | SettingsError::AtolTooLarge { .. } => return Ok(()),
+        SettingsError::RtolOutOfRange { .. }
+        | SettingsError::AtolTooLarge { .. }
+        | SettingsError::AtolTooSmall { .. } => return Ok(()),
         _ if raw.dt.is_some() => "dt",
         _ => "t_end",
     };
