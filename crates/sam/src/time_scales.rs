@@ -117,6 +117,18 @@ impl TimeScales {
         }
     }
 
+    /// Which of the internal rates is not a finite number (overflows double precision),
+    /// if any: "damping" (C v = σ U v) or "mode" (K v = ω² U v).
+    pub fn overflow(&self) -> Option<&'static str> {
+        if !self.fastest_damping_1_s.is_finite() {
+            Some("damping")
+        } else if !self.fastest_mode_rad_s.is_finite() {
+            Some("mode")
+        } else {
+            None
+        }
+    }
+
     /// λ_fast = max(ω_max + |ω(0)|, σ_max), 1/s.
     pub fn fastest_rate_1_s(&self) -> f64 {
         (self.fastest_mode_rad_s + self.spin_rad_s).max(self.fastest_damping_1_s)
@@ -331,8 +343,9 @@ pub(crate) fn sig3(x: f64) -> String {
     }
 }
 
+/// (M + Mᵀ)/2, halved first: M + Mᵀ of a damper of 1e308 N s/m overflows.
 fn symmetric_part(m: &DMatrix<f64>) -> DMatrix<f64> {
-    (m + m.transpose()) * 0.5
+    m * 0.5 + m.transpose() * 0.5
 }
 
 /// The largest |λ| of A v = λ U v for symmetric A, with U = L Lᵀ: Lanczos on L⁻¹ A L⁻ᵀ.
@@ -341,13 +354,21 @@ fn extreme_generalized(a: &DMatrix<f64>, chol: &Cholesky<f64, Dyn>) -> f64 {
     if n == 0 || a.iter().all(|&x| x == 0.0) {
         return 0.0;
     }
+    // Scaled to entries of at most 1: Lanczos squares the operator's values (norms, dot
+    // products), so a damper of 1e308 N s/m overflowed there to a NaN rate that every
+    // comparison then passed. The rate itself may still overflow (then it is infinite,
+    // and the work estimate refuses it, [`TimeScales::overflow`]).
+    let scale = a.amax();
+    if !scale.is_finite() {
+        return f64::NAN;
+    }
     let l = chol.l();
     let apply = |v: &DVector<f64>| -> DVector<f64> {
         let w = l.tr_solve_upper_triangular(v).unwrap_or_else(|| v.clone()); // L⁻ᵀ v
-        let aw = a * w;
-        l.solve_lower_triangular(&aw).unwrap_or(aw) // L⁻¹ A L⁻ᵀ v
+        let aw = (a * w) / scale;
+        l.solve_lower_triangular(&aw).unwrap_or(aw) // L⁻¹ A L⁻ᵀ v / scale
     };
-    lanczos_extreme(n, apply)
+    lanczos_extreme(n, apply) * scale
 }
 
 /// The largest |Ritz value| of a symmetric operator of size n after at most
@@ -393,10 +414,11 @@ fn lanczos_extreme(n: usize, apply: impl Fn(&DVector<f64>) -> DVector<f64>) -> f
             0.0
         }
     });
+    // NaN propagates (f64::max would drop it, and a NaN rate would pass as none).
     SymmetricEigen::new(t)
         .eigenvalues
         .iter()
-        .fold(0.0f64, |s, x| s.max(x.abs()))
+        .fold(0.0f64, |s, x| if x.is_nan() { f64::NAN } else { s.max(x.abs()) })
 }
 
 #[cfg(test)]

@@ -70,6 +70,9 @@ pub struct Estimate {
     pub runaway: Option<Runaway>,
     /// A dissipation that adds energy, if any ([`crate::equilibrium::Antidamping`]).
     pub antidamping: Option<Antidamping>,
+    /// Why a rate of [`Estimate::scales`] is not finite, naming the field, if one is not
+    /// ([`WorkError::RateOverflows`]).
+    pub overflow: Option<String>,
 }
 
 /// Why a run is refused before it starts.
@@ -106,9 +109,14 @@ pub enum WorkError {
     #[error(
         "the model's {rate}: that period is shorter than double precision resolves the time \
          over t_end = {t_end_s} s ({resolution:.1e} s), so no method follows it: an implicit \
-         method's Newton iterations fail at once, and DOP853 would need about {dop853:.1e} \
-         steps.\nCheck the masses, inertias, stiffnesses and dampers for a value many orders \
-         of magnitude off (a near-zero mass?), or insist with --force"
+         method's Newton iterations fail at once, and DOP853 would need {} steps.\nCheck the \
+         masses, inertias, stiffnesses and dampers for a value many orders of magnitude off \
+         (a near-zero mass?), or insist with --force",
+        if dop853.is_finite() {
+            format!("about {dop853:.1e}")
+        } else {
+            format!("more than {}", crate::units::num(f64::MAX, 2))
+        }
     )]
     BeyondPrecision {
         /// The fastest rate, what it comes from and its period.
@@ -119,6 +127,14 @@ pub enum WorkError {
         resolution: f64,
         /// DOP853's steps.
         dop853: f64,
+    },
+    /// A rate of the model at q = 0 is not a finite number (a damper or spring beyond
+    /// double precision): no estimate, and no method, can follow it. Refused even with
+    /// `--force`.
+    #[error("{message}")]
+    RateOverflows {
+        /// What overflows, the field and the advice.
+        message: String,
     },
     /// A force at q = 0 that nothing holds: q runs away ([`crate::equilibrium::Runaway`]).
     #[error("{message}")]
@@ -287,11 +303,19 @@ impl Estimate {
             divergence: Divergence::of(system),
             runaway: Runaway::of(system),
             antidamping: Antidamping::of(system),
+            overflow: scales
+                .overflow()
+                .map(|which| overflow_message(system, which)),
         }
     }
 
     /// Refuses the run (unless `force`) if it is absurd; see the module's policy.
     pub fn check(&self, settings: &Integration, force: bool) -> Result<(), WorkError> {
+        if let Some(message) = &self.overflow {
+            return Err(WorkError::RateOverflows {
+                message: message.clone(),
+            });
+        }
         if force {
             return Ok(());
         }
@@ -339,7 +363,12 @@ impl Estimate {
                 rate: self.scales.rate_text(),
                 t_end_s: settings.t_end_s,
                 resolution,
-                dop853: self.scales.explicit_steps(settings),
+                // Not explicit_steps, which takes an overflow for no steps.
+                dop853: settings.t_end_s
+                    / self
+                        .scales
+                        .explicit_step_limit_s()
+                        .min(self.scales.explicit_accuracy_step_s(settings)),
             });
         }
         Ok(())
@@ -415,6 +444,65 @@ impl Estimate {
             DEFAULT_MAX_STEPS
         }
     }
+}
+
+/// Why the rate `which` ([`TimeScales::overflow`]) of `system` is not finite: the
+/// coordinate whose own rate (|C_rr| / U_rr or |K_rr| / U_rr) is the largest, and the
+/// field it comes from.
+fn overflow_message(system: &System, which: &str) -> String {
+    let t = system.tilde();
+    let (matrix, quantity, rate, field_of) = if which == "damping" {
+        (
+            &t.forces.d_rsdot,
+            "∂D_{r}/∂{q}_dot",
+            "damping rate (C v = σ U v, C = −∂D_r/∂q̇_s)",
+            "dissipation",
+        )
+    } else {
+        (
+            &t.forces.v_rs,
+            "∂²V/∂{q}²",
+            "natural frequency (K v = ω² U v, K = ∂²V/∂q_r∂q_s)",
+            "potential",
+        )
+    };
+    let names = system.coordinates();
+    let own = |r: usize| (matrix[(r, r)] / t.u[(r, r)]).abs();
+    let r = (0..names.len())
+        .max_by(|&a, &b| own(a).total_cmp(&own(b)))
+        .unwrap_or(0);
+    let name = crate::error::escape_controls(&crate::expr::one_line(
+        names.get(r).map_or("", String::as_str),
+        40,
+    ));
+    let field = if field_of == "potential" {
+        "`forces.potential`".to_string()
+    } else if system.appendages().is_empty() {
+        format!(
+            "`{}.dissipation`",
+            crate::model::fields::item("coordinates", r, names.get(r).map_or("", |n| n))
+        )
+    } else {
+        format!("the dissipation of {name}")
+    };
+    let quantity = quantity
+        .replace("{r}", &(r + 1).to_string())
+        .replace("{q}", &name);
+    let (value, u) = if names.is_empty() {
+        (f64::NAN, f64::NAN)
+    } else {
+        (matrix[(r, r)], t.u[(r, r)])
+    };
+    format!(
+        "the model's fastest {rate} at q = 0 overflows double precision (beyond {}): {field} \
+         gives {quantity} = {} against U_{r1}{r1} = {} (the coordinate's mass, (49)).\nNo method \
+         can follow such a motion: check that field and the masses for a value many orders of \
+         magnitude off",
+        crate::units::num(f64::MAX, 2),
+        crate::units::num(value, 4),
+        crate::units::num(u, 4),
+        r1 = r + 1,
+    )
 }
 
 /// A size in bytes for people, two significant digits in the largest unit that fits:

@@ -464,16 +464,22 @@ impl fmt::Display for Reason {
                 crate::expr::MAX_EXPRESSION_CHARS
             ),
             DependsOnCoordinates => write!(f, "must not depend on the coordinates"),
-            SingularAtZero { what, value } => write!(
+            SingularAtZero { what, value } if value.is_nan() => write!(
                 f,
-                "is singular or not differentiable at q = 0: {what} {} there; sam needs the \
-                 value and the first and second derivatives at q = 0 to be finite (shift the \
-                 coordinate so that q = 0 is a regular point)",
-                if value.is_nan() {
-                    "is not defined (NaN)"
-                } else {
-                    "is infinite"
-                }
+                "is singular or not differentiable at q = 0: {what} is not defined (NaN) \
+                 there; sam needs the value and the first and second derivatives at q = 0 to \
+                 be finite (shift the coordinate so that q = 0 is a regular point)"
+            ),
+            // An infinite value is a singularity (1/x, ln(x)) or a finite value beyond
+            // double precision (a spring of 1e308 N/m doubled in ∂²(σx²/2)): say both.
+            SingularAtZero { what, .. } => write!(
+                f,
+                "is singular or not differentiable at q = 0, or overflows double precision \
+                 there: {what} is infinite at q = 0 (beyond ±{}).\nsam needs the value and \
+                 the first and second derivatives at q = 0 to be finite: shift the coordinate \
+                 so that q = 0 is a regular point, or check the parameters it uses for a value \
+                 many orders of magnitude off",
+                crate::units::num(f64::MAX, 2)
             ),
             KinkAtZero { kink, point, needs } => {
                 let which = if kink.order == 1 { "first" } else { "second" };
