@@ -375,3 +375,34 @@ fn err_q0_beyond_the_linear_model_is_refused_for_it_but_runs_in_the_exact_model(
         "{err}"
     );
 }
+
+/// The reviewer's S23: a potential finite at q = 0 but not where x goes (sqrt(0.25 − x²)
+/// beyond |x| = 0.5) stopped the exact model with "the step size fell below round-off";
+/// it says the motion became non-finite, which quantity, the state and the coordinates.
+#[test]
+fn err_motion_that_becomes_non_finite_is_told_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let text_in = sam::problems::NUTATION_DAMPER
+        .replace(
+            "potential = \"sigma*x^2/2\"",
+            "potential = \"sigma*x^2/2 + 0.01*sqrt(0.25 - x^2)\"",
+        )
+        .replace("initial_rate = 0.0", "initial_rate = 3.0");
+    std::fs::write(dir.path().join("singular.toml"), text_in).unwrap();
+    let out = sam_fails(
+        &["run", "singular.toml", "--model", "exact", "-o", "o.csv"],
+        dir.path(),
+    );
+    let err = text(&out.stderr);
+    for part in [
+        "singular.toml: integration stopped at t = 0.2",
+        "the motion became non-finite: evaluating the equations of motion at a finite state \
+         gave the acceleration q̈_1 = NaN",
+        "singular where the motion went",
+        "At that evaluation q = (0.5)",
+        "The coordinates: q_1 = x",
+    ] {
+        assert!(err.contains(part), "`{part}` missing from {err}");
+    }
+    assert!(!err.contains("DOP853 is stable"), "{err}");
+}

@@ -26,6 +26,11 @@ pub const HELD_BY_MODE: f64 = 0.3;
 /// added after its reason, if it is an integration failure; other errors unchanged.
 pub fn explained(e: SamError, scales: &TimeScales, settings: &Integration) -> SamError {
     let advice = match &e {
+        // Not a matter of steps: the reason says what to check.
+        SamError::Integration {
+            reason: IntegrationFailure::NotFiniteMotion { .. },
+            ..
+        } => return e,
         SamError::Integration { reason, .. } => after(reason, scales, settings),
         _ => return e,
     };

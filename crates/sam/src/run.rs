@@ -61,6 +61,7 @@ pub fn to_table(
             // A failed write (a full disk) has been cut back to the last whole row.
             let (partial, rows) = table.keep_whole_rows();
             let e = crate::advice::explained(e, &engine.time_scales(), settings);
+            let e = name_coordinates(e, system);
             return Err(e
                 .with_advice(&format!(
                     "The {} computed {} kept in {}",
@@ -84,6 +85,33 @@ pub fn to_table(
         complete,
         hold,
     })
+}
+
+/// A run that became non-finite ([`crate::error::IntegrationFailure::NotFiniteMotion`])
+/// names its coordinates after the state it tells (q_1 … q_n by index there).
+fn name_coordinates(e: crate::SamError, system: &System) -> crate::SamError {
+    let names = system.coordinates();
+    match &e {
+        crate::SamError::Integration {
+            reason: crate::error::IntegrationFailure::NotFiniteMotion { .. },
+            ..
+        } if !names.is_empty() => {
+            let mut shown: Vec<String> = names
+                .iter()
+                .take(8)
+                .enumerate()
+                .map(|(r, name)| {
+                    let name = crate::error::escape_controls(&crate::expr::one_line(name, 40));
+                    format!("q_{} = {name}", r + 1)
+                })
+                .collect();
+            if names.len() > 8 {
+                shown.push("…".to_string());
+            }
+            e.with_advice(&format!("The coordinates: {}", shown.join(", ")))
+        }
+        _ => e,
+    }
 }
 
 /// α (t, deg) of the rigid-body motion of `system` (coordinates locked, see

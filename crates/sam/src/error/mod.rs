@@ -286,7 +286,7 @@ impl fmt::Display for Unsupported {
     }
 }
 
-pub use crate::integrate::failure::IntegrationFailure;
+pub use crate::integrate::failure::{IntegrationFailure, Quantity};
 
 mod layout;
 mod reason;

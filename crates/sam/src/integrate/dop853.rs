@@ -20,13 +20,13 @@
 
 use super::{Control, Flow, Integration, OnGrid, Stats};
 use crate::engine::Engine;
-use crate::error::{IntegrationFailure, Result, SamError};
+use crate::error::{IntegrationFailure, Quantity, Result, SamError};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DVector, DefaultAllocator, Dim, OVector, SVector};
 use ode_solvers::dop853::Dop853;
 use ode_solvers::dop_shared::{IntegrationError, OutputType};
 use ode_solvers::System as OdeSystem;
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 /// Steps (accepted and rejected) in one chunk, after which the rows produced so far are
 /// handed on and the budget is checked.
@@ -54,6 +54,41 @@ struct Adapter<'a, 'c, E: Engine + ?Sized> {
     evaluations: &'a Cell<u64>,
     /// Accepted steps of the whole run (one `solout` call each).
     accepted: &'a Cell<u64>,
+    /// The first evaluation not finite since the last accepted step ([`NonFinite`]).
+    non_finite: &'a RefCell<Option<NonFinite>>,
+}
+
+/// An evaluation of f(y) whose state or result was not finite: which component, and the
+/// state, kept to tell a singular function from a step-size underflow.
+#[derive(Debug, Clone)]
+struct NonFinite {
+    /// Accepted steps before it (it belongs to the step after the last accepted one).
+    accepted: u64,
+    /// The first component not finite, of y or (at a finite y) of f(y).
+    quantity: IntegrationFailure,
+    /// The state evaluated.
+    state: Vec<f64>,
+}
+
+impl NonFinite {
+    /// The failure to report for it, and the state as the advice tells it.
+    fn failure(&self, t_s: f64, coordinates: usize) -> SamError {
+        let n = coordinates;
+        let shown = |x: &[f64]| {
+            let mut v: Vec<String> = x.iter().take(8).map(|&v| crate::units::num(v, 4)).collect();
+            if x.len() > 8 {
+                v.push("…".to_string());
+            }
+            v.join(", ")
+        };
+        let state = &self.state;
+        failure(t_s, self.quantity).with_advice(&format!(
+            "At that evaluation q = ({}), q̇ = ({}), ε = ({})",
+            shown(state.get(4..4 + n).unwrap_or(&[])),
+            shown(state.get(4 + n..4 + 2 * n).unwrap_or(&[])),
+            shown(state.get(..4).unwrap_or(&[])),
+        ))
+    }
 }
 
 impl<E: Engine + ?Sized, D: Dim> OdeSystem<f64, OVector<f64, D>> for Adapter<'_, '_, E>
@@ -63,6 +98,29 @@ where
     fn system(&self, _t: f64, y: &OVector<f64, D>, dy: &mut OVector<f64, D>) {
         self.evaluations.set(self.evaluations.get() + 1);
         self.engine.rhs(y.as_slice(), dy.as_mut_slice());
+        let y = y.as_slice();
+        let dy = dy.as_slice();
+        let bad_y = y.iter().position(|x| !x.is_finite());
+        let bad = bad_y
+            .map(|i| (i, y[i], false))
+            .or_else(|| dy.iter().position(|x| !x.is_finite()).map(|i| (i, dy[i], true)));
+        // The first of the current step: later ones evaluate the NaN it spread.
+        let known = self
+            .non_finite
+            .borrow()
+            .as_ref()
+            .is_some_and(|b| b.accepted == self.accepted.get());
+        if let (Some((i, value, derivative)), false) = (bad, known) {
+            let n = coordinates(self.engine);
+            *self.non_finite.borrow_mut() = Some(NonFinite {
+                accepted: self.accepted.get(),
+                quantity: IntegrationFailure::NotFiniteMotion {
+                    quantity: Quantity::of(i, n, derivative),
+                    nan: value.is_nan(),
+                },
+                state: y.to_vec(),
+            });
+        }
     }
 
     fn solout(&mut self, t: f64, _y: &OVector<f64, D>, _dy: &OVector<f64, D>) -> bool {
@@ -95,6 +153,12 @@ pub(crate) fn drive<E: Engine + ?Sized>(
         };
     }
     by_size!(4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// The coordinates n of `engine`'s state (ε1..ε4, q, q̇, and W for the exact model).
+fn coordinates<E: Engine + ?Sized>(engine: &E) -> usize {
+    let extra = usize::from(engine.model() == crate::engine::Model::Exact);
+    engine.dim().saturating_sub(4 + extra) / 2
 }
 
 /// Index of the last grid row: t = last·dt ≤ t_end.
@@ -157,6 +221,17 @@ where
     };
     let mut counts = counts;
     let stopped = Cell::new(false);
+    let non_finite = RefCell::new(None::<NonFinite>);
+    // A step-size underflow right after an evaluation that was not finite is that
+    // evaluation's fault (a NaN error estimate rejects every step).
+    let underflow = |t_s: f64| -> SamError {
+        match non_finite.borrow().as_ref() {
+            Some(bad) if bad.accepted == counts.accepted.get() => {
+                bad.failure(t_s, coordinates(engine))
+            }
+            _ => failure(t_s, IntegrationFailure::StepSizeUnderflow),
+        }
+    };
     let mut rows = 0_u64;
     let mut y = y0;
     let mut h0 = 0.0; // first step of a window; 0 lets the solver choose
@@ -178,6 +253,7 @@ where
             stopped: &stopped,
             evaluations: &counts.evaluations,
             accepted: &counts.accepted,
+            non_finite: &non_finite,
         };
         let mut solver = Dop853::from_param(
             adapter,
@@ -253,7 +329,7 @@ where
                     }
                 }
                 Err(IntegrationError::StepSizeUnderflow { x }) => {
-                    return Err(failure(x, IntegrationFailure::StepSizeUnderflow));
+                    return Err(underflow(x));
                 }
                 Err(IntegrationError::StiffnessDetected { x }) => {
                     return Err(failure(
@@ -271,10 +347,7 @@ where
         }
         if seen != k1 - k0 + 1 {
             // The solver ended before its window did: only round-off can do that.
-            return Err(failure(
-                (k0 + seen) as f64 * dt,
-                IntegrationFailure::StepSizeUnderflow,
-            ));
+            return Err(underflow((k0 + seen) as f64 * dt));
         }
         // The next window starts from this one's last row, with the mean step so far.
         let accepted_here = (counts.accepted.get() - accepted_before).max(1);
