@@ -52,3 +52,26 @@ fn err_bad_method_is_refused_naming_the_choices() {
         );
     }
 }
+
+/// The reviewer's S11: `--method bdf` refused by the work estimate explained BDF's steps by
+/// DOP853's stability and accuracy ("DOP853 is stable only for steps below …").
+#[test]
+fn err_bdf_refusal_speaks_of_bdf_not_dop853() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = example("spinning_booms.toml");
+    let file = file.to_str().expect("utf-8 path");
+    let out = sam(
+        &[
+            "run", file, "--method", "bdf", "--t-end", "1e6", "--dt", "100", "-o", "o.csv",
+        ],
+        dir.path(),
+    );
+    assert!(!out.status.success());
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("BDF, stable for a lightly damped mode only within")
+            && stderr.contains("take --method kvaerno5 or esdirk34")
+            && !stderr.contains("DOP853"),
+        "{stderr}"
+    );
+}

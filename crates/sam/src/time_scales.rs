@@ -227,6 +227,38 @@ impl TimeScales {
         )
     }
 
+    /// [`TimeScales::reason`] for a run of `method`: DOP853's (and "auto"'s) as there; for
+    /// BDF the fastest rate and the step it allows BDF (about DOP853's stability limit: a
+    /// lightly damped fast mode bounds both), for an L-stable method the fastest rate and
+    /// the step Kvaerno5's accuracy asks for, which no mode limits.
+    pub fn reason_for(&self, method: crate::integrate::Method, settings: &Integration) -> String {
+        use crate::integrate::Method;
+        let rate = self.fastest_rate_1_s();
+        if !(rate.is_finite() && rate > 0.0) {
+            return self.rate_text();
+        }
+        match method {
+            Method::Auto | Method::Dop853 => self.reason(settings),
+            Method::Bdf => format!(
+                "{}: BDF, stable for a lightly damped mode only within 52°–86° of the negative \
+                 real axis (orders 5–3), takes steps of at most about {} s, as an explicit \
+                 method would ({} per {} s output interval)",
+                self.rate_text(),
+                sig3(self.explicit_step_limit_s()),
+                sig3(self.explicit_steps_per_output(settings.dt_s)),
+                settings.dt_s,
+            ),
+            m => format!(
+                "{}: {m} is L-stable, no mode limits its steps; accuracy at rtol {} asks for \
+                 steps of about {} s ({})",
+                self.rate_text(),
+                crate::units::num(settings.rtol, 3),
+                sig3(self.implicit_accuracy_step_s(settings)),
+                self.follow_text()
+            ),
+        }
+    }
+
     /// The first half of [`TimeScales::reason`]: the fastest rate and DOP853's stability
     /// limit, e.g. "fastest rate 2.07 1/s (…): DOP853 is stable only for steps below 1.69 s
     /// (0.591 per 1 s output interval)".

@@ -387,7 +387,13 @@ impl Estimate {
 
     /// What would lower [`Estimate::min_steps`] for the run's method.
     fn steps_advice(&self, settings: &Integration) -> String {
-        if self.stability_bound(settings) {
+        let method = crate::integrate::choose(settings, &self.scales).method;
+        if method == crate::integrate::Method::Bdf {
+            "the fastest mode sets BDF's steps: take --method kvaerno5 or esdirk34 (L-stable: \
+             no mode limits their steps), soften the model (a softer spring, a heavier body, a \
+             weaker damper), or shorten t_end"
+                .to_string()
+        } else if self.stability_bound(settings) {
             "the fastest mode sets the steps: soften the model (a softer spring, a heavier \
              body, a weaker damper), take --method kvaerno5 (no mode limits it), or shorten \
              t_end"
@@ -411,7 +417,7 @@ impl Estimate {
                 self.scales.follow_text()
             )
         } else {
-            self.scales.reason(settings)
+            self.scales.reason_for(method, settings)
         }
     }
 

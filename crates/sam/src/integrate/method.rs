@@ -134,7 +134,7 @@ pub fn choose(settings: &Integration, scales: &TimeScales) -> Choice {
         }
         m => Choice {
             method: m,
-            reason: format!("asked for; {}", scales.reason(settings)),
+            reason: format!("asked for; {}", scales.reason_for(m, settings)),
         },
     }
 }
