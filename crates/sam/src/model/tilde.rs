@@ -503,15 +503,21 @@ fn check_u(
     if lambda >= U_RELATIVE_TOLERANCE && lambda.is_finite() {
         return Ok(());
     }
-    // The combination along the eigenvector, in the coordinates' own units.
-    let v = eig.eigenvectors.column(k);
-    let big = v.amax();
+    // The combination Σ c_r q_r in the coordinates' own units: the eigenvector v of D U D
+    // is mass-scaled, and U (D v) = 0, so c = D v (for a mass at x + 2y, δx = 1, δy = −0.5,
+    // which was printed δx = 1, δy = −1). The largest |c_r| is +1.
+    let v = &d * eig.eigenvectors.column(k);
+    let big = v
+        .iter()
+        .copied()
+        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(1.0);
     let involved: Vec<String> = (0..n)
-        .filter(|&r| v[r].abs() > 1e-3 * big)
+        .filter(|&r| v[r].abs() > 1e-3 * big.abs())
         .map(|r| format!("{:+.3}·{}", v[r] / big, names[r]))
         .collect();
     let which: Vec<&str> = (0..n)
-        .filter(|&r| v[r].abs() > 1e-3 * big)
+        .filter(|&r| v[r].abs() > 1e-3 * big.abs())
         .map(|r| names[r].as_str())
         .collect();
     Err(ctx.err(
