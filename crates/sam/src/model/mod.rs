@@ -466,13 +466,32 @@ fn origins(raw: &RawSystem, appendages: &[Appendage]) -> Vec<tilde::Origin> {
     let own = raw.bodies.iter().enumerate().map(|(k, b)| tilde::Origin {
         item: fields::item("bodies", k, &b.name),
         position,
+        mass: "mass",
         appendage: false,
     });
     let points = appendages.iter().enumerate().flat_map(|(k, a)| {
         let item = fields::item("appendages", k, &a.spec.name);
+        let spec = &a.spec;
+        // What an overflow of a mass point is blamed on: the larger of the root's distance
+        // and the length, of the tip mass and the beam's mass (compared in logarithms: the
+        // product may itself overflow).
+        let position = if spec.root_m.amax() > spec.length_m {
+            "root"
+        } else {
+            "length"
+        };
+        let mass = if spec.tip_mass_kg > 0.0
+            && spec.tip_mass_kg.log10()
+                > spec.mass_per_length_kg_m.log10() + spec.length_m.log10()
+        {
+            "tip_mass"
+        } else {
+            "mass_per_length"
+        };
         a.points.iter().map(move |_| tilde::Origin {
             item: item.clone(),
-            position: "length",
+            position,
+            mass,
             appendage: true,
         })
     });

@@ -246,8 +246,12 @@ pub const MOMENT_RELATIVE_TOLERANCE: f64 = 1e-12;
 pub(super) struct Origin {
     /// Its item, e.g. `bodies[2] (P)` or `appendages[1] (boom_a)`.
     pub item: String,
-    /// The field of its position: `position`, `g`, or `length` for an appendage's point.
+    /// The field of its position: `position`, `g`, or `length` or `root` for an
+    /// appendage's point (the larger).
     pub position: &'static str,
+    /// The field of its mass: `mass`, or `mass_per_length` or `tip_mass` for an
+    /// appendage's point (the larger).
+    pub mass: &'static str,
     /// Whether it is a mass point of an appendage (whose mass and positions follow from
     /// the appendage's length and mass per length).
     pub appendage: bool,
@@ -345,7 +349,14 @@ fn check_finite(
                 crate::units::num(mass_kg, 7),
                 crate::units::written(size)
             );
-            (origin.position_field(), cause)
+            // The factor that overflows more: m_R of 1e308 kg at 2 m is the mass's fault,
+            // not the position's (an appendage's was blamed on its length).
+            let field = if mass_kg.log10() > 2.0 * size.log10() {
+                format!("{}.{}", origin.item, origin.mass)
+            } else {
+                origin.position_field()
+            };
+            (field, cause)
         } else {
             jet[0].1 = inertia;
             if finite(&MassProperties::from_jets(n, &jet, needs)) {
