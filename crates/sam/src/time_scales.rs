@@ -450,7 +450,10 @@ fn lanczos_extreme(n: usize, apply: impl Fn(&DVector<f64>) -> DVector<f64>) -> f
     SymmetricEigen::new(t)
         .eigenvalues
         .iter()
-        .fold(0.0f64, |s, x| if x.is_nan() { f64::NAN } else { s.max(x.abs()) })
+        .fold(
+            0.0f64,
+            |s, x| if x.is_nan() { f64::NAN } else { s.max(x.abs()) },
+        )
 }
 
 #[cfg(test)]

@@ -101,9 +101,11 @@ where
         let y = y.as_slice();
         let dy = dy.as_slice();
         let bad_y = y.iter().position(|x| !x.is_finite());
-        let bad = bad_y
-            .map(|i| (i, y[i], false))
-            .or_else(|| dy.iter().position(|x| !x.is_finite()).map(|i| (i, dy[i], true)));
+        let bad = bad_y.map(|i| (i, y[i], false)).or_else(|| {
+            dy.iter()
+                .position(|x| !x.is_finite())
+                .map(|i| (i, dy[i], true))
+        });
         // The first of the current step: later ones evaluate the NaN it spread.
         let known = self
             .non_finite

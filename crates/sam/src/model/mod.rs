@@ -481,8 +481,7 @@ fn origins(raw: &RawSystem, appendages: &[Appendage]) -> Vec<tilde::Origin> {
             "length"
         };
         let mass = if spec.tip_mass_kg > 0.0
-            && spec.tip_mass_kg.log10()
-                > spec.mass_per_length_kg_m.log10() + spec.length_m.log10()
+            && spec.tip_mass_kg.log10() > spec.mass_per_length_kg_m.log10() + spec.length_m.log10()
         {
             "tip_mass"
         } else {
