@@ -154,6 +154,9 @@ fn excursion(tilde: &Tilde, r: usize, rate: f64) -> Option<f64> {
     (rate != 0.0 && k > 0.0 && m > 0.0).then(|| rate.abs() * (m / k).sqrt())
 }
 
+/// How much the inertia of S at a configuration q outgrows Ĩ (None if it overflows).
+type Growth<'a> = dyn Fn(&[f64]) -> Option<f64> + 'a;
+
 /// q̇(0) must keep the motion where the model can follow it: for the linear model (`exact`
 /// None) within its reach at q(0) ± the excursion of each rate; for the exact model (its
 /// mass properties at q: `exact`) where the inertia of S stays within double precision's
@@ -161,7 +164,7 @@ fn excursion(tilde: &Tilde, r: usize, rate: f64) -> Option<f64> {
 fn check_rates(
     ctx: &Ctx<'_>,
     tilde: &Tilde,
-    exact: Option<&dyn Fn(&[f64]) -> Option<f64>>,
+    exact: Option<&Growth<'_>>,
     init: &Initial<'_>,
 ) -> Result<()> {
     for (r, &rate) in init.q0_dot.iter().enumerate() {

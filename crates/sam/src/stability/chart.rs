@@ -78,14 +78,15 @@ pub enum ChartError {
         at: Option<String>,
         /// The check that failed (it names the file and field). Not a `source`: the
         /// message already holds it, and a source is printed a second time by the CLI.
-        error: SamError,
+        /// Boxed: a chart's result stays small (clippy's result_large_err).
+        error: Box<SamError>,
     },
     /// The analysis cannot be made (spin rate, axis).
     #[error(transparent)]
     Stability(#[from] StabilityError),
     /// The chart's table could not be written ([`chart_streamed`]'s sink failed).
     #[error(transparent)]
-    Table(SamError),
+    Table(Box<SamError>),
     /// The worker threads cannot be started: more asked for (`RAYON_NUM_THREADS`) than
     /// [`crate::sweep::max_threads`], or the system refused them ([`pool`]).
     #[error("{0}")]
@@ -322,8 +323,10 @@ pub fn chart_streamed(
         return Err(StabilityError::Axis(k + 1).into());
     }
     let pool = pool()?;
-    let base =
-        System::from_raw(raw, file).map_err(|error| ChartError::Point { at: None, error })?;
+    let base = System::from_raw(raw, file).map_err(|error| ChartError::Point {
+        at: None,
+        error: Box::new(error),
+    })?;
     let axis = axis.unwrap_or_else(|| nearest_axis(&base));
     let grid: Vec<Vec<f64>> = match ranges {
         [a] => a.values().into_iter().map(|x| vec![x]).collect(),
@@ -382,7 +385,7 @@ impl Ordered<'_, '_> {
             };
             if let Err(e) = (self.sink)(&p) {
                 let at = self.next;
-                self.fail(at, ChartError::Table(e));
+                self.fail(at, ChartError::Table(Box::new(e)));
                 break;
             }
             self.points.push(p);
@@ -474,7 +477,7 @@ fn point(
     let changed = apply_all(raw, file, &changes)?;
     let system = System::from_raw(&changed, file).map_err(|error| ChartError::Point {
         at: Some(describe(ranges, values)),
-        error,
+        error: Box::new(error),
     })?;
     let options = Options {
         axis: Some(axis),
