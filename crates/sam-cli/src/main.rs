@@ -209,12 +209,18 @@ fn cmd_plot(args: &PlotArgs) -> Result<()> {
     let mut inputs: Vec<&Path> = args.tables.iter().map(PathBuf::as_path).collect();
     inputs.extend(args.system.as_deref());
     check_file("-o", output, &inputs)?;
-    let warning = sam::plot::plot_tables(
+    // A signal while the tables are read and drawn ends sam at once (nothing of the plot
+    // exists yet, not even its .partial); one during the write is let be, so the plot is
+    // written whole.
+    let watcher = signals::AtOnce::install("the plot was not drawn".into())?;
+    let (bytes, warning) = sam::plot::render_tables(
         &args.tables,
         output,
         args.system.as_deref(),
         args.title.as_deref(),
     )?;
+    watcher.writing();
+    sam::output::write_atomic(output, &bytes)?;
     for w in warning.iter().flat_map(|w| w.lines()) {
         eprintln!("{}", terminal::for_stderr(&format!("warning: {w}")));
     }

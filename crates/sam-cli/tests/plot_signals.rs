@@ -115,3 +115,35 @@ fn regress_sigint_while_compare_draws_its_plot_ends_sam_keeping_both_tables() {
         assert_eq!(rows(&c.join(table)), 200_001);
     }
 }
+
+#[test]
+fn regress_sigint_while_sam_plot_draws_ends_it_leaving_no_plot_and_no_partial() {
+    // `sam plot` had no signal handling: SIGINT killed it by default, and one during the
+    // write left s.png.partial behind.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let file = example("nutation_damper.toml");
+    let file = file.to_str().expect("utf-8 path");
+    let args = [
+        "run", file, "-q", "-o", "s.csv", "--t-end", "2000", "--dt", "0.004",
+    ];
+    let made = common::sam(&args, dir.path());
+    assert!(made.status.success(), "{}", text(&made.stderr));
+    let table = dir.path().join("s.csv");
+    let child = spawn_sam(&["plot", "s.csv", "-o", "s.png"], dir.path());
+    wait_until(
+        "sam plot never opened its table",
+        Duration::from_secs(120),
+        Duration::from_millis(1),
+        || opened(&child, &table) >= 1,
+    );
+    send(&child, libc::SIGINT);
+    let out = child.wait_with_output().expect("sam ends");
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("interrupted by SIGINT: the plot was not drawn"),
+        "{err}"
+    );
+    assert_eq!(names_in(dir.path()), ["s.csv"], "no plot, nothing hidden");
+    assert_eq!(rows(&table), 500_001);
+}

@@ -19,7 +19,9 @@ mod tables;
 
 pub use curves::{drawn_coordinates, Curves, Envelope, Quantity, Thinned, Thinner, PLOT_BUCKETS};
 pub use stream::{compare_figure_of_tables, run_figure_of_table, TableStats};
-pub use tables::{plot_tables, tables_figure, tables_figure_in_units, unrelated_tables};
+pub use tables::{
+    plot_tables, render_tables, tables_figure, tables_figure_in_units, unrelated_tables,
+};
 
 /// Size of a figure in pixels (PNG) or user units (SVG).
 pub const FIGURE_SIZE: (u32, u32) = (1400, 1000);

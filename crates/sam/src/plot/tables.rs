@@ -203,6 +203,20 @@ pub fn plot_tables(
     system: Option<&std::path::Path>,
     title: Option<&str>,
 ) -> crate::Result<Option<String>> {
+    let (bytes, warnings) = render_tables(paths, output, system, title)?;
+    crate::output::write_atomic(output, &bytes)?;
+    Ok(warnings)
+}
+
+/// [`plot_tables`] without the write: the figure's bytes (PNG or SVG, by `output`'s
+/// extension) and the warnings. The caller writes the bytes; `sam plot` does so once a
+/// signal can no longer end it halfway through the write.
+pub fn render_tables(
+    paths: &[std::path::PathBuf],
+    output: &std::path::Path,
+    system: Option<&std::path::Path>,
+    title: Option<&str>,
+) -> crate::Result<(Vec<u8>, Option<String>)> {
     super::Format::of(output)?;
     let system_file = system;
     let system = system.map(crate::model::System::from_file).transpose()?;
@@ -256,7 +270,7 @@ pub fn plot_tables(
         ),
         None => figure_of(&title, &drawn, &[], &[]),
     };
-    super::write_figure(&fig, output)?;
+    let bytes = super::render_figure(&fig, output)?;
     let starts: Vec<Start<'_>> = read
         .iter()
         .map(|(label, s, _)| Start {
@@ -279,7 +293,7 @@ pub fn plot_tables(
     for (path, (_, s, _)) in paths.iter().zip(&read) {
         warnings.extend(odd_values(&path.display().to_string(), &s.oddities));
     }
-    Ok((!warnings.is_empty()).then(|| warnings.join("\n")))
+    Ok((bytes, (!warnings.is_empty()).then(|| warnings.join("\n"))))
 }
 
 /// A warning for `sam plot --system FILE` when the table at `file` is not a table of that
