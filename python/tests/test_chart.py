@@ -90,3 +90,28 @@ def test_err_plot_tables_never_overwrites_an_input(tmp_path):
         sam.plot_tables([a], a)
     assert info.value.field == "output" and "input" in str(info.value)
     assert a.read_bytes() == before
+
+
+def test_err_chart_threads_beyond_the_cap_are_a_value_error_not_the_vary_argument():
+    """RAYON_NUM_THREADS beyond the sweep's cap is refused before any thread starts, as a
+    ValueError (it was reported as a fault of the `vary` argument)."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import sam\n"
+        f"s = sam.System.from_file({str(PAPER_EXAMPLE)!r})\n"
+        "try:\n"
+        "    s.stability_chart('sigma=1..10:3')\n"
+        "except sam.InputError as e:\n"
+        "    print('InputError', e)\n"
+        "except ValueError as e:\n"
+        "    print('ValueError', e)\n"
+    )
+    env = dict(os.environ, RAYON_NUM_THREADS="100000")
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("ValueError"), done.stdout
+    assert "100000" in done.stdout, done.stdout

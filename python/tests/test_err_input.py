@@ -103,6 +103,10 @@ def test_err_bad_model_and_threshold():
     with pytest.raises(sam.InputError) as info:
         system.compare(threshold=0.0)
     assert info.value.field == "threshold"
+    # As the CLI's --threshold: |delta alpha| can never exceed 180 degrees.
+    with pytest.raises(sam.InputError, match="must be below 180") as info:
+        system.compare(threshold=180.0)
+    assert info.value.field == "threshold"
 
 
 def plain(lines):

@@ -18,10 +18,14 @@ pub enum Tables {
     Many(Vec<PathBuf>),
 }
 
-/// Maps a chart error onto `InputError`: the `vary` argument, or the point that fails.
+/// Maps a chart error onto `InputError`: the `vary` argument, or the point that fails;
+/// a thread count beyond the cap onto `ValueError`.
 pub fn chart_error(file: &str, err: ChartError) -> PyErr {
     match err {
         ChartError::Stability(e) => stability_error(file, e),
+        // RAYON_NUM_THREADS beyond the cap, or threads the system refused: no argument's
+        // fault (as a sweep's, crate::sweep).
+        ChartError::Threads(message) => pyo3::exceptions::PyValueError::new_err(message),
         other => argument_error(file, "vary", &other.to_string()),
     }
 }

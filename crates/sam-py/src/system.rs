@@ -57,17 +57,20 @@ fn keywords(given: &[(&str, Option<String>)]) -> String {
 
 /// A comparison threshold checked as the CLI checks `--threshold`.
 fn check_threshold(file: &str, threshold: f64) -> PyResult<()> {
-    if threshold.is_finite() && threshold > 0.0 {
+    let written = sam::units::written(threshold);
+    let reason = if !(threshold.is_finite() && threshold > 0.0) {
+        format!("must be a positive number of degrees, found {written}")
+    } else if threshold >= 180.0 {
+        // As the CLI's --threshold: α is an angle from 0° to 180°.
+        format!(
+            "must be below 180 (degrees), found {written}: alpha is an angle from 0 to 180 \
+             degrees, so |delta alpha| can never exceed {written} and every run would be \
+             judged trustworthy"
+        )
+    } else {
         return Ok(());
-    }
-    Err(argument_error(
-        file,
-        "threshold",
-        &format!(
-            "must be a positive number of degrees, found {}",
-            sam::units::written(threshold)
-        ),
-    ))
+    };
+    Err(argument_error(file, "threshold", &reason))
 }
 
 /// `vary`: one range or a list of them.
