@@ -117,6 +117,23 @@ pub(crate) fn check_appendages(
             };
             ctx.err(format!("{f}.{field}"), msg(reason))
         })?;
+        // EI over an element's length³ (12 EI/l³) can overflow where EI itself does not:
+        // said here, not later as "Ṽ_{,rs} must be symmetric" (inf − inf is NaN).
+        if built.stiffness.iter().any(|k| !k.is_finite()) {
+            // The larger EI is the one at fault.
+            let p = usize::from(spec.ei_nm2[1] > spec.ei_nm2[0]);
+            return Err(ctx.err(
+                format!("{f}.EI[{}]", p + 1),
+                msg(format!(
+                    "the beam's stiffness matrix overflows double precision with EI = [{}, {}] \
+                     N m² over elements of {} m (about 12 EI/l³ each): give EI in N m² of a \
+                     physical size",
+                    crate::units::written(spec.ei_nm2[0]),
+                    crate::units::written(spec.ei_nm2[1]),
+                    crate::units::num(spec.length_m / spec.elements as f64, 3),
+                )),
+            ));
+        }
         for c in &built.coordinates {
             if taken.contains(c) || ctx.params.contains_key(c) {
                 return Err(ctx.err(
