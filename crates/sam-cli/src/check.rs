@@ -13,11 +13,15 @@ use std::process::ExitCode;
 /// Runs `sam check`: [`ExitCode::SUCCESS`] when the file is ready to integrate,
 /// [`ExitCode::FAILURE`] when `run` would refuse it (the verdict line says why).
 pub fn cmd_check(file: &Path, quiet: bool) -> Result<ExitCode> {
+    // The text is made whole before any of it is printed, under a spinner on a terminal.
+    let working = crate::terminal::Working::new(format!("checking {}", file.display()), quiet);
     let system = System::from_file(file)?;
-    if !quiet {
-        print!("{}", details(&system));
-    }
+    let text = (!quiet).then(|| details(&system));
     let verdict = Verdict::of(&system);
+    drop(working);
+    if let Some(text) = text {
+        print!("{text}");
+    }
     for w in &verdict.warnings {
         eprintln!("{}", sam::summary::wrap(&format!("warning: {w}"), 80, 9));
     }

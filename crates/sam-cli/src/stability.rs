@@ -35,8 +35,11 @@ pub fn cmd_stability(args: &StabilityArgs) -> Result<()> {
         args.output.is_none() && args.plot.is_none(),
         "-o and --plot belong to a design chart: give --vary NAME=LO..HI:N too"
     );
+    let working =
+        crate::terminal::Working::new(format!("analysing {}", args.file.display()), args.quiet);
     let system = System::from_file(&args.file)?;
     let report = sam::stability::analyse(&system, &options)?;
+    drop(working);
     signals.writing();
     if !args.quiet {
         println!("{}", system.title());

@@ -1,6 +1,6 @@
 //! What a terminal shows beyond the summary: the input echo, and progress bars (the
-//! simulated time and rate of the model being integrated, or the cases of a sweep done);
-//! nothing of it when output is piped or with --quiet.
+//! simulated time and rate of the model being integrated, or the cases of a sweep done) or
+//! a spinner (checks and analyses); nothing of it when output is piped or with --quiet.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use sam::engine::Model;
@@ -76,6 +76,36 @@ impl Drop for Progress {
     fn drop(&mut self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
+        }
+    }
+}
+
+/// A spinner with the elapsed time for work that has no measure of its progress (the
+/// checks and the eigenproblems of `sam check` and `sam stability`: about a minute for a
+/// model of a few hundred coordinates), on a terminal and without --quiet; nothing
+/// otherwise. It ticks on its own thread; cleared when dropped.
+pub struct Working(Option<ProgressBar>);
+
+impl Working {
+    /// Shows `what` (e.g. "checking boom.toml") beside the spinner.
+    pub fn new(what: String, quiet: bool) -> Working {
+        Working((interactive() && !quiet).then(|| {
+            let spinner = ProgressBar::new_spinner();
+            spinner.set_style(
+                ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+                    .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+            );
+            spinner.set_message(what);
+            spinner.enable_steady_tick(std::time::Duration::from_millis(120));
+            spinner
+        }))
+    }
+}
+
+impl Drop for Working {
+    fn drop(&mut self) {
+        if let Some(spinner) = &self.0 {
+            spinner.finish_and_clear();
         }
     }
 }

@@ -108,7 +108,7 @@ impl Stability {
             d.set_item("moment_kgm2", a.moment_kgm2)?;
             d.set_item("kind", a.kind)?;
             match &a.outcome {
-                Outcome::NoSpin { reason } => {
+                Outcome::NoSpin { reason } | Outcome::Unresolved { reason } => {
                     d.set_item("verdict", py.None())?;
                     d.set_item("reason", reason)?;
                 }

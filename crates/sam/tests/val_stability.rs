@@ -552,3 +552,46 @@ fn err_spin_rates_beyond_double_precision_are_refused() {
         );
     }
 }
+
+#[test]
+fn val_every_axis_keeps_its_verdict_beside_an_axis_without_one() {
+    // `sam stability examples/large_boom.toml` (every axis) failed after a minute because
+    // the intermediate axis b2's modes span more than double precision resolves at 0.5 rad/s,
+    // losing b1's and b3's verdicts. Now that axis says "no verdict" and the others keep
+    // theirs; asked for that axis alone, the analysis still fails with the error.
+    let sys = system(sam::problems::NUTATION_DAMPER);
+    let every = Options {
+        axis: None,
+        spin_rad_s: Some(1e-20),
+    };
+    let report = analyse(&sys, &every).expect("every axis is reported");
+    assert_eq!(report.axes.len(), 3);
+    let unresolved: Vec<&str> = report
+        .axes
+        .iter()
+        .filter_map(|a| match &a.outcome {
+            sam::stability::Outcome::Unresolved { reason } => Some(reason.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert!(!unresolved.is_empty(), "{}", report.render());
+    for reason in &unresolved {
+        assert!(
+            reason.starts_with("no verdict: the modes of the spin about b")
+                && reason.contains("more than double precision resolves")
+                && reason.contains("the fastest is about 2.069 1/s"),
+            "{reason}"
+        );
+    }
+    let text = report.render();
+    assert!(
+        text.contains("no verdict: the modes of the spin about b1"),
+        "{text}"
+    );
+    assert!(
+        report.verdict_lines().contains("b1 (minor): no verdict"),
+        "{}",
+        report.verdict_lines()
+    );
+    assert!(analyse(&sys, &options(0, 1e-20)).is_err());
+}

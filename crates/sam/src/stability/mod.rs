@@ -271,6 +271,14 @@ pub enum Outcome {
     },
     /// The spin exists and was analysed.
     Analysed(Box<Spectrum>),
+    /// The spin exists, but its modes span more than double precision resolves at this
+    /// rate, so no verdict can be drawn ([`StabilityError::Unresolved`]'s case). Only when
+    /// every axis is analysed: the other axes keep their verdicts (asked for one axis, the
+    /// analysis fails with the error instead).
+    Unresolved {
+        /// Why, and what to do, in a sentence.
+        reason: String,
+    },
 }
 
 /// The analysis of the spin about one principal axis.
@@ -291,7 +299,7 @@ impl AxisReport {
     pub fn spectrum(&self) -> Option<&Spectrum> {
         match &self.outcome {
             Outcome::Analysed(s) => Some(s),
-            Outcome::NoSpin { .. } => None,
+            Outcome::NoSpin { .. } | Outcome::Unresolved { .. } => None,
         }
     }
 }
@@ -401,38 +409,46 @@ pub fn analyse(system: &System, options: &Options) -> Result<StabilityReport, St
         }
     };
     let i = system.tilde().mass.inertia.diagonal();
-    let reports =
-        axes.into_iter()
-            .map(|k| {
-                Ok(AxisReport {
-                    axis: k,
-                    moment_kgm2: i[k],
-                    kind: axis_kind(&[i[0], i[1], i[2]], k),
-                    outcome: match spin_exists(system, k, omega) {
-                        Err(reason) => Outcome::NoSpin { reason },
-                        Ok(()) => Outcome::Analysed(Box::new(
-                            spectrum(system, &linear, exact.as_ref(), k, omega, dissipation)
-                                .map_err(|e| match e {
-                                    Failure::NoConvergence => StabilityError::NoConvergence {
-                                        file: system.source().to_string(),
-                                        axis: k + 1,
-                                    },
-                                    Failure::Unresolved(r) => StabilityError::Unresolved {
-                                        file: system.source().to_string(),
-                                        rate: omega,
-                                        origin: origin.clone(),
-                                        axis: k + 1,
-                                        slowest_per_s: r.slowest_per_s,
-                                        fastest_per_s: r.fastest_per_s,
-                                        relative_bound: r.relative_bound,
-                                        advice: unresolved_advice(internal),
-                                    },
-                                })?,
-                        )),
-                    },
-                })
+    let every_axis = options.axis.is_none();
+    let analysed = |k: usize| -> Result<Outcome, StabilityError> {
+        if let Err(reason) = spin_exists(system, k, omega) {
+            return Ok(Outcome::NoSpin { reason });
+        }
+        match spectrum(system, &linear, exact.as_ref(), k, omega, dissipation) {
+            Ok(sp) => Ok(Outcome::Analysed(Box::new(sp))),
+            Err(Failure::NoConvergence) => Err(StabilityError::NoConvergence {
+                file: system.source().to_string(),
+                axis: k + 1,
+            }),
+            Err(Failure::Unresolved(r)) if every_axis => Ok(Outcome::Unresolved {
+                reason: format!(
+                    "no verdict: {}",
+                    unresolved_text(k + 1, &r, &unresolved_advice(internal))
+                ),
+            }),
+            Err(Failure::Unresolved(r)) => Err(StabilityError::Unresolved {
+                file: system.source().to_string(),
+                rate: omega,
+                origin: origin.clone(),
+                axis: k + 1,
+                slowest_per_s: r.slowest_per_s,
+                fastest_per_s: r.fastest_per_s,
+                relative_bound: r.relative_bound,
+                advice: unresolved_advice(internal),
+            }),
+        }
+    };
+    let reports = axes
+        .into_iter()
+        .map(|k| {
+            Ok(AxisReport {
+                axis: k,
+                moment_kgm2: i[k],
+                kind: axis_kind(&[i[0], i[1], i[2]], k),
+                outcome: analysed(k)?,
             })
-            .collect::<Result<Vec<_>, StabilityError>>()?;
+        })
+        .collect::<Result<Vec<_>, StabilityError>>()?;
     Ok(StabilityReport {
         title: system.title().to_string(),
         spin_rad_s: omega,
@@ -498,6 +514,19 @@ fn spin_out_of_range(omega: f64, internal: f64) -> Option<String> {
 }
 
 /// What to do when the spectrum is not resolved ([`StabilityError::Unresolved`]).
+/// [`Outcome::Unresolved`]'s sentence: "the modes of the spin about b2 span |λ| from … to …
+/// 1/s, more than double precision resolves (…): give a spin rate …".
+fn unresolved_text(axis: usize, r: &eigen::Resolution, advice: &str) -> String {
+    format!(
+        "the modes of the spin about b{axis} span |λ| from {} to {} 1/s, more than double \
+         precision resolves (the error bound of the fastest is {:.2e} times its size, above \
+         {UNRESOLVED:.0e}); {advice}",
+        crate::units::num(r.slowest_per_s, 4),
+        crate::units::num(r.fastest_per_s, 4),
+        r.relative_bound
+    )
+}
+
 fn unresolved_advice(internal: f64) -> String {
     if internal > 0.0 {
         format!(

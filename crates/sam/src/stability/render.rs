@@ -69,7 +69,7 @@ impl AxisReport {
             crate::units::num(self.moment_kgm2, 8)
         );
         match &self.outcome {
-            Outcome::NoSpin { reason } => {
+            Outcome::NoSpin { reason } | Outcome::Unresolved { reason } => {
                 let _ = writeln!(s, "  {}", wrap(reason, WIDTH - 2, 2));
             }
             Outcome::Analysed(sp) => {
@@ -134,6 +134,9 @@ impl AxisReport {
         let head = format!("b{} ({})", self.axis + 1, self.kind);
         match &self.outcome {
             Outcome::NoSpin { .. } => format!("{head}: no simple spin at this rate"),
+            Outcome::Unresolved { .. } => {
+                format!("{head}: no verdict (modes beyond double precision at this rate)")
+            }
             Outcome::Analysed(sp) => format!("{head}: {}", short(sp)),
         }
     }

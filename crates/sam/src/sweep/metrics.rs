@@ -359,6 +359,8 @@ pub fn stability_of(system: &System) -> Result<(String, Option<f64>), String> {
     Ok(match report.axes.first().map(|a| &a.outcome) {
         Some(Outcome::Analysed(s)) => (s.verdict.token(), s.efold_s()),
         Some(Outcome::NoSpin { .. }) | None => ("no_simple_spin".to_string(), None),
+        // One axis asked for: the analysis fails instead (its error above).
+        Some(Outcome::Unresolved { reason }) => return Err(reason.clone()),
     })
 }
 
