@@ -140,12 +140,10 @@ fn cmd_compare(args: &CompareArgs) -> Result<()> {
     if !pair.complete {
         signals.check(|signal| {
             format!(
-                "interrupted by {signal} at t = {} s: {}; {} and {} were not written, nor the \
-                 plot or the verdict",
+                "interrupted by {signal} at t = {} s: {}; {}, nor the plot or the verdict",
                 sam::units::num(pair.summaries[0].t_end_s, 10),
                 kept_partial(pair.rows, &pair.tables),
-                tables[0].display(),
-                tables[1].display()
+                crate::run::not_written(&[&tables[0], &tables[1]])
             )
         })?;
         anyhow::bail!("compare stopped before t_end");

@@ -83,13 +83,12 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         return Err(Interrupted {
             code,
             message: format!(
-                "interrupted by {signal} at t = {} s: the {} computed {} kept in {}; {} was \
-                 not written",
+                "interrupted by {signal} at t = {} s: the {} computed {} kept in {}; {}",
                 sam::units::num(run.summary.t_end_s, 10),
                 sam::units::count(run.stats.rows, "row", "rows"),
                 sam::units::is_are(run.stats.rows),
                 run.table.display(),
-                out.display()
+                not_written(&[&out])
             ),
         }
         .into());
@@ -143,4 +142,27 @@ pub fn cmd_run(args: &RunArgs) -> Result<()> {
         eprintln!("{}", sam::summary::wrap(&format!("warning: {w}"), 80, 9));
     }
     Ok(())
+}
+
+/// "OUT.csv was not written", and, where an earlier run's OUT.csv is there, that it is that
+/// run's, left as it was (a user reading it would otherwise take it for this run's).
+pub(crate) fn not_written(outs: &[&Path]) -> String {
+    let names: Vec<String> = outs.iter().map(|p| p.display().to_string()).collect();
+    let verb = if outs.len() == 1 { "was" } else { "were" };
+    let mut s = format!("{} {verb} not written", names.join(" and "));
+    let old: Vec<&String> = outs
+        .iter()
+        .zip(&names)
+        .filter(|(p, _)| p.is_file())
+        .map(|(_, n)| n)
+        .collect();
+    if !old.is_empty() {
+        let old: Vec<&str> = old.iter().map(|n| n.as_str()).collect();
+        s.push_str(&format!(
+            " (the {} there {} an earlier run's, left as it was)",
+            old.join(" and "),
+            if old.len() == 1 { "is" } else { "are" }
+        ));
+    }
+    s
 }

@@ -259,3 +259,25 @@ fn regress_sighup_stops_at_a_whole_row_keeps_the_partial_table_exits_129() {
 fn regress_sighup_stops_compare_keeps_partial_tables_exits_129() {
     two_model_run_interrupted("compare", libc::SIGHUP, "SIGHUP", 129);
 }
+
+#[test]
+fn regress_an_interrupted_rerun_says_the_table_there_is_an_earlier_runs() {
+    // Reviewer's D5: a finished s.csv survives an interrupted rerun into the same name (the
+    // new table is only renamed over it when complete), and sam said "s.csv was not
+    // written", so the old s.csv could be read as this run's.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let earlier = "t,alpha_deg\n0,1\n";
+    std::fs::write(dir.path().join("s.csv"), earlier).expect("earlier table");
+    let child = long_run(dir.path(), &[]);
+    wait_for(&dir.path().join("s.csv.partial"), 200_000);
+    send(&child, libc::SIGINT);
+    let out = child.wait_with_output().expect("sam ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("s.csv was not written (the s.csv there is an earlier run's, left as it was)"),
+        "{err}"
+    );
+    let kept = std::fs::read_to_string(dir.path().join("s.csv")).expect("s.csv");
+    assert_eq!(kept, earlier);
+}

@@ -246,7 +246,7 @@ impl TimeScales {
                 self.rate_text(),
                 sig3(self.explicit_step_limit_s()),
                 sig3(self.explicit_steps_per_output(settings.dt_s)),
-                settings.dt_s,
+                crate::units::written(settings.dt_s),
             ),
             m => format!(
                 "{}: {m} is L-stable, no mode limits its steps; accuracy at rtol {} asks for \
@@ -269,7 +269,7 @@ impl TimeScales {
             self.rate_text(),
             sig3(self.explicit_step_limit_s()),
             sig3(self.explicit_steps_per_output(dt_s)),
-            dt_s,
+            crate::units::written(dt_s),
         )
     }
 

@@ -108,10 +108,11 @@ pub enum WorkError {
     /// The fastest time scale is shorter than double precision resolves t over the run.
     #[error(
         "the model's {rate}: that period is shorter than double precision resolves the time \
-         over t_end = {t_end_s} s ({resolution:.1e} s), so no method follows it: an implicit \
+         over t_end = {} s ({resolution:.1e} s), so no method follows it: an implicit \
          method's Newton iterations fail at once, and DOP853 would need {} steps.\nCheck the \
          masses, inertias, stiffnesses and dampers for a value many orders of magnitude off \
          (a near-zero mass?), or insist with --force",
+        crate::units::written(*t_end_s),
         if dop853.is_finite() {
             format!("about {dop853:.1e}")
         } else {

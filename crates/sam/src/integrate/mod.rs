@@ -152,7 +152,11 @@ pub enum SettingsError {
         value: f64,
     },
     /// The output interval is longer than the run.
-    #[error("is longer than t_end ({dt_s} s > {t_end_s} s)")]
+    #[error(
+        "is longer than t_end ({} s > {} s)",
+        crate::units::written(*dt_s),
+        crate::units::written(*t_end_s)
+    )]
     DtLongerThanEnd {
         /// dt, s.
         dt_s: f64,
