@@ -455,7 +455,12 @@ mod tests {
 
     fn comparison() -> (System, Comparison) {
         let text = include_str!("../../../examples/two_dampers_and_panel.toml");
-        let system = System::from_toml_str(text, "two_dampers_and_panel.toml").unwrap();
+        comparison_of(text, "two_dampers_and_panel.toml")
+    }
+
+    /// Both models of the file `text` over 0..5 s, compared at the 0.2° threshold.
+    fn comparison_of(text: &str, name: &str) -> (System, Comparison) {
+        let system = System::from_toml_str(text, name).unwrap();
         let mut settings = *system.integration();
         settings.t_end_s = 5.0;
         let lin = integrate(
@@ -541,17 +546,7 @@ mod tests {
         // started outside of.
         let text = include_str!("../../../examples/nutation_damper.toml")
             .replace("initial = 0.0", "initial = 0.8");
-        let system = System::from_toml_str(&text, "nutation_damper.toml").unwrap();
-        let mut settings = *system.integration();
-        settings.t_end_s = 5.0;
-        let lin = integrate(
-            &crate::linear::LinearModel::new(&system),
-            &settings,
-            &mut |_| {},
-        );
-        let exact = crate::exact::ExactModel::new(&system).unwrap();
-        let ex = integrate(&exact, &settings, &mut |_| {});
-        let c = Comparison::of(lin.unwrap(), ex.unwrap(), 0.2);
+        let (system, c) = comparison_of(&text, "nutation_damper.toml");
         let d0 = c.differences.initial_dalpha_deg;
         assert!((d0 + 0.207).abs() < 1e-3, "{d0}");
         let units = crate::units::coordinate_units(&system);
