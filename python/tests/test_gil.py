@@ -43,40 +43,9 @@ def test_gil_released_during_run():
 def test_ctrl_c_stops_a_long_run_soon():
     """SIGINT during a long run raises KeyboardInterrupt within moments, not when the run
     would have returned (minutes here): the run's stop flag asks Python for signals."""
-    import os
-    import signal
-    import subprocess
-    import sys
-
-    script = (
-        "import sys, sam\n"
-        f"s = sam.System.from_file({str(PAPER_EXAMPLE)!r})\n"
-        "print('started', flush=True)\n"
-        "try:\n"
-        "    s.run(t_end=1e7, dt=10.0, force=True)\n"
-        "except KeyboardInterrupt as e:\n"
-        "    print('interrupted:', e, flush=True)\n"
-        "    sys.exit(3)\n"
-        "print('finished', flush=True)\n"
-    )
-    child = subprocess.Popen(
-        [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
-    try:
-        assert child.stdout.readline().strip() == "started"
-        time.sleep(0.5)
-        sent = time.perf_counter()
-        os.kill(child.pid, signal.SIGINT)
-        out, err = child.communicate(timeout=60)
-        waited = time.perf_counter() - sent
-    finally:
-        if child.poll() is None:
-            child.kill()
-            child.wait()
-    assert child.returncode == 3, (out, err)
+    setup = f"s = sam.System.from_file({str(PAPER_EXAMPLE)!r})\n"
+    out = _interrupted("s.run(t_end=1e7, dt=10.0, force=True)", setup)
     assert "interrupted: stopped on request at t = " in out, out
-    # Not a timing test: the run would take minutes; a loaded machine has seconds to spare.
-    assert waited < 30, waited
 
 
 def _interrupted(call: str, setup: str = ""):

@@ -453,6 +453,16 @@ mod tests {
     use crate::integrate::integrate;
     use crate::model::System;
 
+    /// The values of the panel's dashed lines (the threshold band), in order.
+    fn dashed_values(panel: &Panel) -> Vec<f64> {
+        panel
+            .series
+            .iter()
+            .filter(|s| s.dashed)
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .collect()
+    }
+
     fn comparison() -> (System, Comparison) {
         let text = include_str!("../../../examples/two_dampers_and_panel.toml");
         comparison_of(text, "two_dampers_and_panel.toml")
@@ -530,12 +540,7 @@ mod tests {
         let fig = compare_figure("t", None, &c, system.coordinates(), &units);
         let panel = &fig.panels[1];
         assert!(panel.caption.contains("threshold 0.2 deg"));
-        let lines: Vec<f64> = panel
-            .series
-            .iter()
-            .filter(|s| s.dashed)
-            .flat_map(|s| s.points.iter().map(|p| p.1))
-            .collect();
+        let lines = dashed_values(panel);
         assert_eq!(lines, [0.2, 0.2, -0.2, -0.2]);
     }
 
@@ -560,12 +565,7 @@ mod tests {
             panel.caption
         );
         let band = d0.abs() + 0.2;
-        let lines: Vec<f64> = panel
-            .series
-            .iter()
-            .filter(|s| s.dashed)
-            .flat_map(|s| s.points.iter().map(|p| p.1))
-            .collect();
+        let lines = dashed_values(panel);
         assert_eq!(lines, [band, band, -band, -band]);
         assert!(panel.series[1].label.starts_with("threshold ±(0.2067"));
         // Where the curve leaves the band is where the verdict says it is not followed.
